@@ -1,0 +1,80 @@
+"""What every command group shares: a parser whose errors are one line, and JSON/table output."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from collections.abc import Sequence
+from typing import Any, NoReturn
+
+from robostack.errors import ConfigError
+
+
+class Parser(argparse.ArgumentParser):
+    """An ``ArgumentParser`` whose usage errors are one line on stderr and exit code 2."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
+
+
+def float_list(option: str) -> Any:
+    """An argparse ``type`` for a comma-separated list of finite numbers, e.g. ``--p 0.9,0.8``."""
+
+    def parse(text: str) -> list[float]:
+        values = []
+        for item in text.split(","):
+            try:
+                value = float(item)
+            except ValueError:
+                raise argparse.ArgumentTypeError(
+                    f"{option}: expected comma-separated numbers, got {item.strip()!r}"
+                ) from None
+            if not math.isfinite(value):
+                raise argparse.ArgumentTypeError(f"{option}: expected finite numbers, got {item.strip()!r}")
+            values.append(value)
+        return values
+
+    return parse
+
+
+def jsonable(value: Any) -> Any:
+    """Replace non-finite floats by ``None`` so the output is strict JSON (``json`` would write Infinity)."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {key: jsonable(item) for key, item in value.items()}
+    if isinstance(value, list | tuple):
+        return [jsonable(item) for item in value]
+    return value
+
+
+def print_json(value: Any) -> None:
+    print(json.dumps(jsonable(value), allow_nan=False))
+
+
+def print_table(rows: Sequence[Sequence[object]], header: Sequence[str] | None = None) -> None:
+    """Print rows as left-aligned columns; floats with 6 significant digits."""
+
+    def cell(item: object) -> str:
+        if isinstance(item, float):
+            return f"{item:.6g}"
+        return str(item)
+
+    text = [[cell(item) for item in row] for row in ([header] if header else []) + list(rows)]
+    if not text:
+        return
+    widths = [max(len(row[col]) for row in text if col < len(row)) for col in range(max(map(len, text)))]
+    for row in text:
+        print("  ".join(item.ljust(width) for item, width in zip(row, widths, strict=False)).rstrip())
+
+
+def require(condition: bool, source: str, key: str, expected: str, got: object = None) -> None:
+    """Raise a ``ConfigError`` naming source, key and expectation unless ``condition`` holds."""
+    if not condition:
+        raise ConfigError(source, key, expected, got)
+
+
+def stderr(message: str) -> None:
+    print(message, file=sys.stderr)

@@ -1,0 +1,204 @@
+"""``robostack analyze``: Theorem 1's bounds, coding complexity and a Monte-Carlo of the worst-case chain."""
+
+from __future__ import annotations
+
+import argparse
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+from robostack.commands._common import Parser, float_list, print_json, print_table
+from robostack.core import analysis
+from robostack.errors import ConfigError
+
+
+def _chain_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--p", type=float_list("--p"), required=True, help="p̂ of each EA, lowest priority first: 0.9,0.8,..."
+    )
+    parser.add_argument(
+        "--theta", type=float_list("--theta"), required=True, help="Θ in seconds: one for all, or one per EA"
+    )
+    parser.add_argument("--json", action="store_true", help="print JSON instead of a table")
+
+
+def _checked_chain(
+    parser: argparse.ArgumentParser, args: argparse.Namespace
+) -> tuple[list[float], list[float]]:
+    p, theta = args.p, args.theta
+    for index, value in enumerate(p):
+        if not 0.0 < value <= 1.0:
+            parser.error(f"--p: expected probabilities in (0, 1], item {index + 1} is {value:g}")
+    if len(theta) not in (1, len(p)):
+        parser.error(f"--theta: expected 1 or {len(p)} values (one per --p), got {len(theta)}")
+    for index, value in enumerate(theta):
+        if not value > 0.0:
+            parser.error(f"--theta: expected durations > 0 s, item {index + 1} is {value:g}")
+    return p, theta * len(p) if len(theta) == 1 else theta
+
+
+def _bound(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
+    p, theta = _checked_chain(parser, args)
+    if not (math.isfinite(args.t) and args.t >= 0.0):
+        parser.error(f"--t: expected a time >= 0 s, got {args.t:g}")
+    result = {
+        "r": analysis.rate(p),
+        "C": analysis.bound_constant(p),
+        "theta_max": max(theta),
+        "t": args.t,
+        "asymptotic_bound": analysis.asymptotic_bound(p, theta, args.t),
+        "finite_bound": analysis.finite_bound(p, theta, args.t),
+        "sorted": analysis.is_sorted(p),
+        "expected_symbols": analysis.expected_symbols(p),
+    }
+    if args.json:
+        print_json(result)
+    else:
+        print_table([(key, value) for key, value in result.items()])
+    return 0
+
+
+def _complexity(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
+    if args.actions < 1:
+        parser.error(f"--actions: expected a number of EAs >= 1, got {args.actions}")
+    if args.state_bits < 0:
+        parser.error(f"--state-bits: expected a number of bits >= 0, got {args.state_bits}")
+    result = {
+        "order_based_bits": analysis.order_based_bits(args.actions),
+        "order_based_upper_bits": analysis.order_based_upper_bits(args.actions),
+        "conventional_log2_bits": analysis.conventional_log2_bits(args.actions, args.state_bits),
+        "split_increment_bits": analysis.split_increment_bits(args.actions),
+    }
+    if args.json:
+        print_json(result)
+    else:
+        print_table([(key, value) for key, value in result.items()])
+    return 0
+
+
+def _simulate(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
+    p, theta = _checked_chain(parser, args)
+    if args.trials < 1:
+        parser.error(f"--trials: expected a number of runs >= 1, got {args.trials}")
+    sample = analysis.simulate_chain(p, theta, args.trials, args.seed, max_symbols=args.max_symbols)
+    theta_max = max(theta)
+    finished = sample.times[np.isfinite(sample.times)]
+    if args.t is not None:
+        times = args.t
+        if any(not value >= 0.0 for value in times):
+            parser.error("--t: expected times >= 0 s")
+    else:
+        horizon = float(np.quantile(finished, 0.99)) if finished.size else theta_max
+        times = [float(value) for value in np.linspace(0.0, horizon, 11)]
+    points = []
+    for t in times:
+        survival = sample.survival(t)
+        points.append(
+            {
+                "t": t,
+                "survival": survival,
+                "survival_stderr": math.sqrt(survival * (1.0 - survival) / args.trials),
+                "asymptotic_bound": analysis.asymptotic_bound(p, theta, t),
+                "finite_bound": analysis.finite_bound(p, theta, t),
+            }
+        )
+    exceeded = sum(
+        1 for point in points if point["survival"] > point["finite_bound"] + 3.0 * point["survival_stderr"]
+    )
+    result = {
+        "trials": args.trials,
+        "seed": args.seed,
+        "r": analysis.rate(p),
+        "C": analysis.bound_constant(p),
+        "theta_max": theta_max,
+        "expected_symbols": analysis.expected_symbols(p),
+        "mean_symbols": float(sample.symbols.mean()),
+        "mean_time_s": float(finished.mean()) if finished.size else math.inf,
+        "censored": sample.censored,
+        "bound_exceeded": exceeded,
+        "points": points,
+    }
+    if args.plot:
+        _plot(args.plot, sample, p, theta, max(times))
+    if args.json:
+        print_json(result)
+        return 0
+    print(
+        f"worst-case chain of {len(p)} EAs, {args.trials} runs (seed {args.seed}): "
+        f"r = {result['r']:.6g}, C = {result['C']:.6g}, Θ_M = {theta_max:g} s"
+    )
+    print(
+        f"mean time to mission {result['mean_time_s']:.4g} s; symbols {result['mean_symbols']:.4g} measured, "
+        f"{result['expected_symbols']:.4g} expected; censored runs: {sample.censored}"
+    )
+    print_table(
+        [(pt["t"], pt["survival"], pt["asymptotic_bound"], pt["finite_bound"]) for pt in points],
+        header=("t [s]", "measured P(not done)", "r^(t/Θ_M)", "min(1, C r^⌊t/Θ_M⌋)"),
+    )
+    verdict = "holds at every point" if exceeded == 0 else f"is exceeded at {exceeded} points (beyond 3 σ)"
+    print(f"the finite bound {verdict}" + (f"; plot written to {args.plot}" if args.plot else ""))
+    return 0
+
+
+def _plot(
+    path: str, sample: analysis.ChainSample, p: list[float], theta: list[float], horizon: float
+) -> None:
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        raise ConfigError("--plot", "", "matplotlib installed (pip install 'robostack[plot]')") from None
+    grid = np.linspace(0.0, max(horizon, 1e-9), 400)
+    measured = [sample.survival(float(t)) for t in grid]
+    figure, axes = plt.subplots(figsize=(7, 4.5))
+    axes.step(grid, measured, where="post", label=f"measured ({sample.times.size} runs)")
+    axes.plot(grid, [analysis.asymptotic_bound(p, theta, float(t)) for t in grid], label="r^(t/Θ_M)")
+    axes.plot(grid, [analysis.finite_bound(p, theta, float(t)) for t in grid], label="min(1, C r^⌊t/Θ_M⌋)")
+    axes.set_yscale("log")
+    axes.set_xlabel("t [s]")
+    axes.set_ylabel("P(mission not reached by t)")
+    axes.set_title("Theorem 1 on the worst-case chain")
+    axes.legend()
+    figure.tight_layout()
+    try:
+        figure.savefig(path, dpi=120)
+    except OSError as error:
+        raise ConfigError(path, "", f"a writable path for the plot ({error.strerror})") from None
+    finally:
+        plt.close(figure)
+
+
+def main(argv: Sequence[str], prog: str) -> int:
+    parser = Parser(prog=prog, description=__doc__)
+    commands = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
+
+    bound = commands.add_parser("bound", help="r, C and both bounds on P(mission not reached by t)")
+    _chain_arguments(bound)
+    bound.add_argument("--t", type=float, required=True, help="time in seconds")
+    bound.set_defaults(run=_bound, parser=bound)
+
+    complexity = commands.add_parser("complexity", help="coding complexity in bits (Section 3)")
+    complexity.add_argument("--actions", type=int, required=True, help="number of EAs, L")
+    complexity.add_argument("--state-bits", type=int, required=True, help="bits of state, N₁")
+    complexity.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    complexity.set_defaults(run=_complexity, parser=complexity)
+
+    simulate = commands.add_parser("simulate", help="Monte-Carlo of the worst-case chain against both bounds")
+    _chain_arguments(simulate)
+    simulate.add_argument("--trials", type=int, default=10_000, help="number of runs (default 10000)")
+    simulate.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    simulate.add_argument(
+        "--t", type=float_list("--t"), help="times to report (default: 11 up to the 99th pct)"
+    )
+    simulate.add_argument(
+        "--max-symbols", type=int, default=1_000_000, help="censor runs longer than this (default 1e6)"
+    )
+    simulate.add_argument("--plot", metavar="PNG", help="also draw survival and bounds (needs matplotlib)")
+    simulate.set_defaults(run=_simulate, parser=simulate)
+
+    args = parser.parse_args(argv)
+    code: int = args.run(args, args.parser)
+    return code

@@ -1,0 +1,39 @@
+"""The one error root of robostack, and the leaves the core raises.
+
+The root lives in the core because the core is the bottom layer and imports nothing else of the project
+(shared/DESIGN.md §3); ``robostack.errors`` re-exports it as the public home for every other layer. Each leaf
+also inherits the matching builtin, so callers may catch ``ValueError`` without knowing robostack
+(python-can's ``CanError`` family does the same).
+"""
+
+from __future__ import annotations
+
+
+class RobostackError(Exception):
+    """Root of every error robostack raises on purpose."""
+
+
+class ConfigError(RobostackError, ValueError):
+    """A configuration or input file is not what was expected.
+
+    The message names the file, the key and what was expected, so a command line can print it as one line.
+    """
+
+    def __init__(self, source: str, key: str, expected: str, got: object = None) -> None:
+        self.source = source
+        self.key = key
+        self.expected = expected
+        self.got = got
+        where = f"{source}: {key}" if key else source
+        message = f"{where}: expected {expected}"
+        if got is not None:
+            message += f", got {got!r}"
+        super().__init__(message)
+
+
+class NoAdmissibleActionError(RobostackError, RuntimeError):
+    """The mission does not hold and no elementary action is admissible.
+
+    Algorithm 1 assumes the ordering is well defined: outside the mission set some precondition always
+    holds. Picking an action anyway would hide a hole in the preconditions, so the policy raises instead.
+    """

@@ -1,0 +1,117 @@
+"""Reading plans, orderings and p̂ tables from TOML files, with errors that name file, key and expectation.
+
+Formats (all names are EA names)::
+
+    # plans file                             # ordering file           # p̂ file
+    mission = "goal_scored"                  order = ["wander", ...]   wander = 0.95
+    [plans]                                  # lowest priority first   shoot = 0.5
+    A = ["wander", "acquire", "shoot"]
+    [implies]                  # optional: extra ψ_a ⇒ φ_b
+    defense = ["acquire"]
+"""
+
+from __future__ import annotations
+
+import tomllib
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from robostack.core.action import check_probability
+from robostack.core.errors import ConfigError
+from robostack.core.plans import PlanSet
+
+
+def read_toml(path: str | Path) -> dict[str, Any]:
+    """Parse a TOML file; a missing, unreadable or malformed file is a ``ConfigError`` naming it."""
+    source = str(path)
+    try:
+        with open(path, "rb") as stream:
+            return tomllib.load(stream)
+    except FileNotFoundError:
+        raise ConfigError(source, "", "an existing TOML file (no such file)") from None
+    except OSError as error:
+        raise ConfigError(source, "", f"a readable TOML file ({error.strerror})") from None
+    except tomllib.TOMLDecodeError as error:
+        raise ConfigError(source, "", f"valid TOML ({error})") from None
+    except UnicodeDecodeError:
+        raise ConfigError(source, "", "a UTF-8 TOML file") from None
+
+
+def load_plans(path: str | Path) -> PlanSet:
+    source = str(path)
+    data = read_toml(path)
+    _only_keys(data, {"mission", "plans", "implies"}, source, "")
+    mission = _name(data.get("mission"), source, "mission")
+    plans_table = data.get("plans")
+    if not isinstance(plans_table, dict) or not plans_table:
+        raise ConfigError(source, "plans", "a table of plan name = [EA names]", plans_table)
+    plans = {name: _names(steps, source, f"plans.{name}") for name, steps in plans_table.items()}
+    for name, steps in plans.items():
+        if mission in steps:
+            raise ConfigError(source, f"plans.{name}", f"EA names, not the mission {mission!r}")
+    implies_table = data.get("implies", {})
+    if not isinstance(implies_table, dict):
+        raise ConfigError(source, "implies", "a table of EA name = [EA names]", implies_table)
+    implies = {
+        name: _names(targets, source, f"implies.{name}", unique=False)
+        for name, targets in implies_table.items()
+    }
+    return PlanSet(mission=mission, plans=plans, implies=implies)
+
+
+def load_ordering(path: str | Path) -> tuple[str, ...]:
+    source = str(path)
+    data = read_toml(path)
+    _only_keys(data, {"order"}, source, "")
+    if "order" not in data:
+        raise ConfigError(source, "order", "a list of EA names, lowest priority first")
+    return _names(data["order"], source, "order")
+
+
+def load_p_hat(path: str | Path, actions: frozenset[str] | None = None) -> dict[str, float]:
+    """Read ``name = p̂`` lines; with ``actions``, demand exactly those names."""
+    source = str(path)
+    data = read_toml(path)
+    table: dict[str, float] = {}
+    for name, value in data.items():
+        try:
+            table[name] = check_probability(value, name)
+        except ValueError:
+            raise ConfigError(source, name, "a probability p̂ in (0, 1]", value) from None
+    if actions is not None:
+        unknown = sorted(set(table) - actions)
+        if unknown:
+            raise ConfigError(
+                source, unknown[0], f"only EAs the plans mention ({', '.join(sorted(actions))})"
+            )
+        missing = sorted(actions - set(table))
+        if missing:
+            raise ConfigError(source, missing[0], "a p̂ for every EA the plans mention (this one has none)")
+    return table
+
+
+def _only_keys(data: Mapping[str, Any], allowed: set[str], source: str, where: str) -> None:
+    for key in data:
+        if key not in allowed:
+            path = f"{where}.{key}" if where else key
+            raise ConfigError(source, path, f"only the keys {', '.join(sorted(allowed))} (unknown key)")
+
+
+def _name(value: object, source: str, key: str) -> str:
+    if not isinstance(value, str) or not value.strip():
+        raise ConfigError(source, key, "a non-empty name (string)", value)
+    return value
+
+
+def _names(value: object, source: str, key: str, *, unique: bool = True) -> tuple[str, ...]:
+    if not isinstance(value, list) or not value:
+        raise ConfigError(source, key, "a non-empty list of EA names", value)
+    names = tuple(_name(item, source, f"{key}[{index}]") for index, item in enumerate(value))
+    if unique:
+        seen: set[str] = set()
+        for index, name in enumerate(names):
+            if name in seen:
+                raise ConfigError(source, f"{key}[{index}]", "each EA once (duplicate name)", name)
+            seen.add(name)
+    return names

@@ -1,0 +1,189 @@
+"""The order-based policy: Algorithm 1 of the paper.
+
+A policy is nothing but an ordering of EAs, written as in the paper **lowest priority first**. At every tick the
+EA with the highest index whose precondition φ holds is applied (the paper's eq. 3); the run ends when the
+mission φ* holds. The ordering never reads the state itself; only the preconditions do.
+
+Two paths compute the same choice:
+
+* ``OrderedPolicy.decide(state)`` evaluates every precondition of one state and returns a ``Decision``
+  (which EAs were admissible, which one is active, whether its ψ holds), the record the analysis tools need;
+* ``highest_admissible(matrix, mission)`` takes a boolean admissibility matrix (robots × EAs) that the caller
+  filled, and picks for all robots at once with numpy. A property test proves both paths equal.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Generic, TypeVar
+
+import numpy as np
+import numpy.typing as npt
+
+from robostack.core.action import ElementaryAction, unique_names
+from robostack.core.errors import NoAdmissibleActionError
+
+S = TypeVar("S")
+C = TypeVar("C")
+
+MISSION = -1
+"""``active_index`` of a decision (and entry of ``highest_admissible``) when the mission holds."""
+
+
+@dataclass(frozen=True)
+class Decision:
+    """What Algorithm 1 decided for one state.
+
+    Attributes:
+        active: name of the EA applied, ``None`` when the mission holds (nothing is applied).
+        active_index: its position in the ordering (0 = lowest priority), ``MISSION`` (-1) when the mission holds.
+        admissible: names of every EA whose φ holds, lowest priority first; empty when the mission holds
+            (Algorithm 1 stops there and evaluates no precondition).
+        postcondition: ψ of the active EA in this state; ``None`` when the mission holds.
+        mission: whether φ* holds.
+    """
+
+    active: str | None
+    active_index: int
+    admissible: tuple[str, ...]
+    postcondition: bool | None
+    mission: bool
+
+
+class OrderedPolicy(Generic[S, C]):
+    """An ordering of EAs, lowest priority first, and the mission predicate φ*.
+
+    Args:
+        actions: the EAs in increasing priority; the last admissible one wins.
+        mission: φ*, state -> has the mission been accomplished?
+        name: used in error messages only.
+    """
+
+    def __init__(
+        self,
+        actions: Sequence[ElementaryAction[S, C]],
+        mission: Callable[[S], bool],
+        *,
+        name: str = "policy",
+    ) -> None:
+        if not actions:
+            raise ValueError(f"{name}: expected at least one elementary action")
+        unique_names([action.name for action in actions], f"{name} ordering")
+        if not callable(mission):
+            raise TypeError(f"{name}: mission must be a callable, got {mission!r}")
+        self.actions: tuple[ElementaryAction[S, C], ...] = tuple(actions)
+        self.mission = mission
+        self.name = name
+        self._index = {action.name: position for position, action in enumerate(self.actions)}
+
+    @classmethod
+    def from_ordering(
+        cls,
+        available: Mapping[str, ElementaryAction[S, C]] | Iterable[ElementaryAction[S, C]],
+        order: Sequence[str],
+        mission: Callable[[S], bool],
+        *,
+        name: str = "policy",
+    ) -> OrderedPolicy[S, C]:
+        """Build a policy from an ordering of names (lowest first), e.g. one read from a TOML file."""
+        by_name = dict(available) if isinstance(available, Mapping) else {a.name: a for a in available}
+        unknown = [item for item in order if item not in by_name]
+        if unknown:
+            raise ValueError(f"{name}: unknown elementary actions {unknown}; known: {sorted(by_name)}")
+        return cls([by_name[item] for item in order], mission, name=name)
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        return tuple(action.name for action in self.actions)
+
+    def index(self, name: str) -> int:
+        """Position of the EA called ``name`` in the ordering (0 = lowest priority)."""
+        return self._index[name]
+
+    def __len__(self) -> int:
+        return len(self.actions)
+
+    def admissibility(self, state: S) -> list[bool]:
+        """φ_i(state) for every EA, lowest priority first."""
+        return [bool(action.precondition(state)) for action in self.actions]
+
+    def decide(self, state: S) -> Decision:
+        """Algorithm 1 for one state: the highest admissible EA, or the mission flag.
+
+        Raises:
+            NoAdmissibleActionError: the mission does not hold and no precondition does either.
+        """
+        if self.mission(state):
+            return Decision(None, MISSION, (), None, True)
+        admissible = self.admissibility(state)
+        active = _highest_true(admissible)
+        if active is None:
+            raise NoAdmissibleActionError(
+                f"{self.name}: the mission does not hold and none of {list(self.names)} is admissible"
+            )
+        action = self.actions[active]
+        return Decision(
+            active=action.name,
+            active_index=active,
+            admissible=tuple(a.name for a, ok in zip(self.actions, admissible, strict=True) if ok),
+            postcondition=bool(action.postcondition(state)),
+            mission=False,
+        )
+
+    def act(self, state: S) -> tuple[Decision, C | None]:
+        """Decide, then apply the active EA's control law f; the command is ``None`` when the mission holds."""
+        decision = self.decide(state)
+        if decision.active is None:
+            return decision, None
+        return decision, self.actions[decision.active_index].control_law(state)
+
+    def admissibility_matrix(self, states: Sequence[S]) -> npt.NDArray[np.bool_]:
+        """φ_i(state_r) for every state (rows) and EA (columns, lowest priority first)."""
+        matrix = np.zeros((len(states), len(self.actions)), dtype=np.bool_)
+        for row, state in enumerate(states):
+            matrix[row] = self.admissibility(state)
+        return matrix
+
+
+def highest_admissible(
+    admissible: npt.ArrayLike, mission: npt.ArrayLike | None = None
+) -> npt.NDArray[np.intp]:
+    """Algorithm 1 for many robots at once: the highest admissible column of each row.
+
+    Args:
+        admissible: boolean matrix, one row a robot, one column an EA in the ordering (lowest priority first).
+        mission: optional boolean vector, one entry a robot; where it holds the result is ``MISSION``.
+
+    Returns:
+        The active EA's column for every row, ``MISSION`` (-1) where the mission holds.
+
+    Raises:
+        NoAdmissibleActionError: some row has neither its mission nor any admissible EA; names those rows.
+        ValueError: the shapes do not fit.
+    """
+    matrix = np.asarray(admissible, dtype=np.bool_)
+    if matrix.ndim != 2 or matrix.shape[1] == 0:
+        raise ValueError(
+            f"admissible: expected a (robots, actions) matrix with actions > 0, got {matrix.shape}"
+        )
+    rows, columns = matrix.shape
+    done = np.zeros(rows, dtype=np.bool_) if mission is None else np.asarray(mission, dtype=np.bool_)
+    if done.shape != (rows,):
+        raise ValueError(f"mission: expected a vector of {rows} entries, got shape {done.shape}")
+    # argmax finds the first True; on the reversed columns that is the highest-priority admissible EA.
+    active = (columns - 1 - np.argmax(matrix[:, ::-1], axis=1)).astype(np.intp)
+    stuck = ~done & ~matrix.any(axis=1)
+    if stuck.any():
+        raise NoAdmissibleActionError(
+            f"rows {np.flatnonzero(stuck).tolist()}: the mission does not hold and no action is admissible"
+        )
+    active[done] = MISSION
+    return active
+
+
+def _highest_true(flags: Sequence[bool]) -> int | None:
+    for position in range(len(flags) - 1, -1, -1):
+        if flags[position]:
+            return position
+    return None

@@ -1,0 +1,74 @@
+"""``make bench``: run every ``tools/benchmarks/bench_*.py`` and write medians and ratios to a JSON file.
+
+python -m tools.bench [--out build/bench.json] [--only NAME] [--quick]
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import importlib
+import json
+import os
+import platform
+import sys
+from pathlib import Path
+
+from tools.benchmarks.harness import Comparison, Result, measure
+
+HERE = Path(__file__).resolve().parent
+
+
+def discover() -> list[str]:
+    return sorted(f"tools.benchmarks.{path.stem}" for path in (HERE / "benchmarks").glob("bench_*.py"))
+
+
+def _fmt(seconds: float | None) -> str:
+    if seconds is None:
+        return "-"
+    for unit, scale in (("s", 1.0), ("ms", 1e-3), ("µs", 1e-6)):
+        if seconds >= scale:
+            return f"{seconds / scale:.3g} {unit}"
+    return f"{seconds / 1e-9:.3g} ns"
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="make bench", description=__doc__)
+    parser.add_argument("--out", default="build/bench.json", help="where the JSON results go")
+    parser.add_argument("--only", help="run only benchmark modules whose name contains this")
+    parser.add_argument("--quick", action="store_true", help="fewer samples (a smoke run)")
+    args = parser.parse_args(argv)
+    results: list[Result] = []
+    for module_name in discover():
+        if args.only and args.only not in module_name:
+            continue
+        module = importlib.import_module(module_name)
+        comparisons: list[Comparison] = module.comparisons()
+        for comparison in comparisons:
+            result = measure(
+                comparison, samples=3 if args.quick else 15, sample_s=0.005 if args.quick else 0.02
+            )
+            results.append(result)
+            against = (
+                f"  vs {result.reference}: {_fmt(result.reference_median_s)}  ratio {result.ratio:.3g}x"
+                if result.ratio
+                else ""
+            )
+            print(f"{result.name}: {result.subject} {_fmt(result.median_s)} per {result.unit}{against}")
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    report = {
+        "machine": {
+            "python": sys.version.split()[0],
+            "platform": platform.platform(),
+            "cpus": os.cpu_count(),
+        },
+        "results": [dataclasses.asdict(result) for result in results],
+    }
+    out.write_text(json.dumps(report, indent=2) + "\n")
+    print(f"wrote {out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

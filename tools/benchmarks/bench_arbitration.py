@@ -1,0 +1,102 @@
+"""Order-based arbitration against a behaviour tree (shared/DESIGN.md §5).
+
+11 robots × 9 EAs with the conditions precomputed (the preconditions are what cost, and they are the same work
+in both designs): Algorithm 1 per robot (``OrderedPolicy.decide``), Algorithm 1 for all robots at once
+(``highest_admissible``), and the equivalent py_trees tree per robot: a Selector over Sequence(condition, action),
+highest priority first.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import py_trees
+
+from robostack.core import ElementaryAction, OrderedPolicy, highest_admissible
+from tools.benchmarks.harness import Comparison
+
+ROBOTS, ACTIONS = 11, 9
+
+
+def _matrix(seed: int = 7) -> np.ndarray:
+    rng = np.random.default_rng(seed)
+    matrix = rng.random((ROBOTS, ACTIONS)) < 0.3
+    matrix[:, 0] = True  # the lowest EA (wander) is always admissible
+    return matrix
+
+
+class _Condition(py_trees.behaviour.Behaviour):  # type: ignore[misc]
+    def __init__(self, matrix: np.ndarray, robot: int, action: int) -> None:
+        super().__init__(name=f"phi{action}")
+        self.flag = bool(matrix[robot, action])
+
+    def update(self) -> py_trees.common.Status:
+        return py_trees.common.Status.SUCCESS if self.flag else py_trees.common.Status.FAILURE
+
+
+class _Action(py_trees.behaviour.Behaviour):  # type: ignore[misc]
+    def update(self) -> py_trees.common.Status:
+        return py_trees.common.Status.RUNNING
+
+
+def _trees(matrix: np.ndarray) -> list[py_trees.behaviour.Behaviour]:
+    trees = []
+    for robot in range(ROBOTS):
+        guarded = [
+            py_trees.composites.Sequence(
+                name=f"ea{action}",
+                memory=False,
+                children=[_Condition(matrix, robot, action), _Action(name=f"f{action}")],
+            )
+            for action in reversed(range(ACTIONS))
+        ]
+        trees.append(py_trees.composites.Selector(name=f"robot{robot}", memory=False, children=guarded))
+    return trees
+
+
+def comparisons() -> list[Comparison]:
+    matrix = _matrix()
+    rows = [tuple(bool(v) for v in row) for row in matrix]
+    actions = [
+        ElementaryAction(
+            f"ea{i}",
+            control_law=lambda s, i=i: i,
+            precondition=lambda s, i=i: s[i],
+            postcondition=lambda s: False,
+            p_min=0.9,
+            nominal_duration=1.0,
+        )
+        for i in range(ACTIONS)
+    ]
+    policy: OrderedPolicy[tuple[bool, ...], int] = OrderedPolicy(actions, mission=lambda s: False)
+    trees = _trees(matrix)
+
+    def tick_trees() -> None:
+        for tree in trees:
+            tree.tick_once()
+
+    def decide_each() -> None:
+        for row in rows:
+            policy.decide(row)
+
+    def decide_batch() -> None:
+        highest_admissible(matrix)
+
+    label = f"arbitration, {ROBOTS} robots x {ACTIONS} EAs"
+    return [
+        Comparison(
+            label,
+            "OrderedPolicy.decide per robot",
+            decide_each,
+            "py_trees Selector per robot",
+            tick_trees,
+            unit="frame",
+        ),
+        Comparison(
+            label,
+            "highest_admissible (numpy batch)",
+            decide_batch,
+            "py_trees Selector per robot",
+            tick_trees,
+            unit="frame",
+        ),
+    ]
