@@ -120,7 +120,8 @@ def perron_vector(p: Sequence[float]) -> FloatArray:
     rho[-1] = (1.0 - probabilities[-1]) / r
     for j in range(length - 2, -1, -1):
         rho[j] = ((1.0 - probabilities[j]) + probabilities[j] * rho[j + 1]) / r
-    return rho / rho[0]
+    scaled: FloatArray = rho / rho[0]
+    return scaled
 
 
 def is_sorted(p: Sequence[float]) -> bool:

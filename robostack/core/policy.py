@@ -172,7 +172,7 @@ def highest_admissible(
     if done.shape != (rows,):
         raise ValueError(f"mission: expected a vector of {rows} entries, got shape {done.shape}")
     # argmax finds the first True; on the reversed columns that is the highest-priority admissible EA.
-    active = (columns - 1 - np.argmax(matrix[:, ::-1], axis=1)).astype(np.intp)
+    active: npt.NDArray[np.intp] = (columns - 1 - np.argmax(matrix[:, ::-1], axis=1)).astype(np.intp)
     stuck = ~done & ~matrix.any(axis=1)
     if stuck.any():
         raise NoAdmissibleActionError(

@@ -24,7 +24,7 @@ def _matrix(seed: int = 7) -> np.ndarray:
     return matrix
 
 
-class _Condition(py_trees.behaviour.Behaviour):  # type: ignore[misc]
+class _Condition(py_trees.behaviour.Behaviour):
     def __init__(self, matrix: np.ndarray, robot: int, action: int) -> None:
         super().__init__(name=f"phi{action}")
         self.flag = bool(matrix[robot, action])
@@ -33,12 +33,12 @@ class _Condition(py_trees.behaviour.Behaviour):  # type: ignore[misc]
         return py_trees.common.Status.SUCCESS if self.flag else py_trees.common.Status.FAILURE
 
 
-class _Action(py_trees.behaviour.Behaviour):  # type: ignore[misc]
+class _Action(py_trees.behaviour.Behaviour):
     def update(self) -> py_trees.common.Status:
         return py_trees.common.Status.RUNNING
 
 
-def _trees(matrix: np.ndarray) -> list[py_trees.behaviour.Behaviour]:
+def _trees(matrix: np.ndarray) -> list[py_trees.composites.Selector]:
     trees = []
     for robot in range(ROBOTS):
         guarded = [
@@ -53,20 +53,26 @@ def _trees(matrix: np.ndarray) -> list[py_trees.behaviour.Behaviour]:
     return trees
 
 
+def _scripted(index: int) -> ElementaryAction[tuple[bool, ...], int]:
+    """An EA whose precondition is column ``index`` of the precomputed row."""
+
+    def admissible(row: tuple[bool, ...]) -> bool:
+        return row[index]
+
+    return ElementaryAction(
+        f"ea{index}",
+        control_law=lambda row: index,
+        precondition=admissible,
+        postcondition=lambda row: False,
+        p_min=0.9,
+        nominal_duration=1.0,
+    )
+
+
 def comparisons() -> list[Comparison]:
     matrix = _matrix()
     rows = [tuple(bool(v) for v in row) for row in matrix]
-    actions = [
-        ElementaryAction(
-            f"ea{i}",
-            control_law=lambda s, i=i: i,
-            precondition=lambda s, i=i: s[i],
-            postcondition=lambda s: False,
-            p_min=0.9,
-            nominal_duration=1.0,
-        )
-        for i in range(ACTIONS)
-    ]
+    actions = [_scripted(i) for i in range(ACTIONS)]
     policy: OrderedPolicy[tuple[bool, ...], int] = OrderedPolicy(actions, mission=lambda s: False)
     trees = _trees(matrix)
 
