@@ -1,0 +1,1 @@
+"""Game-controller input: the Referee wire format and the GameState machine."""

@@ -1,0 +1,1 @@
+"""SSL-Vision input: wire format, receivers, multi-camera merge, tracking, SSL log files."""

@@ -1,0 +1,61 @@
+"""Decoded SSL-Vision detections: what the wire codec hands the tracker.
+
+This is the seam between the wire format and the tracker. Units are already SI (metres, radians, seconds), but
+positions are still in the **SSL-Vision field frame** and robots still carry their **team colour**: the
+tracker merges cameras and filters in that frame, and only the conversion to a ``WorldState`` flips the field
+so that our team attacks +x and maps colours to us/them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from enum import IntEnum
+
+
+class TeamColor(IntEnum):
+    """Team colours with the SSL wire numbers (``TeamColor`` / game-controller ``Team``)."""
+
+    UNKNOWN = 0
+    YELLOW = 1
+    BLUE = 2
+
+
+@dataclass(frozen=True, slots=True)
+class BallDetection:
+    """One ball blob seen by one camera: position in metres (vision frame), confidence 0..1."""
+
+    x: float
+    y: float
+    confidence: float
+    z: float | None = None
+    area: int | None = None
+
+
+@dataclass(frozen=True, slots=True)
+class RobotDetection:
+    """One robot pattern seen by one camera.
+
+    ``robot_id`` is the pattern id 0..15, or ``None`` when SSL-Vision did not identify it; ``orientation`` (rad)
+    may be missing too.
+    """
+
+    color: TeamColor
+    robot_id: int | None
+    x: float
+    y: float
+    orientation: float | None
+    confidence: float
+    height: float | None = None
+
+
+@dataclass(frozen=True, slots=True)
+class DetectionFrame:
+    """One camera's frame (``SSL_DetectionFrame``), times in seconds on the vision computer's clock."""
+
+    camera_id: int
+    frame_number: int
+    t_capture: float
+    t_sent: float
+    balls: tuple[BallDetection, ...] = ()
+    robots: tuple[RobotDetection, ...] = ()
+    t_capture_camera: float | None = None
