@@ -19,9 +19,11 @@ this companion-like matrix when r is small).
 **Perron vector ρ** (left: ρᵀ P̂ = r ρᵀ), scaled so ρ_1 = 1. Its components satisfy ρ_L = (1 - p̂_L) / r and
 ρ_j = ((1 - p̂_j) + p̂_j ρ_{j+1}) / r, a backward recursion of positive terms. *Sortedness* (ρ strictly
 decreasing) is what lets the real process, which progresses at least as surely as P̂ and may jump further up,
-be dominated by the chain. It holds whenever r < 1: from ρ_{j+1} = (r ρ_j - (1 - p̂_j)) / p̂_j, ρ_{j+1} < ρ_j
-⇔ ρ_j (r - p̂_j) < 1 - p̂_j, true for ρ_j ≤ 1 because (1 - p̂_j)/(r - p̂_j) > 1 when p̂_j < r < 1; by induction
-from ρ_1 = 1. ``is_sorted`` checks it numerically all the same.
+be dominated by the chain. It holds whenever p̂_L < 1 (so r < 1 and every ρ_j > 0): from
+ρ_{j+1} = (r ρ_j - (1 - p̂_j)) / p̂_j, ρ_{j+1} < ρ_j ⇔ ρ_j (r - p̂_j) < 1 - p̂_j, true for 0 < ρ_j ≤ 1 because
+either p̂_j ≥ r, or (1 - p̂_j)/(r - p̂_j) > 1; by induction from ρ_1 = 1. When p̂_L = 1 the tail of ρ belonging
+to the final run of certain EAs is 0: ρ is then only non-increasing, which still suffices for the domination.
+``is_sorted`` checks strictness numerically all the same.
 
 **Finite bound.** Progressivity and sortedness give ρᵀπ(k+1) ≤ r ρᵀπ(k), hence ρᵀπ(k) ≤ r^k ρᵀπ(0) ≤ r^k max ρ
 for a start distribution π(0). Since ρ_j ≥ min ρ for every j, the probability of not being done after k symbols
@@ -125,7 +127,7 @@ def perron_vector(p: Sequence[float]) -> FloatArray:
 
 
 def is_sorted(p: Sequence[float]) -> bool:
-    """Sortedness: is ρ strictly decreasing? (True whenever r < 1; see the module docstring.)"""
+    """Sortedness: is ρ strictly decreasing? (True whenever p̂_L < 1; see the module docstring.)"""
     return bool(np.all(np.diff(perron_vector(p)) < 0.0))
 
 
