@@ -90,7 +90,7 @@ def _simulate(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
             parser.error("--t: expected times >= 0 s")
     else:
         horizon = float(np.quantile(finished, 0.99)) if finished.size else theta_max
-        times = [float(value) for value in np.linspace(0.0, horizon, 11)]
+        times = _round_grid(horizon, steps=10)
     points = []
     for t in times:
         survival = sample.survival(t)
@@ -139,6 +139,14 @@ def _simulate(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     verdict = "holds at every point" if exceeded == 0 else f"is exceeded at {exceeded} points (beyond 3 σ)"
     print(f"the finite bound {verdict}" + (f"; plot written to {args.plot}" if args.plot else ""))
     return 0
+
+
+def _round_grid(horizon: float, steps: int) -> list[float]:
+    """``steps + 1`` times from 0 in a round step (1, 2 or 5 × 10^k s) that reaches ``horizon``."""
+    raw = max(horizon, 1e-9) / steps
+    magnitude = 10.0 ** math.floor(math.log10(raw))
+    step = next(m * magnitude for m in (1.0, 2.0, 5.0, 10.0) if m * magnitude >= raw)
+    return [round(k * step, 12) for k in range(steps + 1)]
 
 
 def _plot(
@@ -191,7 +199,9 @@ def main(argv: Sequence[str], prog: str) -> int:
     simulate.add_argument("--trials", type=int, default=10_000, help="number of runs (default 10000)")
     simulate.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     simulate.add_argument(
-        "--t", type=float_list("--t"), help="times to report (default: 11 up to the 99th pct)"
+        "--t",
+        type=float_list("--t"),
+        help="times to report (default: 11 in round steps up to the 99th percentile)",
     )
     simulate.add_argument(
         "--max-symbols", type=int, default=1_000_000, help="censor runs longer than this (default 1e6)"
