@@ -54,6 +54,14 @@ def print_json(value: Any) -> None:
     print(json.dumps(jsonable(value), allow_nan=False))
 
 
+def print_result(result: dict[str, Any], *, as_json: bool) -> None:
+    """A flat result: one JSON object, or one ``key  value`` line per entry."""
+    if as_json:
+        print_json(result)
+    else:
+        print_table(list(result.items()))
+
+
 def print_table(rows: Sequence[Sequence[object]], header: Sequence[str] | None = None) -> None:
     """Print rows as left-aligned columns; floats with 6 significant digits."""
 

@@ -8,7 +8,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from robostack.commands._common import Parser, float_list, print_json, print_table
+from robostack.commands._common import Parser, float_list, print_json, print_result, print_table
 from robostack.core import analysis
 from robostack.errors import ConfigError
 
@@ -52,10 +52,7 @@ def _bound(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         "sorted": analysis.is_sorted(p),
         "expected_symbols": analysis.expected_symbols(p),
     }
-    if args.json:
-        print_json(result)
-    else:
-        print_table([(key, value) for key, value in result.items()])
+    print_result(result, as_json=args.json)
     return 0
 
 
@@ -70,10 +67,7 @@ def _complexity(args: argparse.Namespace, parser: argparse.ArgumentParser) -> in
         "conventional_log2_bits": analysis.conventional_log2_bits(args.actions, args.state_bits),
         "split_increment_bits": analysis.split_increment_bits(args.actions),
     }
-    if args.json:
-        print_json(result)
-    else:
-        print_table([(key, value) for key, value in result.items()])
+    print_result(result, as_json=args.json)
     return 0
 
 
