@@ -1,0 +1,227 @@
+"""SSL-Vision datagrams ⇄ ``VisionPacket``: millimetres on the wire, metres in the stack.
+
+Pure: no socket, no clock. ``decode_vision`` takes one UDP datagram of 224.5.23.2:10006 (or one log record of
+type 4) and either returns the detection frame and/or geometry in SI units, or raises a ``VisionDecodeError``
+whose ``kind`` the receiver counts. What is *physically* wrong but well-formed — duplicates, robots outside
+the field, time going backwards — is the tracker's business; here we reject only what no camera can send:
+missing required fields, NaN/±inf, magnitudes beyond ``ABSURD_M``, confidences outside [0, 1].
+
+The wire carries float32 millimetres, so a round trip through the wire keeps about 7 significant digits
+(≈ 0.5 µm at 6 m); the encoder is for the simulated camera, which must emit real packets.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from enum import IntEnum
+from typing import cast
+
+from google.protobuf.message import DecodeError as ProtobufDecodeError
+from google.protobuf.message import EncodeError as ProtobufEncodeError
+
+from robostack.proto import missing_fields
+from robostack.proto import ssl_vision_detection_pb2 as detection_pb2
+from robostack.proto import ssl_vision_wrapper_pb2 as wrapper_pb2
+from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection, TeamColor
+from robostack.vision.errors import VisionDecodeError
+from robostack.vision.geometry_codec import geometry_from_proto, geometry_to_proto, looks_legacy
+from robostack.world import FieldGeometry
+
+__all__ = [
+    "VisionDecodeError",
+    "VisionPacket",
+    "VisionSource",
+    "decode_vision",
+    "encode_detection",
+    "encode_geometry",
+]
+
+MM = 1000.0
+ABSURD_M = 100.0  # no SSL field is larger; a coordinate beyond ±100 m is garbage, not an outlier
+ABSURD_TIME_S = 1e11  # about the year 5100: a timestamp beyond it is not a clock reading
+MAX_PATTERN_ID = 15  # SSL-Vision knows 16 patterns
+MAX_ORIENTATION_RAD = 4 * math.pi  # SSL-Vision sends (-π, π]; a little slack for simulators
+
+
+class VisionSource(IntEnum):
+    """``SSL_Source``: which program sent the packet (unset or unknown numbers read as UNKNOWN)."""
+
+    UNKNOWN = 0
+    OTHER = 1
+    SSL_VISION = 2
+    VISION_PROCESSOR = 3
+    GRSIM = 4
+    ERFORCE_SIM = 5
+
+
+@dataclass(frozen=True, slots=True)
+class VisionPacket:
+    """One decoded ``SSL_WrapperPacket``: a camera frame, a geometry announcement, or (rarely) both."""
+
+    detection: DetectionFrame | None = None
+    geometry: FieldGeometry | None = None
+    source: VisionSource = VisionSource.UNKNOWN
+
+
+def decode_vision(datagram: bytes) -> VisionPacket:
+    """Decode one ``SSL_WrapperPacket`` datagram; raise ``VisionDecodeError`` if it is not usable."""
+    if not datagram:
+        raise VisionDecodeError("empty", "zero-length datagram")
+    packet = wrapper_pb2.SSL_WrapperPacket()
+    try:
+        packet.ParseFromString(datagram)
+    except ProtobufDecodeError as error:
+        raise VisionDecodeError("not_protobuf", f"{len(datagram)} bytes: {error}") from error
+    if not packet.IsInitialized():
+        raise VisionDecodeError("missing_required", ", ".join(missing_fields(packet)))
+    has_detection, has_geometry = packet.HasField("detection"), packet.HasField("geometry")
+    if not (has_detection or has_geometry):
+        raise VisionDecodeError("empty", "wrapper without detection or geometry")
+    if has_geometry and looks_legacy(packet.geometry):
+        raise VisionDecodeError("legacy_geometry", "2014 legacy geometry on the modern port (use port 10005)")
+    source = VisionSource(packet.source) if packet.source in VisionSource._value2member_map_ else None
+    return VisionPacket(
+        detection=detection_from_proto(packet.detection) if has_detection else None,
+        geometry=geometry_from_proto(packet.geometry) if has_geometry else None,
+        source=source or VisionSource.UNKNOWN,
+    )
+
+
+def encode_detection(frame: DetectionFrame, source: VisionSource = VisionSource.UNKNOWN) -> bytes:
+    """One ``SSL_WrapperPacket`` carrying ``frame``, as SSL-Vision would send it."""
+    packet = wrapper_pb2.SSL_WrapperPacket()
+    detection_to_proto(frame, packet.detection)
+    if source is not VisionSource.UNKNOWN:
+        packet.source = cast(wrapper_pb2.SSL_Source, int(source))
+    return _serialize(packet)
+
+
+def encode_geometry(
+    geometry: FieldGeometry,
+    source: VisionSource = VisionSource.UNKNOWN,
+    goal_substitution_area_width: float | None = None,
+) -> bytes:
+    """One ``SSL_WrapperPacket`` announcing ``geometry``, with the standard field lines and arcs."""
+    packet = wrapper_pb2.SSL_WrapperPacket()
+    geometry_to_proto(geometry, packet.geometry, goal_substitution_area_width)
+    if source is not VisionSource.UNKNOWN:
+        packet.source = cast(wrapper_pb2.SSL_Source, int(source))
+    return _serialize(packet)
+
+
+def _serialize(packet: wrapper_pb2.SSL_WrapperPacket) -> bytes:
+    try:
+        return packet.SerializeToString()
+    except ProtobufEncodeError as error:  # a required field we failed to set: a bug here, not bad input
+        raise RuntimeError(f"incomplete SSL_WrapperPacket: {error}") from error
+
+
+def detection_from_proto(message: detection_pb2.SSL_DetectionFrame) -> DetectionFrame:
+    """Convert and check a parsed ``SSL_DetectionFrame`` (used for modern and legacy wrappers alike)."""
+    t_capture = _time(message.t_capture, "t_capture")
+    t_sent = _time(message.t_sent, "t_sent")
+    t_camera = (
+        _time(message.t_capture_camera, "t_capture_camera") if message.HasField("t_capture_camera") else None
+    )
+    balls = tuple(_ball(ball) for ball in message.balls)
+    robots = tuple(_robot(robot, TeamColor.YELLOW) for robot in message.robots_yellow) + tuple(
+        _robot(robot, TeamColor.BLUE) for robot in message.robots_blue
+    )
+    return DetectionFrame(
+        camera_id=message.camera_id,
+        frame_number=message.frame_number,
+        t_capture=t_capture,
+        t_sent=t_sent,
+        balls=balls,
+        robots=robots,
+        t_capture_camera=t_camera,
+    )
+
+
+def detection_to_proto(frame: DetectionFrame, message: detection_pb2.SSL_DetectionFrame) -> None:
+    message.frame_number = frame.frame_number
+    message.t_capture = frame.t_capture
+    message.t_sent = frame.t_sent
+    if frame.t_capture_camera is not None:
+        message.t_capture_camera = frame.t_capture_camera
+    message.camera_id = frame.camera_id
+    for ball in frame.balls:
+        out = message.balls.add(
+            confidence=ball.confidence, x=ball.x * MM, y=ball.y * MM, pixel_x=0, pixel_y=0
+        )
+        if ball.z is not None:
+            out.z = ball.z * MM
+        if ball.area is not None:
+            out.area = ball.area
+    for robot in frame.robots:
+        team = message.robots_blue if robot.color is TeamColor.BLUE else message.robots_yellow
+        if robot.color is TeamColor.UNKNOWN:
+            raise ValueError(f"robot {robot.robot_id}: SSL-Vision has no wire field for colour UNKNOWN")
+        out_robot = team.add(
+            confidence=robot.confidence, x=robot.x * MM, y=robot.y * MM, pixel_x=0, pixel_y=0
+        )
+        if robot.robot_id is not None:
+            out_robot.robot_id = robot.robot_id
+        if robot.orientation is not None:
+            out_robot.orientation = robot.orientation
+        if robot.height is not None:
+            out_robot.height = robot.height * MM
+
+
+def _ball(message: detection_pb2.SSL_DetectionBall) -> BallDetection:
+    return BallDetection(
+        x=_metres(message.x, "ball.x"),
+        y=_metres(message.y, "ball.y"),
+        confidence=_confidence(message.confidence, "ball.confidence"),
+        z=_metres(message.z, "ball.z") if message.HasField("z") else None,
+        area=message.area if message.HasField("area") else None,
+    )
+
+
+def _robot(message: detection_pb2.SSL_DetectionRobot, color: TeamColor) -> RobotDetection:
+    what = f"robot_{color.name.lower()}"
+    robot_id: int | None = None
+    if message.HasField("robot_id"):
+        robot_id = message.robot_id
+        if robot_id > MAX_PATTERN_ID:
+            raise VisionDecodeError("absurd_value", f"{what}.robot_id = {robot_id} > {MAX_PATTERN_ID}")
+    orientation: float | None = None
+    if message.HasField("orientation"):
+        orientation = _finite(message.orientation, f"{what}.orientation")
+        if abs(orientation) > MAX_ORIENTATION_RAD:
+            raise VisionDecodeError("absurd_value", f"{what}.orientation = {orientation} rad")
+    return RobotDetection(
+        color=color,
+        robot_id=robot_id,
+        x=_metres(message.x, f"{what}.x"),
+        y=_metres(message.y, f"{what}.y"),
+        orientation=orientation,
+        confidence=_confidence(message.confidence, f"{what}.confidence"),
+        height=_metres(message.height, f"{what}.height") if message.HasField("height") else None,
+    )
+
+
+def _finite(value: float, what: str) -> float:
+    if not math.isfinite(value):
+        raise VisionDecodeError("non_finite", f"{what} = {value}")
+    return value
+
+
+def _metres(millimetres: float, what: str) -> float:
+    metres = _finite(millimetres, what) / MM
+    if abs(metres) > ABSURD_M:
+        raise VisionDecodeError("absurd_value", f"{what} = {metres:.6g} m")
+    return metres
+
+
+def _confidence(value: float, what: str) -> float:
+    if not 0.0 <= _finite(value, what) <= 1.0:
+        raise VisionDecodeError("absurd_value", f"{what} = {value} outside [0, 1]")
+    return value
+
+
+def _time(value: float, what: str) -> float:
+    if abs(_finite(value, what)) > ABSURD_TIME_S:
+        raise VisionDecodeError("absurd_value", f"{what} = {value} s")
+    return value

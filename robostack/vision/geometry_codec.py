@@ -1,0 +1,197 @@
+"""``SSL_GeometryData`` ⇄ ``FieldGeometry``: field parameters in millimetres on the wire, metres here.
+
+Only the field parameters cross the seam; the ``field_lines``/``field_arcs`` of a packet are drawings derived
+from them (ssl-vision generates them), so the decoder ignores them and the encoder regenerates the standard
+ones. Optional parameters that an old simulator leaves out take the rules' value for the division the field
+size suggests (≥ 10 m long: Division A).
+
+A 2014 legacy geometry (port 10005) has other field numbers; parsed as modern it leaves its fields 6 and 7
+(goal_width, goal_depth: varints) as unknown fields where the modern schema expects messages, which is how
+``looks_legacy`` tells them apart.
+"""
+
+from __future__ import annotations
+
+import math
+
+from google.protobuf import unknown_fields
+
+from robostack.proto import ssl_vision_geometry_pb2 as geometry_pb2
+from robostack.vision.errors import VisionDecodeError
+from robostack.world import BallModels, FieldGeometry
+
+MM = 1000.0
+ABSURD_M = 100.0
+_VARINT = 0
+_LEGACY_VARINT_FIELDS = frozenset({6, 7})
+_DIVISION_A_MIN_LENGTH_M = 10.0
+Shape = geometry_pb2.SSL_FieldShapeType
+
+
+def looks_legacy(message: geometry_pb2.SSL_GeometryData) -> bool:
+    """True when the field size carries varints at the modern message fields 6/7: a legacy packet."""
+    unknown = unknown_fields.UnknownFieldSet(message.field)
+    for index in range(len(unknown)):
+        item = unknown[index]
+        if item.field_number in _LEGACY_VARINT_FIELDS and item.wire_type == _VARINT:
+            return True
+    return False
+
+
+def geometry_from_proto(message: geometry_pb2.SSL_GeometryData) -> FieldGeometry:
+    """Convert and check a parsed ``SSL_GeometryData``; raises ``VisionDecodeError``."""
+    size = message.field
+    length = _length(size.field_length, "field_length", positive=True)
+    width = _length(size.field_width, "field_width", positive=True)
+    division_a = (
+        FieldGeometry.division_a() if length >= _DIVISION_A_MIN_LENGTH_M else FieldGeometry.division_b()
+    )
+    boundary = _length(size.boundary_width, "boundary_width")
+
+    def optional(name: str, default: float) -> float:
+        return _length(getattr(size, name), name) if size.HasField(name) else default
+
+    return FieldGeometry(
+        length=length,
+        width=width,
+        goal_width=_length(size.goal_width, "goal_width", positive=True),
+        goal_depth=_length(size.goal_depth, "goal_depth"),
+        boundary_width=boundary,
+        boundary_width_goal_line=optional("boundary_width_goal_line", boundary),
+        penalty_area_depth=optional("penalty_area_depth", division_a.penalty_area_depth),
+        penalty_area_width=optional("penalty_area_width", division_a.penalty_area_width),
+        center_circle_radius=optional("center_circle_radius", division_a.center_circle_radius),
+        line_thickness=optional("line_thickness", division_a.line_thickness),
+        goal_center_to_penalty_mark=optional(
+            "goal_center_to_penalty_mark", division_a.goal_center_to_penalty_mark
+        ),
+        goal_height=optional("goal_height", division_a.goal_height),
+        ball_radius=optional("ball_radius", division_a.ball_radius),
+        max_robot_radius=optional("max_robot_radius", division_a.max_robot_radius),
+        ball_models=_ball_models(message) if message.HasField("models") else BallModels(),
+    )
+
+
+def geometry_to_proto(
+    geometry: FieldGeometry,
+    message: geometry_pb2.SSL_GeometryData,
+    goal_substitution_area_width: float | None = None,
+) -> None:
+    """Fill ``message`` with ``geometry``, its standard lines and arcs, and its ball models."""
+    size = message.field
+    size.field_length = _mm(geometry.length)
+    size.field_width = _mm(geometry.width)
+    size.goal_width = _mm(geometry.goal_width)
+    size.goal_depth = _mm(geometry.goal_depth)
+    size.boundary_width = _mm(geometry.boundary_width)
+    size.boundary_width_goal_line = _mm(geometry.boundary_width_goal_line)
+    size.penalty_area_depth = _mm(geometry.penalty_area_depth)
+    size.penalty_area_width = _mm(geometry.penalty_area_width)
+    size.center_circle_radius = _mm(geometry.center_circle_radius)
+    size.line_thickness = _mm(geometry.line_thickness)
+    size.goal_center_to_penalty_mark = _mm(geometry.goal_center_to_penalty_mark)
+    size.goal_height = _mm(geometry.goal_height)
+    size.ball_radius = geometry.ball_radius * MM
+    size.max_robot_radius = geometry.max_robot_radius * MM
+    if goal_substitution_area_width is not None:
+        size.goal_substitution_area_width = _mm(goal_substitution_area_width)
+    _add_field_markings(geometry, size)
+    models = geometry.ball_models
+    message.models.straight_two_phase.acc_slide = models.acc_slide
+    message.models.straight_two_phase.acc_roll = models.acc_roll
+    message.models.straight_two_phase.k_switch = models.k_switch
+    message.models.chip_fixed_loss.damping_xy_first_hop = models.chip_damping_xy_first_hop
+    message.models.chip_fixed_loss.damping_xy_other_hops = models.chip_damping_xy_other_hops
+    message.models.chip_fixed_loss.damping_z = models.chip_damping_z
+
+
+def _add_field_markings(geometry: FieldGeometry, size: geometry_pb2.SSL_GeometryFieldSize) -> None:
+    """The lines and the centre circle ssl-vision draws for a standard field, in millimetres, line centres."""
+    hl, hw = geometry.half_length * MM, geometry.half_width * MM
+    depth, half_pen = geometry.penalty_area_depth * MM, geometry.penalty_area_width * MM / 2
+    thickness = geometry.line_thickness * MM
+    lines = [
+        ("TopTouchLine", (-hl, hw), (hl, hw), Shape.TopTouchLine),
+        ("BottomTouchLine", (-hl, -hw), (hl, -hw), Shape.BottomTouchLine),
+        ("LeftGoalLine", (-hl, -hw), (-hl, hw), Shape.LeftGoalLine),
+        ("RightGoalLine", (hl, -hw), (hl, hw), Shape.RightGoalLine),
+        ("HalfwayLine", (0.0, -hw), (0.0, hw), Shape.HalfwayLine),
+        ("CenterLine", (-hl, 0.0), (hl, 0.0), Shape.CenterLine),
+        ("LeftPenaltyStretch", (-hl + depth, -half_pen), (-hl + depth, half_pen), Shape.LeftPenaltyStretch),
+        ("RightPenaltyStretch", (hl - depth, -half_pen), (hl - depth, half_pen), Shape.RightPenaltyStretch),
+        (
+            "LeftFieldLeftPenaltyStretch",
+            (-hl, -half_pen),
+            (-hl + depth, -half_pen),
+            Shape.LeftFieldLeftPenaltyStretch,
+        ),
+        (
+            "LeftFieldRightPenaltyStretch",
+            (-hl, half_pen),
+            (-hl + depth, half_pen),
+            Shape.LeftFieldRightPenaltyStretch,
+        ),
+        (
+            "RightFieldLeftPenaltyStretch",
+            (hl, half_pen),
+            (hl - depth, half_pen),
+            Shape.RightFieldLeftPenaltyStretch,
+        ),
+        (
+            "RightFieldRightPenaltyStretch",
+            (hl, -half_pen),
+            (hl - depth, -half_pen),
+            Shape.RightFieldRightPenaltyStretch,
+        ),
+    ]
+    for name, (x1, y1), (x2, y2), shape in lines:
+        line = size.field_lines.add(name=name, thickness=thickness, type=shape)
+        line.p1.x, line.p1.y = x1, y1
+        line.p2.x, line.p2.y = x2, y2
+    arc = size.field_arcs.add(
+        name="CenterCircle",
+        radius=geometry.center_circle_radius * MM,
+        a1=0.0,
+        a2=2 * math.pi,
+        thickness=thickness,
+        type=Shape.CenterCircle,
+    )
+    arc.center.x, arc.center.y = 0.0, 0.0
+
+
+def _ball_models(message: geometry_pb2.SSL_GeometryData) -> BallModels:
+    defaults = BallModels()
+    straight, chip = message.models.straight_two_phase, message.models.chip_fixed_loss
+    has_straight = message.models.HasField("straight_two_phase")
+    has_chip = message.models.HasField("chip_fixed_loss")
+    values = {
+        "acc_slide": straight.acc_slide if has_straight else defaults.acc_slide,
+        "acc_roll": straight.acc_roll if has_straight else defaults.acc_roll,
+        "k_switch": straight.k_switch if has_straight else defaults.k_switch,
+        "chip_damping_xy_first_hop": chip.damping_xy_first_hop
+        if has_chip
+        else defaults.chip_damping_xy_first_hop,
+        "chip_damping_xy_other_hops": chip.damping_xy_other_hops
+        if has_chip
+        else defaults.chip_damping_xy_other_hops,
+        "chip_damping_z": chip.damping_z if has_chip else defaults.chip_damping_z,
+    }
+    for name, value in values.items():
+        if not math.isfinite(value):
+            raise VisionDecodeError("non_finite", f"geometry.models.{name} = {value}")
+        if abs(value) > ABSURD_M:
+            raise VisionDecodeError("absurd_value", f"geometry.models.{name} = {value}")
+    return BallModels(**values)
+
+
+def _length(millimetres: float, name: str, positive: bool = False) -> float:
+    if not math.isfinite(millimetres):
+        raise VisionDecodeError("non_finite", f"geometry.{name} = {millimetres}")
+    metres = millimetres / MM
+    if abs(metres) > ABSURD_M or metres < 0 or (positive and metres == 0):
+        raise VisionDecodeError("absurd_value", f"geometry.{name} = {millimetres} mm")
+    return metres
+
+
+def _mm(metres: float) -> int:
+    return round(metres * MM)
