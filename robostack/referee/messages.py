@@ -69,6 +69,12 @@ class TeamInfo:
     ball_placement_failures: int | None = None
     can_place_ball: bool | None = None
     max_allowed_bots: int | None = None
+    bot_substitution_intent: bool | None = None
+    ball_placement_failures_reached: bool | None = None
+    bot_substitution_allowed: bool | None = None
+    bot_substitutions_left: int | None = None
+    bot_substitution_time_left: float | None = None
+    hull_color: int | None = None  # HullColor: 0 unknown, 1 dark, 2 light
 
 
 @dataclass(frozen=True, slots=True)
@@ -83,6 +89,7 @@ class RefereeMessage:
         blue_team_on_positive_half: ``True`` when blue's goal is at +x; ``None`` when not sent.
         next_command: the command that follows the stoppage or placement, if announced.
         current_action_time_remaining: seconds left for the current action, may be negative.
+        match_type: what kind of match, when sent; game_events: events since the last RUNNING state.
     """
 
     packet_timestamp: float
@@ -99,3 +106,29 @@ class RefereeMessage:
     current_action_time_remaining: float | None = None
     source_identifier: str | None = None
     status_message: str | None = None
+    match_type: MatchType | None = None
+    game_events: tuple[GameEvent, ...] = ()
+
+
+class MatchType(IntEnum):
+    """``MatchType``: what the game controller says this match is."""
+
+    UNKNOWN_MATCH = 0
+    GROUP_PHASE = 1
+    ELIMINATION_PHASE = 2
+    FRIENDLY = 3
+
+
+@dataclass(frozen=True, slots=True)
+class GameEvent:
+    """The header of one ``GameEvent`` the game controller reports (its details stay on the wire).
+
+    ``type`` is the game controller's name (``"BALL_LEFT_FIELD_TOUCH_LINE"``, ``"GOAL"``, ...) or ``None``
+    when it was not sent or is newer than our schema; ``origin`` names the auto-referees or humans that
+    reported it; ``created_timestamp`` is seconds (Unix, the game controller's clock).
+    """
+
+    type: str | None = None
+    id: str | None = None
+    origin: tuple[str, ...] = ()
+    created_timestamp: float | None = None

@@ -1,0 +1,205 @@
+"""Game-controller ``Referee`` datagrams ⇄ ``RefereeMessage``: µs and mm on the wire, s and m in the stack.
+
+Pure: no socket, no clock. proto2 enums are closed: a parser that meets an enum number it does not know puts it
+in the unknown fields and leaves the field unset. For ``stage``, ``command`` and ``next_command`` that would
+silently change the meaning of the packet (a missing required field, or "no next command"), so such a packet is
+rejected with kind ``unknown_enum`` and counted: a game controller newer than our schema is something the
+operator must hear about, not something to guess around. An unknown ``match_type`` or game-event type only
+drops that annotation.
+
+Times: the wire's microsecond integers become float seconds; a float64 keeps every microsecond of a Unix
+timestamp until the year 2255, so ``encode_referee(decode_referee(b))`` gives the same numbers back.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import cast
+
+from google.protobuf import unknown_fields
+from google.protobuf.message import DecodeError as ProtobufDecodeError
+from google.protobuf.message import EncodeError as ProtobufEncodeError
+
+from robostack.errors import DecodeError
+from robostack.proto import missing_fields
+from robostack.proto import ssl_gc_game_event_pb2 as event_pb2
+from robostack.proto import ssl_gc_referee_message_pb2 as referee_pb2
+from robostack.referee.messages import Command, GameEvent, MatchType, RefereeMessage, Stage, TeamInfo
+
+US = 1_000_000.0
+MM = 1000.0
+ABSURD_M = 100.0
+_VARINT = 0
+_CLOSED_ENUM_FIELDS = {2: "stage", 4: "command", 12: "next_command"}
+_EVENT_TYPES = event_pb2.GameEvent.Type
+
+
+class RefereeDecodeError(DecodeError):
+    """A Referee datagram that cannot be used.
+
+    Kinds: ``empty``, ``not_protobuf``, ``missing_required``, ``unknown_enum``, ``non_finite``, ``absurd_value``.
+    """
+
+
+def decode_referee(datagram: bytes) -> RefereeMessage:
+    """Decode one ``Referee`` datagram; raise ``RefereeDecodeError`` if it is not usable."""
+    if not datagram:
+        raise RefereeDecodeError("empty", "zero-length datagram")
+    message = referee_pb2.Referee()
+    try:
+        message.ParseFromString(datagram)
+    except ProtobufDecodeError as error:
+        raise RefereeDecodeError("not_protobuf", f"{len(datagram)} bytes: {error}") from error
+    unknown = unknown_fields.UnknownFieldSet(message)
+    for index in range(len(unknown)):
+        item = unknown[index]
+        name = _CLOSED_ENUM_FIELDS.get(item.field_number)
+        if name is not None and item.wire_type == _VARINT:
+            raise RefereeDecodeError("unknown_enum", f"{name} = {item.data} is not in our schema")
+    if not message.IsInitialized():
+        raise RefereeDecodeError("missing_required", ", ".join(missing_fields(message)))
+    return RefereeMessage(
+        packet_timestamp=message.packet_timestamp / US,
+        stage=Stage(message.stage),
+        command=Command(message.command),
+        command_counter=message.command_counter,
+        command_timestamp=message.command_timestamp / US,
+        yellow=_team_from_proto(message.yellow),
+        blue=_team_from_proto(message.blue),
+        stage_time_left=message.stage_time_left / US if message.HasField("stage_time_left") else None,
+        designated_position=_point(message.designated_position)
+        if message.HasField("designated_position")
+        else None,
+        blue_team_on_positive_half=message.blue_team_on_positive_half
+        if message.HasField("blue_team_on_positive_half")
+        else None,
+        next_command=Command(message.next_command) if message.HasField("next_command") else None,
+        current_action_time_remaining=message.current_action_time_remaining / US
+        if message.HasField("current_action_time_remaining")
+        else None,
+        source_identifier=message.source_identifier if message.HasField("source_identifier") else None,
+        status_message=message.status_message if message.HasField("status_message") else None,
+        match_type=MatchType(message.match_type) if message.HasField("match_type") else None,
+        game_events=tuple(_event_from_proto(event) for event in message.game_events),
+    )
+
+
+def encode_referee(referee: RefereeMessage) -> bytes:
+    """The ``Referee`` datagram the game controller would send for ``referee``."""
+    message = referee_pb2.Referee()
+    message.packet_timestamp = _us(referee.packet_timestamp)
+    message.stage = cast(referee_pb2.Referee.Stage, int(referee.stage))
+    message.command = cast(referee_pb2.Referee.Command, int(referee.command))
+    message.command_counter = referee.command_counter
+    message.command_timestamp = _us(referee.command_timestamp)
+    _team_to_proto(referee.yellow, message.yellow)
+    _team_to_proto(referee.blue, message.blue)
+    if referee.stage_time_left is not None:
+        message.stage_time_left = _us(referee.stage_time_left)
+    if referee.designated_position is not None:
+        x, y = referee.designated_position
+        message.designated_position.x, message.designated_position.y = x * MM, y * MM
+    if referee.blue_team_on_positive_half is not None:
+        message.blue_team_on_positive_half = referee.blue_team_on_positive_half
+    if referee.next_command is not None:
+        message.next_command = cast(referee_pb2.Referee.Command, int(referee.next_command))
+    if referee.current_action_time_remaining is not None:
+        message.current_action_time_remaining = _us(referee.current_action_time_remaining)
+    if referee.source_identifier is not None:
+        message.source_identifier = referee.source_identifier
+    if referee.status_message is not None:
+        message.status_message = referee.status_message
+    if referee.match_type is not None:
+        message.match_type = cast(referee_pb2.MatchType, int(referee.match_type))
+    for event in referee.game_events:
+        _event_to_proto(event, message.game_events.add())
+    try:
+        return message.SerializeToString()
+    except ProtobufEncodeError as error:  # every required field is set above: a bug here, not bad input
+        raise RuntimeError(f"incomplete Referee: {error}") from error
+
+
+_TEAM_OPTIONAL_INTS = (
+    "foul_counter",
+    "ball_placement_failures",
+    "max_allowed_bots",
+    "bot_substitutions_left",
+)
+_TEAM_OPTIONAL_BOOLS = (
+    "can_place_ball",
+    "bot_substitution_intent",
+    "ball_placement_failures_reached",
+    "bot_substitution_allowed",
+)
+
+
+def _team_from_proto(team: referee_pb2.Referee.TeamInfo) -> TeamInfo:
+    optional = {
+        name: getattr(team, name) if team.HasField(name) else None
+        for name in (*_TEAM_OPTIONAL_INTS, *_TEAM_OPTIONAL_BOOLS, "hull_color")
+    }
+    return TeamInfo(
+        name=team.name,
+        score=team.score,
+        red_cards=team.red_cards,
+        yellow_card_times=tuple(time / US for time in team.yellow_card_times),
+        yellow_cards=team.yellow_cards,
+        timeouts=team.timeouts,
+        timeout_time=team.timeout_time / US,
+        goalkeeper=team.goalkeeper,
+        bot_substitution_time_left=team.bot_substitution_time_left / US
+        if team.HasField("bot_substitution_time_left")
+        else None,
+        **optional,
+    )
+
+
+def _team_to_proto(team: TeamInfo, out: referee_pb2.Referee.TeamInfo) -> None:
+    out.name = team.name
+    out.score = team.score
+    out.red_cards = team.red_cards
+    out.yellow_card_times.extend(_us(time) for time in team.yellow_card_times)
+    out.yellow_cards = team.yellow_cards
+    out.timeouts = team.timeouts
+    out.timeout_time = _us(team.timeout_time)
+    out.goalkeeper = team.goalkeeper
+    for name in (*_TEAM_OPTIONAL_INTS, *_TEAM_OPTIONAL_BOOLS, "hull_color"):
+        value = getattr(team, name)
+        if value is not None:
+            setattr(out, name, value)
+    if team.bot_substitution_time_left is not None:
+        out.bot_substitution_time_left = _us(team.bot_substitution_time_left)
+
+
+def _event_from_proto(event: event_pb2.GameEvent) -> GameEvent:
+    return GameEvent(
+        type=_EVENT_TYPES.Name(event.type) if event.HasField("type") else None,
+        id=event.id if event.HasField("id") else None,
+        origin=tuple(event.origin),
+        created_timestamp=event.created_timestamp / US if event.HasField("created_timestamp") else None,
+    )
+
+
+def _event_to_proto(event: GameEvent, out: event_pb2.GameEvent) -> None:
+    if event.type is not None:
+        out.type = cast(event_pb2.GameEvent.Type, _EVENT_TYPES.Value(event.type))
+    if event.id is not None:
+        out.id = event.id
+    out.origin.extend(event.origin)
+    if event.created_timestamp is not None:
+        out.created_timestamp = _us(event.created_timestamp)
+
+
+def _point(point: referee_pb2.Referee.Point) -> tuple[float, float]:
+    coordinates = []
+    for name, millimetres in (("x", point.x), ("y", point.y)):
+        if not math.isfinite(millimetres):
+            raise RefereeDecodeError("non_finite", f"designated_position.{name} = {millimetres}")
+        if abs(millimetres / MM) > ABSURD_M:
+            raise RefereeDecodeError("absurd_value", f"designated_position.{name} = {millimetres} mm")
+        coordinates.append(millimetres / MM)
+    return coordinates[0], coordinates[1]
+
+
+def _us(seconds: float) -> int:
+    return round(seconds * US)
