@@ -1,0 +1,1 @@
+"""UDP input shared by the vision and referee adapters: one receiver, one decoding wrapper, one counter."""

@@ -1,0 +1,102 @@
+"""A UDP receiver that decodes each datagram, counts rejections by kind and logs them at a bounded rate.
+
+One mechanism for every wire input (vision, referee): the receiver drains the socket, a pure decoder turns
+bytes into a message or raises a ``DecodeError``, and ``Rejections`` keeps the tally. Bad input never raises
+out of ``poll``: a hostile sender can fill the counters but not stop the loop. Every datagram, accepted or
+not, comes back from ``poll`` with its bytes, so the recorder can keep what the field really sent.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections import Counter
+from collections.abc import Callable
+from dataclasses import dataclass
+from types import TracebackType
+from typing import Generic, TypeVar
+
+from robostack.errors import DecodeError
+from robostack.net.udp import UdpReceiver
+
+T = TypeVar("T")
+LOG_INTERVAL_S = 10.0
+
+
+@dataclass(frozen=True, slots=True)
+class Datagram(Generic[T]):
+    """One received datagram: its receive time (the caller's clock), bytes, and the decoded message.
+
+    Exactly one of ``message`` and ``rejection`` is set; ``rejection`` is the ``DecodeError.kind``.
+    """
+
+    receive_time: float
+    payload: bytes
+    message: T | None = None
+    rejection: str | None = None
+
+
+class Rejections:
+    """Rejected inputs counted by kind; each kind is logged at most once per ``interval_s`` of input time.
+
+    The rate limit runs on the receive times it is given, not on a clock of its own, so a replay logs the same.
+    """
+
+    def __init__(self, logger: logging.Logger, interval_s: float = LOG_INTERVAL_S) -> None:
+        self.counts: Counter[str] = Counter()
+        self._logger = logger
+        self._interval_s = interval_s
+        self._last_logged: dict[str, float] = {}
+        self._unlogged: Counter[str] = Counter()
+
+    @property
+    def total(self) -> int:
+        return sum(self.counts.values())
+
+    def add(self, error: DecodeError, now: float) -> None:
+        self.counts[error.kind] += 1
+        last = self._last_logged.get(error.kind)
+        if last is not None and now - last < self._interval_s:
+            self._unlogged[error.kind] += 1
+            return
+        self._last_logged[error.kind] = now
+        suppressed = self._unlogged.pop(error.kind, 0)
+        more = f" (+{suppressed} more since the last report)" if suppressed else ""
+        self._logger.warning("dropped datagram: %s%s", error, more)
+
+
+class DecodingReceiver(Generic[T]):
+    """``UdpReceiver`` + a pure decoder + ``Rejections``. A context manager; ``close`` is safe twice."""
+
+    def __init__(self, receiver: UdpReceiver, decode: Callable[[bytes], T], logger: logging.Logger) -> None:
+        self.receiver = receiver
+        self.rejections = Rejections(logger)
+        self.accepted = 0
+        self._decode = decode
+
+    def poll(self, max_datagrams: int = 256) -> list[Datagram[T]]:
+        """Every datagram waiting now, decoded or marked rejected; never raises on bad input."""
+        out: list[Datagram[T]] = []
+        for receive_time, payload in self.receiver.poll(max_datagrams):
+            try:
+                message = self._decode(payload)
+            except DecodeError as error:
+                self.rejections.add(error, receive_time)
+                out.append(Datagram(receive_time, payload, rejection=error.kind))
+                continue
+            self.accepted += 1
+            out.append(Datagram(receive_time, payload, message=message))
+        return out
+
+    def wait(self, timeout_s: float) -> bool:
+        return self.receiver.wait(timeout_s)
+
+    def close(self) -> None:
+        self.receiver.close()
+
+    def __enter__(self) -> DecodingReceiver[T]:
+        return self
+
+    def __exit__(
+        self, kind: type[BaseException] | None, error: BaseException | None, trace: TracebackType | None
+    ) -> None:
+        self.close()

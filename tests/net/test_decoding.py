@@ -1,0 +1,69 @@
+"""Decoding receivers under fire: garbage and valid datagrams over loopback, counted, never raising."""
+
+from __future__ import annotations
+
+import logging
+import socket
+
+import numpy as np
+import pytest
+
+from robostack.net.decoding import Rejections
+from robostack.referee.codec import encode_referee
+from robostack.referee.messages import Command, RefereeMessage, Stage
+from robostack.referee.receiver import open_referee
+from robostack.vision.codec import VisionDecodeError, encode_detection
+from robostack.vision.detections import BallDetection, DetectionFrame
+from robostack.vision.receiver import open_vision
+from tests.net.test_udp import drain
+
+FRAME = DetectionFrame(1, 7, 10.0, 10.001, balls=(BallDetection(0.5, -0.5, 0.9),))
+REFEREE = RefereeMessage(1.0, Stage.NORMAL_FIRST_HALF, Command.STOP, 3, 0.5)
+
+
+def _hostile(valid: bytes, count: int, seed: int) -> list[bytes]:
+    """Random bytes, truncations and bit flips of ``valid``, from a seeded generator."""
+    rng = np.random.default_rng(seed)
+    out = []
+    for index in range(count):
+        if index % 3 == 0:
+            out.append(rng.bytes(int(rng.integers(0, 200))))
+        elif index % 3 == 1:
+            out.append(valid[: int(rng.integers(0, len(valid)))])
+        else:
+            flipped = bytearray(valid)
+            flipped[int(rng.integers(0, len(valid)))] ^= 1 << int(rng.integers(0, 8))
+            out.append(bytes(flipped))
+    return out
+
+
+@pytest.mark.parametrize(
+    ("opener", "valid"), [(open_vision, encode_detection(FRAME)), (open_referee, encode_referee(REFEREE))]
+)
+def test_a_receiver_keeps_counting_through_hostile_traffic(opener, valid: bytes) -> None:
+    datagrams = _hostile(valid, 150, seed=4) + [valid] * 10
+    with (
+        opener("127.0.0.1", 0, clock=lambda: 5.0) as receiver,
+        socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as sender,
+    ):
+        for payload in datagrams:
+            sender.sendto(payload, ("127.0.0.1", receiver.receiver.port))
+        got = drain(receiver, len(datagrams))
+    assert [item.payload for item in got] == datagrams  # every byte string comes back, for the recorder
+    assert all((item.message is None) != (item.rejection is None) for item in got)
+    assert receiver.accepted + receiver.rejections.total == len(datagrams)
+    assert receiver.accepted >= 10 and receiver.rejections.total > 0
+    assert all(item.message is not None for item in got[-10:])
+
+
+def test_rejections_are_logged_once_per_kind_per_interval(caplog: pytest.LogCaptureFixture) -> None:
+    rejections = Rejections(logging.getLogger("test.rejections"), interval_s=10.0)
+    with caplog.at_level(logging.WARNING, logger="test.rejections"):
+        for step in range(100):
+            rejections.add(VisionDecodeError("not_protobuf", "garbage"), now=step * 0.1)  # 10 s of garbage
+            rejections.add(VisionDecodeError("non_finite", "NaN"), now=step * 0.1)
+        rejections.add(VisionDecodeError("not_protobuf", "garbage"), now=10.5)
+    assert rejections.counts == {"not_protobuf": 101, "non_finite": 100}
+    messages = [record.getMessage() for record in caplog.records]
+    assert len(messages) == 3
+    assert "+99 more" in messages[-1]  # the 99 held back after the first report
