@@ -1,0 +1,47 @@
+"""``robostack log``: official SSL log files (``.log``, ``.log.gz``) recorded at competitions."""
+
+from __future__ import annotations
+
+import argparse
+from collections.abc import Sequence
+
+from robostack.commands._common import Parser, print_json, print_table, stderr
+
+
+def _info(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
+    from robostack.ssllog import LogReader
+    from robostack.ssllog.summary import summarize
+
+    with LogReader(args.file) as reader:
+        summary = summarize(reader)
+        indexed = reader.index() is not None
+    if summary.truncated:
+        stderr(
+            f"{args.file}: truncated at byte {summary.truncated_at}; "
+            f"read the {summary.records} whole records before the cut"
+        )
+    if args.json:
+        print_json(summary.as_json())
+        return 0
+    print(
+        f"{args.file}: {summary.records} records, {summary.duration_s:.3f} s{', indexed' if indexed else ''}"
+    )
+    print_table(
+        [(name, count) for name, count in summary.messages.items() if count], header=("type", "count")
+    )
+    print(f"teams: {', '.join(summary.teams) if summary.teams else '(none seen)'}")
+    if summary.undecodable_referee:
+        print(f"{summary.undecodable_referee} Referee records could not be parsed")
+    return 0
+
+
+def main(argv: Sequence[str], prog: str) -> int:
+    parser = Parser(prog=prog, description=__doc__)
+    commands = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
+    info = commands.add_parser("info", help="duration, message counts by type, team names seen")
+    info.add_argument("file", metavar="FILE", help="an SSL log file (.log or .log.gz)")
+    info.add_argument("--json", action="store_true", help="print JSON: duration_s, messages, teams")
+    info.set_defaults(run=_info, parser=info)
+    args = parser.parse_args(list(argv))
+    code: int = args.run(args, args.parser)
+    return code
