@@ -26,6 +26,8 @@ GROUPS: dict[str, tuple[str, str]] = {
     ),
     "plan": ("robostack.commands.plan", "merge plans into orderings (Fig. 3) and check Theorem 1"),
     "log": ("robostack.commands.log", "official SSL log files: info"),
+    "vision": ("robostack.commands.vision", "SSL-Vision input: dump what the cameras send"),
+    "referee": ("robostack.commands.referee", "game-controller input: dump the Referee packets"),
 }
 
 EXIT_USAGE = 2

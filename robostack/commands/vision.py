@@ -1,0 +1,50 @@
+"""``robostack vision``: look at what SSL-Vision sends (``dump``)."""
+
+from __future__ import annotations
+
+import argparse
+from collections.abc import Sequence
+
+from robostack.commands._common import Parser, stderr
+from robostack.commands._listen import add_listen_options, check_listen_options, emit, listen
+
+
+def _dump(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
+    check_listen_options(args, parser)
+    from robostack.net.decoding import Datagram, DecodingReceiver
+    from robostack.vision.codec import VisionPacket
+    from robostack.vision.dump import FrameView, RawView, text_line
+    from robostack.vision.receiver import open_vision
+
+    # The tracker (the other half of issue 4) plugs in here as a FrameView when --raw is not given.
+    view: FrameView = RawView()
+
+    def notice() -> None:
+        if not args.raw:
+            stderr(f"{parser.prog}: tracked output awaits the tracker; printing raw detections")
+
+    def handle(datagram: Datagram[VisionPacket], receiver: DecodingReceiver[VisionPacket]) -> bool:
+        packet = datagram.message
+        if packet is None or packet.detection is None:
+            return False
+        view.update(packet.detection, datagram.receive_time)
+        emit({**view.line(), "rejected": receiver.rejections.total}, args.json, text_line)
+        return True
+
+    return listen(args, parser.prog, open_vision, handle, on_open=notice)
+
+
+def main(argv: Sequence[str], prog: str) -> int:
+    from robostack.vision.receiver import VISION_ADDRESS, VISION_PORT
+
+    parser = Parser(prog=prog, description=__doc__)
+    commands = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
+    dump = commands.add_parser(
+        "dump", help="one line per camera frame: ball and robots in metres, SSL-Vision frame, team colours"
+    )
+    add_listen_options(dump, VISION_ADDRESS, VISION_PORT)
+    dump.add_argument("--raw", action="store_true", help="each camera frame as detected, not tracked")
+    dump.set_defaults(run=_dump, parser=dump)
+    args = parser.parse_args(list(argv))
+    code: int = args.run(args, args.parser)
+    return code

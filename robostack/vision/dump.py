@@ -1,0 +1,67 @@
+"""What ``robostack vision dump`` prints per frame, and the seam where the tracker plugs in.
+
+A *view* turns decoded camera frames into one JSON-able line: ``RawView`` shows the frame it was just given
+(metres, SSL-Vision frame, team colours); a tracker that offers ``update(frame, now)`` and ``line()`` can
+stand in its place unchanged (``FrameView``), which is how the tracked output will arrive.
+"""
+
+from __future__ import annotations
+
+from typing import Protocol
+
+from robostack.vision.detections import DetectionFrame, TeamColor
+
+JsonLine = dict[str, object]
+
+
+class FrameView(Protocol):
+    """Anything that takes camera frames and says what it now believes, as one dump line."""
+
+    def update(self, frame: DetectionFrame, now: float) -> None: ...
+
+    def line(self) -> JsonLine: ...
+
+
+class RawView:
+    """The last camera frame as it came: its best ball and every robot, no merging, no filtering."""
+
+    def __init__(self) -> None:
+        self._frame: DetectionFrame | None = None
+
+    def update(self, frame: DetectionFrame, now: float) -> None:
+        self._frame = frame
+
+    def line(self) -> JsonLine:
+        frame = self._frame
+        if frame is None:
+            return {"t": None, "ball": None, "robots": []}
+        ball = max(frame.balls, key=lambda candidate: candidate.confidence, default=None)
+        return {
+            "t": frame.t_capture,
+            "ball": None if ball is None else {"x": ball.x, "y": ball.y},
+            "robots": [
+                {
+                    "team": "yellow" if robot.color is TeamColor.YELLOW else "blue",
+                    "id": robot.robot_id,
+                    "x": robot.x,
+                    "y": robot.y,
+                    "theta": robot.orientation,
+                }
+                for robot in frame.robots
+            ],
+        }
+
+
+def text_line(line: JsonLine) -> str:
+    """A compact human reading of a dump line."""
+    ball = line["ball"]
+    parts = [f"t={line['t']:.3f}" if isinstance(line["t"], float) else "t=-"]
+    parts.append(f"ball=({ball['x']:+.3f},{ball['y']:+.3f})" if isinstance(ball, dict) else "ball=-")
+    robots = line["robots"]
+    for robot in robots if isinstance(robots, list) else []:
+        theta = robot["theta"]
+        heading = f",{theta:+.2f}" if isinstance(theta, float) else ""
+        ident = "?" if robot["id"] is None else robot["id"]
+        parts.append(f"{robot['team'][0].upper()}{ident}=({robot['x']:+.3f},{robot['y']:+.3f}{heading})")
+    parts.append(f"rejected={line.get('rejected', 0)}")
+    return " ".join(parts)

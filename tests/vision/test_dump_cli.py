@@ -1,0 +1,133 @@
+"""``robostack vision dump`` over loopback, with a bounded sender in the test."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from robostack.cli import main
+from robostack.vision.codec import encode_detection, encode_geometry
+from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection, TeamColor
+from robostack.world import FieldGeometry
+from tests.loopback import free_udp_port, sending
+
+FRAME = DetectionFrame(
+    camera_id=0,
+    frame_number=9,
+    t_capture=12.5,
+    t_sent=12.501,
+    balls=(BallDetection(1.0, 2.0, 0.2), BallDetection(-1.25, 0.5, 0.9)),
+    robots=(
+        RobotDetection(TeamColor.YELLOW, 3, 0.5, -0.5, 1.0, 0.95),
+        RobotDetection(TeamColor.BLUE, None, -2.0, 1.0, None, 0.5),
+    ),
+)
+
+
+def test_raw_dump_prints_one_json_line_per_frame_in_metres(capsys: pytest.CaptureFixture[str]) -> None:
+    port = free_udp_port()
+    traffic = [encode_detection(FRAME), b"\xffgarbage", encode_geometry(FieldGeometry.division_b())]
+    with sending(port, traffic):
+        code = main(
+            [
+                "vision",
+                "dump",
+                "--address",
+                "127.0.0.1",
+                "--port",
+                str(port),
+                "--frames",
+                "3",
+                "--timeout",
+                "10",
+                "--raw",
+                "--json",
+            ]
+        )
+    captured = capsys.readouterr()
+    assert code == 0, captured.err
+    lines = [json.loads(line) for line in captured.out.splitlines()]
+    assert len(lines) == 3
+    first = lines[0]
+    assert set(first) == {"t", "ball", "robots", "rejected"}
+    assert first["t"] == 12.5
+    assert first["ball"] == {"x": -1.25, "y": 0.5}  # the most confident ball
+    assert first["robots"] == [
+        {"team": "yellow", "id": 3, "x": 0.5, "y": -0.5, "theta": 1.0},
+        {"team": "blue", "id": None, "x": -2.0, "y": 1.0, "theta": None},
+    ]
+    assert lines[-1]["rejected"] >= 1  # the garbage between frames was counted
+
+
+def test_dump_without_raw_says_that_tracking_awaits_the_tracker(capsys: pytest.CaptureFixture[str]) -> None:
+    port = free_udp_port()
+    with sending(port, [encode_detection(FRAME)]):
+        code = main(
+            [
+                "vision",
+                "dump",
+                "--address",
+                "127.0.0.1",
+                "--port",
+                str(port),
+                "--frames",
+                "1",
+                "--timeout",
+                "10",
+            ]
+        )
+    captured = capsys.readouterr()
+    assert code == 0
+    assert "tracker" in captured.err
+    assert captured.out.startswith("t=12.500 ball=(-1.250,+0.500) Y3=(+0.500,-0.500,+1.00) B?=")
+
+
+def test_a_timeout_before_the_frames_is_exit_1(capsys: pytest.CaptureFixture[str]) -> None:
+    code = main(
+        [
+            "vision",
+            "dump",
+            "--address",
+            "127.0.0.1",
+            "--port",
+            str(free_udp_port()),
+            "--frames",
+            "1",
+            "--timeout",
+            "0.2",
+        ]
+    )
+    assert code == 1
+    assert "0 of 1" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--port", "70000"], "--port"),
+        (["--frames", "0"], "--frames"),
+        (["--timeout", "-1"], "--timeout"),
+        (["--address", "nowhere", "--timeout", "1"], "nowhere"),
+    ],
+)
+def test_option_mistakes_are_one_line_and_exit_2(
+    args: list[str], message: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    with pytest.raises(SystemExit) as exited:
+        code = main(["vision", "dump", *args])
+        raise SystemExit(code)
+    assert exited.value.code == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1 and "Traceback" not in err
+
+
+def test_a_port_in_use_is_one_line_and_exit_2(capsys: pytest.CaptureFixture[str]) -> None:
+    import socket
+
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as taken:
+        taken.bind(("127.0.0.1", 0))
+        port = taken.getsockname()[1]
+        assert main(["vision", "dump", "--address", "127.0.0.1", "--port", str(port), "--raw", "--timeout", "1"]) == 2
+    err = capsys.readouterr().err
+    assert f"127.0.0.1:{port}" in err and err.count("\n") == 1
