@@ -128,6 +128,9 @@ def test_a_port_in_use_is_one_line_and_exit_2(capsys: pytest.CaptureFixture[str]
     with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as taken:
         taken.bind(("127.0.0.1", 0))
         port = taken.getsockname()[1]
-        assert main(["vision", "dump", "--address", "127.0.0.1", "--port", str(port), "--raw", "--timeout", "1"]) == 2
+        assert (
+            main(["vision", "dump", "--address", "127.0.0.1", "--port", str(port), "--raw", "--timeout", "1"])
+            == 2
+        )
     err = capsys.readouterr().err
     assert f"127.0.0.1:{port}" in err and err.count("\n") == 1
