@@ -13,6 +13,7 @@ The wire carries float32 millimetres, so a round trip through the wire keeps abo
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass
 from enum import IntEnum
 from typing import cast
@@ -125,16 +126,16 @@ def detection_from_proto(message: detection_pb2.SSL_DetectionFrame) -> Detection
         _time(message.t_capture_camera, "t_capture_camera") if message.HasField("t_capture_camera") else None
     )
     balls = tuple(_ball(ball) for ball in message.balls)
-    robots = tuple(_robot(robot, TeamColor.YELLOW) for robot in message.robots_yellow) + tuple(
-        _robot(robot, TeamColor.BLUE) for robot in message.robots_blue
-    )
+    robots: list[RobotDetection] = []
+    _robots(message.robots_yellow, TeamColor.YELLOW, robots)
+    _robots(message.robots_blue, TeamColor.BLUE, robots)
     return DetectionFrame(
         camera_id=message.camera_id,
         frame_number=message.frame_number,
         t_capture=t_capture,
         t_sent=t_sent,
         balls=balls,
-        robots=robots,
+        robots=tuple(robots),
         t_capture_camera=t_camera,
     )
 
@@ -169,37 +170,73 @@ def detection_to_proto(frame: DetectionFrame, message: detection_pb2.SSL_Detecti
             out_robot.height = robot.height * MM
 
 
+_LIMIT_MM = ABSURD_M * MM
+_COLOR_NAMES = {TeamColor.YELLOW: "robot_yellow", TeamColor.BLUE: "robot_blue"}
+
+
 def _ball(message: detection_pb2.SSL_DetectionBall) -> BallDetection:
+    x, y, confidence = message.x, message.y, message.confidence
+    z = message.z if message.HasField("z") else None
+    # One chained comparison accepts the common case; it is False for NaN and ±inf as well as for range.
+    if not (abs(x) <= _LIMIT_MM and abs(y) <= _LIMIT_MM and 0.0 <= confidence <= 1.0) or (
+        z is not None and not abs(z) <= _LIMIT_MM
+    ):
+        _metres(x, "ball.x"), _metres(y, "ball.y"), _confidence(confidence, "ball.confidence")
+        _metres(z or 0.0, "ball.z")
     return BallDetection(
-        x=_metres(message.x, "ball.x"),
-        y=_metres(message.y, "ball.y"),
-        confidence=_confidence(message.confidence, "ball.confidence"),
-        z=_metres(message.z, "ball.z") if message.HasField("z") else None,
+        x=x / MM,
+        y=y / MM,
+        confidence=confidence,
+        z=None if z is None else z / MM,
         area=message.area if message.HasField("area") else None,
     )
 
 
-def _robot(message: detection_pb2.SSL_DetectionRobot, color: TeamColor) -> RobotDetection:
-    what = f"robot_{color.name.lower()}"
-    robot_id: int | None = None
-    if message.HasField("robot_id"):
-        robot_id = message.robot_id
-        if robot_id > MAX_PATTERN_ID:
-            raise VisionDecodeError("absurd_value", f"{what}.robot_id = {robot_id} > {MAX_PATTERN_ID}")
-    orientation: float | None = None
+def _robots(
+    messages: Iterable[detection_pb2.SSL_DetectionRobot], color: TeamColor, out: list[RobotDetection]
+) -> None:
+    """Convert one team's robots into ``out``: the hot loop of the decoder (22 robots × every camera frame)."""
+    limit, max_id, max_turn, make = _LIMIT_MM, MAX_PATTERN_ID, MAX_ORIENTATION_RAD, RobotDetection
+    for message in messages:
+        x, y, confidence = message.x, message.y, message.confidence
+        robot_id = message.robot_id if message.HasField("robot_id") else None
+        orientation = message.orientation if message.HasField("orientation") else None
+        height = message.height if message.HasField("height") else None
+        # One chained comparison accepts the common case; it is False for NaN and ±inf as well as for range.
+        if not (
+            abs(x) <= limit
+            and abs(y) <= limit
+            and 0.0 <= confidence <= 1.0
+            and (robot_id is None or robot_id <= max_id)
+            and (orientation is None or abs(orientation) <= max_turn)
+            and (height is None or abs(height) <= limit)
+        ):
+            _explain_robot(message, _COLOR_NAMES.get(color, "robot"))
+        out.append(
+            make(
+                color,
+                robot_id,
+                x / MM,
+                y / MM,
+                orientation,
+                confidence,
+                None if height is None else height / MM,
+            )
+        )
+
+
+def _explain_robot(message: detection_pb2.SSL_DetectionRobot, what: str) -> None:
+    """Raise the precise error for a robot the fast check refused."""
+    if message.HasField("robot_id") and message.robot_id > MAX_PATTERN_ID:
+        raise VisionDecodeError("absurd_value", f"{what}.robot_id = {message.robot_id} > {MAX_PATTERN_ID}")
     if message.HasField("orientation"):
         orientation = _finite(message.orientation, f"{what}.orientation")
         if abs(orientation) > MAX_ORIENTATION_RAD:
             raise VisionDecodeError("absurd_value", f"{what}.orientation = {orientation} rad")
-    return RobotDetection(
-        color=color,
-        robot_id=robot_id,
-        x=_metres(message.x, f"{what}.x"),
-        y=_metres(message.y, f"{what}.y"),
-        orientation=orientation,
-        confidence=_confidence(message.confidence, f"{what}.confidence"),
-        height=_metres(message.height, f"{what}.height") if message.HasField("height") else None,
-    )
+    _metres(message.x, f"{what}.x"), _metres(message.y, f"{what}.y")
+    _confidence(message.confidence, f"{what}.confidence")
+    _metres(message.height, f"{what}.height")
+    raise AssertionError("unreachable: the fast check and the explanation disagree")  # pragma: no cover
 
 
 def _finite(value: float, what: str) -> float:
