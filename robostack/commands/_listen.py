@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import logging
 import time
 from collections.abc import Callable
 from typing import Any, TypeVar
@@ -60,6 +61,8 @@ def listen(
 
     Exit codes: 0 done, 1 the timeout came before ``--frames``, 2 the socket could not be opened.
     """
+    # Dropped datagrams are reported by the receivers' loggers (rate-limited); show them as one-line notes.
+    logging.basicConfig(level=logging.WARNING, format=f"{prog}: %(message)s")
     clock = time.monotonic
     deadline = None if args.timeout is None else clock() + args.timeout
     printed = 0

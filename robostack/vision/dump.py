@@ -12,6 +12,11 @@ from typing import Protocol
 from robostack.vision.detections import DetectionFrame, TeamColor
 
 JsonLine = dict[str, object]
+DIGITS = 6  # micrometres and microradians: finer than the float32 millimetres on the wire can tell apart
+
+
+def _round(value: float | None) -> float | None:
+    return None if value is None else round(value, DIGITS)
 
 
 class FrameView(Protocol):
@@ -38,14 +43,14 @@ class RawView:
         ball = max(frame.balls, key=lambda candidate: candidate.confidence, default=None)
         return {
             "t": frame.t_capture,
-            "ball": None if ball is None else {"x": ball.x, "y": ball.y},
+            "ball": None if ball is None else {"x": _round(ball.x), "y": _round(ball.y)},
             "robots": [
                 {
                     "team": "yellow" if robot.color is TeamColor.YELLOW else "blue",
                     "id": robot.robot_id,
-                    "x": robot.x,
-                    "y": robot.y,
-                    "theta": robot.orientation,
+                    "x": _round(robot.x),
+                    "y": _round(robot.y),
+                    "theta": _round(robot.orientation),
                 }
                 for robot in frame.robots
             ],
