@@ -24,7 +24,15 @@ from robostack.errors import DecodeError
 from robostack.proto import missing_fields
 from robostack.proto import ssl_gc_game_event_pb2 as event_pb2
 from robostack.proto import ssl_gc_referee_message_pb2 as referee_pb2
-from robostack.referee.messages import Command, GameEvent, MatchType, RefereeMessage, Stage, TeamInfo
+from robostack.referee.messages import (
+    Command,
+    GameEvent,
+    HullColor,
+    MatchType,
+    RefereeMessage,
+    Stage,
+    TeamInfo,
+)
 
 US = 1_000_000.0
 MM = 1000.0
@@ -136,7 +144,7 @@ _TEAM_OPTIONAL_BOOLS = (
 def _team_from_proto(team: referee_pb2.Referee.TeamInfo) -> TeamInfo:
     optional = {
         name: getattr(team, name) if team.HasField(name) else None
-        for name in (*_TEAM_OPTIONAL_INTS, *_TEAM_OPTIONAL_BOOLS, "hull_color")
+        for name in (*_TEAM_OPTIONAL_INTS, *_TEAM_OPTIONAL_BOOLS)
     }
     return TeamInfo(
         name=team.name,
@@ -150,6 +158,7 @@ def _team_from_proto(team: referee_pb2.Referee.TeamInfo) -> TeamInfo:
         bot_substitution_time_left=team.bot_substitution_time_left / US
         if team.HasField("bot_substitution_time_left")
         else None,
+        hull_color=HullColor(team.hull_color) if team.HasField("hull_color") else None,
         **optional,
     )
 
@@ -163,10 +172,12 @@ def _team_to_proto(team: TeamInfo, out: referee_pb2.Referee.TeamInfo) -> None:
     out.timeouts = team.timeouts
     out.timeout_time = _us(team.timeout_time)
     out.goalkeeper = team.goalkeeper
-    for name in (*_TEAM_OPTIONAL_INTS, *_TEAM_OPTIONAL_BOOLS, "hull_color"):
+    for name in (*_TEAM_OPTIONAL_INTS, *_TEAM_OPTIONAL_BOOLS):
         value = getattr(team, name)
         if value is not None:
             setattr(out, name, value)
+    if team.hull_color is not None:
+        out.hull_color = cast(referee_pb2.HullColor, int(team.hull_color))
     if team.bot_substitution_time_left is not None:
         out.bot_substitution_time_left = _us(team.bot_substitution_time_left)
 

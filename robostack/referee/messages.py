@@ -74,7 +74,7 @@ class TeamInfo:
     bot_substitution_allowed: bool | None = None
     bot_substitutions_left: int | None = None
     bot_substitution_time_left: float | None = None
-    hull_color: int | None = None  # HullColor: 0 unknown, 1 dark, 2 light
+    hull_color: HullColor | None = None
 
 
 @dataclass(frozen=True, slots=True)
@@ -108,6 +108,14 @@ class RefereeMessage:
     status_message: str | None = None
     match_type: MatchType | None = None
     game_events: tuple[GameEvent, ...] = ()
+
+
+class HullColor(IntEnum):
+    """``HullColor``: the colour of a team's robot hulls, announced since 2025."""
+
+    HULL_COLOR_UNKNOWN = 0
+    HULL_COLOR_DARK = 1
+    HULL_COLOR_LIGHT = 2
 
 
 class MatchType(IntEnum):

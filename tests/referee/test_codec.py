@@ -9,7 +9,15 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from robostack.referee.codec import RefereeDecodeError, decode_referee, encode_referee
-from robostack.referee.messages import Command, GameEvent, MatchType, RefereeMessage, Stage, TeamInfo
+from robostack.referee.messages import (
+    Command,
+    GameEvent,
+    HullColor,
+    MatchType,
+    RefereeMessage,
+    Stage,
+    TeamInfo,
+)
 from tests.wire import LENGTH, f32, nested, sint, tag, text, uint, varint
 
 
@@ -170,7 +178,7 @@ teams = st.builds(
     bot_substitution_allowed=st.none() | st.booleans(),
     bot_substitutions_left=st.none() | u32,
     bot_substitution_time_left=st.none() | u32_seconds,
-    hull_color=st.none() | st.integers(0, 2),
+    hull_color=st.none() | st.sampled_from(HullColor),
 )
 events = st.builds(
     GameEvent,

@@ -232,3 +232,11 @@ def test_log_info_on_a_wrong_file_is_one_line_and_exit_2(
     assert err.count("\n") == 1 and str(path) in err and "SSL_LOG_FILE" in err
     assert main(["log", "info", str(tmp_path / "missing.log")]) == 2
     assert "missing.log" in capsys.readouterr().err
+
+
+def test_a_filtered_read_of_a_truncated_file_still_reports_the_cut(tmp_path: Path) -> None:
+    path = tmp_path / "cut.log"
+    path.write_bytes(HEADER + _record(1, 3, b"ref") + _record(2, 4, b"vision payload")[:-3])
+    with LogReader(path) as reader:
+        assert [record.payload for record in reader.records(types=[MessageType.SSL_REFBOX_2013])] == [b"ref"]
+        assert reader.truncated and reader.truncated_at == 16 + 19
