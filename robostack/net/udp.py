@@ -91,12 +91,12 @@ class UdpReceiver:
         self._socket: socket.socket | None = socket_factory(socket.AF_INET, socket.SOCK_DGRAM)
         try:
             self._setup(self._socket, address, port, interface)
+        except ReceiverError:  # already names what is wrong (it is an OSError too, so it comes first)
+            self.close()
+            raise
         except OSError as error:
             self.close()
             raise ReceiverError(f"udp {address}:{port}: {error}") from error
-        except ReceiverError:
-            self.close()
-            raise
         self.port = self._socket.getsockname()[1] if port == 0 else port
 
     def _setup(self, sock: socket.socket, address: str, port: int, interface: str | None) -> None:

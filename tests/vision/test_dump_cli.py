@@ -134,3 +134,12 @@ def test_a_port_in_use_is_one_line_and_exit_2(capsys: pytest.CaptureFixture[str]
         )
     err = capsys.readouterr().err
     assert f"127.0.0.1:{port}" in err and err.count("\n") == 1
+
+
+def test_an_unknown_interface_is_one_line_and_exit_2(capsys: pytest.CaptureFixture[str]) -> None:
+    """The multicast path up to the join, with nothing sent: the interface name is checked before joining."""
+    assert (
+        main(["vision", "dump", "--interface", "nonexistent0", "--port", "0", "--raw", "--timeout", "1"]) == 2
+    )
+    err = capsys.readouterr().err
+    assert "nonexistent0" in err and err.count("\n") == 1

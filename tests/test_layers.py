@@ -1,0 +1,42 @@
+"""The layers show in the imports: wire schemas only in adapters, nothing in the core (shared/DESIGN.md §3)."""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent / "robostack"
+WIRE = ("robostack.proto", "google.protobuf")
+ADAPTERS = ("vision", "referee", "ssllog", "proto", "net", "recording", "radio")
+
+
+def _imports(path: Path) -> set[str]:
+    names: set[str] = set()
+    for node in ast.walk(ast.parse(path.read_text(), str(path))):
+        if isinstance(node, ast.Import):
+            names.update(alias.name for alias in node.names)
+        elif isinstance(node, ast.ImportFrom) and node.module:
+            names.add(node.module)
+    return names
+
+
+MODULES = sorted(path for path in ROOT.rglob("*.py") if not path.name.endswith("_pb2.py"))
+
+
+@pytest.mark.parametrize("path", MODULES, ids=lambda path: str(path.relative_to(ROOT)))
+def test_wire_schemas_are_imported_only_by_adapters(path: Path) -> None:
+    area = path.relative_to(ROOT).parts[0]
+    wire = {name for name in _imports(path) if name.startswith(WIRE)}
+    if area not in ADAPTERS:
+        assert not wire, f"{path.relative_to(ROOT)} imports wire formats {sorted(wire)}"
+
+
+def test_the_core_imports_nothing_else_of_the_project() -> None:
+    for path in (ROOT / "core").rglob("*.py"):
+        names = _imports(path)
+        others = {
+            name for name in names if name.startswith("robostack") and not name.startswith("robostack.core")
+        }
+        assert not others, f"{path.relative_to(ROOT)} imports {sorted(others)}"
