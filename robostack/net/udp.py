@@ -88,6 +88,7 @@ class UdpReceiver:
             raise ReceiverError(f"interface {interface!r}: only a multicast address joins on an interface")
         self._clock = clock
         self._buffer = bytearray(MAX_DATAGRAM)
+        self._view = memoryview(self._buffer)  # slicing a view copies once, into the bytes we hand out
         self._socket: socket.socket | None = socket_factory(socket.AF_INET, socket.SOCK_DGRAM)
         try:
             self._setup(self._socket, address, port, interface)
@@ -132,7 +133,7 @@ class UdpReceiver:
                 continue  # an ICMP error queued on the socket by an earlier send elsewhere; not data
             except OSError as error:
                 raise ReceiverError(f"udp {self.address}:{self.port}: {error}") from error
-            received.append((self._clock(), bytes(self._buffer[:size])))
+            received.append((self._clock(), bytes(self._view[:size])))
         return received
 
     def wait(self, timeout_s: float) -> bool:

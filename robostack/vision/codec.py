@@ -156,9 +156,9 @@ def detection_to_proto(frame: DetectionFrame, message: detection_pb2.SSL_Detecti
         if ball.area is not None:
             out.area = ball.area
     for robot in frame.robots:
-        team = message.robots_blue if robot.color is TeamColor.BLUE else message.robots_yellow
         if robot.color is TeamColor.UNKNOWN:
             raise ValueError(f"robot {robot.robot_id}: SSL-Vision has no wire field for colour UNKNOWN")
+        team = message.robots_blue if robot.color is TeamColor.BLUE else message.robots_yellow
         out_robot = team.add(
             confidence=robot.confidence, x=robot.x * MM, y=robot.y * MM, pixel_x=0, pixel_y=0
         )
@@ -178,11 +178,15 @@ def _ball(message: detection_pb2.SSL_DetectionBall) -> BallDetection:
     x, y, confidence = message.x, message.y, message.confidence
     z = message.z if message.HasField("z") else None
     # One chained comparison accepts the common case; it is False for NaN and ±inf as well as for range.
-    if not (abs(x) <= _LIMIT_MM and abs(y) <= _LIMIT_MM and 0.0 <= confidence <= 1.0) or (
-        z is not None and not abs(z) <= _LIMIT_MM
+    if not (
+        abs(x) <= _LIMIT_MM
+        and abs(y) <= _LIMIT_MM
+        and 0.0 <= confidence <= 1.0
+        and (z is None or abs(z) <= _LIMIT_MM)
     ):
         _metres(x, "ball.x"), _metres(y, "ball.y"), _confidence(confidence, "ball.confidence")
         _metres(z or 0.0, "ball.z")
+        raise RuntimeError("unreachable: the fast check and the explanation disagree")  # pragma: no cover
     return BallDetection(
         x=x / MM,
         y=y / MM,
@@ -236,7 +240,7 @@ def _explain_robot(message: detection_pb2.SSL_DetectionRobot, what: str) -> None
     _metres(message.x, f"{what}.x"), _metres(message.y, f"{what}.y")
     _confidence(message.confidence, f"{what}.confidence")
     _metres(message.height, f"{what}.height")
-    raise AssertionError("unreachable: the fast check and the explanation disagree")  # pragma: no cover
+    raise RuntimeError("unreachable: the fast check and the explanation disagree")  # pragma: no cover
 
 
 def _finite(value: float, what: str) -> float:

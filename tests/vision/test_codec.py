@@ -295,3 +295,11 @@ def test_truncations_and_bit_flips_only_raise_our_error(valid: bytes, data: st.D
     for position in data.draw(st.lists(st.integers(0, len(valid) * 8 - 1), min_size=1, max_size=8)):
         flipped[position // 8] ^= 1 << position % 8
     _decode_or_reject(bytes(flipped))
+
+
+def test_a_robot_of_unknown_colour_cannot_be_encoded() -> None:
+    frame = DetectionFrame(
+        0, 0, 0.0, 0.0, robots=(RobotDetection(TeamColor.UNKNOWN, 1, 0.0, 0.0, None, 1.0),)
+    )
+    with pytest.raises(ValueError, match="UNKNOWN"):
+        encode_detection(frame)
