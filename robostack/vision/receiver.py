@@ -1,4 +1,5 @@
-"""The SSL-Vision receiver: ``DecodingReceiver`` over ``decode_vision`` on 224.5.23.2:10006 by default."""
+"""The SSL-Vision receivers: ``DecodingReceiver`` over ``decode_vision`` (224.5.23.2:10006 by default) and
+over ``decode_tracked`` (an external tracker, 224.5.23.2:10010)."""
 
 from __future__ import annotations
 
@@ -8,6 +9,7 @@ from collections.abc import Callable
 from robostack.net.decoding import DecodingReceiver
 from robostack.net.udp import UdpReceiver
 from robostack.vision.codec import VisionPacket, decode_vision
+from robostack.vision.tracked import TrackerPacket, decode_tracked
 
 VISION_ADDRESS = "224.5.23.2"
 VISION_PORT = 10006
@@ -28,3 +30,14 @@ def open_vision(
 ) -> VisionReceiver:
     """Listen for SSL-Vision datagrams; multicast ``address`` joins the group on ``interface``."""
     return DecodingReceiver(UdpReceiver(address, port, interface, clock=clock), decode_vision, logger)
+
+
+def open_tracker(
+    address: str = VISION_ADDRESS,
+    port: int = TRACKER_PORT,
+    interface: str | None = None,
+    *,
+    clock: Callable[[], float],
+) -> DecodingReceiver[TrackerPacket]:
+    """Listen for an external tracker's ``TrackerWrapperPacket``s (224.5.23.2:10010 by default)."""
+    return DecodingReceiver(UdpReceiver(address, port, interface, clock=clock), decode_tracked, logger)

@@ -14,11 +14,13 @@ from robostack.referee.messages import Command, RefereeMessage, Stage
 from robostack.referee.receiver import open_referee
 from robostack.vision.codec import VisionDecodeError, encode_detection
 from robostack.vision.detections import BallDetection, DetectionFrame
-from robostack.vision.receiver import open_vision
+from robostack.vision.receiver import open_tracker, open_vision
+from robostack.vision.tracked import TrackedFrame, TrackerPacket, encode_tracked
 from tests.net.test_udp import drain
 
 FRAME = DetectionFrame(1, 7, 10.0, 10.001, balls=(BallDetection(0.5, -0.5, 0.9),))
 REFEREE = RefereeMessage(1.0, Stage.NORMAL_FIRST_HALF, Command.STOP, 3, 0.5)
+TRACKED = TrackerPacket("uuid", "test", TrackedFrame(1, 2.0))
 
 
 def _hostile(valid: bytes, count: int, seed: int) -> list[bytes]:
@@ -38,7 +40,12 @@ def _hostile(valid: bytes, count: int, seed: int) -> list[bytes]:
 
 
 @pytest.mark.parametrize(
-    ("opener", "valid"), [(open_vision, encode_detection(FRAME)), (open_referee, encode_referee(REFEREE))]
+    ("opener", "valid"),
+    [
+        (open_vision, encode_detection(FRAME)),
+        (open_referee, encode_referee(REFEREE)),
+        (open_tracker, encode_tracked(TRACKED)),
+    ],
 )
 def test_a_receiver_keeps_counting_through_hostile_traffic(opener, valid: bytes) -> None:
     datagrams = _hostile(valid, 150, seed=4) + [valid] * 10
