@@ -119,28 +119,29 @@ def _add_field_markings(geometry: FieldGeometry, size: geometry_pb2.SSL_Geometry
         ("CenterLine", (-hl, 0.0), (hl, 0.0), Shape.CenterLine),
         ("LeftPenaltyStretch", (-hl + depth, -half_pen), (-hl + depth, half_pen), Shape.LeftPenaltyStretch),
         ("RightPenaltyStretch", (hl - depth, -half_pen), (hl - depth, half_pen), Shape.RightPenaltyStretch),
+        # "Left"/"Right" of a defense area as its keeper sees it, facing the field (grSim's generator)
         (
             "LeftFieldLeftPenaltyStretch",
-            (-hl, -half_pen),
-            (-hl + depth, -half_pen),
+            (-hl, half_pen),
+            (-hl + depth, half_pen),
             Shape.LeftFieldLeftPenaltyStretch,
         ),
         (
             "LeftFieldRightPenaltyStretch",
-            (-hl, half_pen),
-            (-hl + depth, half_pen),
+            (-hl, -half_pen),
+            (-hl + depth, -half_pen),
             Shape.LeftFieldRightPenaltyStretch,
         ),
         (
             "RightFieldLeftPenaltyStretch",
-            (hl, half_pen),
-            (hl - depth, half_pen),
+            (hl, -half_pen),
+            (hl - depth, -half_pen),
             Shape.RightFieldLeftPenaltyStretch,
         ),
         (
             "RightFieldRightPenaltyStretch",
-            (hl, -half_pen),
-            (hl - depth, -half_pen),
+            (hl, half_pen),
+            (hl - depth, half_pen),
             Shape.RightFieldRightPenaltyStretch,
         ),
     ]

@@ -165,6 +165,8 @@ def test_the_encoded_geometry_carries_the_standard_lines_and_centre_circle() -> 
     assert (top.p1.x, top.p1.y, top.p2.x, top.p2.y) == (-6000, 4500, 6000, 4500)
     stretch = next(line for line in size.field_lines if line.name == "RightPenaltyStretch")
     assert (stretch.p1.x, stretch.p1.y) == (4200, -1800)
+    side = next(line for line in size.field_lines if line.name == "LeftFieldLeftPenaltyStretch")
+    assert (side.p1.x, side.p1.y, side.p2.x, side.p2.y) == (-6000, 1800, -4200, 1800)  # the keeper's left
     (arc,) = size.field_arcs
     assert (arc.name, arc.radius, arc.a1) == ("CenterCircle", 500, 0)
     assert math.isclose(arc.a2, 2 * math.pi, rel_tol=1e-6)
