@@ -47,7 +47,9 @@ def _hostile(valid: bytes, count: int, seed: int) -> list[bytes]:
         (open_tracker, encode_tracked(TRACKED)),
     ],
 )
-def test_a_receiver_keeps_counting_through_hostile_traffic(opener, valid: bytes) -> None:
+def test_a_receiver_keeps_counting_through_hostile_traffic(
+    opener, valid: bytes, caplog: pytest.LogCaptureFixture
+) -> None:
     datagrams = _hostile(valid, 150, seed=4) + [valid] * 10
     with (
         opener("127.0.0.1", 0, clock=lambda: 5.0) as receiver,
@@ -61,6 +63,9 @@ def test_a_receiver_keeps_counting_through_hostile_traffic(opener, valid: bytes)
     assert receiver.accepted + receiver.rejections.total == len(datagrams)
     assert receiver.accepted >= 10 and receiver.rejections.total > 0
     assert all(item.message is not None for item in got[-10:])
+    # every datagram came at the same receive time: one log line per kind, however many were dropped
+    warnings = [record for record in caplog.records if record.levelno == logging.WARNING]
+    assert len(warnings) == len(receiver.rejections.counts)
 
 
 def test_rejections_are_logged_once_per_kind_per_interval(caplog: pytest.LogCaptureFixture) -> None:
