@@ -1,0 +1,236 @@
+"""The one ball: association among candidates, kick and collision detection, relocation, loss.
+
+A camera frame may hold several ball blobs (a false detection, an orange sock, the same ball seen by two
+cameras a few ms apart). The blob nearest the prediction updates the filter when it agrees with it; the others
+are *candidates*, and a candidate becomes the ball only if it persists while the ball track is unconfirmed (the
+ball was picked up and put down elsewhere, or the track was a ghost).
+
+A kick or a collision shows as measurements that disagree with the prediction but agree with each other. The
+first one is held as a *suspect* instead of being filtered in (it may be a one-frame false detection); when a
+second one, at least a few ms later, confirms a plausible straight motion, the filter restarts from the
+suspects with a fresh velocity and a wide velocity covariance, and the event is recorded with the robot that
+was within reach. This costs one frame of latency on kicks and keeps single outliers from bending the track.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass
+
+from robostack.input_stats import InputStats
+from robostack.vision.ball_filter import BallFilter
+from robostack.vision.tracked import BallEventKind, KickEvent, RobotKey, TrackedBall, TrackerConfig
+from robostack.world import FieldGeometry
+
+VISIBLE_WITHIN = 0.1
+"""An object last seen less than this long ago (s) counts as visible."""
+
+_MIN_KICK_SPAN = 0.008  # s between the suspects that confirm a kick: shorter spans give a noisy velocity
+_MAX_SUSPECTS = 4
+_MAX_CANDIDATES = 8
+_CANDIDATE_RADIUS = 0.05  # m a candidate may jump between two detections, besides its possible motion
+_KICK_SPEED_GAIN = 0.5  # m/s: a speed gain at least this big next to a robot is a kick, not a collision
+
+RobotsAt = Callable[[float], Iterable[tuple[RobotKey, float, float]]]
+"""Where the tracked robots were at a given time: (key, x, y) each."""
+
+
+@dataclass(slots=True)
+class BallSighting:
+    """One validated ball detection at caller time ``t``."""
+
+    t: float
+    x: float
+    y: float
+    z: float
+    confidence: float
+
+
+@dataclass(slots=True)
+class _Candidate:
+    first: BallSighting
+    last: BallSighting
+    count: int = 1
+
+
+class BallTracker:
+    """Tracks the ball from validated sightings; see the module docstring for the logic."""
+
+    def __init__(self, config: TrackerConfig, geometry: FieldGeometry, stats: InputStats) -> None:
+        self._config = config
+        self._models = geometry.ball_models
+        self._stats = stats
+        self._filter: BallFilter | None = None
+        self._last_update = -math.inf
+        self._z = 0.0
+        self._confidence = 0.0
+        self._suspects: list[BallSighting] = []
+        self._candidates: list[_Candidate] = []
+        self.last_kick: KickEvent | None = None
+
+    def update(self, sightings: Sequence[BallSighting], t: float, now: float, robots_at: RobotsAt) -> None:
+        """Take one camera frame's ball sightings, all captured at caller time ``t``."""
+        config = self._config
+        if self._filter is not None and t - self._last_update > config.ball_lost_timeout:
+            self._filter = None
+        self._candidates = [c for c in self._candidates if abs(t - c.last.t) <= config.ball_switch_time]
+        ball = self._filter
+        if ball is None:
+            for sighting in sightings:
+                self._add_candidate(sighting)
+            self._promote(t, now)
+            return
+        if not sightings:
+            return
+        lag = ball.predict_to(t)
+        if lag > config.max_measurement_lag:
+            self._stats.count("stale_measurement", now, f"ball {lag * 1e3:.0f} ms old")
+            return
+        best = min(sightings, key=lambda s: ball.residual(s.x, s.y, lag)[0])
+        for sighting in sightings:
+            if sighting is not best:
+                self._add_candidate(sighting)
+        distance, sigma = ball.residual(best.x, best.y, lag)
+        if distance <= max(config.ball_kick_residual, config.ball_gate_sigmas * sigma):
+            self._accept(ball, best, lag, now)
+        elif distance <= config.ball_max_speed * (t - self._last_update) + config.ball_kick_residual:
+            self._suspect(ball, best, now, robots_at)
+        else:
+            self._stats.count("ball_outlier", now, f"{distance:.2f} m from the prediction")
+            self._add_candidate(best)
+        self._promote(t, now)
+
+    def snapshot(self, now: float) -> TrackedBall | None:
+        ball = self._filter
+        if ball is None or now - self._last_update > self._config.ball_lost_timeout:
+            return None
+        x, y, vx, vy = ball.state_at(now)
+        age = max(0.0, now - self._last_update)
+        fade = max(0.0, 1.0 - age / self._config.ball_lost_timeout)
+        return TrackedBall(
+            x,
+            y,
+            self._z,
+            vx,
+            vy,
+            self._confidence * fade,
+            self._last_update,
+            age < VISIBLE_WITHIN,
+            self.last_kick,
+        )
+
+    def _accept(self, ball: BallFilter, sighting: BallSighting, lag: float, now: float) -> None:
+        ball.correct(sighting.x, sighting.y, lag)
+        self._seen(sighting)
+        for _ in self._suspects:
+            self._stats.count("ball_outlier", now, "a ball blob off the track for one frame")
+        self._suspects.clear()
+
+    def _seen(self, sighting: BallSighting) -> None:
+        self._last_update = max(self._last_update, sighting.t)
+        self._z = sighting.z
+        self._confidence += 0.2 * (sighting.confidence - self._confidence)
+
+    def _suspect(self, ball: BallFilter, sighting: BallSighting, now: float, robots_at: RobotsAt) -> None:
+        suspects = self._suspects
+        suspects.append(sighting)
+        suspects.sort(key=lambda s: s.t)
+        if len(suspects) > _MAX_SUSPECTS:
+            suspects.pop(0)
+            self._stats.count("ball_outlier", now, "a ball blob off the track")
+        first, last = suspects[0], suspects[-1]
+        span = last.t - first.t
+        if span < _MIN_KICK_SPAN:
+            return
+        vx, vy = (last.x - first.x) / span, (last.y - first.y) / span
+        speed = math.hypot(vx, vy)
+        if speed > self._config.ball_max_speed:
+            suspects.pop(0)
+            self._stats.count("ball_outlier", now, f"implied ball speed {speed:.1f} m/s")
+            return
+        self._kick(ball, first, last, (vx, vy), robots_at)
+
+    def _kick(
+        self,
+        ball: BallFilter,
+        first: BallSighting,
+        last: BallSighting,
+        velocity: tuple[float, float],
+        robots_at: RobotsAt,
+    ) -> None:
+        """The ball's motion changed at ``first``: restart the filter from the suspects and record the event."""
+        vx, vy = velocity
+        back = ball.t - first.t  # the filter already stands at the latest suspect's time or later
+        ox, oy = ball.x.p - ball.x.v * back, ball.y.p - ball.y.v * back
+        speed_before, speed = ball.speed, math.hypot(vx, vy)
+        kicker, reach = None, self._config.kick_reach
+        for key, rx, ry in robots_at(first.t):
+            distance = math.hypot(rx - ox, ry - oy)
+            if distance <= reach:
+                kicker, reach = key, distance
+        kind = (
+            BallEventKind.KICK
+            if kicker is not None and speed >= speed_before + _KICK_SPEED_GAIN
+            else BallEventKind.COLLISION
+        )
+        self.last_kick = KickEvent(kind, first.t, ox, oy, speed, math.atan2(vy, vx), kicker)
+        sigma = self._config.ball_noise.position_sigma
+        span = last.t - first.t
+        restarted = BallFilter(
+            self._config.ball_noise,
+            self._models,
+            last.t,
+            last.x,
+            last.y,
+            vx=vx,
+            vy=vy,
+            velocity_var=2.0 * sigma * sigma / (span * span) + 0.05,
+        )
+        restarted.kicked(speed)
+        self._filter = restarted
+        self._seen(last)
+        self._suspects.clear()
+
+    def _add_candidate(self, sighting: BallSighting) -> None:
+        for candidate in self._candidates:
+            dt = abs(sighting.t - candidate.last.t)
+            jump = math.hypot(sighting.x - candidate.last.x, sighting.y - candidate.last.y)
+            if jump <= _CANDIDATE_RADIUS + self._config.ball_max_speed * dt:
+                if sighting.t >= candidate.last.t:
+                    candidate.last = sighting
+                candidate.count += 1
+                return
+        self._candidates.append(_Candidate(sighting, sighting))
+        if len(self._candidates) > _MAX_CANDIDATES:
+            self._candidates.remove(min(self._candidates, key=lambda c: c.last.t))
+
+    def _promote(self, t: float, now: float) -> None:
+        """Start the ball at a persistent candidate when there is no confirmed track."""
+        if self._filter is not None and t - self._last_update < self._config.ball_switch_time:
+            return
+        ready = [c for c in self._candidates if c.count >= self._config.ball_min_detections]
+        if not ready:
+            return
+        best = max(ready, key=lambda c: (c.count, c.last.t))
+        if self._filter is not None:
+            self._stats.count("ball_relocated", now, f"ball moved to ({best.last.x:.2f}, {best.last.y:.2f})")
+        span = best.last.t - best.first.t
+        vx = vy = 0.0
+        if span >= 0.03:
+            vx, vy = (best.last.x - best.first.x) / span, (best.last.y - best.first.y) / span
+        self._filter = BallFilter(
+            self._config.ball_noise,
+            self._models,
+            best.last.t,
+            best.last.x,
+            best.last.y,
+            vx=vx,
+            vy=vy,
+            velocity_var=1.0,
+        )
+        self._last_update = -math.inf
+        self._seen(best.last)
+        self._confidence = best.last.confidence
+        self._suspects.clear()
+        self._candidates.clear()

@@ -1,0 +1,68 @@
+"""Each camera's capture time on the caller's clock.
+
+SSL-Vision stamps a frame with ``t_capture`` and ``t_sent`` on the *vision computer's* clock; the caller reads
+its own clock when the datagram arrives. Their difference ``now − t_sent`` is the clock offset plus the network
+delay, and the network delay is never negative, so the smallest difference seen is the best estimate of the
+offset (the classic minimum filter of NTP-like schemes). It may creep up slowly (``clock_drift``) to follow a
+drifting clock. ``t_capture`` plus that offset is then when the image was taken on the caller's clock, and
+predicting the filters from there to "now" compensates the whole vision latency (exposure, processing, network).
+
+A camera's capture times must increase. A frame whose time goes backwards (or repeats: the same datagram
+received twice) is dropped and counted; if it keeps happening the camera has restarted or a log has looped, and
+the clock is learned anew.
+"""
+
+from __future__ import annotations
+
+import math
+
+from robostack.input_stats import InputStats
+from robostack.vision.detections import DetectionFrame
+
+_MAX_PROCESSING = 1.0  # s between capture and send beyond which t_sent is not believed
+
+
+class CameraClock:
+    """The clock mapping of one camera; see the module docstring."""
+
+    __slots__ = ("_backwards_run", "_last_capture", "_last_now", "_offset", "_reset_frames", "drift")
+
+    def __init__(self, drift: float, reset_frames: int) -> None:
+        self.drift = drift
+        self._reset_frames = reset_frames
+        self._offset: float | None = None
+        self._last_capture = -math.inf
+        self._last_now = -math.inf
+        self._backwards_run = 0
+
+    @property
+    def offset(self) -> float | None:
+        """Learned offset (caller clock − vision clock), s; ``None`` before the first frame."""
+        return self._offset
+
+    def capture_time(self, frame: DetectionFrame, now: float, stats: InputStats) -> float | None:
+        """The frame's capture time on the caller's clock, or ``None`` when the frame is to be dropped.
+
+        ``frame.t_capture`` must already be known finite.
+        """
+        t_capture = frame.t_capture
+        if t_capture <= self._last_capture:
+            self._backwards_run += 1
+            if self._backwards_run < self._reset_frames:
+                kind = "duplicate_frame" if t_capture == self._last_capture else "camera_time_backwards"
+                stats.count(kind, now, f"camera {frame.camera_id} t_capture {t_capture:.6f}")
+                return None
+            stats.count("camera_reset", now, f"camera {frame.camera_id} restarted its clock")
+            self._offset = None
+        self._backwards_run = 0
+        self._last_capture = t_capture
+        t_sent = frame.t_sent
+        if not (math.isfinite(t_sent) and t_capture <= t_sent <= t_capture + _MAX_PROCESSING):
+            t_sent = t_capture
+        sample = now - t_sent
+        if self._offset is None:
+            self._offset = sample
+        else:
+            self._offset = min(self._offset + self.drift * max(0.0, now - self._last_now), sample)
+        self._last_now = now
+        return t_capture + self._offset

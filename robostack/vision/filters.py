@@ -1,0 +1,148 @@
+"""Kalman filters for robots and the ball: constant velocity per axis, closed form, plain floats.
+
+With white-noise acceleration the x and y motions are independent, and with a position-only measurement of
+independent per-axis noise so is the filter: a joint (x, y, vx, vy) filter with these models is exactly two
+(position, velocity) filters side by side. Each axis is a 2-state filter written out in closed form, which is
+several times faster in Python than 4 × 4 numpy products for 23 objects a frame, and bit-for-bit
+deterministic. The heading θ is a third axis whose innovation is wrapped to (−π, π].
+
+Cameras are not synchronised, so a measurement may be a few milliseconds *older* than the filter's time (the
+other camera was processed first). Rather than rewinding, the update uses the measurement model
+``z = p − lag · v``: the position ``lag`` seconds ago under constant velocity, exact if no acceleration happened
+in between. An out-of-sequence frame then corrects the filter instead of dragging it backwards.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+
+def wrap_angle(angle: float) -> float:
+    """The angle in (−π, π]."""
+    wrapped = math.remainder(angle, math.tau)
+    return math.pi if wrapped == -math.pi else wrapped
+
+
+class KinematicAxis:
+    """One axis of a constant-velocity Kalman filter: mean (p, v) and covariance [[pp, pv], [pv, vv]]."""
+
+    __slots__ = ("p", "pp", "pv", "v", "vv")
+
+    def __init__(self, position: float, position_var: float, velocity: float, velocity_var: float) -> None:
+        self.p = position
+        self.v = velocity
+        self.pp = position_var
+        self.pv = 0.0
+        self.vv = velocity_var
+
+    def predict(self, dt: float, q: float) -> None:
+        """Advance by ``dt`` seconds under white-noise acceleration of spectral density ``q`` (units²/s³)."""
+        self.p += self.v * dt
+        self.predict_covariance(dt, q)
+
+    def predict_covariance(self, dt: float, q: float) -> None:
+        """Only the covariance part of :meth:`predict` (the ball moves its mean itself, with friction)."""
+        dt2 = dt * dt
+        self.pp += 2.0 * dt * self.pv + dt2 * self.vv + q * dt2 * dt / 3.0
+        self.pv += dt * self.vv + q * dt2 / 2.0
+        self.vv += q * dt
+
+    def innovation(self, z: float, lag: float = 0.0) -> float:
+        """Measurement minus prediction, for a measurement taken ``lag`` seconds before the filter time."""
+        return z - (self.p - lag * self.v)
+
+    def innovation_var(self, r: float, lag: float = 0.0) -> float:
+        """Variance of :meth:`innovation` given measurement variance ``r``."""
+        return self.pp - 2.0 * lag * self.pv + lag * lag * self.vv + r
+
+    def correct(self, innovation: float, r: float, lag: float = 0.0) -> None:
+        """The Kalman update with a given innovation (already wrapped, for an angle)."""
+        a = self.pp - lag * self.pv  # P Hᵀ, with H = [1, −lag]
+        b = self.pv - lag * self.vv
+        s = a - lag * b + r
+        if not s > 0.0:
+            return
+        self.p += a / s * innovation
+        self.v += b / s * innovation
+        self.pp -= a * a / s
+        self.pv -= a * b / s
+        self.vv -= b * b / s
+
+    def inflate_velocity(self, velocity_var: float) -> None:
+        """Forget what was known of the velocity (after a kick or a collision), keeping the position."""
+        self.pv = 0.0
+        self.vv = max(self.vv, velocity_var)
+
+
+@dataclass(frozen=True, slots=True)
+class NoiseModel:
+    """Noise of one kind of object: measurement σ and process (acceleration) spectral densities.
+
+    Attributes:
+        position_sigma: camera position noise, m (one axis).
+        heading_sigma: camera orientation noise, rad.
+        accel_density: white-noise acceleration spectral density, m²/s³ (≈ a² · τ for accelerations of a
+            m/s² that last τ s).
+        angular_accel_density: the same for the heading, rad²/s³.
+    """
+
+    position_sigma: float
+    accel_density: float
+    heading_sigma: float = 0.02
+    angular_accel_density: float = 200.0
+
+
+class RobotFilter:
+    """A robot: x, y, θ, each with its velocity; ``t`` is the filter time (caller's clock)."""
+
+    __slots__ = ("heading", "noise", "t", "x", "y")
+
+    def __init__(self, noise: NoiseModel, t: float, x: float, y: float, theta: float | None) -> None:
+        var = noise.position_sigma**2
+        self.noise = noise
+        self.t = t
+        self.x = KinematicAxis(x, var, 0.0, 1.0)
+        self.y = KinematicAxis(y, var, 0.0, 1.0)
+        self.heading: KinematicAxis | None = None
+        if theta is not None:
+            self.heading = KinematicAxis(wrap_angle(theta), noise.heading_sigma**2, 0.0, 10.0)
+
+    def predict_to(self, t: float) -> float:
+        """Advance the filter to ``t`` if it is later; returns the lag of a measurement taken at ``t`` (≥ 0)."""
+        dt = t - self.t
+        if dt <= 0.0:
+            return -dt
+        q = self.noise.accel_density
+        self.x.predict(dt, q)
+        self.y.predict(dt, q)
+        if self.heading is not None:
+            self.heading.predict(dt, self.noise.angular_accel_density)
+            self.heading.p = wrap_angle(self.heading.p)
+        self.t = t
+        return 0.0
+
+    def position_residual(self, x: float, y: float, lag: float) -> float:
+        """Distance of a measurement from the prediction, m."""
+        return math.hypot(self.x.innovation(x, lag), self.y.innovation(y, lag))
+
+    def correct(self, x: float, y: float, theta: float | None, lag: float) -> None:
+        r = self.noise.position_sigma**2
+        self.x.correct(self.x.innovation(x, lag), r, lag)
+        self.y.correct(self.y.innovation(y, lag), r, lag)
+        if theta is None:
+            return
+        if self.heading is None:
+            self.heading = KinematicAxis(wrap_angle(theta), self.noise.heading_sigma**2, 0.0, 10.0)
+            return
+        heading = self.heading
+        heading.correct(wrap_angle(theta - (heading.p - lag * heading.v)), self.noise.heading_sigma**2, lag)
+        heading.p = wrap_angle(heading.p)
+
+    def state_at(self, t: float) -> tuple[float, float, float, float, float, float]:
+        """(x, y, θ, vx, vy, ω) extrapolated to ``t`` without changing the filter."""
+        dt = max(0.0, t - self.t)
+        theta, omega = 0.0, 0.0
+        if self.heading is not None:
+            theta, omega = wrap_angle(self.heading.p + self.heading.v * dt), self.heading.v
+        return (self.x.p + self.x.v * dt, self.y.p + self.y.v * dt, theta, self.x.v, self.y.v, omega)

@@ -1,0 +1,170 @@
+"""What the tracker hands on: tracked objects in the SSL-Vision frame, with colours, and its configuration.
+
+The tracker works in the vision frame because that is where the cameras agree; :mod:`robostack.vision.world_view`
+turns a :class:`TrackedState` into the policy's ``WorldState`` (our frame, us/them). Times are the caller's
+clock, seconds.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from enum import Enum
+
+from robostack.errors import ConfigError
+from robostack.vision.detections import TeamColor
+from robostack.vision.filters import NoiseModel
+
+RobotKey = tuple[TeamColor, int]
+"""A robot is known by its team colour and pattern id 0..15."""
+
+
+class BallEventKind(Enum):
+    """What changed the ball's motion: a kick (it sped up next to a robot) or a collision (anything else)."""
+
+    KICK = "kick"
+    COLLISION = "collision"
+
+
+@dataclass(frozen=True, slots=True)
+class KickEvent:
+    """A sudden change of the ball's motion, as the tracker detected it.
+
+    Attributes:
+        kind: kick or collision.
+        t: caller time of the first frame that showed the change, s.
+        x, y: where the ball was when it happened (vision frame, m).
+        speed: speed just after, m/s; ``direction`` its heading, rad.
+        kicker: the robot within reach of the ball then, if any.
+    """
+
+    kind: BallEventKind
+    t: float
+    x: float
+    y: float
+    speed: float
+    direction: float
+    kicker: RobotKey | None
+
+
+@dataclass(frozen=True, slots=True)
+class TrackedRobot:
+    """A robot predicted to the snapshot time: m, rad, m/s, rad/s; ``confidence`` 0..1 fades while unseen."""
+
+    color: TeamColor
+    id: int
+    x: float
+    y: float
+    theta: float
+    vx: float
+    vy: float
+    omega: float
+    confidence: float
+    last_seen: float
+    visible: bool
+
+
+@dataclass(frozen=True, slots=True)
+class TrackedBall:
+    """The ball predicted to the snapshot time (friction included); ``last_kick`` is the latest kick seen."""
+
+    x: float
+    y: float
+    z: float
+    vx: float
+    vy: float
+    confidence: float
+    last_seen: float
+    visible: bool
+    last_kick: KickEvent | None = None
+
+    @property
+    def speed(self) -> float:
+        return math.hypot(self.vx, self.vy)
+
+
+@dataclass(frozen=True, slots=True)
+class TrackedState:
+    """One snapshot of the tracker at caller time ``t``, in the SSL-Vision frame."""
+
+    t: float
+    robots: dict[RobotKey, TrackedRobot] = field(default_factory=dict)
+    ball: TrackedBall | None = None
+
+
+@dataclass(frozen=True, slots=True)
+class TrackerConfig:
+    """How the tracker filters, gates and forgets. The defaults suit a real F180 field at 60–75 Hz.
+
+    Attributes:
+        min_confidence: detections below this SSL-Vision confidence are ignored.
+        robot_noise, ball_noise: measurement σ (m, rad) and process noise of the filters.
+        robot_max_speed: fastest plausible robot, m/s; widens the teleport gate while a robot is unseen.
+        robot_gate: a robot detection farther than this (plus the unseen slack) from the prediction is an
+            outlier, m.
+        reinit_detections: consecutive, mutually consistent outliers after which the robot is re-initialised
+            there (it really was moved).
+        robot_min_detections: detections before a new robot shows in snapshots (one-frame ghosts stay out).
+        robot_lost_timeout: unseen this long (s), a robot is forgotten.
+        ball_max_speed: fastest plausible ball, m/s (the rules cap kicks at 6.5 m/s; vision overshoots).
+        ball_kick_residual: a ball innovation above this (m) and above ``ball_gate_sigmas`` σ starts a kick check.
+        ball_gate_sigmas: the same threshold in standard deviations of the innovation.
+        kick_reach: a robot whose centre is this close to the ball when its motion changed is the kicker, m.
+        ball_min_detections: consistent detections before a ball candidate becomes the ball.
+        ball_switch_time: the ball track unconfirmed this long (s), a persistent candidate elsewhere replaces it.
+        ball_lost_timeout: the ball unseen this long (s) is forgotten (it is predicted with friction until then).
+        max_measurement_lag: a detection older than the filter by more than this (s) is dropped as stale.
+        field_margin: detections beyond field + boundary + this margin (m) are absurd.
+        max_cameras: distinct camera ids accepted (a hostile stream of random ids cannot grow memory).
+        camera_reset_frames: consecutive frames with the camera's time going backwards after which the camera
+            is taken to have restarted and its clock is re-learned.
+        clock_drift: how fast (s/s) the learned camera clock offset may creep up, to follow drift.
+        log_interval: seconds between two log lines of the same kind of rejected input.
+    """
+
+    min_confidence: float = 0.1
+    robot_noise: NoiseModel = field(
+        default_factory=lambda: NoiseModel(
+            position_sigma=0.003, accel_density=1.0, heading_sigma=0.01, angular_accel_density=20.0
+        )
+    )
+    ball_noise: NoiseModel = field(
+        default_factory=lambda: NoiseModel(position_sigma=0.003, accel_density=1.0)
+    )
+    robot_max_speed: float = 5.0
+    robot_gate: float = 0.5
+    reinit_detections: int = 3
+    robot_min_detections: int = 2
+    robot_lost_timeout: float = 0.5
+    ball_max_speed: float = 10.0
+    ball_kick_residual: float = 0.015
+    ball_gate_sigmas: float = 5.0
+    kick_reach: float = 0.2
+    ball_min_detections: int = 3
+    ball_switch_time: float = 0.15
+    ball_lost_timeout: float = 1.0
+    max_measurement_lag: float = 0.05
+    field_margin: float = 0.5
+    max_cameras: int = 16
+    camera_reset_frames: int = 10
+    clock_drift: float = 1e-3
+    log_interval: float = 5.0
+
+    def __post_init__(self) -> None:
+        for name in (
+            "robot_max_speed",
+            "robot_gate",
+            "robot_lost_timeout",
+            "ball_max_speed",
+            "ball_lost_timeout",
+            "ball_switch_time",
+            "max_measurement_lag",
+        ):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0.0):
+                raise ConfigError("TrackerConfig", name, "a positive number of SI units", value)
+        for name in ("reinit_detections", "robot_min_detections", "ball_min_detections", "max_cameras"):
+            if getattr(self, name) < 1:
+                raise ConfigError("TrackerConfig", name, "an integer ≥ 1", getattr(self, name))
+        if not 0.0 <= self.min_confidence <= 1.0:
+            raise ConfigError("TrackerConfig", "min_confidence", "a number in 0..1", self.min_confidence)

@@ -1,0 +1,209 @@
+"""The multi-camera tracker: decoded detection frames in, filtered robots and ball predicted to "now" out.
+
+Every camera frame is first put on the caller's clock (:mod:`robostack.vision.camera_clock`), then checked:
+NaN and infinities, positions far outside the field, robot ids outside 0..15, unknown colours, low confidence,
+and the same id twice in one camera frame are dropped and counted by kind in :attr:`Tracker.stats` (never
+raised). What remains updates *one* filter per robot, whichever camera saw it: that is the multi-camera merge,
+and cameras at different rates just interleave their measurements. A robot detection far from its prediction is
+an outlier (a misread pattern, a reflection) unless several in a row agree, in which case the robot really was
+moved and is re-initialised there. Robots unseen for ``robot_lost_timeout`` are forgotten.
+
+The tracker never reads a clock: ``update`` and ``snapshot`` take the caller's time, so a replay gives the same
+tracks bit for bit.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from collections import Counter
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+
+from robostack.input_stats import InputStats
+from robostack.vision.ball_tracker import VISIBLE_WITHIN, BallSighting, BallTracker
+from robostack.vision.camera_clock import CameraClock
+from robostack.vision.detections import DetectionFrame, RobotDetection, TeamColor
+from robostack.vision.filters import RobotFilter
+from robostack.vision.tracked import RobotKey, TrackedRobot, TrackedState, TrackerConfig
+from robostack.world import FieldGeometry
+
+logger = logging.getLogger(__name__)
+
+MAX_ROBOT_ID = 15
+"""SSL-Vision knows 16 patterns per colour: ids 0..15."""
+
+
+@dataclass(slots=True)
+class _RobotTrack:
+    filter: RobotFilter
+    last_seen: float
+    confidence: float
+    detections: int = 1
+    outliers: list[tuple[float, float, float]] = field(default_factory=list)
+
+
+def _finite(*values: float | None) -> bool:
+    return all(value is None or math.isfinite(value) for value in values)
+
+
+class Tracker:
+    """Tracks every robot and the ball from any number of cameras.
+
+    Args:
+        config: filter, gate and timeout settings.
+        geometry: the field, for the absurd-position check and the ball's friction model.
+    """
+
+    def __init__(self, config: TrackerConfig, geometry: FieldGeometry) -> None:
+        self.config = config
+        self.geometry = geometry
+        self.stats = InputStats(logger, config.log_interval)
+        self._cameras: dict[int, CameraClock] = {}
+        self._robots: dict[RobotKey, _RobotTrack] = {}
+        self._ball = BallTracker(config, geometry, self.stats)
+        self._last_now = -math.inf
+        self._x_limit = geometry.half_length + geometry.boundary_width_goal_line + config.field_margin
+        self._y_limit = geometry.half_width + geometry.boundary_width + config.field_margin
+
+    def update(self, frame: DetectionFrame, now: float) -> None:
+        """Take one camera frame, received at caller time ``now``. Bad content is dropped and counted."""
+        if not math.isfinite(now):
+            self.stats.count("non_finite", now, "caller clock")
+            return
+        if now < self._last_now:
+            self.stats.count("clock_backwards", now, f"caller clock went back {self._last_now - now:.6f} s")
+            now = self._last_now
+        self._last_now = now
+        if not _finite(frame.t_capture):
+            self.stats.count("non_finite", now, f"camera {frame.camera_id} t_capture")
+            return
+        t = self._capture_time(frame, now)
+        if t is None:
+            return
+        self._forget_lost(now)
+        for key, detection in self._valid_robots(frame, now):
+            self._update_robot(key, detection, t, now)
+        sightings = [
+            BallSighting(t, ball.x, ball.y, ball.z if ball.z is not None else 0.0, ball.confidence)
+            for ball in frame.balls
+            if self._valid(ball.x, ball.y, ball.confidence, now, "ball", ball.z)
+        ]
+        self._ball.update(sightings, t, now, self._robots_at)
+
+    def snapshot(self, now: float) -> TrackedState:
+        """Every live robot and the ball, predicted to caller time ``now`` (the filters are not changed)."""
+        timeout = self.config.robot_lost_timeout
+        robots: dict[RobotKey, TrackedRobot] = {}
+        for key in sorted(self._robots):
+            track = self._robots[key]
+            age = now - track.last_seen
+            if track.detections < self.config.robot_min_detections or age > timeout:
+                continue
+            x, y, theta, vx, vy, omega = track.filter.state_at(now)
+            confidence = track.confidence * max(0.0, 1.0 - max(0.0, age) / timeout)
+            robots[key] = TrackedRobot(
+                key[0], key[1], x, y, theta, vx, vy, omega, confidence, track.last_seen, age < VISIBLE_WITHIN
+            )
+        return TrackedState(now, robots, self._ball.snapshot(now))
+
+    @property
+    def camera_offsets(self) -> dict[int, float | None]:
+        """Learned clock offset (caller − vision, s) of every camera seen."""
+        return {camera: clock.offset for camera, clock in sorted(self._cameras.items())}
+
+    def _capture_time(self, frame: DetectionFrame, now: float) -> float | None:
+        clock = self._cameras.get(frame.camera_id)
+        if clock is None:
+            if len(self._cameras) >= self.config.max_cameras:
+                self.stats.count("too_many_cameras", now, f"camera id {frame.camera_id}")
+                return None
+            clock = self._cameras[frame.camera_id] = CameraClock(
+                self.config.clock_drift, self.config.camera_reset_frames
+            )
+        t = clock.capture_time(frame, now, self.stats)
+        if t is not None and not math.isfinite(t):
+            self.stats.count("non_finite", now, f"camera {frame.camera_id} time on the caller's clock")
+            return None
+        return t
+
+    def _valid(
+        self, x: float, y: float, confidence: float, now: float, what: str, *extra: float | None
+    ) -> bool:
+        if not _finite(x, y, confidence, *extra):
+            self.stats.count("non_finite", now, what)
+            return False
+        if abs(x) > self._x_limit or abs(y) > self._y_limit:
+            self.stats.count("out_of_field", now, f"{what} at ({x:.1f}, {y:.1f}) m")
+            return False
+        if confidence < self.config.min_confidence:
+            self.stats.count("low_confidence", now, f"{what} confidence {confidence:.2f}")
+            return False
+        return True
+
+    def _valid_robots(self, frame: DetectionFrame, now: float) -> Iterator[tuple[RobotKey, RobotDetection]]:
+        keys = Counter((r.color, r.robot_id) for r in frame.robots)
+        for robot in frame.robots:
+            if robot.color not in (TeamColor.YELLOW, TeamColor.BLUE):
+                self.stats.count("unknown_color", now, f"robot colour {robot.color!r}")
+            elif robot.robot_id is None:
+                self.stats.count("unidentified_robot", now)
+            elif not 0 <= robot.robot_id <= MAX_ROBOT_ID:
+                self.stats.count("bad_robot_id", now, f"robot id {robot.robot_id}")
+            elif keys[(robot.color, robot.robot_id)] > 1:
+                self.stats.count(
+                    "duplicate_robot_id",
+                    now,
+                    f"{robot.color.name} {robot.robot_id} in camera {frame.camera_id}",
+                )
+            elif self._valid(robot.x, robot.y, robot.confidence, now, "robot", robot.orientation):
+                yield (robot.color, robot.robot_id), robot
+
+    def _update_robot(self, key: RobotKey, detection: RobotDetection, t: float, now: float) -> None:
+        theta = detection.orientation
+        track = self._robots.get(key)
+        if track is None:
+            robot = RobotFilter(self.config.robot_noise, t, detection.x, detection.y, theta)
+            self._robots[key] = _RobotTrack(robot, t, detection.confidence)
+            return
+        lag = track.filter.predict_to(t)
+        if lag > self.config.max_measurement_lag:
+            self.stats.count("stale_measurement", now, f"robot {lag * 1e3:.0f} ms old")
+            return
+        residual = track.filter.position_residual(detection.x, detection.y, lag)
+        gate = self.config.robot_gate + self.config.robot_max_speed * max(0.0, t - track.last_seen)
+        if residual <= gate:
+            track.filter.correct(detection.x, detection.y, theta, lag)
+            track.outliers.clear()
+        elif self._persistent_outlier(track, detection, t):
+            self.stats.count("robot_reinitialised", now, f"{key[0].name} {key[1]} moved {residual:.2f} m")
+            track.filter = RobotFilter(self.config.robot_noise, t, detection.x, detection.y, theta)
+            track.outliers.clear()
+        else:
+            self.stats.count("robot_outlier", now, f"{key[0].name} {key[1]} {residual:.2f} m off")
+            return
+        track.last_seen = max(track.last_seen, t)
+        track.detections += 1
+        track.confidence += 0.2 * (detection.confidence - track.confidence)
+
+    def _persistent_outlier(self, track: _RobotTrack, detection: RobotDetection, t: float) -> bool:
+        """Record an outlier; true once ``reinit_detections`` consecutive ones agree with each other."""
+        outliers = track.outliers
+        if outliers:
+            t_last, x_last, y_last = outliers[-1]
+            reach = self.config.robot_gate + self.config.robot_max_speed * abs(t - t_last)
+            if math.hypot(detection.x - x_last, detection.y - y_last) > reach:
+                outliers.clear()
+        outliers.append((t, detection.x, detection.y))
+        return len(outliers) >= self.config.reinit_detections
+
+    def _forget_lost(self, now: float) -> None:
+        timeout = self.config.robot_lost_timeout
+        lost = [key for key, track in self._robots.items() if now - track.last_seen > timeout]
+        for key in lost:
+            del self._robots[key]
+
+    def _robots_at(self, t: float) -> Iterator[tuple[RobotKey, float, float]]:
+        for key, track in self._robots.items():
+            x, y, *_ = track.filter.state_at(t)
+            yield key, x, y
