@@ -176,8 +176,8 @@ def rolling_then_kicked(
     start: tuple[float, float] = (-3.0, -1.0),
     roll_velocity: tuple[float, float] = (1.2, 0.4),
     kick_time: float = 2.0,
-    kick_speed: float = 5.0,
-    kick_direction: float = 0.6,
+    kick_speed: float = 4.0,
+    kick_direction: float = 0.3,
     models: BallModels | None = None,
     step: float = 1e-4,
 ) -> tuple[Scenario, tuple[TeamColor, int]]:

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Iterable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from robostack.input_stats import InputStats
 from robostack.vision.ball_filter import BallFilter
@@ -31,6 +31,7 @@ _MAX_SUSPECTS = 4
 _MAX_CANDIDATES = 8
 _CANDIDATE_RADIUS = 0.05  # m a candidate may jump between two detections, besides its possible motion
 _KICK_SPEED_GAIN = 0.5  # m/s: a speed gain at least this big next to a robot is a kick, not a collision
+_KICK_REFINE_TIME = 0.1  # s after a kick during which the filtered velocity refines the recorded kick
 
 RobotsAt = Callable[[float], Iterable[tuple[RobotKey, float, float]]]
 """Where the tracked robots were at a given time: (key, x, y) each."""
@@ -123,6 +124,12 @@ class BallTracker:
     def _accept(self, ball: BallFilter, sighting: BallSighting, lag: float, now: float) -> None:
         ball.correct(sighting.x, sighting.y, lag)
         self._seen(sighting)
+        kick = self.last_kick
+        if kick is not None and 0.0 <= ball.t - kick.t <= _KICK_REFINE_TIME:
+            # Two points make a noisy kick velocity; the filter's, wound back over the sliding since, is better.
+            speed = ball.speed + abs(self._models.acc_slide) * (ball.t - kick.t)
+            direction = math.atan2(ball.y.v, ball.x.v)
+            self.last_kick = replace(kick, speed=speed, direction=direction)
         for _ in self._suspects:
             self._stats.count("ball_outlier", now, "a ball blob off the track for one frame")
         self._suspects.clear()

@@ -1,0 +1,294 @@
+"""From Referee commands to a GameState in our terms: what phase the game is in, for whom, and what is allowed.
+
+The game controller sends its state several times a second; a *new* command is one whose ``command_counter``
+differs from the last (the counter wraps mod 2³², so only a change counts, never an order). Repeated packets
+only refresh scores, stage, placement target and sides. A packet older than the last one from the same game
+controller (``packet_timestamp`` going backwards, a reordered or replayed datagram) is dropped and counted;
+if that persists the controller was restarted and its packets are taken again.
+
+The machine adds what the packets do not say: a kickoff, penalty or free kick is *ready* until the ball has
+moved :data:`~robostack.referee.rules.BALL_IN_PLAY_DISTANCE` from where it lay when the command came (or the
+rule's timeout passed), and *running* after (the caller reports the ball with :meth:`observe_ball`). Colours
+become us/them here, by our team's name or colour from the configuration.
+
+Deprecated commands, still sent by old logs and refboxes: GOAL_YELLOW/GOAL_BLUE are treated as STOP (the game
+stops after a goal; the score comes from ``TeamInfo.score``), INDIRECT_FREE_* as the direct free kick that
+replaced them in 2022. NORMAL_START with no kickoff or penalty prepared starts the game like FORCE_START.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from dataclasses import dataclass, replace
+
+from robostack.errors import ConfigError
+from robostack.input_stats import InputStats
+from robostack.referee import rules
+from robostack.referee.game_phase import GamePhase, GameState, safety_limits
+from robostack.referee.messages import Command, RefereeMessage, Stage, TeamInfo
+from robostack.vision.detections import TeamColor
+from robostack.vision.world_view import to_our_point, we_attack_positive_x
+from robostack.world import Side
+
+logger = logging.getLogger(__name__)
+
+COUNTER_MODULUS = 1 << 32
+"""``command_counter`` is a uint32 and wraps."""
+
+_RESTART_AFTER = 10  # consecutive packets going back in time after which the game controller restarted
+
+_FOR_YELLOW = {
+    Command.PREPARE_KICKOFF_YELLOW,
+    Command.PREPARE_PENALTY_YELLOW,
+    Command.DIRECT_FREE_YELLOW,
+    Command.INDIRECT_FREE_YELLOW,
+    Command.TIMEOUT_YELLOW,
+    Command.GOAL_YELLOW,
+    Command.BALL_PLACEMENT_YELLOW,
+}
+_FOR_BLUE = {Command(int(c) + 1) for c in _FOR_YELLOW}
+
+_KNOWN_COMMANDS = frozenset(int(c) for c in Command)
+
+_PHASE_OF = {
+    Command.HALT: GamePhase.HALT,
+    Command.STOP: GamePhase.STOP,
+    Command.GOAL_YELLOW: GamePhase.STOP,
+    Command.GOAL_BLUE: GamePhase.STOP,
+    Command.FORCE_START: GamePhase.RUNNING,
+    Command.PREPARE_KICKOFF_YELLOW: GamePhase.PREPARE_KICKOFF,
+    Command.PREPARE_KICKOFF_BLUE: GamePhase.PREPARE_KICKOFF,
+    Command.PREPARE_PENALTY_YELLOW: GamePhase.PREPARE_PENALTY,
+    Command.PREPARE_PENALTY_BLUE: GamePhase.PREPARE_PENALTY,
+    Command.DIRECT_FREE_YELLOW: GamePhase.FREE_KICK,
+    Command.DIRECT_FREE_BLUE: GamePhase.FREE_KICK,
+    Command.INDIRECT_FREE_YELLOW: GamePhase.FREE_KICK,
+    Command.INDIRECT_FREE_BLUE: GamePhase.FREE_KICK,
+    Command.TIMEOUT_YELLOW: GamePhase.TIMEOUT,
+    Command.TIMEOUT_BLUE: GamePhase.TIMEOUT,
+    Command.BALL_PLACEMENT_YELLOW: GamePhase.BALL_PLACEMENT,
+    Command.BALL_PLACEMENT_BLUE: GamePhase.BALL_PLACEMENT,
+}
+
+
+_STARTS = {GamePhase.PREPARE_KICKOFF: GamePhase.KICKOFF, GamePhase.PREPARE_PENALTY: GamePhase.PENALTY}
+
+
+def command_color(command: Command) -> TeamColor | None:
+    """The team a command is for, or ``None`` (HALT, STOP, NORMAL_START, FORCE_START)."""
+    if command in _FOR_YELLOW:
+        return TeamColor.YELLOW
+    if command in _FOR_BLUE:
+        return TeamColor.BLUE
+    return None
+
+
+@dataclass(frozen=True, slots=True)
+class GameStateConfig:
+    """Which team is ours, and the rules that differ between divisions.
+
+    Give exactly one of ``our_color`` (fixed for the match) or ``our_name`` (the name the game controller
+    knows us by; the colour then follows the referee's ``TeamInfo.name``, even if the teams swap colours).
+    ``we_attack_positive_x`` is used until the referee sends ``blue_team_on_positive_half``.
+    """
+
+    our_color: TeamColor | None = None
+    our_name: str | None = None
+    division: rules.Division = rules.Division.A
+    we_attack_positive_x: bool = True
+
+    def __post_init__(self) -> None:
+        if (self.our_color is None) == (self.our_name is None):
+            raise ConfigError("GameStateConfig", "our_color/our_name", "exactly one of them", None)
+        if self.our_color is not None and self.our_color not in (TeamColor.YELLOW, TeamColor.BLUE):
+            raise ConfigError("GameStateConfig", "our_color", "YELLOW or BLUE", self.our_color)
+        if self.our_name is not None and not self.our_name.strip():
+            raise ConfigError("GameStateConfig", "our_name", "a non-empty team name", self.our_name)
+
+
+class GameStateMachine:
+    """Follows the game controller; see the module docstring."""
+
+    def __init__(self, config: GameStateConfig) -> None:
+        self.config = config
+        self.stats = InputStats(logger)
+        self._message: RefereeMessage | None = None
+        self._counter: int | None = None
+        self._going_back = 0
+        self._last_now = -math.inf
+        self._phase = GamePhase.HALT
+        self._for: TeamColor | None = None
+        self._since = -math.inf
+        self._prepared: tuple[GamePhase, TeamColor | None] | None = None
+        self._our_color = config.our_color
+        self._ball: tuple[float, float] | None = None
+        self._ball_reference: tuple[float, float] | None = None
+        self._ball_moved = False
+
+    def update(self, message: RefereeMessage, now: float) -> None:
+        """Take one decoded Referee packet received at caller time ``now``. Stale packets are dropped, counted."""
+        clock = self._clock(now)
+        if clock is None or not self._fresh(message, clock):
+            return
+        now = clock
+        counter = message.command_counter % COUNTER_MODULUS
+        restarted = self._message is not None and message.source_identifier != self._message.source_identifier
+        if self._counter is None or counter != self._counter or restarted:
+            self._counter = counter
+            self._enter(Command(message.command), now)
+        self._message = message
+        self._resolve_our_color(message, now)
+
+    def observe_ball(self, x: float, y: float, now: float) -> None:
+        """The tracked ball at caller time ``now`` (vision frame, m): decides when a set piece is in play."""
+        if not (math.isfinite(x) and math.isfinite(y)):
+            self.stats.count("non_finite", now, "ball position")
+            return
+        self._ball = (x, y)
+        if self._phase not in (GamePhase.KICKOFF, GamePhase.FREE_KICK, GamePhase.PENALTY):
+            return
+        if self._ball_reference is None:
+            self._ball_reference = (x, y)
+        elif math.dist(self._ball_reference, (x, y)) >= rules.BALL_IN_PLAY_DISTANCE:
+            self._ball_moved = True
+
+    def state(self, now: float) -> GameState:
+        """The game state at caller time ``now`` in our terms."""
+        phase = self._phase
+        if phase in (GamePhase.KICKOFF, GamePhase.FREE_KICK, GamePhase.PENALTY) and self._in_play(now):
+            phase = GamePhase.RUNNING
+        side = self._side(self._for)
+        message = self._message
+        positive = self._we_attack_positive_x()
+        target = None
+        if message is not None and message.designated_position is not None:
+            tx, ty = message.designated_position
+            if math.isfinite(tx) and math.isfinite(ty):
+                target = to_our_point(tx, ty, positive)
+        max_speed, ball_distance = safety_limits(phase, side)
+        ours, theirs = self._teams()
+        state = GameState(
+            phase=phase,
+            side=side,
+            since=self._since,
+            stage=message.stage if message is not None else None,
+            command=message.command if message is not None else None,
+            max_speed=max_speed,
+            ball_distance=ball_distance,
+            we_attack_positive_x=positive,
+            our_color=self._our_color,
+            ball_placement_target=target,
+        )
+        if ours is None or theirs is None:
+            return state
+        return replace(
+            state,
+            stage_time_left=message.stage_time_left if message is not None else None,
+            our_name=ours.name,
+            their_name=theirs.name,
+            our_score=ours.score,
+            their_score=theirs.score,
+            our_goalkeeper=ours.goalkeeper,
+            their_goalkeeper=theirs.goalkeeper,
+        )
+
+    def _clock(self, now: float) -> float | None:
+        if not math.isfinite(now):
+            self.stats.count("non_finite", now, "caller clock")
+            return None
+        if now < self._last_now:
+            self.stats.count("clock_backwards", now, f"caller clock went back {self._last_now - now:.6f} s")
+            return self._last_now
+        self._last_now = now
+        return now
+
+    def _fresh(self, message: RefereeMessage, now: float) -> bool:
+        """False for a packet older than the last one of the same game controller (unless that persists)."""
+        if not math.isfinite(message.packet_timestamp):
+            self.stats.count("non_finite", now, "packet_timestamp")
+            return False
+        if message.command not in _KNOWN_COMMANDS:
+            self.stats.count("unknown_command", now, f"command {message.command!r}")
+            return False
+        last = self._message
+        if last is None or message.source_identifier != last.source_identifier:
+            self._going_back = 0
+            return True
+        if message.packet_timestamp >= last.packet_timestamp:
+            self._going_back = 0
+            return True
+        self._going_back += 1
+        if self._going_back < _RESTART_AFTER:
+            self.stats.count(
+                "referee_time_backwards",
+                now,
+                f"packet {last.packet_timestamp - message.packet_timestamp:.3f} s old",
+            )
+            return False
+        self.stats.count("referee_restarted", now, "packets keep going back in time: taking them")
+        self._going_back = 0
+        self._counter = None
+        return True
+
+    def _enter(self, command: Command, now: float) -> None:
+        self._since = now
+        if command is Command.NORMAL_START:
+            # NORMAL_START starts what was prepared, for the team it was prepared for; with nothing prepared
+            # it starts the game like FORCE_START.
+            prepared = self._prepared
+            self._phase, self._for = (GamePhase.RUNNING, None) if prepared is None else prepared
+        else:
+            self._phase = _PHASE_OF[command]
+            self._for = command_color(command)
+        if self._phase in _STARTS:
+            self._prepared = (_STARTS[self._phase], self._for)
+        elif command is not Command.HALT:  # a HALT in between does not cancel the preparation
+            self._prepared = None
+        self._ball_reference = self._ball
+        self._ball_moved = False
+
+    def _in_play(self, now: float) -> bool:
+        if self._ball_moved:
+            return True
+        if self._phase is GamePhase.KICKOFF:
+            return now - self._since >= rules.KICKOFF_TIMEOUT
+        if self._phase is GamePhase.FREE_KICK:
+            return now - self._since >= rules.free_kick_timeout(self.config.division)
+        return False  # a penalty is over when the game controller says so
+
+    def _resolve_our_color(self, message: RefereeMessage, now: float) -> None:
+        name = self.config.our_name
+        if name is None:
+            return
+        wanted = name.strip().casefold()
+        yellow = message.yellow.name.strip().casefold() == wanted
+        blue = message.blue.name.strip().casefold() == wanted
+        if yellow and blue:
+            self.stats.count("our_name_ambiguous", now, f"both teams are called {name!r}")
+        elif yellow or blue:
+            self._our_color = TeamColor.YELLOW if yellow else TeamColor.BLUE
+        else:
+            self.stats.count("our_team_not_found", now, f"no team called {name!r}")
+
+    def _side(self, color: TeamColor | None) -> Side | None:
+        if color is None or self._our_color is None:
+            return None
+        return Side.US if color is self._our_color else Side.THEM
+
+    def _teams(self) -> tuple[TeamInfo | None, TeamInfo | None]:
+        message = self._message
+        if message is None or self._our_color is None:
+            return None, None
+        if self._our_color is TeamColor.YELLOW:
+            return message.yellow, message.blue
+        return message.blue, message.yellow
+
+    def _we_attack_positive_x(self) -> bool:
+        message = self._message
+        if message is None or message.blue_team_on_positive_half is None or self._our_color is None:
+            return self.config.we_attack_positive_x
+        return we_attack_positive_x(self._our_color, message.blue_team_on_positive_half)
+
+
+__all__ = ["COUNTER_MODULUS", "GamePhase", "GameState", "GameStateConfig", "GameStateMachine", "Stage"]

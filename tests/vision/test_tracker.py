@@ -1,0 +1,221 @@
+"""The tracker's behaviour, scenario by scenario: merge, latency, teleports, loss, ball candidates, clocks."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection, TeamColor
+from robostack.vision.tracked import TrackerConfig
+from robostack.vision.tracker import Tracker
+from robostack.world import FieldGeometry
+
+LATENCY = 0.035
+BLUE_3 = (TeamColor.BLUE, 3)
+
+
+class Camera:
+    """A scripted camera: frames at a fixed rate on a vision clock 1000 s ahead of ours, received 35 ms later.
+
+    Processing takes 34 ms of that (``t_sent − t_capture``), the network 1 ms.
+    """
+
+    def __init__(self, tracker: Tracker, camera_id: int = 0, rate: float = 60.0) -> None:
+        self.tracker, self.camera_id, self.period = tracker, camera_id, 1.0 / rate
+        self.number = 0
+
+    def shoot(
+        self,
+        t: float,
+        robots: tuple[RobotDetection, ...] = (),
+        balls: tuple[BallDetection, ...] = (),
+    ) -> float:
+        """Show the field as it is at true time ``t``; returns the caller time the frame arrived."""
+        self.number += 1
+        t_capture = 1000.0 + t
+        frame = DetectionFrame(
+            self.camera_id, self.number, t_capture, t_capture + LATENCY - 0.001, balls, robots
+        )
+        now = t + LATENCY
+        self.tracker.update(frame, now)
+        return now
+
+
+def robot(x: float, y: float, theta: float = 0.0, key: tuple[TeamColor, int] = BLUE_3) -> RobotDetection:
+    return RobotDetection(key[0], key[1], x, y, theta, 0.9)
+
+
+def ball(x: float, y: float) -> BallDetection:
+    return BallDetection(x, y, 0.9)
+
+
+@pytest.fixture
+def tracker() -> Tracker:
+    return Tracker(TrackerConfig(), FieldGeometry.division_a())
+
+
+def test_two_cameras_seeing_one_robot_make_one_robot(tracker: Tracker) -> None:
+    left, right = Camera(tracker, 0, 60.0), Camera(tracker, 1, 75.0)
+    for step in range(120):
+        left.shoot(step / 60.0, (robot(0.0, 1.0),))
+        right.shoot(step / 75.0 + 0.003, (robot(0.002, 1.0),))
+    snapshot = tracker.snapshot(2.0)
+    assert list(snapshot.robots) == [BLUE_3]
+    assert snapshot.robots[BLUE_3].x == pytest.approx(0.001, abs=0.002)
+
+
+def test_the_snapshot_is_predicted_to_now_not_to_the_capture(tracker: Tracker) -> None:
+    camera = Camera(tracker)
+    now = 0.0
+    for step in range(120):
+        t = step / 60.0
+        now = camera.shoot(t, (robot(-2.0 + 2.0 * t, 0.0),))
+    tracked = tracker.snapshot(now).robots[BLUE_3]
+    assert tracked.vx == pytest.approx(2.0, abs=0.02)
+    # Not the 7 cm behind of the capture; the 1 ms network delay nobody can see costs 2 mm.
+    assert tracked.x == pytest.approx(-2.0 + 2.0 * now, abs=0.003)
+
+
+def test_a_one_frame_teleport_is_an_outlier(tracker: Tracker) -> None:
+    camera = Camera(tracker)
+    for step in range(30):
+        camera.shoot(step / 60.0, (robot(1.0, 1.0),))
+    camera.shoot(30 / 60.0, (robot(-3.0, -2.0),))
+    for step in range(31, 40):
+        now = camera.shoot(step / 60.0, (robot(1.0, 1.0),))
+    assert tracker.stats["robot_outlier"] == 1
+    assert tracker.snapshot(now).robots[BLUE_3].x == pytest.approx(1.0, abs=0.01)
+
+
+def test_a_robot_really_moved_is_reinitialised_where_it_now_is(tracker: Tracker) -> None:
+    camera = Camera(tracker)
+    for step in range(30):
+        camera.shoot(step / 60.0, (robot(1.0, 1.0),))
+    for step in range(30, 36):
+        now = camera.shoot(step / 60.0, (robot(-3.0, -2.0),))
+    assert tracker.stats["robot_outlier"] == 2  # the first two; the third agrees with them
+    assert tracker.stats["robot_reinitialised"] == 1
+    tracked = tracker.snapshot(now).robots[BLUE_3]
+    assert (tracked.x, tracked.y) == pytest.approx((-3.0, -2.0), abs=0.01)
+    assert math.hypot(tracked.vx, tracked.vy) < 0.1
+
+
+def test_a_robot_unseen_for_the_timeout_is_forgotten(tracker: Tracker) -> None:
+    camera = Camera(tracker)
+    for step in range(10):
+        now = camera.shoot(step / 60.0, (robot(1.0, 1.0),))
+    assert tracker.snapshot(now + 0.4).robots[BLUE_3].visible is False
+    assert BLUE_3 in tracker.snapshot(now + 0.4).robots
+    assert tracker.snapshot(now + 0.6).robots == {}
+    camera.shoot(2.0, ())
+    assert tracker.snapshot(2.0 + LATENCY).robots == {}
+
+
+def test_a_new_robot_shows_after_its_second_detection(tracker: Tracker) -> None:
+    camera = Camera(tracker)
+    now = camera.shoot(0.0, (robot(1.0, 1.0),))
+    assert tracker.snapshot(now).robots == {}
+    now = camera.shoot(1 / 60.0, (robot(1.0, 1.0),))
+    assert BLUE_3 in tracker.snapshot(now).robots
+
+
+def test_a_robot_without_orientation_keeps_its_heading(tracker: Tracker) -> None:
+    camera = Camera(tracker)
+    for step in range(10):
+        camera.shoot(step / 60.0, (robot(1.0, 1.0, theta=3.1),))
+    now = camera.shoot(11 / 60.0, (RobotDetection(TeamColor.BLUE, 3, 1.0, 1.0, None, 0.9),))
+    assert tracker.snapshot(now).robots[BLUE_3].theta == pytest.approx(3.1, abs=0.02)
+
+
+def test_heading_is_filtered_across_the_pi_seam(tracker: Tracker) -> None:
+    camera = Camera(tracker)
+    for step in range(60):
+        theta = math.remainder(math.pi - 0.5 + 1.0 * step / 60.0, math.tau)  # turns through ±π at 1 rad/s
+        now = camera.shoot(step / 60.0, (robot(1.0, 1.0, theta=theta),))
+    tracked = tracker.snapshot(now).robots[BLUE_3]
+    assert tracked.omega == pytest.approx(1.0, abs=0.1)
+    assert abs(math.remainder(tracked.theta - (math.pi - 0.5 + now), math.tau)) < 0.005
+
+
+def test_a_false_ball_blob_does_not_move_the_ball(tracker: Tracker) -> None:
+    camera = Camera(tracker)
+    for step in range(60):
+        blobs = (ball(0.5, 0.5), ball(3.0, -2.0)) if step % 10 == 0 else (ball(0.5, 0.5),)
+        now = camera.shoot(step / 60.0, balls=blobs)
+    tracked = tracker.snapshot(now).ball
+    assert tracked is not None
+    assert (tracked.x, tracked.y) == pytest.approx((0.5, 0.5), abs=0.005)
+
+
+def test_a_ball_picked_up_and_put_down_elsewhere_is_found_there(tracker: Tracker) -> None:
+    camera = Camera(tracker)
+    for step in range(30):
+        camera.shoot(step / 60.0, balls=(ball(0.5, 0.5),))
+    for step in range(30, 60):
+        now = camera.shoot(step / 60.0, balls=(ball(-2.0, 1.0),))
+    tracked = tracker.snapshot(now).ball
+    assert tracked is not None
+    assert (tracked.x, tracked.y) == pytest.approx((-2.0, 1.0), abs=0.005)
+    assert tracker.stats["ball_relocated"] == 1
+
+
+def test_the_ball_unseen_for_its_timeout_is_gone(tracker: Tracker) -> None:
+    camera = Camera(tracker)
+    for step in range(30):
+        now = camera.shoot(step / 60.0, balls=(ball(0.5, 0.5),))
+    assert tracker.snapshot(now + 0.9).ball is not None
+    assert tracker.snapshot(now + 1.1).ball is None
+
+
+def test_a_rolling_ball_slows_down_while_unseen(tracker: Tracker) -> None:
+    camera = Camera(tracker)
+    for step in range(60):
+        t = step / 60.0
+        now = camera.shoot(t, balls=(ball(-1.0 + 1.0 * t - 0.13 * t * t, 0.0),))
+    early, late = tracker.snapshot(now), tracker.snapshot(now + 0.5)
+    assert early.ball is not None and late.ball is not None
+    assert late.ball.vx == pytest.approx(early.ball.vx - 0.26 * 0.5, abs=0.05)
+
+
+def test_a_kick_next_to_a_robot_names_the_kicker(tracker: Tracker) -> None:
+    camera = Camera(tracker)
+    kicker = robot(-0.1, 0.0, key=(TeamColor.YELLOW, 4))
+    for step in range(30):
+        camera.shoot(step / 60.0, (kicker,), (ball(0.0, 0.0),))
+    for step in range(30, 45):
+        dt = (step - 29.5) / 60.0
+        now = camera.shoot(step / 60.0, (kicker,), (ball(3.0 * dt, 0.0),))
+    tracked = tracker.snapshot(now).ball
+    assert tracked is not None and tracked.last_kick is not None
+    assert tracked.last_kick.kicker == (TeamColor.YELLOW, 4)
+    assert tracked.vx == pytest.approx(3.0, abs=0.3)  # the blobs fly at 3 m/s, whatever friction says
+
+
+def test_camera_time_going_backwards_is_dropped_and_a_restart_relearned(tracker: Tracker) -> None:
+    camera = Camera(tracker)
+    for step in range(30):
+        camera.shoot(step / 60.0, (robot(1.0, 1.0),))
+    repeat = DetectionFrame(0, 999, 1000.0 + 29 / 60.0, 1000.0 + 29 / 60.0, (), (robot(1.0, 1.0),))
+    tracker.update(repeat, 29 / 60.0 + LATENCY + 0.001)
+    assert tracker.stats["duplicate_frame"] == 1
+    # The vision computer restarts: its clock now reads 5 s.
+    for step in range(12):
+        t = 0.5 + step / 60.0
+        frame = DetectionFrame(0, step, 5.0 + step / 60.0, 5.0 + step / 60.0, (), (robot(1.0, 1.0),))
+        tracker.update(frame, t + LATENCY)
+    assert tracker.stats["camera_time_backwards"] == TrackerConfig().camera_reset_frames - 2
+    assert tracker.stats["camera_reset"] == 1
+    assert tracker.camera_offsets[0] == pytest.approx(
+        0.5 + LATENCY - 5.0, abs=1e-9
+    )  # t_sent = t_capture here
+    assert BLUE_3 in tracker.snapshot(0.7).robots
+
+
+def test_the_camera_clock_offset_is_learned_from_the_quickest_frame(tracker: Tracker) -> None:
+    for step in range(20):
+        t = step / 60.0
+        delay = 0.001 if step == 7 else 0.004
+        frame = DetectionFrame(2, step, 50.0 + t, 50.0 + t + 0.030, (), (robot(1.0, 1.0),))
+        tracker.update(frame, t + 0.030 + delay)
+    assert tracker.camera_offsets[2] == pytest.approx(0.001 - 50.0, abs=1e-3 * 0.3)

@@ -1,0 +1,108 @@
+"""Tracker accuracy against known trajectories, filmed with a real camera's imperfections.
+
+Two overlapping cameras at 60 and 75 Hz, 3 mm position noise, 35 ms latency, 5 % dropped detections, a vision
+clock 1.7e9 s away from ours (tools/tracker_scenarios.py). The errors are measured at the caller's ``now``, so
+they include the latency the tracker compensates; the bounds are well under what no compensation costs
+(35 ms × speed) and what the naive last-detection-wins merge achieves.
+"""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from robostack.vision.detections import TeamColor
+from robostack.vision.tracked import BallEventKind, TrackerConfig
+from robostack.vision.tracker import Tracker
+from robostack.world import FieldGeometry
+from tools.tracker_accuracy import Accuracy, evaluate
+from tools.tracker_scenarios import (
+    camera_frames,
+    circling_robot,
+    many_robots,
+    rolling_then_kicked,
+    shuttling_robot,
+)
+
+LATENCY = 0.035
+
+
+def _report(capsys: pytest.CaptureFixture[str], accuracy: Accuracy, what: str) -> None:
+    with capsys.disabled():
+        print(f"\n  {accuracy.line(what)}")
+
+
+def test_a_robot_on_a_circle_through_both_cameras(capsys: pytest.CaptureFixture[str]) -> None:
+    speed = 2.0
+    accuracy = evaluate(circling_robot(radius=1.5, speed=speed), 8.0, seed=3).robots
+    _report(capsys, accuracy, "robot on a circle at 2 m/s")
+    assert accuracy.samples > 900
+    assert accuracy.position_rms < 0.25 * LATENCY * speed  # 17.5 mm; uncompensated latency alone is 70 mm
+    assert accuracy.position_rms < 0.2 * accuracy.naive_position_rms
+    assert accuracy.position_max < LATENCY * speed
+    assert accuracy.velocity_rms < 0.15 * speed
+    assert accuracy.heading_rms < math.radians(2.0)
+
+
+def test_a_robot_shuttling_with_hard_accelerations(capsys: pytest.CaptureFixture[str]) -> None:
+    accuracy = evaluate(shuttling_robot(amplitude=2.0, omega=1.5), 8.0, seed=4).robots
+    _report(capsys, accuracy, "robot shuttling, 3 m/s and 4.5 m/s²")
+    assert accuracy.position_rms < 0.02
+    assert accuracy.position_rms < 0.2 * accuracy.naive_position_rms
+    assert accuracy.velocity_rms < 0.12 * 3.0
+
+
+def test_eleven_robots_a_team_are_all_tracked(capsys: pytest.CaptureFixture[str]) -> None:
+    evaluation = evaluate(many_robots(11), 3.0, seed=5)
+    _report(capsys, evaluation.robots, "22 robots at 2 m/s")
+    assert len(evaluation.tracker.snapshot(evaluation.deliveries[-1].now).robots) == 22
+    assert evaluation.robots.position_rms < 0.02
+    assert evaluation.robots.velocity_rms < 0.3
+
+
+def test_a_rolling_ball_kicked_by_a_robot(capsys: pytest.CaptureFixture[str]) -> None:
+    scenario, kicker = rolling_then_kicked(kick_time=2.0, kick_speed=4.0, kick_direction=0.3)
+    # Nobody can see a kick before its frames arrive: the 0.2 s after it are measured by the next test.
+    evaluation = evaluate(scenario, 4.0, seed=6, skip=(2.0, 2.2))
+    _report(capsys, evaluation.ball, "ball rolling, then kicked to 4 m/s (the 0.2 s after the kick excluded)")
+    assert evaluation.ball.position_rms < 0.015
+    assert evaluation.ball.position_rms < 0.2 * evaluation.ball.naive_position_rms
+    assert evaluation.ball.velocity_rms < 0.25
+    kick = evaluation.tracker.snapshot(4.0).ball
+    assert kick is not None and kick.last_kick is not None
+    event = kick.last_kick
+    truth_at_kick = scenario(2.0).ball
+    assert truth_at_kick is not None
+    assert event.kind is BallEventKind.KICK
+    assert event.kicker == kicker
+    assert 2.0 <= event.t <= 2.0 + 2 / 60.0
+    assert math.hypot(event.x - truth_at_kick[0], event.y - truth_at_kick[1]) < 0.05
+    assert abs(math.remainder(event.direction - 0.3, math.tau)) < 0.05
+    assert event.speed == pytest.approx(4.0, abs=0.4)
+
+
+def test_the_ball_track_follows_a_kick_within_a_few_frames() -> None:
+    scenario, _ = rolling_then_kicked(kick_time=2.0, kick_speed=4.0, kick_direction=0.3)
+    tracker = Tracker(TrackerConfig(), FieldGeometry.division_a())
+    off_track: list[float] = []
+    for delivery in camera_frames(scenario, 3.0, seed=7):
+        tracker.update(delivery.frame, delivery.now)
+        ball, truth = tracker.snapshot(delivery.now).ball, scenario(delivery.now).ball
+        if delivery.now < 0.5:
+            continue
+        assert ball is not None and truth is not None
+        if math.hypot(ball.x - truth[0], ball.y - truth[1]) > 0.03:
+            off_track.append(delivery.now)
+    assert off_track, "a kick must show as a transient: the frames after it are still in flight"
+    assert min(off_track) >= 2.0
+    # Off by more than 3 cm only until the latency plus two frames of 60 Hz have passed, and one to confirm.
+    assert max(off_track) < 2.0 + LATENCY + 4 / 60.0
+
+
+def test_the_same_frames_give_the_same_tracks() -> None:
+    first = evaluate(circling_robot(), 2.0, seed=9)
+    second = evaluate(circling_robot(), 2.0, seed=9)
+    assert first.robots == second.robots
+    assert first.tracker.snapshot(2.0) == second.tracker.snapshot(2.0)
+    assert TeamColor.BLUE in {key[0] for key in first.tracker.snapshot(2.0).robots}

@@ -1,0 +1,171 @@
+"""Absurd input to the tracker: every kind is dropped, counted, logged at a bounded rate, and never raised."""
+
+from __future__ import annotations
+
+import logging
+import math
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection, TeamColor
+from robostack.vision.tracked import TrackerConfig
+from robostack.vision.tracker import Tracker
+from robostack.world import FieldGeometry
+
+GOOD = RobotDetection(TeamColor.YELLOW, 1, 1.0, 1.0, 0.0, 0.9)
+
+
+def _tracker() -> Tracker:
+    return Tracker(TrackerConfig(), FieldGeometry.division_a())
+
+
+def _frame(
+    t: float, robots: tuple[RobotDetection, ...] = (), balls: tuple[BallDetection, ...] = ()
+) -> DetectionFrame:
+    return DetectionFrame(0, 0, t, t, balls, robots)
+
+
+def _warm(tracker: Tracker) -> None:
+    for step in range(5):
+        tracker.update(_frame(step / 60.0, (GOOD,)), step / 60.0)
+
+
+@pytest.mark.parametrize(
+    ("kind", "detection"),
+    [
+        ("non_finite", RobotDetection(TeamColor.BLUE, 2, math.nan, 1.0, 0.0, 0.9)),
+        ("non_finite", RobotDetection(TeamColor.BLUE, 2, 1.0, math.inf, 0.0, 0.9)),
+        ("non_finite", RobotDetection(TeamColor.BLUE, 2, 1.0, 1.0, math.nan, 0.9)),
+        ("non_finite", RobotDetection(TeamColor.BLUE, 2, 1.0, 1.0, 0.0, math.nan)),
+        ("out_of_field", RobotDetection(TeamColor.BLUE, 2, 40.0, 1.0, 0.0, 0.9)),
+        ("out_of_field", RobotDetection(TeamColor.BLUE, 2, 1.0, -6.0, 0.0, 0.9)),
+        ("bad_robot_id", RobotDetection(TeamColor.BLUE, 16, 1.0, 1.0, 0.0, 0.9)),
+        ("bad_robot_id", RobotDetection(TeamColor.BLUE, -1, 1.0, 1.0, 0.0, 0.9)),
+        ("unidentified_robot", RobotDetection(TeamColor.BLUE, None, 1.0, 1.0, 0.0, 0.9)),
+        ("unknown_color", RobotDetection(TeamColor.UNKNOWN, 2, 1.0, 1.0, 0.0, 0.9)),
+        ("low_confidence", RobotDetection(TeamColor.BLUE, 2, 1.0, 1.0, 0.0, 0.05)),
+    ],
+)
+def test_an_absurd_robot_is_dropped_and_counted(kind: str, detection: RobotDetection) -> None:
+    tracker = _tracker()
+    for step in range(5):
+        tracker.update(_frame(step / 60.0, (GOOD, detection)), step / 60.0)
+    assert tracker.stats[kind] == 5
+    assert tracker.stats.total == 5
+    assert list(tracker.snapshot(5 / 60.0).robots) == [(TeamColor.YELLOW, 1)]
+
+
+@pytest.mark.parametrize(
+    ("kind", "blob"),
+    [
+        ("non_finite", BallDetection(math.nan, 0.0, 0.9)),
+        ("non_finite", BallDetection(0.0, 0.0, 0.9, z=math.inf)),
+        ("out_of_field", BallDetection(0.0, 100.0, 0.9)),
+        ("low_confidence", BallDetection(0.0, 0.0, 0.0)),
+    ],
+)
+def test_an_absurd_ball_is_dropped_and_counted(kind: str, blob: BallDetection) -> None:
+    tracker = _tracker()
+    for step in range(5):
+        tracker.update(_frame(step / 60.0, balls=(blob,)), step / 60.0)
+    assert tracker.stats[kind] == 5
+    assert tracker.snapshot(0.1).ball is None
+
+
+def test_the_same_id_twice_in_one_camera_frame_drops_both() -> None:
+    tracker = _tracker()
+    twin = RobotDetection(TeamColor.BLUE, 2, 2.0, 2.0, 0.0, 0.9)
+    other_twin = RobotDetection(TeamColor.BLUE, 2, -2.0, 2.0, 0.0, 0.9)
+    for step in range(5):
+        tracker.update(_frame(step / 60.0, (GOOD, twin, other_twin)), step / 60.0)
+    assert tracker.stats["duplicate_robot_id"] == 10
+    assert list(tracker.snapshot(0.1).robots) == [(TeamColor.YELLOW, 1)]
+
+
+def test_the_same_id_in_two_colours_is_two_robots() -> None:
+    tracker = _tracker()
+    blue = RobotDetection(TeamColor.BLUE, 1, -1.0, 1.0, 0.0, 0.9)
+    for step in range(5):
+        tracker.update(_frame(step / 60.0, (GOOD, blue)), step / 60.0)
+    assert tracker.stats.total == 0
+    assert len(tracker.snapshot(0.1).robots) == 2
+
+
+def test_bad_times_are_dropped() -> None:
+    tracker = _tracker()
+    _warm(tracker)
+    tracker.update(_frame(math.nan, (GOOD,)), 0.1)
+    tracker.update(_frame(1.0, (GOOD,)), math.inf)
+    tracker.update(_frame(0.01, (GOOD,)), 0.2)  # this camera's time went backwards
+    tracker.update(_frame(0.3, (GOOD,)), 0.05)  # the caller's clock went backwards: clamped, frame kept
+    assert tracker.stats.as_dict() == {"camera_time_backwards": 1, "clock_backwards": 1, "non_finite": 2}
+    assert (TeamColor.YELLOW, 1) in tracker.snapshot(0.3).robots
+
+
+def test_a_flood_of_camera_ids_is_bounded() -> None:
+    tracker = Tracker(TrackerConfig(max_cameras=4), FieldGeometry.division_a())
+    for camera in range(10):
+        tracker.update(DetectionFrame(camera, 0, 1.0, 1.0), 1.0)
+    assert len(tracker.camera_offsets) == 4
+    assert tracker.stats["too_many_cameras"] == 6
+
+
+def test_rejections_are_logged_at_a_bounded_rate(caplog: pytest.LogCaptureFixture) -> None:
+    tracker = _tracker()  # log_interval 5 s of the caller's clock
+    bad = RobotDetection(TeamColor.BLUE, 2, math.nan, 1.0, 0.0, 0.9)
+    with caplog.at_level(logging.WARNING, logger="robostack.vision.tracker"):
+        for step in range(1000):  # garbage at 100 Hz for 10 s
+            t = step / 100.0
+            tracker.update(_frame(t, (bad,)), t)
+    lines = [r.getMessage() for r in caplog.records if "non_finite" in r.getMessage()]
+    assert tracker.stats["non_finite"] == 1000
+    assert len(lines) == 2
+    assert "+499 more" in lines[1]
+
+
+finite = st.floats(-10.0, 10.0)
+anything = st.floats(allow_nan=True, allow_infinity=True)
+robots = st.builds(
+    RobotDetection,
+    st.sampled_from(TeamColor),
+    st.one_of(st.none(), st.integers(-3, 20)),
+    st.one_of(finite, anything),
+    st.one_of(finite, anything),
+    st.one_of(st.none(), finite, anything),
+    st.one_of(st.floats(0.0, 1.0), anything),
+)
+balls = st.builds(
+    BallDetection,
+    st.one_of(finite, anything),
+    st.one_of(finite, anything),
+    st.one_of(st.floats(0.0, 1.0), anything),
+    st.one_of(st.none(), anything),
+)
+frames = st.builds(
+    DetectionFrame,
+    st.integers(0, 5),
+    st.integers(0, 2**32),
+    st.one_of(st.floats(0.0, 5.0), anything),
+    st.one_of(st.floats(0.0, 5.0), anything),
+    st.lists(balls, max_size=4).map(tuple),
+    st.lists(robots, max_size=8).map(tuple),
+)
+
+
+@settings(max_examples=150)
+@given(st.lists(st.tuples(frames, st.one_of(st.floats(0.0, 5.0), anything)), max_size=30))
+def test_the_tracker_never_raises_and_reports_only_finite_numbers(
+    stream: list[tuple[DetectionFrame, float]],
+) -> None:
+    tracker = _tracker()
+    for frame, now in stream:
+        tracker.update(frame, now)
+        snapshot = tracker.snapshot(now if math.isfinite(now) else 0.0)
+        for tracked in snapshot.robots.values():
+            assert all(
+                math.isfinite(v) for v in (tracked.x, tracked.y, tracked.theta, tracked.vx, tracked.vy)
+            )
+        if snapshot.ball is not None:
+            assert all(math.isfinite(v) for v in (snapshot.ball.x, snapshot.ball.y, snapshot.ball.vx))
