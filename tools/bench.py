@@ -55,6 +55,8 @@ def main(argv: list[str] | None = None) -> int:
                 else ""
             )
             print(f"{result.name}: {result.subject} {_fmt(result.median_s)} per {result.unit}{against}")
+            for key, value in (result.extra or {}).items():
+                print(f"    {key}: {value:.4g}")
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     report = {

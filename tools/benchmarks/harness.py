@@ -24,6 +24,8 @@ class Comparison:
     reference: str | None = None
     reference_run: Callable[[], object] | None = None
     unit: str = "call"
+    extra: dict[str, float] | None = None
+    """Measured numbers that are not times (e.g. a tracker's accuracy), copied into the result as they are."""
 
 
 @dataclass(frozen=True)
@@ -36,6 +38,7 @@ class Result:
     ratio: float | None
     unit: str
     samples: int
+    extra: dict[str, float] | None = None
 
 
 def _per_call(run: Callable[[], object], calls: int) -> float:
@@ -76,4 +79,5 @@ def measure(comparison: Comparison, samples: int = 15, sample_s: float = 0.02) -
         ratio=reference_median / subject_median if reference_median else None,
         unit=comparison.unit,
         samples=samples,
+        extra=comparison.extra,
     )
