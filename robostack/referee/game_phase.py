@@ -90,6 +90,10 @@ class GameState:
         our_color: our colour, once known.
         ball_placement_target: where the ball is to be placed, in our frame (m).
         stage_time_left: s left in the stage, when the stage has a clock.
+        next_phase, next_side: what the game controller announced to follow the stoppage or placement
+            (``next_command``): e.g. a free kick for us after our placement, so the placer knows how far to
+            back off (:data:`~robostack.referee.rules.PLACEMENT_MIN_ROBOT_DISTANCE` or
+            :data:`~robostack.referee.rules.PLACEMENT_FORCE_START_ROBOT_DISTANCE`).
     """
 
     phase: GamePhase
@@ -109,6 +113,8 @@ class GameState:
     their_score: int = 0
     our_goalkeeper: int | None = None
     their_goalkeeper: int | None = None
+    next_phase: GamePhase | None = None
+    next_side: Side | None = None
 
     @property
     def ready(self) -> bool:

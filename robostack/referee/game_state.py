@@ -25,7 +25,7 @@ from dataclasses import dataclass, replace
 from robostack.errors import ConfigError
 from robostack.input_stats import InputStats
 from robostack.referee import rules
-from robostack.referee.game_phase import GamePhase, GameState, safety_limits
+from robostack.referee.game_phase import READY_PHASES, GamePhase, GameState, safety_limits
 from robostack.referee.messages import Command, RefereeMessage, Stage, TeamInfo
 from robostack.vision.detections import TeamColor
 from robostack.vision.world_view import to_our_point, we_attack_positive_x
@@ -73,6 +73,19 @@ _PHASE_OF = {
 
 
 _STARTS = {GamePhase.PREPARE_KICKOFF: GamePhase.KICKOFF, GamePhase.PREPARE_PENALTY: GamePhase.PENALTY}
+
+
+_NOBODYS = frozenset({GamePhase.HALT, GamePhase.STOP, GamePhase.RUNNING})
+
+
+def _finite_or_none(value: float | None) -> float | None:
+    return value if value is not None and math.isfinite(value) else None
+
+
+def _our_target(position: tuple[float, float] | None, positive: bool) -> tuple[float, float] | None:
+    if position is None or not (math.isfinite(position[0]) and math.isfinite(position[1])):
+        return None
+    return to_our_point(position[0], position[1], positive)
 
 
 def command_color(command: Command) -> TeamColor | None:
@@ -146,7 +159,7 @@ class GameStateMachine:
             self.stats.count("non_finite", now, "ball position")
             return
         self._ball = (x, y)
-        if self._phase not in (GamePhase.KICKOFF, GamePhase.FREE_KICK, GamePhase.PENALTY):
+        if self._phase not in READY_PHASES:
             return
         if self._ball_reference is None:
             self._ball_reference = (x, y)
@@ -156,35 +169,38 @@ class GameStateMachine:
     def state(self, now: float) -> GameState:
         """The game state at caller time ``now`` in our terms."""
         phase = self._phase
-        if phase in (GamePhase.KICKOFF, GamePhase.FREE_KICK, GamePhase.PENALTY) and self._in_play(now):
+        if phase in READY_PHASES and self._in_play(now):
             phase = GamePhase.RUNNING
-        side = self._side(self._for)
+        side = None if phase in _NOBODYS else self._side(self._for)
         message = self._message
         positive = self._we_attack_positive_x()
-        target = None
-        if message is not None and message.designated_position is not None:
-            tx, ty = message.designated_position
-            if math.isfinite(tx) and math.isfinite(ty):
-                target = to_our_point(tx, ty, positive)
         max_speed, ball_distance = safety_limits(phase, side)
-        ours, theirs = self._teams()
         state = GameState(
             phase=phase,
             side=side,
             since=self._since,
-            stage=message.stage if message is not None else None,
-            command=message.command if message is not None else None,
             max_speed=max_speed,
             ball_distance=ball_distance,
             we_attack_positive_x=positive,
             our_color=self._our_color,
-            ball_placement_target=target,
         )
+        if message is None:
+            return state
+        next_command = message.next_command
+        state = replace(
+            state,
+            stage=message.stage,
+            command=message.command,
+            stage_time_left=_finite_or_none(message.stage_time_left),
+            ball_placement_target=_our_target(message.designated_position, positive),
+            next_phase=None if next_command is None else _PHASE_OF.get(next_command, GamePhase.RUNNING),
+            next_side=None if next_command is None else self._side(command_color(next_command)),
+        )
+        ours, theirs = self._teams()
         if ours is None or theirs is None:
             return state
         return replace(
             state,
-            stage_time_left=message.stage_time_left if message is not None else None,
             our_name=ours.name,
             their_name=theirs.name,
             our_score=ours.score,

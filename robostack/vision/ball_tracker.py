@@ -21,7 +21,7 @@ from dataclasses import dataclass, replace
 from robostack.input_stats import InputStats
 from robostack.vision.ball_filter import BallFilter
 from robostack.vision.tracked import BallEventKind, KickEvent, RobotKey, TrackedBall, TrackerConfig
-from robostack.world import FieldGeometry
+from robostack.world import BallModels, FieldGeometry
 
 VISIBLE_WITHIN = 0.1
 """An object last seen less than this long ago (s) counts as visible."""
@@ -101,6 +101,12 @@ class BallTracker:
             self._stats.count("ball_outlier", now, f"{distance:.2f} m from the prediction")
             self._add_candidate(best)
         self._promote(t, now)
+
+    def set_ball_models(self, models: BallModels) -> None:
+        """Use new friction values from now on (the running filter too)."""
+        self._models = models
+        if self._filter is not None:
+            self._filter.models = models
 
     def snapshot(self, now: float) -> TrackedBall | None:
         ball = self._filter

@@ -63,8 +63,15 @@ class Tracker:
         self._robots: dict[RobotKey, _RobotTrack] = {}
         self._ball = BallTracker(config, geometry, self.stats)
         self._last_now = -math.inf
-        self._x_limit = geometry.half_length + geometry.boundary_width_goal_line + config.field_margin
-        self._y_limit = geometry.half_width + geometry.boundary_width + config.field_margin
+        self._x_limit = self._y_limit = 0.0
+        self.set_geometry(geometry)
+
+    def set_geometry(self, geometry: FieldGeometry) -> None:
+        """Take a new field (a geometry packet arrived): the absurd-position limits and the ball's friction."""
+        self.geometry = geometry
+        self._x_limit = geometry.half_length + geometry.boundary_width_goal_line + self.config.field_margin
+        self._y_limit = geometry.half_width + geometry.boundary_width + self.config.field_margin
+        self._ball.set_ball_models(geometry.ball_models)
 
     def update(self, frame: DetectionFrame, now: float) -> None:
         """Take one camera frame, received at caller time ``now``. Bad content is dropped and counted."""

@@ -236,7 +236,7 @@ def test_which_way_we_attack_comes_from_config_until_the_referee_says(machine: G
 @pytest.mark.parametrize(
     ("command", "phase", "side"),
     [
-        (Command.GOAL_BLUE, GamePhase.STOP, Side.US),
+        (Command.GOAL_BLUE, GamePhase.STOP, None),
         (Command.INDIRECT_FREE_YELLOW, GamePhase.FREE_KICK, Side.THEM),
         (Command.TIMEOUT_BLUE, GamePhase.TIMEOUT, Side.US),
         (Command.NORMAL_START, GamePhase.RUNNING, None),

@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import pytest
 
 from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection, TeamColor
 from robostack.vision.tracked import TrackerConfig
 from robostack.vision.tracker import Tracker
-from robostack.world import FieldGeometry
+from robostack.world import BallModels, FieldGeometry
 
 LATENCY = 0.035
 BLUE_3 = (TeamColor.BLUE, 3)
@@ -219,3 +220,18 @@ def test_the_camera_clock_offset_is_learned_from_the_quickest_frame(tracker: Tra
         frame = DetectionFrame(2, step, 50.0 + t, 50.0 + t + 0.030, (), (robot(1.0, 1.0),))
         tracker.update(frame, t + 0.030 + delay)
     assert tracker.camera_offsets[2] == pytest.approx(0.001 - 50.0, abs=1e-3 * 0.3)
+
+
+def test_a_geometry_packet_changes_the_limits_and_the_friction(tracker: Tracker) -> None:
+    camera = Camera(tracker)
+    tracker.set_geometry(FieldGeometry.division_b())  # 9 × 6 m: x beyond 4.5 + 0.3 + 0.5 m is absurd
+    camera.shoot(0.0, (robot(5.5, 0.0),))
+    assert tracker.stats["out_of_field"] == 1
+    slippery = replace(FieldGeometry.division_a(), ball_models=BallModels(acc_roll=-1.0))
+    tracker.set_geometry(slippery)
+    for step in range(1, 61):
+        t = step / 60.0
+        now = camera.shoot(t, balls=(ball(-1.0 + 2.0 * t - 0.5 * t * t, 0.0),))
+    early, late = tracker.snapshot(now), tracker.snapshot(now + 0.3)
+    assert early.ball is not None and late.ball is not None
+    assert late.ball.vx == pytest.approx(early.ball.vx - 1.0 * 0.3, abs=0.03)
