@@ -15,7 +15,7 @@ from robostack.vision.detections import DetectionFrame, TeamColor
 from robostack.vision.tracked import TrackerConfig
 from robostack.vision.tracker import Tracker
 from robostack.world import FieldGeometry
-from tools.tracker_scenarios import CameraNoise, Delivery, Scenario, camera_frames
+from tools.tracker_scenarios import TWO_CAMERAS, Camera, CameraNoise, Delivery, Scenario, camera_frames
 
 
 class LastDetectionWins:
@@ -93,13 +93,14 @@ def evaluate(
     warmup: float = 0.5,
     skip: tuple[float, float] | None = None,
     noise: CameraNoise | None = None,
+    cameras: tuple[Camera, ...] = TWO_CAMERAS,
     config: TrackerConfig | None = None,
 ) -> Evaluation:
     """Run the tracker over the scenario; errors after ``warmup`` s, outside the ``skip`` window (s, s)."""
     tracker = Tracker(config or TrackerConfig(), FieldGeometry.division_a())
     naive = LastDetectionWins()
     robots, ball = _Errors(), _Errors()
-    deliveries = camera_frames(scenario, duration, noise=noise, seed=seed)
+    deliveries = camera_frames(scenario, duration, cameras=cameras, noise=noise, seed=seed)
     for delivery in deliveries:
         now = delivery.now
         tracker.update(delivery.frame, now)

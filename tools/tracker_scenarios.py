@@ -35,13 +35,15 @@ Scenario = Callable[[float], Truth]
 
 @dataclass(frozen=True, slots=True)
 class Camera:
-    """One camera: its id, frame rate, the x range it sees and the time of its first frame."""
+    """One camera: its id, frame rate, the x range it sees, the time of its first frame, and how much slower its
+    processing is than the noise profile's (so its frames may arrive after newer frames of another camera)."""
 
     camera_id: int
     rate_hz: float
     x_min: float
     x_max: float
     phase: float = 0.0
+    extra_latency: float = 0.0
 
 
 @dataclass(frozen=True, slots=True)
@@ -112,11 +114,11 @@ def camera_frames(
                 sigma = noise.position_sigma
                 balls = (BallDetection(bx + rng.normal(0, sigma), by + rng.normal(0, sigma), 0.9),)
             t_capture = t + noise.vision_clock_offset
-            processing = noise.latency - noise.network
+            processing = noise.latency - noise.network + camera.extra_latency
             frame = DetectionFrame(
                 camera.camera_id, number, t_capture, t_capture + processing, balls=balls, robots=robots
             )
-            now = t + noise.latency + rng.uniform(0.0, noise.jitter)
+            now = t + noise.latency + camera.extra_latency + rng.uniform(0.0, noise.jitter)
             deliveries.append(Delivery(now, frame, t, truth))
     deliveries.sort(key=lambda d: d.now)
     return deliveries

@@ -18,6 +18,7 @@ from robostack.vision.tracker import Tracker
 from robostack.world import FieldGeometry
 from tools.tracker_accuracy import Accuracy, evaluate
 from tools.tracker_scenarios import (
+    Camera,
     camera_frames,
     circling_robot,
     many_robots,
@@ -45,6 +46,16 @@ def test_a_robot_on_a_circle_through_both_cameras(capsys: pytest.CaptureFixture[
     assert accuracy.heading_rms < math.radians(2.0)
 
 
+def test_a_slower_camera_whose_frames_arrive_out_of_order(capsys: pytest.CaptureFixture[str]) -> None:
+    # Camera 1 needs 20 ms more: its frames arrive after newer ones of camera 0 and update the filter "late".
+    cameras = (Camera(0, 60.0, -6.6, 0.5), Camera(1, 75.0, -0.5, 6.6, phase=0.004, extra_latency=0.020))
+    evaluation = evaluate(circling_robot(radius=1.5, speed=2.0), 8.0, seed=3, cameras=cameras)
+    _report(capsys, evaluation.robots, "robot on a circle, one camera 20 ms slower")
+    assert evaluation.robots.position_rms < 0.25 * LATENCY * 2.0
+    assert evaluation.robots.velocity_rms < 0.15 * 2.0
+    assert evaluation.tracker.stats.total == 0
+
+
 def test_a_robot_shuttling_with_hard_accelerations(capsys: pytest.CaptureFixture[str]) -> None:
     accuracy = evaluate(shuttling_robot(amplitude=2.0, omega=1.5), 8.0, seed=4).robots
     _report(capsys, accuracy, "robot shuttling, 3 m/s and 4.5 m/s²")
@@ -61,11 +72,19 @@ def test_eleven_robots_a_team_are_all_tracked(capsys: pytest.CaptureFixture[str]
     assert evaluation.robots.velocity_rms < 0.3
 
 
-def test_a_rolling_ball_kicked_by_a_robot(capsys: pytest.CaptureFixture[str]) -> None:
-    scenario, kicker = rolling_then_kicked(kick_time=2.0, kick_speed=4.0, kick_direction=0.3)
+@pytest.mark.parametrize(
+    ("start", "where"),
+    [((-3.0, -1.0), "seen by one camera"), ((-1.14, -0.4), "kicked in the overlap of both cameras")],
+)
+def test_a_rolling_ball_kicked_by_a_robot(
+    capsys: pytest.CaptureFixture[str], start: tuple[float, float], where: str
+) -> None:
+    scenario, kicker = rolling_then_kicked(start=start, kick_time=2.0, kick_speed=4.0, kick_direction=0.3)
     # Nobody can see a kick before its frames arrive: the 0.2 s after it are measured by the next test.
     evaluation = evaluate(scenario, 4.0, seed=6, skip=(2.0, 2.2))
-    _report(capsys, evaluation.ball, "ball rolling, then kicked to 4 m/s (the 0.2 s after the kick excluded)")
+    _report(
+        capsys, evaluation.ball, f"ball rolling, kicked to 4 m/s, {where} (0.2 s after the kick excluded)"
+    )
     assert evaluation.ball.position_rms < 0.015
     assert evaluation.ball.position_rms < 0.2 * evaluation.ball.naive_position_rms
     assert evaluation.ball.velocity_rms < 0.25
