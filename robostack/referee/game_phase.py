@@ -57,8 +57,9 @@ _LIMITS: dict[GamePhase, tuple[tuple[float, float], tuple[float, float]]] = {
     # The rules lift the speed limit during a placement; for the other team's we keep STOP's limits anyway,
     # so that no robot of ours can interfere with it.
     GamePhase.BALL_PLACEMENT: (_FREE, _STOP_LIMITS),
-    GamePhase.PREPARE_KICKOFF: (_FREE, (math.inf, rules.KICKOFF_DEFENDER_DISTANCE)),
-    GamePhase.KICKOFF: (_FREE, (math.inf, rules.KICKOFF_DEFENDER_DISTANCE)),
+    # At a kickoff everyone but the kicker stays outside the centre circle, whoever kicks off.
+    GamePhase.PREPARE_KICKOFF: ((math.inf, rules.KICKOFF_DEFENDER_DISTANCE),) * 2,
+    GamePhase.KICKOFF: ((math.inf, rules.KICKOFF_DEFENDER_DISTANCE),) * 2,
     GamePhase.PREPARE_PENALTY: ((math.inf, rules.PENALTY_BEHIND_BALL_DISTANCE),) * 2,
     GamePhase.PENALTY: ((math.inf, rules.PENALTY_BEHIND_BALL_DISTANCE),) * 2,
     GamePhase.FREE_KICK: (_FREE, (math.inf, rules.FREE_KICK_DEFENDER_DISTANCE)),

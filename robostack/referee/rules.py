@@ -29,7 +29,8 @@ FREE_KICK_DEFENDER_DISTANCE: Final = 0.5
 """m: the defending team keeps this far from the ball during a free kick (DEFENDER_TOO_CLOSE_TO_KICK_POINT)."""
 
 KICKOFF_DEFENDER_DISTANCE: Final = 0.5
-"""m: the defending team stays outside the centre circle (radius 0.5 m) at a kickoff (refereecommands)."""
+"""m: at a kickoff every robot but the kicker stays outside the centre circle (radius 0.5 m), each team in its
+own half (refereecommands: Kick-Off)."""
 
 PENALTY_BEHIND_BALL_DISTANCE: Final = 1.0
 """m: at a penalty kick, every robot but the kicker and the keeper stays this far behind the ball."""

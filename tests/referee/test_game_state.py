@@ -75,10 +75,15 @@ def test_our_kickoff_runs_once_the_ball_moved_five_centimetres(
     assert machine.state(3.3).max_speed == math.inf
 
 
-def test_their_kickoff_keeps_us_out_of_the_centre_circle(machine: GameStateMachine, referee: Referee) -> None:
+def test_at_any_kickoff_only_the_kicker_enters_the_centre_circle(
+    machine: GameStateMachine, referee: Referee
+) -> None:
     referee.send(Command.PREPARE_KICKOFF_YELLOW, 1.0)
     state = machine.state(1.0)
     assert (state.side, state.ball_distance) == (Side.THEM, 0.5)
+    referee.send(Command.PREPARE_KICKOFF_BLUE, 2.0)
+    state = machine.state(2.0)
+    assert (state.side, state.ball_distance) == (Side.US, 0.5)
 
 
 def test_a_kickoff_nobody_takes_is_running_after_ten_seconds(
