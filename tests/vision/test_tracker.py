@@ -8,7 +8,7 @@ from dataclasses import replace
 import pytest
 
 from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection, TeamColor
-from robostack.vision.tracked import TrackerConfig
+from robostack.vision.tracked import BallEventKind, TrackerConfig
 from robostack.vision.tracker import Tracker
 from robostack.world import BallModels, FieldGeometry
 
@@ -235,3 +235,29 @@ def test_a_geometry_packet_changes_the_limits_and_the_friction(tracker: Tracker)
     early, late = tracker.snapshot(now), tracker.snapshot(now + 0.3)
     assert early.ball is not None and late.ball is not None
     assert late.ball.vx == pytest.approx(early.ball.vx - 1.0 * 0.3, abs=0.03)
+
+
+def test_a_ball_bouncing_off_a_robot_is_a_collision(tracker: Tracker) -> None:
+    camera = Camera(tracker)
+    wall = robot(1.1, 0.0, key=(TeamColor.BLUE, 9))
+    for step in range(1, 31):  # rolling at 2 m/s towards the robot at x = 1.1, touching it at t = 0.5
+        t = step / 60.0
+        camera.shoot(t, (wall,), (ball(2.0 * t, 0.0),))
+    for step in range(31, 45):  # bounced back at 1 m/s
+        t = step / 60.0
+        now = camera.shoot(t, (wall,), (ball(1.0 - 1.0 * (t - 0.5), 0.0),))
+    tracked = tracker.snapshot(now).ball
+    assert tracked is not None and tracked.last_kick is not None
+    assert tracked.last_kick.kind is BallEventKind.COLLISION
+    assert tracked.vx == pytest.approx(-1.0, abs=0.2)
+
+
+def test_a_ball_deflected_far_from_any_robot_has_no_kicker(tracker: Tracker) -> None:
+    camera = Camera(tracker)
+    for step in range(1, 30):
+        camera.shoot(step / 60.0, balls=(ball(0.0, 0.0),))
+    for step in range(30, 40):
+        now = camera.shoot(step / 60.0, balls=(ball(2.0 * (step - 29.5) / 60.0, 0.0),))
+    tracked = tracker.snapshot(now).ball
+    assert tracked is not None and tracked.last_kick is not None
+    assert (tracked.last_kick.kind, tracked.last_kick.kicker) == (BallEventKind.COLLISION, None)
