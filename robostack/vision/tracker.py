@@ -43,10 +43,6 @@ class _RobotTrack:
     outliers: list[tuple[float, float, float]] = field(default_factory=list)
 
 
-def _finite(*values: float | None) -> bool:
-    return all(value is None or math.isfinite(value) for value in values)
-
-
 class Tracker:
     """Tracks every robot and the ball from any number of cameras.
 
@@ -82,7 +78,7 @@ class Tracker:
             self.stats.count("clock_backwards", now, f"caller clock went back {self._last_now - now:.6f} s")
             now = self._last_now
         self._last_now = now
-        if not _finite(frame.t_capture):
+        if not math.isfinite(frame.t_capture):
             self.stats.count("non_finite", now, f"camera {frame.camera_id} t_capture")
             return
         t = self._capture_time(frame, now)
@@ -94,7 +90,7 @@ class Tracker:
         sightings = [
             BallSighting(t, ball.x, ball.y, ball.z if ball.z is not None else 0.0, ball.confidence)
             for ball in frame.balls
-            if self._valid(ball.x, ball.y, ball.confidence, now, "ball", ball.z)
+            if self._valid(ball.x, ball.y, ball.confidence, now, "ball", extra=ball.z)
         ]
         self._ball.update(sightings, t, now, self._robots_at)
 
@@ -135,9 +131,12 @@ class Tracker:
         return t
 
     def _valid(
-        self, x: float, y: float, confidence: float, now: float, what: str, *extra: float | None
+        self, x: float, y: float, confidence: float, now: float, what: str, *, extra: float | None
     ) -> bool:
-        if not _finite(x, y, confidence, *extra):
+        """Finite, inside the field and its run-off (plus a margin), and confident enough; ``extra`` is the
+        optional orientation or height, which must be finite when present."""
+        isfinite = math.isfinite
+        if not (isfinite(x) and isfinite(y) and isfinite(confidence) and (extra is None or isfinite(extra))):
             self.stats.count("non_finite", now, what)
             return False
         if abs(x) > self._x_limit or abs(y) > self._y_limit:
@@ -163,7 +162,7 @@ class Tracker:
                     now,
                     f"{robot.color.name} {robot.robot_id} in camera {frame.camera_id}",
                 )
-            elif self._valid(robot.x, robot.y, robot.confidence, now, "robot", robot.orientation):
+            elif self._valid(robot.x, robot.y, robot.confidence, now, "robot", extra=robot.orientation):
                 yield (robot.color, robot.robot_id), robot
 
     def _update_robot(self, key: RobotKey, detection: RobotDetection, t: float, now: float) -> None:
