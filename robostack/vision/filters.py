@@ -139,9 +139,12 @@ class RobotFilter:
         heading.correct(wrap_angle(theta - (heading.p - lag * heading.v)), self.noise.heading_sigma**2, lag)
         heading.p = wrap_angle(heading.p)
 
-    def state_at(self, t: float) -> tuple[float, float, float, float, float, float]:
-        """(x, y, θ, vx, vy, ω) extrapolated to ``t`` without changing the filter."""
-        dt = max(0.0, t - self.t)
+    def state_at(
+        self, t: float, horizon: float = math.inf
+    ) -> tuple[float, float, float, float, float, float]:
+        """(x, y, θ, vx, vy, ω) extrapolated to ``t`` without changing the filter, but by ``horizon`` s at most:
+        a robot unseen for long may have stopped, and guessing that it drove on is worse than holding."""
+        dt = min(max(0.0, t - self.t), horizon)
         theta, omega = 0.0, 0.0
         if self.heading is not None:
             theta, omega = wrap_angle(self.heading.p + self.heading.v * dt), self.heading.v

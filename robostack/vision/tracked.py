@@ -106,6 +106,8 @@ class TrackerConfig:
             there (it really was moved).
         robot_min_detections: detections before a new robot shows in snapshots (one-frame ghosts stay out).
         robot_lost_timeout: unseen this long (s), a robot is forgotten.
+        robot_max_prediction: a snapshot extrapolates a robot by at most this long past its last update (s);
+            beyond, it holds (latency is 35–50 ms; a robot unseen for longer may well have stopped).
         ball_max_speed: fastest plausible ball, m/s (the rules cap kicks at 6.5 m/s; vision overshoots).
         ball_kick_residual: a ball innovation above this (m) and above ``ball_gate_sigmas`` σ starts a kick check.
         ball_gate_sigmas: the same threshold in standard deviations of the innovation.
@@ -136,6 +138,7 @@ class TrackerConfig:
     reinit_detections: int = 3
     robot_min_detections: int = 2
     robot_lost_timeout: float = 0.5
+    robot_max_prediction: float = 0.15
     ball_max_speed: float = 10.0
     ball_kick_residual: float = 0.015
     ball_gate_sigmas: float = 5.0
@@ -155,6 +158,7 @@ class TrackerConfig:
             "robot_max_speed",
             "robot_gate",
             "robot_lost_timeout",
+            "robot_max_prediction",
             "ball_max_speed",
             "ball_lost_timeout",
             "ball_switch_time",

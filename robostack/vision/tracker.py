@@ -103,7 +103,7 @@ class Tracker:
             age = now - track.last_seen
             if track.detections < self.config.robot_min_detections or age > timeout:
                 continue
-            x, y, theta, vx, vy, omega = track.filter.state_at(now)
+            x, y, theta, vx, vy, omega = track.filter.state_at(now, self.config.robot_max_prediction)
             confidence = track.confidence * max(0.0, 1.0 - max(0.0, age) / timeout)
             robots[key] = TrackedRobot(
                 key[0], key[1], x, y, theta, vx, vy, omega, confidence, track.last_seen, age < VISIBLE_WITHIN

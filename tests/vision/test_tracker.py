@@ -102,6 +102,19 @@ def test_a_robot_really_moved_is_reinitialised_where_it_now_is(tracker: Tracker)
     assert math.hypot(tracked.vx, tracked.vy) < 0.1
 
 
+def test_a_robot_unseen_is_extrapolated_only_briefly(tracker: Tracker) -> None:
+    camera = Camera(tracker)
+    for step in range(60):
+        t = step / 60.0
+        now = camera.shoot(t, (robot(-2.0 + 2.0 * t, 0.0),))
+    last_capture = 59 / 60.0
+    soon = tracker.snapshot(last_capture + 0.1).robots[BLUE_3]
+    late = tracker.snapshot(last_capture + 0.4).robots[BLUE_3]
+    assert soon.x == pytest.approx(-2.0 + 2.0 * (last_capture + 0.1), abs=0.01)
+    assert late.x == pytest.approx(-2.0 + 2.0 * (last_capture + 0.15), abs=0.01)  # held after 0.15 s
+    assert now < last_capture + 0.1
+
+
 def test_a_robot_unseen_for_the_timeout_is_forgotten(tracker: Tracker) -> None:
     camera = Camera(tracker)
     for step in range(10):
