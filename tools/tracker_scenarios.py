@@ -231,3 +231,45 @@ def shuttling_robot(
         return Truth({key: (x, 0.5, 0.0, vx, 0.0, 0.0)}, None)
 
     return truth
+
+
+def start_stop_robot(
+    accel: float = 4.0, top_speed: float = 2.0, key: tuple[TeamColor, int] = (TeamColor.BLUE, 2)
+) -> Scenario:
+    """A robot standing 1 s, driving 1 s at ``top_speed`` between hard accelerations along x, standing again,
+    then the same way back: every 8 s. The standing phases are where a tracker's prediction shows its noise."""
+    ramp = top_speed / accel
+    stroke = top_speed * ramp + top_speed  # two ramps and one second of cruising
+
+    def along(t: float) -> tuple[float, float]:
+        if t < 1.0:
+            return 0.0, 0.0
+        t -= 1.0
+        if t < ramp:
+            return 0.5 * accel * t * t, accel * t
+        t -= ramp
+        if t < 1.0:
+            return 0.5 * accel * ramp * ramp + top_speed * t, top_speed
+        t -= 1.0
+        if t < ramp:
+            return (
+                0.5 * accel * ramp * ramp + top_speed + top_speed * t - 0.5 * accel * t * t,
+                top_speed - accel * t,
+            )
+        return stroke, 0.0
+
+    def truth(t: float) -> Truth:
+        phase = t % 8.0
+        distance, speed = along(phase % 4.0)
+        if phase < 4.0:
+            x, vx = -stroke / 2.0 + distance, speed
+        else:
+            x, vx = stroke / 2.0 - distance, -speed
+        return Truth({key: (x, 1.0, 0.0, vx, 0.0, 0.0)}, None)
+
+    return truth
+
+
+def standing_robot(key: tuple[TeamColor, int] = (TeamColor.YELLOW, 0)) -> Scenario:
+    """A robot that does not move, in the overlap of both cameras."""
+    return lambda t: Truth({key: (0.1, -1.0, 1.0, 0.0, 0.0, 0.0)}, None)

@@ -85,18 +85,24 @@ class NoiseModel:
         accel_density: white-noise acceleration spectral density, m²/s³ (≈ a² · τ for accelerations of a
             m/s² that last τ s).
         angular_accel_density: the same for the heading, rad²/s³.
+        adapt_min, adapt_max, adapt_rate: the robot filter scales ``accel_density`` between these factors so
+            that its normalised innovation stays near 1 (``adapt_rate`` is the gain of that loop per update):
+            a robot standing still gets a quiet filter, one that manoeuvres a responsive one. 1, 1 turns it off.
     """
 
     position_sigma: float
     accel_density: float
     heading_sigma: float = 0.02
     angular_accel_density: float = 200.0
+    adapt_min: float = 1.0
+    adapt_max: float = 1.0
+    adapt_rate: float = 0.1
 
 
 class RobotFilter:
     """A robot: x, y, θ, each with its velocity; ``t`` is the filter time (caller's clock)."""
 
-    __slots__ = ("heading", "noise", "t", "x", "y")
+    __slots__ = ("adapt", "heading", "noise", "t", "x", "y")
 
     def __init__(self, noise: NoiseModel, t: float, x: float, y: float, theta: float | None) -> None:
         var = noise.position_sigma**2
@@ -105,6 +111,7 @@ class RobotFilter:
         self.x = KinematicAxis(x, var, 0.0, 1.0)
         self.y = KinematicAxis(y, var, 0.0, 1.0)
         self.heading: KinematicAxis | None = None
+        self.adapt = 1.0  # the factor on accel_density, see NoiseModel
         if theta is not None:
             self.heading = KinematicAxis(wrap_angle(theta), noise.heading_sigma**2, 0.0, 10.0)
 
@@ -113,7 +120,7 @@ class RobotFilter:
         dt = t - self.t
         if dt <= 0.0:
             return -dt
-        q = self.noise.accel_density
+        q = self.noise.accel_density * self.adapt
         self.x.predict(dt, q)
         self.y.predict(dt, q)
         if self.heading is not None:
@@ -127,9 +134,15 @@ class RobotFilter:
         return math.hypot(self.x.innovation(x, lag), self.y.innovation(y, lag))
 
     def correct(self, x: float, y: float, theta: float | None, lag: float) -> None:
-        r = self.noise.position_sigma**2
-        self.x.correct(self.x.innovation(x, lag), r, lag)
-        self.y.correct(self.y.innovation(y, lag), r, lag)
+        noise = self.noise
+        r = noise.position_sigma**2
+        ix, iy = self.x.innovation(x, lag), self.y.innovation(y, lag)
+        # Normalised innovation squared, per axis: 1 on average when the process noise fits the motion.
+        nis = (ix * ix / self.x.innovation_var(r, lag) + iy * iy / self.y.innovation_var(r, lag)) / 2.0
+        adapt = self.adapt * (1.0 + noise.adapt_rate * (min(nis, 100.0) - 1.0))
+        self.adapt = min(noise.adapt_max, max(noise.adapt_min, adapt))
+        self.x.correct(ix, r, lag)
+        self.y.correct(iy, r, lag)
         if theta is None:
             return
         if self.heading is None:

@@ -127,7 +127,12 @@ class TrackerConfig:
     min_confidence: float = 0.1
     robot_noise: NoiseModel = field(
         default_factory=lambda: NoiseModel(
-            position_sigma=0.003, accel_density=0.5, heading_sigma=0.01, angular_accel_density=20.0
+            position_sigma=0.003,
+            accel_density=1.0,
+            heading_sigma=0.01,
+            angular_accel_density=20.0,
+            adapt_min=0.05,
+            adapt_max=2.0,
         )
     )
     ball_noise: NoiseModel = field(

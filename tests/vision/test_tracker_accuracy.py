@@ -24,6 +24,8 @@ from tools.tracker_scenarios import (
     many_robots,
     rolling_then_kicked,
     shuttling_robot,
+    standing_robot,
+    start_stop_robot,
 )
 
 LATENCY = 0.035
@@ -62,6 +64,24 @@ def test_a_robot_shuttling_with_hard_accelerations(capsys: pytest.CaptureFixture
     assert accuracy.position_rms < 0.02
     assert accuracy.position_rms < 0.2 * accuracy.naive_position_rms
     assert accuracy.velocity_rms < 0.12 * 3.0
+
+
+def test_a_robot_starting_and_stopping_hard(capsys: pytest.CaptureFixture[str]) -> None:
+    accuracy = evaluate(start_stop_robot(accel=6.0, top_speed=2.0), 16.0, seed=8).robots
+    _report(capsys, accuracy, "robot standing, then 6 m/s² to 2 m/s and back")
+    assert accuracy.position_rms < 0.015
+    assert accuracy.position_max < LATENCY * 2.0
+    assert accuracy.velocity_rms < 0.25
+
+
+def test_a_standing_robot_is_steadier_than_the_camera(capsys: pytest.CaptureFixture[str]) -> None:
+    # Predicting 35 ms ahead with a noisy velocity could make a still robot worse than its raw detections:
+    # the process noise adapts down, so it does not.
+    accuracy = evaluate(standing_robot(), 6.0, seed=9).robots
+    _report(capsys, accuracy, "robot standing in the camera overlap")
+    assert accuracy.position_rms < accuracy.naive_position_rms
+    assert accuracy.velocity_rms < 0.06
+    assert accuracy.heading_rms < math.radians(1.0)
 
 
 def test_eleven_robots_a_team_are_all_tracked(capsys: pytest.CaptureFixture[str]) -> None:

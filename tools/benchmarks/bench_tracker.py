@@ -13,7 +13,14 @@ from robostack.vision.tracker import Tracker
 from robostack.world import FieldGeometry
 from tools.benchmarks.harness import Comparison
 from tools.tracker_accuracy import LastDetectionWins, evaluate
-from tools.tracker_scenarios import Delivery, camera_frames, circling_robot, many_robots, rolling_then_kicked
+from tools.tracker_scenarios import (
+    Delivery,
+    camera_frames,
+    circling_robot,
+    many_robots,
+    rolling_then_kicked,
+    standing_robot,
+)
 
 
 class _Replay:
@@ -36,6 +43,7 @@ class _Replay:
 def _accuracy() -> dict[str, float]:
     robot = evaluate(circling_robot(radius=1.5, speed=2.0), 8.0, seed=3).robots
     crowd = evaluate(many_robots(11), 3.0, seed=5).robots
+    standing = evaluate(standing_robot(), 6.0, seed=9).robots
     scenario, _ = rolling_then_kicked()
     ball = evaluate(scenario, 4.0, seed=6, skip=(2.0, 2.2)).ball
     return {
@@ -44,6 +52,9 @@ def _accuracy() -> dict[str, float]:
         "robot_2mps_velocity_rms_mps": robot.velocity_rms,
         "robot_2mps_heading_rms_deg": robot.heading_rms * 57.29577951308232,
         "robot_2mps_naive_position_rms_mm": robot.naive_position_rms * 1e3,
+        "robot_standing_position_rms_mm": standing.position_rms * 1e3,
+        "robot_standing_velocity_rms_mps": standing.velocity_rms,
+        "robot_standing_naive_position_rms_mm": standing.naive_position_rms * 1e3,
         "robots_22_position_rms_mm": crowd.position_rms * 1e3,
         "robots_22_velocity_rms_mps": crowd.velocity_rms,
         "robots_22_naive_position_rms_mm": crowd.naive_position_rms * 1e3,
