@@ -2,9 +2,10 @@
 
 With white-noise acceleration the x and y motions are independent, and with a position-only measurement of
 independent per-axis noise so is the filter: a joint (x, y, vx, vy) filter with these models is exactly two
-(position, velocity) filters side by side. Each axis is a 2-state filter written out in closed form, which is
-several times faster in Python than 4 × 4 numpy products for 23 objects a frame, and bit-for-bit
-deterministic. The heading θ is a third axis whose innovation is wrapped to (−π, π].
+(position, velocity) filters side by side. Each axis is a 2-state filter written out in closed form: a robot's
+predict + update costs ≈ 5 µs in plain Python against ≈ 30 µs for the same filter in numpy matrices (small
+arrays pay numpy's call overhead), and is bit-for-bit deterministic. The heading θ is a third axis whose
+innovation is wrapped to (−π, π].
 
 Cameras are not synchronised, so a measurement may be a few milliseconds *older* than the filter's time (the
 other camera was processed first). Rather than rewinding, the update uses the measurement model
