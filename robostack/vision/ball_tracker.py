@@ -20,6 +20,7 @@ from dataclasses import dataclass, replace
 
 from robostack.input_stats import InputStats
 from robostack.vision.ball_filter import BallFilter
+from robostack.vision.ball_holder import RobotPose, dribbler_point, find_holder
 from robostack.vision.tracked import BallEventKind, KickEvent, RobotKey, TrackedBall, TrackerConfig
 from robostack.world import BallModels, FieldGeometry
 
@@ -33,8 +34,8 @@ _CANDIDATE_RADIUS = 0.05  # m a candidate may jump between two detections, besid
 _KICK_SPEED_GAIN = 0.5  # m/s: a speed gain at least this big next to a robot is a kick, not a collision
 _KICK_REFINE_TIME = 0.1  # s after a kick during which the filtered velocity refines the recorded kick
 
-RobotsAt = Callable[[float], Iterable[tuple[RobotKey, float, float]]]
-"""Where the tracked robots were at a given time: (key, x, y) each."""
+RobotsAt = Callable[[float], Iterable[RobotPose]]
+"""Where the tracked robots were at a given time."""
 
 
 @dataclass(slots=True)
@@ -69,10 +70,14 @@ class BallTracker:
         self._suspects: list[BallSighting] = []
         self._candidates: list[_Candidate] = []
         self.last_kick: KickEvent | None = None
+        self._holder: RobotKey | None = None
+        self._latest_frame = -math.inf  # capture time of the newest frame seen, ball or not
 
     def update(self, sightings: Sequence[BallSighting], t: float, now: float, robots_at: RobotsAt) -> None:
         """Take one camera frame's ball sightings, all captured at caller time ``t``."""
         config = self._config
+        occluded = self._occluded()
+        self._latest_frame = max(self._latest_frame, t)
         if self._filter is not None and t - self._last_update > config.ball_lost_timeout:
             self._filter = None
         self._candidates = [c for c in self._candidates if abs(t - c.last.t) <= config.ball_switch_time]
@@ -83,6 +88,8 @@ class BallTracker:
             self._promote(t, now)
             return
         if not sightings:
+            return
+        if occluded and self._handed_back(sightings, robots_at):
             return
         lag = ball.predict_to(t)
         if lag > config.max_measurement_lag:
@@ -101,6 +108,8 @@ class BallTracker:
             self._stats.count("ball_outlier", now, f"{distance:.2f} m from the prediction")
             self._add_candidate(best)
         self._promote(t, now)
+        if self._filter is not None and self._last_update == t:
+            self._find_holder(robots_at)
 
     def set_ball_models(self, models: BallModels) -> None:
         """Use new friction values from now on (the running filter too)."""
@@ -108,11 +117,14 @@ class BallTracker:
         if self._filter is not None:
             self._filter.models = models
 
-    def snapshot(self, now: float) -> TrackedBall | None:
+    def snapshot(self, now: float, robots_at: RobotsAt) -> TrackedBall | None:
         ball = self._filter
         if ball is None or now - self._last_update > self._config.ball_lost_timeout:
             return None
         x, y, vx, vy = ball.state_at(now)
+        holder = self._holder_pose(robots_at(now)) if self._occluded() else None
+        if holder is not None:
+            (x, y), vx, vy = dribbler_point(holder, self._config.dribbler_distance), holder.vx, holder.vy
         age = max(0.0, now - self._last_update)
         fade = max(0.0, 1.0 - age / self._config.ball_lost_timeout)
         return TrackedBall(
@@ -125,7 +137,45 @@ class BallTracker:
             self._last_update,
             age < VISIBLE_WITHIN,
             self.last_kick,
+            self._holder,
         )
+
+    def _occluded(self) -> bool:
+        """The ball has been missing from the frames for a while (not just from the latest one)."""
+        return self._latest_frame - self._last_update > self._config.ball_held_after
+
+    def _holder_pose(self, robots: Iterable[RobotPose]) -> RobotPose | None:
+        if self._holder is None:
+            return None
+        return next((pose for pose in robots if pose.key == self._holder), None)
+
+    def _find_holder(self, robots_at: RobotsAt) -> None:
+        ball = self._filter
+        if ball is None:
+            return
+        config = self._config
+        pose = find_holder(
+            ball.x.p, ball.y.p, robots_at(ball.t), config.dribbler_distance, config.hold_radius
+        )
+        self._holder = None if pose is None else pose.key
+
+    def _handed_back(self, sightings: Sequence[BallSighting], robots_at: RobotsAt) -> bool:
+        """The ball reappears at the dribbler of the robot that held it: take it from there, no kick event."""
+        config = self._config
+        t = sightings[0].t
+        holder = self._holder_pose(robots_at(t))
+        if holder is None:
+            return False
+        px, py = dribbler_point(holder, config.dribbler_distance)
+        best = min(sightings, key=lambda s: math.hypot(s.x - px, s.y - py))
+        if math.hypot(best.x - px, best.y - py) > 2.0 * config.hold_radius:
+            return False
+        self._filter = BallFilter(
+            config.ball_noise, self._models, t, best.x, best.y, vx=holder.vx, vy=holder.vy, velocity_var=0.25
+        )
+        self._seen(best)
+        self._suspects.clear()
+        return True
 
     def _accept(self, ball: BallFilter, sighting: BallSighting, lag: float, now: float) -> None:
         ball.correct(sighting.x, sighting.y, lag)
@@ -178,10 +228,10 @@ class BallTracker:
         ox, oy = ball.x.p - ball.x.v * back, ball.y.p - ball.y.v * back
         speed_before, speed = ball.speed, math.hypot(vx, vy)
         kicker, reach = None, self._config.kick_reach
-        for key, rx, ry in robots_at(first.t):
-            distance = math.hypot(rx - ox, ry - oy)
+        for pose in robots_at(first.t):
+            distance = math.hypot(pose.x - ox, pose.y - oy)
             if distance <= reach:
-                kicker, reach = key, distance
+                kicker, reach = pose.key, distance
         kind = (
             BallEventKind.KICK
             if kicker is not None and speed >= speed_before + _KICK_SPEED_GAIN

@@ -66,7 +66,8 @@ class TrackedRobot:
 
 @dataclass(frozen=True, slots=True)
 class TrackedBall:
-    """The ball predicted to the snapshot time (friction included); ``last_kick`` is the latest kick seen."""
+    """The ball predicted to the snapshot time (friction included); ``last_kick`` is the latest kick seen,
+    ``holder`` the robot at whose dribbler it is (while it is hidden, it is reported there)."""
 
     x: float
     y: float
@@ -77,6 +78,7 @@ class TrackedBall:
     last_seen: float
     visible: bool
     last_kick: KickEvent | None = None
+    holder: RobotKey | None = None
 
     @property
     def speed(self) -> float:
@@ -112,6 +114,9 @@ class TrackerConfig:
         ball_kick_residual: a ball innovation above this (m) and above ``ball_gate_sigmas`` σ starts a kick check.
         ball_gate_sigmas: the same threshold in standard deviations of the innovation.
         kick_reach: a robot whose centre is this close to the ball when its motion changed is the kicker, m.
+        dribbler_distance: the ball's centre is this far ahead of a robot's centre when it touches its front, m.
+        hold_radius: the ball within this of a robot's dribbler point is held by that robot, m.
+        ball_held_after: the ball missing from the frames this long (s) while held is reported at the holder.
         ball_min_detections: consistent detections before a ball candidate becomes the ball.
         ball_switch_time: the ball track unconfirmed this long (s), a persistent candidate elsewhere replaces it.
         ball_lost_timeout: the ball unseen this long (s) is forgotten (it is predicted with friction until then).
@@ -148,6 +153,9 @@ class TrackerConfig:
     ball_kick_residual: float = 0.015
     ball_gate_sigmas: float = 5.0
     kick_reach: float = 0.2
+    dribbler_distance: float = 0.095
+    hold_radius: float = 0.04
+    ball_held_after: float = 0.05
     ball_min_detections: int = 3
     ball_switch_time: float = 0.15
     ball_lost_timeout: float = 1.0

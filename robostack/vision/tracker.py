@@ -21,6 +21,7 @@ from collections.abc import Iterator
 from dataclasses import dataclass, field
 
 from robostack.input_stats import InputStats
+from robostack.vision.ball_holder import RobotPose
 from robostack.vision.ball_tracker import VISIBLE_WITHIN, BallSighting, BallTracker
 from robostack.vision.camera_clock import CameraClock
 from robostack.vision.detections import DetectionFrame, RobotDetection, TeamColor
@@ -108,7 +109,7 @@ class Tracker:
             robots[key] = TrackedRobot(
                 key[0], key[1], x, y, theta, vx, vy, omega, confidence, track.last_seen, age < VISIBLE_WITHIN
             )
-        return TrackedState(now, robots, self._ball.snapshot(now))
+        return TrackedState(now, robots, self._ball.snapshot(now, self._robots_at))
 
     @property
     def camera_offsets(self) -> dict[int, float | None]:
@@ -209,7 +210,8 @@ class Tracker:
         for key in lost:
             del self._robots[key]
 
-    def _robots_at(self, t: float) -> Iterator[tuple[RobotKey, float, float]]:
+    def _robots_at(self, t: float) -> Iterator[RobotPose]:
+        horizon = self.config.robot_max_prediction
         for key, track in self._robots.items():
-            x, y, *_ = track.filter.state_at(t)
-            yield key, x, y
+            x, y, theta, vx, vy, _ = track.filter.state_at(t, horizon)
+            yield RobotPose(key, x, y, theta, vx, vy, track.filter.heading is not None)

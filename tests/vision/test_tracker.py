@@ -274,3 +274,25 @@ def test_a_ball_deflected_far_from_any_robot_has_no_kicker(tracker: Tracker) -> 
     tracked = tracker.snapshot(now).ball
     assert tracked is not None and tracked.last_kick is not None
     assert (tracked.last_kick.kind, tracked.last_kick.kicker) == (BallEventKind.COLLISION, None)
+
+
+def test_a_hidden_ball_moves_with_the_robot_that_holds_it(tracker: Tracker) -> None:
+    camera = Camera(tracker)
+    dribbler = (TeamColor.BLUE, 5)
+    for step in range(1, 31):  # standing, the ball at its dribbler, both seen
+        camera.shoot(step / 60.0, (robot(0.0, 0.0, key=dribbler),), (ball(0.095, 0.0),))
+    assert tracker.snapshot(0.5 + LATENCY).ball.holder == dribbler  # type: ignore[union-attr]
+    for step in range(31, 61):  # driving sideways at 1 m/s, the ball hidden under the camera's view
+        t = step / 60.0
+        now = camera.shoot(t, (robot(0.0, t - 0.5, key=dribbler),))
+    held = tracker.snapshot(now).ball
+    assert held is not None and held.holder == dribbler
+    assert (held.x, held.y) == pytest.approx((0.095, now - 0.5), abs=0.01)
+    assert held.vy == pytest.approx(1.0, abs=0.1)
+    for step in range(61, 70):  # it shows again, still at the dribbler: no kick, no outlier
+        t = step / 60.0
+        now = camera.shoot(t, (robot(0.0, t - 0.5, key=dribbler),), (ball(0.095, t - 0.5),))
+    back = tracker.snapshot(now).ball
+    assert back is not None and back.last_kick is None
+    assert back.vy == pytest.approx(1.0, abs=0.15)
+    assert tracker.stats.total == 0
