@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable
-from typing import NamedTuple
+from typing import NamedTuple, Protocol
 
 from robostack.vision.tracked import RobotKey
 
@@ -26,6 +26,18 @@ class RobotPose(NamedTuple):
     vx: float
     vy: float
     has_heading: bool
+
+
+class RobotView(Protocol):
+    """What the ball logic may ask about the robots (the tracker answers)."""
+
+    def robots_near(self, t: float, x: float, y: float) -> Iterable[RobotPose]:
+        """Robots whose centre may be within about 1 m of (x, y) at time ``t``."""
+        ...
+
+    def robot_pose(self, key: RobotKey, t: float) -> RobotPose | None:
+        """One robot at time ``t``, if it is tracked."""
+        ...
 
 
 def dribbler_point(pose: RobotPose, distance: float) -> tuple[float, float]:

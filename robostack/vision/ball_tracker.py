@@ -15,12 +15,12 @@ was within reach. This costs one frame of latency on kicks and keeps single outl
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
 from robostack.input_stats import InputStats
 from robostack.vision.ball_filter import BallFilter
-from robostack.vision.ball_holder import RobotPose, dribbler_point, find_holder
+from robostack.vision.ball_holder import RobotView, dribbler_point, find_holder
 from robostack.vision.tracked import BallEventKind, KickEvent, RobotKey, TrackedBall, TrackerConfig
 from robostack.world import BallModels, FieldGeometry
 
@@ -33,9 +33,6 @@ _MAX_CANDIDATES = 8
 _CANDIDATE_RADIUS = 0.05  # m a candidate may jump between two detections, besides its possible motion
 _KICK_SPEED_GAIN = 0.5  # m/s: a speed gain at least this big next to a robot is a kick, not a collision
 _KICK_REFINE_TIME = 0.1  # s after a kick during which the filtered velocity refines the recorded kick
-
-RobotsAt = Callable[[float], Iterable[RobotPose]]
-"""Where the tracked robots were at a given time."""
 
 
 @dataclass(slots=True)
@@ -73,7 +70,7 @@ class BallTracker:
         self._holder: RobotKey | None = None
         self._latest_frame = -math.inf  # capture time of the newest frame seen, ball or not
 
-    def update(self, sightings: Sequence[BallSighting], t: float, now: float, robots_at: RobotsAt) -> None:
+    def update(self, sightings: Sequence[BallSighting], t: float, now: float, robots: RobotView) -> None:
         """Take one camera frame's ball sightings, all captured at caller time ``t``."""
         config = self._config
         occluded = self._occluded()
@@ -89,7 +86,7 @@ class BallTracker:
             return
         if not sightings:
             return
-        if occluded and self._handed_back(sightings, robots_at):
+        if occluded and self._handed_back(sightings, robots):
             return
         lag = ball.predict_to(t)
         if lag > config.max_measurement_lag:
@@ -103,13 +100,13 @@ class BallTracker:
         if distance <= max(config.ball_kick_residual, config.ball_gate_sigmas * sigma):
             self._accept(ball, best, lag, now)
         elif distance <= config.ball_max_speed * (t - self._last_update) + config.ball_kick_residual:
-            self._suspect(ball, best, now, robots_at)
+            self._suspect(ball, best, now, robots)
         else:
             self._stats.count("ball_outlier", now, f"{distance:.2f} m from the prediction")
             self._add_candidate(best)
         self._promote(t, now)
         if self._filter is not None and self._last_update == t:
-            self._find_holder(robots_at)
+            self._find_holder(robots)
 
     def set_ball_models(self, models: BallModels) -> None:
         """Use new friction values from now on (the running filter too)."""
@@ -117,12 +114,14 @@ class BallTracker:
         if self._filter is not None:
             self._filter.models = models
 
-    def snapshot(self, now: float, robots_at: RobotsAt) -> TrackedBall | None:
+    def snapshot(self, now: float, robots: RobotView) -> TrackedBall | None:
         ball = self._filter
         if ball is None or now - self._last_update > self._config.ball_lost_timeout:
             return None
         x, y, vx, vy = ball.state_at(now)
-        holder = self._holder_pose(robots_at(now)) if self._occluded() else None
+        holder = None
+        if self._holder is not None and self._occluded():
+            holder = robots.robot_pose(self._holder, now)
         if holder is not None:
             (x, y), vx, vy = dribbler_point(holder, self._config.dribbler_distance), holder.vx, holder.vy
         age = max(0.0, now - self._last_update)
@@ -144,26 +143,25 @@ class BallTracker:
         """The ball has been missing from the frames for a while (not just from the latest one)."""
         return self._latest_frame - self._last_update > self._config.ball_held_after
 
-    def _holder_pose(self, robots: Iterable[RobotPose]) -> RobotPose | None:
-        if self._holder is None:
-            return None
-        return next((pose for pose in robots if pose.key == self._holder), None)
-
-    def _find_holder(self, robots_at: RobotsAt) -> None:
+    def _find_holder(self, robots: RobotView) -> None:
         ball = self._filter
         if ball is None:
             return
         config = self._config
         pose = find_holder(
-            ball.x.p, ball.y.p, robots_at(ball.t), config.dribbler_distance, config.hold_radius
+            ball.x.p,
+            ball.y.p,
+            robots.robots_near(ball.t, ball.x.p, ball.y.p),
+            config.dribbler_distance,
+            config.hold_radius,
         )
         self._holder = None if pose is None else pose.key
 
-    def _handed_back(self, sightings: Sequence[BallSighting], robots_at: RobotsAt) -> bool:
+    def _handed_back(self, sightings: Sequence[BallSighting], robots: RobotView) -> bool:
         """The ball reappears at the dribbler of the robot that held it: take it from there, no kick event."""
         config = self._config
         t = sightings[0].t
-        holder = self._holder_pose(robots_at(t))
+        holder = None if self._holder is None else robots.robot_pose(self._holder, t)
         if holder is None:
             return False
         px, py = dribbler_point(holder, config.dribbler_distance)
@@ -195,7 +193,7 @@ class BallTracker:
         self._z = sighting.z
         self._confidence += 0.2 * (sighting.confidence - self._confidence)
 
-    def _suspect(self, ball: BallFilter, sighting: BallSighting, now: float, robots_at: RobotsAt) -> None:
+    def _suspect(self, ball: BallFilter, sighting: BallSighting, now: float, robots: RobotView) -> None:
         suspects = self._suspects
         suspects.append(sighting)
         suspects.sort(key=lambda s: s.t)
@@ -212,7 +210,7 @@ class BallTracker:
             suspects.pop(0)
             self._stats.count("ball_outlier", now, f"implied ball speed {speed:.1f} m/s")
             return
-        self._kick(ball, first, last, (vx, vy), robots_at)
+        self._kick(ball, first, last, (vx, vy), robots)
 
     def _kick(
         self,
@@ -220,7 +218,7 @@ class BallTracker:
         first: BallSighting,
         last: BallSighting,
         velocity: tuple[float, float],
-        robots_at: RobotsAt,
+        robots: RobotView,
     ) -> None:
         """The ball's motion changed at ``first``: restart the filter from the suspects and record the event."""
         vx, vy = velocity
@@ -228,7 +226,7 @@ class BallTracker:
         ox, oy = ball.x.p - ball.x.v * back, ball.y.p - ball.y.v * back
         speed_before, speed = ball.speed, math.hypot(vx, vy)
         kicker, reach = None, self._config.kick_reach
-        for pose in robots_at(first.t):
+        for pose in robots.robots_near(first.t, ox, oy):
             distance = math.hypot(pose.x - ox, pose.y - oy)
             if distance <= reach:
                 kicker, reach = pose.key, distance

@@ -31,6 +31,8 @@ from robostack.world import FieldGeometry
 
 logger = logging.getLogger(__name__)
 
+_NEAR = 1.0  # m: robots_near's box half-size, far more than a robot moves between two frames
+
 MAX_ROBOT_ID = 15
 """SSL-Vision knows 16 patterns per colour: ids 0..15."""
 
@@ -93,7 +95,7 @@ class Tracker:
             for ball in frame.balls
             if self._valid(ball.x, ball.y, ball.confidence, now, "ball", extra=ball.z)
         ]
-        self._ball.update(sightings, t, now, self._robots_at)
+        self._ball.update(sightings, t, now, self)
 
     def snapshot(self, now: float) -> TrackedState:
         """Every live robot and the ball, predicted to caller time ``now`` (the filters are not changed)."""
@@ -109,7 +111,7 @@ class Tracker:
             robots[key] = TrackedRobot(
                 key[0], key[1], x, y, theta, vx, vy, omega, confidence, track.last_seen, age < VISIBLE_WITHIN
             )
-        return TrackedState(now, robots, self._ball.snapshot(now, self._robots_at))
+        return TrackedState(now, robots, self._ball.snapshot(now, self))
 
     @property
     def camera_offsets(self) -> dict[int, float | None]:
@@ -210,8 +212,17 @@ class Tracker:
         for key in lost:
             del self._robots[key]
 
-    def _robots_at(self, t: float) -> Iterator[RobotPose]:
-        horizon = self.config.robot_max_prediction
+    def robots_near(self, t: float, x: float, y: float) -> Iterator[RobotPose]:
+        """Tracked robots at time ``t`` whose last filtered centre is within 1 m of (x, y) (for the ball logic)."""
         for key, track in self._robots.items():
-            x, y, theta, vx, vy, _ = track.filter.state_at(t, horizon)
-            yield RobotPose(key, x, y, theta, vx, vy, track.filter.heading is not None)
+            if abs(track.filter.x.p - x) <= _NEAR and abs(track.filter.y.p - y) <= _NEAR:
+                yield self._pose(key, track, t)
+
+    def robot_pose(self, key: RobotKey, t: float) -> RobotPose | None:
+        """One tracked robot at time ``t`` (extrapolated as in snapshots), or ``None``."""
+        track = self._robots.get(key)
+        return None if track is None else self._pose(key, track, t)
+
+    def _pose(self, key: RobotKey, track: _RobotTrack, t: float) -> RobotPose:
+        x, y, theta, vx, vy, _ = track.filter.state_at(t, self.config.robot_max_prediction)
+        return RobotPose(key, x, y, theta, vx, vy, track.filter.heading is not None)
