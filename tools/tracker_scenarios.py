@@ -57,6 +57,7 @@ class CameraNoise:
         latency: capture to datagram receipt, s (processing ``latency − network`` on the vision computer).
         network: the part of the latency spent after ``t_sent``, s; ``jitter`` is added uniformly on top.
         vision_clock_offset: vision computer clock minus the caller's clock, s.
+        false_balls: probability that a frame also holds a spurious ball blob somewhere in the camera's view.
     """
 
     position_sigma: float = 0.003
@@ -66,6 +67,7 @@ class CameraNoise:
     network: float = 0.001
     jitter: float = 0.001
     vision_clock_offset: float = 1.7e9
+    false_balls: float = 0.0
 
 
 TWO_CAMERAS: tuple[Camera, ...] = (Camera(0, 60.0, -6.6, 0.5), Camera(1, 75.0, -0.5, 6.6, phase=0.004))
@@ -113,6 +115,11 @@ def camera_frames(
                 bx, by = truth.ball[0], truth.ball[1]
                 sigma = noise.position_sigma
                 balls = (BallDetection(bx + rng.normal(0, sigma), by + rng.normal(0, sigma), 0.9),)
+            if noise.false_balls and rng.random() < noise.false_balls:
+                ghost = BallDetection(
+                    float(rng.uniform(camera.x_min, camera.x_max)), float(rng.uniform(-4.5, 4.5)), 0.6
+                )
+                balls = (*balls, ghost)
             t_capture = t + noise.vision_clock_offset
             processing = noise.latency - noise.network + camera.extra_latency
             frame = DetectionFrame(

@@ -19,6 +19,7 @@ from robostack.world import FieldGeometry
 from tools.tracker_accuracy import Accuracy, evaluate
 from tools.tracker_scenarios import (
     Camera,
+    CameraNoise,
     camera_frames,
     circling_robot,
     many_robots,
@@ -119,6 +120,16 @@ def test_a_rolling_ball_kicked_by_a_robot(
     assert math.hypot(event.x - truth_at_kick[0], event.y - truth_at_kick[1]) < 0.05
     assert abs(math.remainder(event.direction - 0.3, math.tau)) < 0.05
     assert event.speed == pytest.approx(4.0, abs=0.4)
+
+
+def test_false_ball_blobs_do_not_disturb_the_ball(capsys: pytest.CaptureFixture[str]) -> None:
+    scenario, _ = rolling_then_kicked(kick_time=2.0, kick_speed=4.0, kick_direction=0.3)
+    noisy = CameraNoise(false_balls=0.2)  # one frame in five also shows a ghost ball somewhere
+    evaluation = evaluate(scenario, 4.0, seed=6, skip=(2.0, 2.2), noise=noisy)
+    _report(capsys, evaluation.ball, "ball with a ghost blob in 20 % of the frames")
+    assert evaluation.ball.position_max < 0.05
+    assert evaluation.ball.position_rms < 0.015
+    assert evaluation.tracker.stats["ball_relocated"] == 0
 
 
 def test_the_ball_track_follows_a_kick_within_a_few_frames() -> None:
