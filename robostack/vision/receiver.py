@@ -9,7 +9,7 @@ from collections.abc import Callable
 from robostack.net.decoding import DecodingReceiver
 from robostack.net.udp import UdpReceiver
 from robostack.vision.codec import VisionPacket, decode_vision
-from robostack.vision.tracked import TrackerPacket, decode_tracked
+from robostack.vision.tracker_packet import TrackerPacket, decode_tracked
 
 VISION_ADDRESS = "224.5.23.2"
 VISION_PORT = 10006

@@ -1,234 +1,187 @@
-"""Tracked vision (``TrackerWrapperPacket``, 224.5.23.2:10010, log type 5) ⇄ dataclasses.
+"""What the tracker hands on: tracked objects in the SSL-Vision frame, with colours, and its configuration.
 
-An external tracker (the auto-referees publish one) already merges cameras and filters; its packets are in
-metres, m/s and seconds, unlike raw vision. Positions stay in the SSL-Vision frame with team colours, like
-``DetectionFrame``: flipping to our side is the WorldState conversion's job. The same rejections as the raw
-codec apply (``VisionDecodeError`` kinds), with |v| beyond ``ABSURD_SPEED`` counted as ``absurd_value``.
+The tracker works in the vision frame because that is where the cameras agree; :mod:`robostack.vision.world_view`
+turns a :class:`TrackedState` into the policy's ``WorldState`` (our frame, us/them). Times are the caller's
+clock, seconds.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from typing import cast
+from dataclasses import dataclass, field
+from enum import Enum
 
-from google.protobuf.message import DecodeError as ProtobufDecodeError
-
-from robostack.proto import missing_fields
-from robostack.proto import ssl_gc_common_pb2 as common_pb2
-from robostack.proto import ssl_gc_geometry_pb2 as vector_pb2
-from robostack.proto import ssl_vision_detection_tracked_pb2 as tracked_pb2
-from robostack.proto import ssl_vision_wrapper_tracked_pb2 as wrapper_pb2
+from robostack.errors import ConfigError
 from robostack.vision.detections import TeamColor
-from robostack.vision.errors import VisionDecodeError
+from robostack.vision.filters import NoiseModel
 
-ABSURD_M = 100.0
-ABSURD_SPEED = 100.0  # m/s; the ball is limited to 6.5 m/s, robots are slower still
-Vector = tuple[float, float, float]
+RobotKey = tuple[TeamColor, int]
+"""A robot is known by its team colour and pattern id 0..15."""
+
+
+class BallEventKind(Enum):
+    """What changed the ball's motion: a kick (it sped up next to a robot) or a collision (anything else)."""
+
+    KICK = "kick"
+    COLLISION = "collision"
 
 
 @dataclass(frozen=True, slots=True)
-class TrackedBall:
-    position: Vector
-    velocity: Vector | None = None
-    visibility: float | None = None
+class KickEvent:
+    """A sudden change of the ball's motion, as the tracker detected it.
+
+    Attributes:
+        kind: kick or collision.
+        t: caller time of the first frame that showed the change, s.
+        x, y: where the ball was when it happened (vision frame, m).
+        speed: speed just after, m/s; ``direction`` its heading, rad.
+        kicker: the robot within reach of the ball then, if any.
+    """
+
+    kind: BallEventKind
+    t: float
+    x: float
+    y: float
+    speed: float
+    direction: float
+    kicker: RobotKey | None
 
 
 @dataclass(frozen=True, slots=True)
 class TrackedRobot:
+    """A robot predicted to the snapshot time: m, rad, m/s, rad/s; ``confidence`` 0..1 fades while unseen."""
+
     color: TeamColor
-    robot_id: int
+    id: int
     x: float
     y: float
-    orientation: float
-    velocity: tuple[float, float] | None = None
-    angular_velocity: float | None = None
-    visibility: float | None = None
+    theta: float
+    vx: float
+    vy: float
+    omega: float
+    confidence: float
+    last_seen: float
+    visible: bool
 
 
 @dataclass(frozen=True, slots=True)
-class KickedBall:
-    position: tuple[float, float]
-    velocity: Vector
-    start_timestamp: float
-    stop_timestamp: float | None = None
-    stop_position: tuple[float, float] | None = None
-    kicker: tuple[TeamColor, int | None] | None = None
+class TrackedBall:
+    """The ball predicted to the snapshot time (friction included); ``last_kick`` is the latest kick seen,
+    ``holder`` the robot at whose dribbler it is (while it is hidden, it is reported there)."""
+
+    x: float
+    y: float
+    z: float
+    vx: float
+    vy: float
+    confidence: float
+    last_seen: float
+    visible: bool
+    last_kick: KickEvent | None = None
+    holder: RobotKey | None = None
+
+    @property
+    def speed(self) -> float:
+        return math.hypot(self.vx, self.vy)
 
 
 @dataclass(frozen=True, slots=True)
-class TrackedFrame:
-    """One tracker frame; the first ball is the primary one. ``capabilities`` are the wire numbers."""
+class TrackedState:
+    """One snapshot of the tracker at caller time ``t``, in the SSL-Vision frame."""
 
-    frame_number: int
-    timestamp: float
-    balls: tuple[TrackedBall, ...] = ()
-    robots: tuple[TrackedRobot, ...] = ()
-    kicked_ball: KickedBall | None = None
-    capabilities: tuple[int, ...] = ()
+    t: float
+    robots: dict[RobotKey, TrackedRobot] = field(default_factory=dict)
+    ball: TrackedBall | None = None
 
 
 @dataclass(frozen=True, slots=True)
-class TrackerPacket:
-    uuid: str
-    source_name: str | None = None
-    frame: TrackedFrame | None = None
+class TrackerConfig:
+    """How the tracker filters, gates and forgets. The defaults suit a real F180 field at 60–75 Hz.
 
+    Attributes:
+        min_confidence: detections below this SSL-Vision confidence are ignored.
+        robot_noise, ball_noise: measurement σ (m, rad) and process noise of the filters.
+        robot_max_speed: fastest plausible robot, m/s; widens the teleport gate while a robot is unseen.
+        robot_gate: a robot detection farther than this (plus the unseen slack) from the prediction is an
+            outlier, m.
+        reinit_detections: consecutive, mutually consistent outliers after which the robot is re-initialised
+            there (it really was moved).
+        robot_min_detections: detections before a new robot shows in snapshots (one-frame ghosts stay out).
+        robot_lost_timeout: unseen this long (s), a robot is forgotten.
+        robot_max_prediction: a snapshot extrapolates a robot by at most this long past its last update (s);
+            beyond, it holds (latency is 35–50 ms; a robot unseen for longer may well have stopped).
+        ball_max_speed: fastest plausible ball, m/s (the rules cap kicks at 6.5 m/s; vision overshoots).
+        ball_kick_residual: a ball innovation above this (m) and above ``ball_gate_sigmas`` σ starts a kick check.
+        ball_gate_sigmas: the same threshold in standard deviations of the innovation.
+        kick_reach: a robot whose centre is this close to the ball when its motion changed is the kicker, m.
+        dribbler_distance: the ball's centre is this far ahead of a robot's centre when it touches its front, m.
+        hold_radius: the ball within this of a robot's dribbler point is held by that robot, m.
+        ball_held_after: the ball missing from the frames this long (s) while held is reported at the holder.
+        ball_min_detections: consistent detections before a ball candidate becomes the ball.
+        ball_switch_time: the ball track unconfirmed this long (s), a persistent candidate elsewhere replaces it.
+        ball_lost_timeout: the ball unseen this long (s) is forgotten (it is predicted with friction until then).
+        max_measurement_lag: a detection older than the filter by more than this (s) is dropped as stale.
+        field_margin: detections beyond field + boundary + this margin (m) are absurd.
+        max_cameras: distinct camera ids accepted (a hostile stream of random ids cannot grow memory).
+        camera_reset_frames: consecutive frames with the camera's time going backwards after which the camera
+            is taken to have restarted and its clock is re-learned.
+        clock_drift: how fast (s/s) the learned camera clock offset may creep up, to follow drift.
+        log_interval: seconds between two log lines of the same kind of rejected input.
+    """
 
-def decode_tracked(datagram: bytes) -> TrackerPacket:
-    """Decode one ``TrackerWrapperPacket``; raise ``VisionDecodeError`` if it is not usable."""
-    if not datagram:
-        raise VisionDecodeError("empty", "zero-length datagram")
-    packet = wrapper_pb2.TrackerWrapperPacket()
-    try:
-        packet.ParseFromString(datagram)
-    except ProtobufDecodeError as error:
-        raise VisionDecodeError("not_protobuf", f"{len(datagram)} bytes: {error}") from error
-    if not packet.IsInitialized():
-        raise VisionDecodeError("missing_required", ", ".join(missing_fields(packet)))
-    return TrackerPacket(
-        uuid=packet.uuid,
-        source_name=packet.source_name if packet.HasField("source_name") else None,
-        frame=_frame(packet.tracked_frame) if packet.HasField("tracked_frame") else None,
-    )
-
-
-def encode_tracked(packet: TrackerPacket) -> bytes:
-    message = wrapper_pb2.TrackerWrapperPacket(uuid=packet.uuid)
-    if packet.source_name is not None:
-        message.source_name = packet.source_name
-    frame = packet.frame
-    if frame is not None:
-        out = message.tracked_frame
-        out.frame_number, out.timestamp = frame.frame_number, frame.timestamp
-        for ball in frame.balls:
-            ball_out = out.balls.add()
-            _set3(ball_out.pos, ball.position)
-            if ball.velocity is not None:
-                _set3(ball_out.vel, ball.velocity)
-            if ball.visibility is not None:
-                ball_out.visibility = ball.visibility
-        for robot in frame.robots:
-            robot_out = out.robots.add(orientation=robot.orientation)
-            _set_id(robot_out.robot_id, robot.color, robot.robot_id)
-            robot_out.pos.x, robot_out.pos.y = robot.x, robot.y
-            if robot.velocity is not None:
-                robot_out.vel.x, robot_out.vel.y = robot.velocity
-            if robot.angular_velocity is not None:
-                robot_out.vel_angular = robot.angular_velocity
-            if robot.visibility is not None:
-                robot_out.visibility = robot.visibility
-        if frame.kicked_ball is not None:
-            _kicked_to_proto(frame.kicked_ball, out.kicked_ball)
-        out.capabilities.extend(cast(tracked_pb2.Capability, number) for number in frame.capabilities)
-    return message.SerializeToString()
-
-
-def _frame(message: tracked_pb2.TrackedFrame) -> TrackedFrame:
-    balls = tuple(
-        TrackedBall(
-            position=_vector3(ball.pos, "ball.pos", ABSURD_M),
-            velocity=_vector3(ball.vel, "ball.vel", ABSURD_SPEED) if ball.HasField("vel") else None,
-            visibility=_unit(ball.visibility, "ball.visibility") if ball.HasField("visibility") else None,
+    min_confidence: float = 0.1
+    robot_noise: NoiseModel = field(
+        default_factory=lambda: NoiseModel(
+            position_sigma=0.003,
+            accel_density=1.0,
+            heading_sigma=0.01,
+            angular_accel_density=20.0,
+            adapt_min=0.05,
+            adapt_max=2.0,
         )
-        for ball in message.balls
     )
-    robots = tuple(_robot(robot) for robot in message.robots)
-    return TrackedFrame(
-        frame_number=message.frame_number,
-        timestamp=_finite(message.timestamp, "timestamp"),
-        balls=balls,
-        robots=robots,
-        kicked_ball=_kicked(message.kicked_ball) if message.HasField("kicked_ball") else None,
-        capabilities=tuple(int(number) for number in message.capabilities),
+    ball_noise: NoiseModel = field(
+        default_factory=lambda: NoiseModel(position_sigma=0.003, accel_density=1.0)
     )
+    robot_max_speed: float = 5.0
+    robot_gate: float = 0.5
+    reinit_detections: int = 3
+    robot_min_detections: int = 2
+    robot_lost_timeout: float = 0.5
+    robot_max_prediction: float = 0.15
+    ball_max_speed: float = 10.0
+    ball_kick_residual: float = 0.015
+    ball_gate_sigmas: float = 5.0
+    kick_reach: float = 0.2
+    dribbler_distance: float = 0.095
+    hold_radius: float = 0.04
+    ball_held_after: float = 0.05
+    ball_min_detections: int = 3
+    ball_switch_time: float = 0.15
+    ball_lost_timeout: float = 1.0
+    max_measurement_lag: float = 0.05
+    field_margin: float = 0.5
+    max_cameras: int = 16
+    camera_reset_frames: int = 10
+    clock_drift: float = 1e-3
+    log_interval: float = 5.0
 
-
-def _robot(message: tracked_pb2.TrackedRobot) -> TrackedRobot:
-    if not message.robot_id.HasField("id"):
-        raise VisionDecodeError("missing_required", "robots.robot_id.id")
-    x, y = _vector2(message.pos, "robot.pos", ABSURD_M)
-    return TrackedRobot(
-        color=TeamColor(message.robot_id.team),
-        robot_id=message.robot_id.id,
-        x=x,
-        y=y,
-        orientation=_finite(message.orientation, "robot.orientation"),
-        velocity=_vector2(message.vel, "robot.vel", ABSURD_SPEED) if message.HasField("vel") else None,
-        angular_velocity=_finite(message.vel_angular, "robot.vel_angular")
-        if message.HasField("vel_angular")
-        else None,
-        visibility=_unit(message.visibility, "robot.visibility") if message.HasField("visibility") else None,
-    )
-
-
-def _kicked(message: tracked_pb2.KickedBall) -> KickedBall:
-    kicker = None
-    if message.HasField("robot_id"):
-        robot = message.robot_id
-        kicker = (TeamColor(robot.team), robot.id if robot.HasField("id") else None)
-    return KickedBall(
-        position=_vector2(message.pos, "kicked_ball.pos", ABSURD_M),
-        velocity=_vector3(message.vel, "kicked_ball.vel", ABSURD_SPEED),
-        start_timestamp=_finite(message.start_timestamp, "kicked_ball.start_timestamp"),
-        stop_timestamp=_finite(message.stop_timestamp, "kicked_ball.stop_timestamp")
-        if message.HasField("stop_timestamp")
-        else None,
-        stop_position=_vector2(message.stop_pos, "kicked_ball.stop_pos", ABSURD_M)
-        if message.HasField("stop_pos")
-        else None,
-        kicker=kicker,
-    )
-
-
-def _kicked_to_proto(kicked: KickedBall, out: tracked_pb2.KickedBall) -> None:
-    out.pos.x, out.pos.y = kicked.position
-    _set3(out.vel, kicked.velocity)
-    out.start_timestamp = kicked.start_timestamp
-    if kicked.stop_timestamp is not None:
-        out.stop_timestamp = kicked.stop_timestamp
-    if kicked.stop_position is not None:
-        out.stop_pos.x, out.stop_pos.y = kicked.stop_position
-    if kicked.kicker is not None:
-        color, robot_id = kicked.kicker
-        _set_id(out.robot_id, color, robot_id)
-
-
-def _set_id(out: common_pb2.RobotId, color: TeamColor, robot_id: int | None) -> None:
-    out.team = cast(common_pb2.Team, int(color))
-    if robot_id is not None:
-        out.id = robot_id
-
-
-def _set3(out: vector_pb2.Vector3, vector: Vector) -> None:
-    out.x, out.y, out.z = vector
-
-
-def _vector2(message: vector_pb2.Vector2, what: str, limit: float) -> tuple[float, float]:
-    return _bounded(message.x, f"{what}.x", limit), _bounded(message.y, f"{what}.y", limit)
-
-
-def _vector3(message: vector_pb2.Vector3, what: str, limit: float) -> Vector:
-    return (
-        _bounded(message.x, f"{what}.x", limit),
-        _bounded(message.y, f"{what}.y", limit),
-        _bounded(message.z, f"{what}.z", limit),
-    )
-
-
-def _finite(value: float, what: str) -> float:
-    if not math.isfinite(value):
-        raise VisionDecodeError("non_finite", f"{what} = {value}")
-    return value
-
-
-def _bounded(value: float, what: str, limit: float) -> float:
-    if abs(_finite(value, what)) > limit:
-        raise VisionDecodeError("absurd_value", f"{what} = {value}")
-    return value
-
-
-def _unit(value: float, what: str) -> float:
-    if not 0.0 <= _finite(value, what) <= 1.0:
-        raise VisionDecodeError("absurd_value", f"{what} = {value} outside [0, 1]")
-    return value
+    def __post_init__(self) -> None:
+        for name in (
+            "robot_max_speed",
+            "robot_gate",
+            "robot_lost_timeout",
+            "robot_max_prediction",
+            "ball_max_speed",
+            "ball_lost_timeout",
+            "ball_switch_time",
+            "max_measurement_lag",
+        ):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0.0):
+                raise ConfigError("TrackerConfig", name, "a positive number of SI units", value)
+        for name in ("reinit_detections", "robot_min_detections", "ball_min_detections", "max_cameras"):
+            if getattr(self, name) < 1:
+                raise ConfigError("TrackerConfig", name, "an integer ≥ 1", getattr(self, name))
+        if not 0.0 <= self.min_confidence <= 1.0:
+            raise ConfigError("TrackerConfig", "min_confidence", "a number in 0..1", self.min_confidence)

@@ -15,7 +15,7 @@ from robostack.referee.receiver import open_referee
 from robostack.vision.codec import VisionDecodeError, encode_detection
 from robostack.vision.detections import BallDetection, DetectionFrame
 from robostack.vision.receiver import open_tracker, open_vision
-from robostack.vision.tracked import TrackedFrame, TrackerPacket, encode_tracked
+from robostack.vision.tracker_packet import TrackedFrame, TrackerPacket, encode_tracked
 from tests.net.test_udp import drain
 
 FRAME = DetectionFrame(1, 7, 10.0, 10.001, balls=(BallDetection(0.5, -0.5, 0.9),))

@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 
 from robostack.vision.codec import VisionDecodeError
 from robostack.vision.detections import TeamColor
-from robostack.vision.tracked import (
+from robostack.vision.tracker_packet import (
     KickedBall,
     TrackedBall,
     TrackedFrame,
