@@ -1,0 +1,43 @@
+"""The simulated field: a pymunk world of F180 robots and a 2.5-D ball, and a scenario harness.
+
+``sim`` stands in for the robots, the cameras and the referee in tests and at a desk. It may import
+``robostack``; ``robostack`` never imports ``sim``. This package holds the physics (issue 5, part 1); the camera,
+game-controller, transceiver and firmware models plug into :class:`SimWorld` through ``truth()``, ``command()``
+/ ``halt()`` and ``pop_events()`` / ``set_ball()``.
+"""
+
+from sim.config import BallConfig, DribblerConfig, KickerConfig, MotorConfig, RobotConfig, WorldConfig
+from sim.errors import DuplicateRobotError, SimError, StepError, UnknownRobotError
+from sim.events import BallOut, Collision, Event, Goal, GoalSide, Kick, OutLine, RobotKey, Touch
+from sim.motor import STOP, KickKind, RobotCommand
+from sim.truth import BallTruth, RobotTruth, Truth
+from sim.world import SimWorld
+
+__all__ = [
+    "STOP",
+    "BallConfig",
+    "BallOut",
+    "BallTruth",
+    "Collision",
+    "DribblerConfig",
+    "DuplicateRobotError",
+    "Event",
+    "Goal",
+    "GoalSide",
+    "Kick",
+    "KickKind",
+    "KickerConfig",
+    "MotorConfig",
+    "OutLine",
+    "RobotCommand",
+    "RobotConfig",
+    "RobotKey",
+    "RobotTruth",
+    "SimError",
+    "SimWorld",
+    "StepError",
+    "Touch",
+    "Truth",
+    "UnknownRobotError",
+    "WorldConfig",
+]

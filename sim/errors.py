@@ -1,0 +1,21 @@
+"""The simulator's errors: leaves of :class:`~robostack.errors.RobostackError` that also inherit the builtin."""
+
+from __future__ import annotations
+
+from robostack.errors import RobostackError
+
+
+class SimError(RobostackError):
+    """Root of the errors the simulated field raises on purpose."""
+
+
+class UnknownRobotError(SimError, KeyError):
+    """No robot with this colour and id is on the simulated field."""
+
+
+class DuplicateRobotError(SimError, ValueError):
+    """A robot with this colour and id is already on the simulated field."""
+
+
+class StepError(SimError, ValueError):
+    """A step that is not a whole, non-negative number of physics steps (the sim clock is fixed-rate)."""

@@ -1,0 +1,140 @@
+"""The motor model: what a robot does with the command it was sent.
+
+Commands are in the **robot frame**, as the radio carries them: ``vx`` forward, ``vy`` to the left (m/s),
+``omega`` counter-clockwise (rad/s). The model, in the order it acts:
+
+1. **Latency.** A command takes effect ``latency_steps`` physics steps after it was sent (a FIFO, exact to the
+   step): radio, firmware and motor-controller delay rolled into one.
+2. **Limits.** The planar speed is capped at ``max_speed`` (direction kept) and ``omega`` at
+   ``max_angular_speed``.
+3. **Slip.** The carpet loses the fraction ``slip`` of the commanded speed, with an optional seeded
+   multiplicative noise ``slip_noise`` drawn at every drive update.
+4. **Acceleration.** The body is pulled towards that velocity by joints whose force is capped at
+   mass × ``max_acceleration`` (torque at moment × ``max_angular_acceleration``): the traction limit, so a
+   robot accelerates, brakes and pushes another robot no harder than its wheels grip. This is pymunk's
+   "top-down friction" pattern: a kinematic control body, a ``PivotJoint`` and a ``GearJoint`` with
+   ``max_bias = 0``. Physics needs no Python per step for robots; the drive is re-aimed at the control rate
+   (the command is in the robot frame, so the world velocity turns with the robot).
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from dataclasses import dataclass
+from enum import Enum
+
+import numpy as np
+import pymunk
+
+from sim.config import MotorConfig
+
+
+class KickKind(Enum):
+    """What the kicker does when the ball is at the dribbler: nothing, a flat kick, or a chip."""
+
+    NONE = "none"
+    FLAT = "flat"
+    CHIP = "chip"
+
+
+@dataclass(frozen=True, slots=True)
+class RobotCommand:
+    """One command to one robot, in the robot frame, as the firmware hands it to the motors and the kicker.
+
+    ``kick_speed`` is the ball speed asked for (m/s; the 3-D speed for a chip), capped at the kicker's limit.
+    The kicker stays armed while this command is the active one and fires once when the ball is at the front.
+    ``dribbler`` is the dribbler setting 0..1.
+    """
+
+    vx: float = 0.0
+    vy: float = 0.0
+    omega: float = 0.0
+    kick: KickKind = KickKind.NONE
+    kick_speed: float = 0.0
+    dribbler: float = 0.0
+
+    def is_finite(self) -> bool:
+        return all(math.isfinite(v) for v in (self.vx, self.vy, self.omega, self.kick_speed, self.dribbler))
+
+
+AIM_TOLERANCE = 1e-4
+"""rad: a robot that turned less than this since its drive was last aimed keeps its world velocity."""
+
+STOP = RobotCommand()
+"""Stand still, kicker and dribbler off."""
+
+
+class Drive:
+    """A robot's motors: the latency FIFO, the limits, and the joints that pull its body."""
+
+    def __init__(self, space: pymunk.Space, body: pymunk.Body, config: MotorConfig) -> None:
+        self.config = config
+        self.control = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+        self.control.position = body.position
+        self.pivot = pymunk.PivotJoint(self.control, body, (0.0, 0.0), (0.0, 0.0))
+        self.pivot.max_bias = 0.0
+        self.pivot.max_force = body.mass * config.max_acceleration
+        self.gear = pymunk.GearJoint(self.control, body, 0.0, 1.0)
+        self.gear.max_bias = 0.0
+        self.gear.max_force = body.moment * config.max_angular_acceleration
+        self.body = body
+        self.pending: deque[tuple[int, RobotCommand]] = deque()
+        self.active = STOP
+        self._aimed: tuple[RobotCommand, float] | None = (STOP, body.angle)  # what the control body points at
+        space.add(self.control, self.pivot, self.gear)
+
+    def remove(self, space: pymunk.Space) -> None:
+        space.remove(self.pivot, self.gear, self.control)
+
+    def submit(self, command: RobotCommand, now_step: int) -> int:
+        """Queue ``command``; returns the physics step at which it takes effect."""
+        due = now_step + self.config.latency_steps
+        self.pending.append((due, command))
+        return due
+
+    def take_due(self, now_step: int) -> bool:
+        """Make the newest command due by ``now_step`` the active one; True if one was taken."""
+        taken = False
+        while self.pending and self.pending[0][0] <= now_step:
+            self.active = self.pending.popleft()[1]
+            taken = True
+        return taken
+
+    def halt(self) -> None:
+        """Drop every queued command and stop now (the firmware's own stop: no radio latency)."""
+        self.pending.clear()
+        self.active = STOP
+        self._aimed = None
+        self.aim(None)
+
+    def aim(self, rng: np.random.Generator | None) -> None:
+        """Point the control body at the active command's velocity, in the world frame, after limits and slip.
+
+        Skipped when nothing changed: the same command, and a robot that translates has not turned by more than
+        ``AIM_TOLERANCE`` since (with slip noise on, every update draws anew).
+        """
+        command, config, aimed = self.active, self.config, self._aimed
+        vx, vy = command.vx, command.vy
+        noise = config.slip_noise if rng is not None else 0.0
+        translating = vx != 0.0 or vy != 0.0
+        angle = self.body.angle if translating else 0.0
+        if (
+            aimed is not None
+            and aimed[0] is command
+            and noise == 0.0
+            and abs(aimed[1] - angle) < AIM_TOLERANCE
+        ):
+            return
+        self._aimed = (command, angle)
+        self.control.angular_velocity = max(
+            -config.max_angular_speed, min(config.max_angular_speed, command.omega)
+        )
+        speed = math.hypot(vx, vy)
+        scale = 1.0 - config.slip
+        if speed > config.max_speed:
+            scale *= config.max_speed / speed
+        if rng is not None and noise > 0.0:
+            scale *= max(0.0, 1.0 + noise * float(rng.standard_normal()))
+        c, s = math.cos(angle), math.sin(angle)
+        self.control.velocity = ((c * vx - s * vy) * scale, (s * vx + c * vy) * scale)

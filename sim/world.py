@@ -1,0 +1,261 @@
+"""``SimWorld``: the simulated field's public API, in the SSL-Vision frame, metres and seconds.
+
+The world is what the stack's sensors and actuators touch in the loopback: the camera model reads
+:meth:`SimWorld.truth`, the firmware model calls :meth:`SimWorld.command` and :meth:`SimWorld.halt`, the
+game-controller model drains :meth:`SimWorld.pop_events` and places the ball with :meth:`SimWorld.set_ball`.
+It advances by whole fixed physics steps on its own clock; the same seed and the same calls give bit-identical
+truth (pymunk is deterministic, and the only randomness is a ``numpy`` generator seeded here).
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from collections import Counter
+
+import numpy as np
+import pymunk
+
+from robostack.vision.detections import TeamColor
+from robostack.world import FieldGeometry
+from sim.ball import SimBall
+from sim.config import WorldConfig
+from sim.dribbling import BallHandling
+from sim.errors import DuplicateRobotError, StepError, UnknownRobotError
+from sim.events import Collision, Event, RobotKey, Touch
+from sim.field import BALL_TYPE, ROBOT_TYPE, WALL_TYPE, LineJudge, add_walls
+from sim.motor import RobotCommand
+from sim.robot import SimRobot
+from sim.truth import BallTruth, RobotTruth, Truth
+
+_log = logging.getLogger(__name__)
+MAX_ROBOT_ID = 15
+
+
+def _wrap(angle: float) -> float:
+    """An angle in (-π, π]."""
+    wrapped = math.remainder(angle, 2.0 * math.pi)
+    return math.pi if wrapped == -math.pi else wrapped
+
+
+class SimWorld:
+    """The pymunk field with robots keyed by (``TeamColor``, id) and one ball."""
+
+    def __init__(
+        self,
+        geometry: FieldGeometry,
+        *,
+        physics_hz: int = 500,
+        seed: int = 0,
+        config: WorldConfig | None = None,
+    ) -> None:
+        config = config or WorldConfig()
+        if not isinstance(physics_hz, int) or physics_hz <= 0 or physics_hz % config.control_hz:
+            raise StepError(
+                f"physics_hz must be a positive multiple of control_hz {config.control_hz}, got {physics_hz!r}"
+            )
+        self.geometry = geometry
+        self.config = config
+        self.physics_hz = physics_hz
+        self.dt = 1.0 / physics_hz
+        self.dropped: Counter[str] = Counter()  # bad commands, by kind
+        self._logged_at: dict[str, float] = {}
+        self._control_every = physics_hz // config.control_hz
+        self._rng = np.random.default_rng(seed)
+        self._space = pymunk.Space()
+        add_walls(self._space, geometry, config.wall_thickness, config.ball.wall_restitution)
+        self._ball = SimBall(self._space, geometry, config.ball, config.robot.height)
+        self._judge = LineJudge(geometry)
+        self._robots: dict[RobotKey, SimRobot] = {}
+        self._by_shape: dict[pymunk.Shape, RobotKey] = {}
+        self._handling = BallHandling(self._ball, config, self.dt)
+        self._events: list[Event] = []
+        self._step = 0
+        self._next_control = 0
+        self._next_due = math.inf
+        self._space.on_collision(BALL_TYPE, ROBOT_TYPE, begin=self._ball_meets_robot)
+        self._space.on_collision(BALL_TYPE, WALL_TYPE, begin=self._ball_meets_wall)
+        self._space.on_collision(ROBOT_TYPE, ROBOT_TYPE, begin=self._robots_meet)
+
+    # -- the clock ---------------------------------------------------------------------------------------
+    @property
+    def time(self) -> float:
+        """The sim clock, seconds: the number of physics steps taken / ``physics_hz`` (no drift)."""
+        return self._step / self.physics_hz
+
+    @property
+    def steps(self) -> int:
+        return self._step
+
+    def step(self, dt: float) -> None:
+        """Advance ``dt`` seconds, which must be a whole number of physics steps."""
+        exact = dt * self.physics_hz
+        steps = round(exact)
+        if not math.isfinite(exact) or steps < 0 or abs(steps - exact) > 1e-6 * max(1.0, exact):
+            raise StepError(f"dt must be a non-negative multiple of 1/{self.physics_hz} s, got {dt!r}")
+        self._advance(steps)
+
+    def step_to(self, t: float) -> None:
+        """Advance to sim time ``t`` (rounded to the nearest physics step); never backwards."""
+        target = round(t * self.physics_hz) if math.isfinite(t) else -1
+        if target < self._step:
+            raise StepError(f"cannot step back from {self.time} s to {t!r}")
+        self._advance(target - self._step)
+
+    # -- robots ------------------------------------------------------------------------------------------
+    @property
+    def robot_keys(self) -> tuple[RobotKey, ...]:
+        return tuple(sorted(self._robots))
+
+    def add_robot(self, color: TeamColor, robot_id: int, x: float, y: float, theta: float = 0.0) -> None:
+        """Put a robot on the field, at rest, with its drive stopped."""
+        key = (TeamColor(color), robot_id)
+        if key in self._robots:
+            raise DuplicateRobotError(f"robot {key[0].name} {robot_id} is already on the field")
+        if not 0 <= robot_id <= MAX_ROBOT_ID or key[0] is TeamColor.UNKNOWN:
+            raise UnknownRobotError(f"robots are YELLOW or BLUE with ids 0..{MAX_ROBOT_ID}, got {key!r}")
+        robot = SimRobot(self._space, key, self.config, (x, y, theta))
+        self._robots[key] = robot
+        self._by_shape[robot.shape] = key
+
+    def remove_robot(self, color: TeamColor, robot_id: int) -> None:
+        robot = self._robot(color, robot_id)
+        self._handling.forget(robot)
+        del self._by_shape[robot.shape]
+        del self._robots[robot.key]
+        robot.remove(self._space)
+
+    def set_robot(
+        self,
+        color: TeamColor,
+        robot_id: int,
+        x: float,
+        y: float,
+        theta: float,
+        *,
+        vx: float = 0.0,
+        vy: float = 0.0,
+        omega: float = 0.0,
+    ) -> None:
+        """Set a robot's exact state (field frame); its command, kicker and dribbler are untouched."""
+        robot = self._robot(color, robot_id)
+        robot.place(x, y, theta, vx=vx, vy=vy, omega=omega)
+        self._space.reindex_shapes_for_body(robot.body)
+
+    def command(self, color: TeamColor, robot_id: int, command: RobotCommand) -> None:
+        """Send a robot-frame command; it takes effect after the motor latency. A non-finite one is dropped."""
+        robot = self._robot(color, robot_id)
+        if not command.is_finite():
+            self._drop("non_finite_command", f"{robot.key}: {command}")
+            return
+        due = robot.drive.submit(command, self._step)
+        self._next_due = min(self._next_due, due)
+
+    def halt(self, color: TeamColor, robot_id: int) -> None:
+        """Stop a robot now (the firmware's own stop, no latency): queued commands are dropped, it brakes at its
+        acceleration limit, kicker and dribbler go off. The next :meth:`command` drives it again."""
+        robot = self._robot(color, robot_id)
+        robot.drive.halt()
+        self._handling.refresh(self._robots.values())
+
+    # -- the ball ----------------------------------------------------------------------------------------
+    def set_ball(
+        self, x: float, y: float, z: float = 0.0, *, vx: float = 0.0, vy: float = 0.0, vz: float = 0.0
+    ) -> None:
+        """Place the ball exactly (field frame); nobody touched it last, and play is live if it is in the field."""
+        self._handling.release()
+        self._ball.place(x, y, z, vx=vx, vy=vy, vz=vz)
+        self._space.reindex_shapes_for_body(self._ball.body)
+        self._handling.last_touch = None
+        self._judge.rearm(x, y)
+
+    @property
+    def last_touch(self) -> RobotKey | None:
+        return self._handling.last_touch
+
+    # -- what the rest of the sim reads --------------------------------------------------------------------
+    def truth(self) -> Truth:
+        holder = self._handling.holder
+        robots = []
+        for key in sorted(self._robots):
+            body = self._robots[key].body
+            (x, y), (vx, vy) = body.position, body.velocity
+            robots.append(
+                RobotTruth(
+                    key[0], key[1], x, y, _wrap(body.angle), vx, vy, body.angular_velocity, key == holder
+                )
+            )
+        ball = self._ball
+        (bx, by), (bvx, bvy) = ball.body.position, ball.body.velocity
+        return Truth(self.time, tuple(robots), BallTruth(bx, by, ball.z, bvx, bvy, ball.vz))
+
+    def pop_events(self) -> list[Event]:
+        """Everything that happened since the last call, oldest first."""
+        events, self._events = self._events, []
+        return events
+
+    # -- stepping ----------------------------------------------------------------------------------------
+    def _advance(self, steps: int) -> None:
+        end = self._step + steps
+        space, ball, handling, judge, dt = self._space, self._ball, self._handling, self._judge, self.dt
+        while self._step < end:
+            now = self._step
+            if now >= self._next_due:
+                self._take_due(now)
+            if now >= self._next_control:
+                rng = self._rng if self.config.motor.slip_noise > 0.0 else None
+                for robot in self._robots.values():
+                    robot.drive.aim(rng)
+                self._next_control = now + self._control_every
+            self._step = now + 1
+            space.step(dt)
+            moved = ball.after_step(dt)
+            time = self._step / self.physics_hz
+            handling.after_step(time, self._events)
+            if moved or handling.holder is not None:
+                x, y = ball.body.position
+                event = judge.judge(time, x, y, ball.z, handling.last_touch)
+                if event is not None:
+                    self._events.append(event)
+
+    def _take_due(self, now: int) -> None:
+        rng = self._rng if self.config.motor.slip_noise > 0.0 else None
+        next_due = math.inf
+        for robot in self._robots.values():
+            if robot.drive.take_due(now):
+                robot.kick_spent = False
+                robot.drive.aim(rng)
+            if robot.drive.pending:
+                next_due = min(next_due, robot.drive.pending[0][0])
+        self._next_due = next_due
+        self._handling.refresh(self._robots.values())
+
+    def _robot(self, color: TeamColor, robot_id: int) -> SimRobot:
+        try:
+            return self._robots[(TeamColor(color), robot_id)]
+        except (KeyError, ValueError) as error:
+            raise UnknownRobotError(f"no robot {color!r} {robot_id!r} on the field") from error
+
+    def _drop(self, kind: str, detail: str) -> None:
+        """Count a bad input and log it at most once per sim second per kind."""
+        self.dropped[kind] += 1
+        if self.time - self._logged_at.get(kind, -math.inf) >= 1.0:
+            self._logged_at[kind] = self.time
+            _log.warning("dropped %s (%d so far): %s", kind, self.dropped[kind], detail)
+
+    # -- collision callbacks (pymunk calls these inside space.step) ---------------------------------------
+    def _ball_meets_robot(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: object) -> None:
+        for shape in arbiter.shapes:
+            key = self._by_shape.get(shape)
+            if key is not None:
+                self._handling.last_touch = key
+                self._events.append(Touch(self.time, key[0], key[1]))
+        self._ball.struck = True
+
+    def _ball_meets_wall(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: object) -> None:
+        self._ball.struck = True
+
+    def _robots_meet(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: object) -> None:
+        a, b = (self._by_shape[shape] for shape in arbiter.shapes)
+        (ax, ay), (bx, by) = self._robots[a].body.position, self._robots[b].body.position
+        self._events.append(Collision(self.time, min(a, b), max(a, b), (ax + bx) / 2.0, (ay + by) / 2.0))
