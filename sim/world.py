@@ -90,8 +90,8 @@ class SimWorld:
     def step(self, dt: float) -> None:
         """Advance ``dt`` seconds, which must be a whole number of physics steps."""
         exact = dt * self.physics_hz
-        steps = round(exact)
-        if not math.isfinite(exact) or steps < 0 or abs(steps - exact) > 1e-6 * max(1.0, exact):
+        steps = round(exact) if math.isfinite(exact) else -1
+        if steps < 0 or abs(steps - exact) > 1e-6 * max(1.0, exact):
             raise StepError(f"dt must be a non-negative multiple of 1/{self.physics_hz} s, got {dt!r}")
         self._advance(steps)
 

@@ -1,0 +1,92 @@
+"""Properties of the simulated field under arbitrary input (hypothesis)."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from robostack.vision.detections import TeamColor
+from robostack.world import FieldGeometry
+from sim import BallOut, Goal, MotorConfig, OutLine, RobotCommand, SimWorld
+from sim.field import LineJudge
+
+GEOMETRY = FieldGeometry.division_b()
+LIMITS = MotorConfig()
+absurd = st.floats(min_value=-50.0, max_value=50.0, allow_nan=False)
+command = st.builds(RobotCommand, vx=absurd, vy=absurd, omega=absurd)
+
+
+@settings(max_examples=25)
+@given(
+    commands=st.lists(command, min_size=1, max_size=12),
+    x=st.floats(-4.6, 4.6),
+    y=st.floats(-3.1, 3.1),
+    theta=st.floats(-math.pi, math.pi),
+)
+def test_random_commands_never_push_a_robot_through_a_wall_or_past_its_speed_limit(commands, x, y, theta):
+    world = SimWorld(GEOMETRY)
+    world.add_robot(TeamColor.BLUE, 0, x, y, theta)
+    world.set_ball(x + 0.3, y)
+    wall_x = GEOMETRY.half_length + GEOMETRY.boundary_width_goal_line
+    wall_y = GEOMETRY.half_width + GEOMETRY.boundary_width
+    for sent in commands:
+        world.command(TeamColor.BLUE, 0, sent)
+        for _ in range(10):
+            world.step(0.02)
+            robot = world.truth().robot(TeamColor.BLUE, 0)
+            assert robot is not None
+            assert abs(robot.x) < wall_x and abs(robot.y) < wall_y
+            assert robot.speed <= LIMITS.max_speed + 1e-6
+            assert abs(robot.omega) <= LIMITS.max_angular_speed + 1e-6
+
+
+@settings(max_examples=20)
+@given(v0=st.floats(0.05, 2.5), heading=st.floats(-0.3, 0.3))
+def test_a_rolling_ball_stops_where_the_two_phase_model_says(v0, heading):
+    geometry = FieldGeometry.division_a()
+    models = geometry.ball_models
+    v_switch = models.k_switch * v0
+    distance = (v_switch**2 - v0**2) / (2 * models.acc_slide) - v_switch**2 / (2 * models.acc_roll)
+    world = SimWorld(geometry)
+    world.set_ball(-5.5, 0.0, vx=v0 * math.cos(heading), vy=v0 * math.sin(heading))
+    world.step_to(2.0 + v0 / -models.acc_slide - v_switch / models.acc_roll)
+    ball = world.truth().ball
+    assert ball is not None and ball.speed == 0.0
+    assert math.hypot(ball.x + 5.5, ball.y) == pytest.approx(distance, abs=0.005)
+
+
+@given(
+    y=st.floats(-4.0, 4.0),
+    z=st.floats(0.0, 0.4),
+    sign=st.sampled_from([1.0, -1.0]),
+    overshoot=st.floats(0.05, 0.5),
+)
+def test_the_line_judge_reports_one_goal_or_one_out_per_exit_over_a_goal_line(y, z, sign, overshoot):
+    judge = LineJudge(GEOMETRY)
+    last = (TeamColor.YELLOW, 3)
+    path = [
+        (sign * (GEOMETRY.half_length - 0.5 + i * 0.01), y * i / 100)
+        for i in range(int((0.5 + overshoot) * 100))
+    ]
+    events = [e for x, py in path if (e := judge.judge(0.0, x, py, z, last)) is not None]
+    margin = GEOMETRY.line_thickness / 2 + GEOMETRY.ball_radius
+    over = [
+        (x, py)
+        for x, py in path
+        if abs(x) > GEOMETRY.half_length + margin or abs(py) > GEOMETRY.half_width + margin
+    ]
+    assert len(events) == (1 if over else 0)
+    if over:
+        x, py = over[0]
+        event = events[0]
+        into_goal = abs(x) > GEOMETRY.half_length + margin and abs(py) < GEOMETRY.goal_width / 2
+        if into_goal and z < GEOMETRY.goal_height:
+            assert isinstance(event, Goal) and (event.by, event.by_id) == last
+            assert event.scored_on.value == ("+x" if sign > 0 else "-x")
+        else:
+            assert isinstance(event, BallOut) and (event.last_touch, event.last_touch_id) == last
+            over_goal_line = abs(x) > GEOMETRY.half_length + margin
+            assert event.where is (OutLine.GOAL_LINE if over_goal_line else OutLine.TOUCH_LINE)
