@@ -81,7 +81,11 @@ class Drive:
         self.body = body
         self.pending: deque[tuple[int, RobotCommand]] = deque()
         self.active = STOP
-        self._aimed: tuple[RobotCommand, float] | None = (STOP, body.angle)  # what the control body points at
+        self._aimed_command: RobotCommand | None = (
+            STOP  # what the control body points at, and at which heading
+        )
+        self._aimed_angle = body.angle
+        self._local = (0.0, 0.0)  # the active command's planar velocity after limits and slip, robot frame
         space.add(self.control, self.pivot, self.gear)
 
     def remove(self, space: pymunk.Space) -> None:
@@ -105,36 +109,39 @@ class Drive:
         """Drop every queued command and stop now (the firmware's own stop: no radio latency)."""
         self.pending.clear()
         self.active = STOP
-        self._aimed = None
+        self._aimed_command = None
         self.aim(None)
 
     def aim(self, rng: np.random.Generator | None) -> None:
         """Point the control body at the active command's velocity, in the world frame, after limits and slip.
 
-        Skipped when nothing changed: the same command, and a robot that translates has not turned by more than
-        ``AIM_TOLERANCE`` since (with slip noise on, every update draws anew).
+        A new command (or, with slip noise on, every update) is limited once; after that only a translating robot
+        that turned by more than ``AIM_TOLERANCE`` since is re-aimed, so a control tick costs little.
         """
-        command, config, aimed = self.active, self.config, self._aimed
-        vx, vy = command.vx, command.vy
-        noise = config.slip_noise if rng is not None else 0.0
-        translating = vx != 0.0 or vy != 0.0
-        angle = self.body.angle if translating else 0.0
-        if (
-            aimed is not None
-            and aimed[0] is command
-            and noise == 0.0
-            and abs(aimed[1] - angle) < AIM_TOLERANCE
-        ):
+        command, config = self.active, self.config
+        noisy = rng is not None and config.slip_noise > 0.0
+        fresh = command is not self._aimed_command or noisy
+        if fresh:
+            self._aimed_command = command
+            vx, vy = command.vx, command.vy
+            speed = math.hypot(vx, vy)
+            scale = 1.0 - config.slip
+            if speed > config.max_speed:
+                scale *= config.max_speed / speed
+            if rng is not None and noisy:
+                scale *= max(0.0, 1.0 + config.slip_noise * float(rng.standard_normal()))
+            self._local = (vx * scale, vy * scale)
+            self.control.angular_velocity = max(
+                -config.max_angular_speed, min(config.max_angular_speed, command.omega)
+            )
+        lvx, lvy = self._local
+        if lvx == 0.0 and lvy == 0.0:
+            if fresh:
+                self.control.velocity = (0.0, 0.0)
             return
-        self._aimed = (command, angle)
-        self.control.angular_velocity = max(
-            -config.max_angular_speed, min(config.max_angular_speed, command.omega)
-        )
-        speed = math.hypot(vx, vy)
-        scale = 1.0 - config.slip
-        if speed > config.max_speed:
-            scale *= config.max_speed / speed
-        if rng is not None and noise > 0.0:
-            scale *= max(0.0, 1.0 + noise * float(rng.standard_normal()))
+        angle = self.body.angle
+        if not fresh and abs(angle - self._aimed_angle) < AIM_TOLERANCE:
+            return
+        self._aimed_angle = angle
         c, s = math.cos(angle), math.sin(angle)
-        self.control.velocity = ((c * vx - s * vy) * scale, (s * vx + c * vy) * scale)
+        self.control.velocity = (c * lvx - s * lvy, s * lvx + c * lvy)
