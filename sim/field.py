@@ -51,6 +51,19 @@ def add_walls(space: pymunk.Space, geometry: FieldGeometry, thickness: float, re
         space.add(shape)
 
 
+def penalty_area_at(geometry: FieldGeometry, x: float, y: float, margin: float = 0.0) -> GoalSide | None:
+    """Which goal's penalty (defense) area the field point (x, y) lies in, if any, grown by ``margin`` metres.
+
+    The physics has no penalty areas (robots may drive through them); the game-controller model reads this
+    for the defender and attacker rules.
+    """
+    if geometry.in_penalty_area(x, y, ours=False, margin=margin):
+        return GoalSide.POSITIVE_X
+    if geometry.in_penalty_area(x, y, ours=True, margin=margin):
+        return GoalSide.NEGATIVE_X
+    return None
+
+
 class LineJudge:
     """Watches the ball against the lines and reports a goal or an out exactly once each time play is live.
 

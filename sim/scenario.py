@@ -3,7 +3,8 @@
 A :class:`Scenario` sets the field up exactly, optionally drives it with a controller called at the check rate,
 and is judged on what it observes: every ``eventually`` check must hold at some moment before the timeout, and
 every ``always`` check at every observed moment. The run stops at the first ``always`` violation, when every
-``eventually`` check has held (and ``hold`` seconds more passed, for "…and stays there"), or at the timeout.
+``eventually`` check has held (and ``hold`` seconds more passed, for "…and stays there"), or at the timeout; a
+scenario with only ``always`` checks runs to its timeout.
 
 Checks read an :class:`Observation`: a :class:`~sim.truth.Truth` and the events so far, not the world itself, so
 the same checks can later judge a tracked world or a replayed log turned into the same shape.
@@ -122,7 +123,7 @@ def run(scenario: Scenario, world: SimWorld) -> ScenarioResult:
         for check in scenario.eventually:
             if check.name not in passed_at and check.holds(observation):
                 passed_at[check.name] = observation.time
-        if settled_at is None and len(passed_at) == len(scenario.eventually):
+        if settled_at is None and scenario.eventually and len(passed_at) == len(scenario.eventually):
             settled_at = observation.time
         if settled_at is not None and observation.time - settled_at >= scenario.hold - 1e-9:
             break
