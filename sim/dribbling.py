@@ -71,7 +71,11 @@ class BallHandling:
         for robot in self._attentive:
             command = robot.drive.active
             held = robot is self._held_by
-            armed = command.kick is not KickKind.NONE and not robot.kick_spent and time >= robot.recharged_at
+            armed = (
+                command.kick is not KickKind.NONE
+                and not robot.kick_spent
+                and time >= robot.recharged_at - 1e-9
+            )
             if (armed and low) and (held or robot.in_front(bx, by, ball.radius, self._kicker.zone_tolerance)):
                 self._fire(robot, time, events)
                 return

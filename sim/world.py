@@ -171,7 +171,16 @@ class SimWorld:
 
     @property
     def last_touch(self) -> RobotKey | None:
+        """The robot that touched, kicked or held the ball last since it was placed (``None``: nobody)."""
         return self._handling.last_touch
+
+    def ball_at_bar(self, color: TeamColor, robot_id: int) -> bool:
+        """The robot's light barrier: is the ball at its dribbler bar, low enough to be kicked? (firmware feedback)"""
+        robot, ball = self._robot(color, robot_id), self._ball
+        if self._handling.holder == robot.key:
+            return True
+        x, y = ball.body.position
+        return ball.z <= ball.radius and robot.in_front(x, y, ball.radius, self.config.kicker.zone_tolerance)
 
     # -- what the rest of the sim reads --------------------------------------------------------------------
     def truth(self) -> Truth:

@@ -267,3 +267,82 @@ def test_two_robots_driven_into_each_other_report_one_collision():
     assert (collisions[0].a, collisions[0].b) == ((YELLOW, 1), (BLUE, 1))
     assert abs(collisions[0].x) < 0.05
     assert world.pop_events() == []
+
+
+@pytest.mark.parametrize(
+    ("theta", "command", "direction"),
+    [
+        (0.0, RobotCommand(vx=1.0), (1.0, 0.0)),
+        (math.pi / 2, RobotCommand(vx=1.0), (0.0, 1.0)),
+        (0.0, RobotCommand(vy=1.0), (0.0, 1.0)),
+        (math.pi, RobotCommand(vy=1.0), (0.0, -1.0)),
+    ],
+)
+def test_commands_are_in_the_robot_frame_forward_and_left(theta, command, direction):
+    world = world_b()
+    world.add_robot(BLUE, 0, 0.0, -1.0, theta)
+    world.command(BLUE, 0, command)
+    world.step(0.5)
+    robot = world.truth().robot(BLUE, 0)
+    assert robot is not None
+    assert (robot.vx, robot.vy) == pytest.approx(direction, abs=1e-6)
+
+
+def test_speeds_are_capped_and_slip_loses_its_fraction():
+    world = SimWorld(FieldGeometry.division_a(), config=WorldConfig(motor=MotorConfig(slip=0.2)))
+    world.add_robot(BLUE, 0, -5.0, 0.0, 0.0)
+    world.add_robot(BLUE, 1, -5.0, 2.0, 0.0)
+    world.command(BLUE, 0, RobotCommand(vx=2.0))
+    world.command(BLUE, 1, RobotCommand(vx=30.0, omega=0.0))
+    world.step(2.0)
+    truth = world.truth()
+    slow, capped = truth.robot(BLUE, 0), truth.robot(BLUE, 1)
+    assert slow is not None and capped is not None
+    assert slow.speed == pytest.approx(1.6)
+    assert capped.speed == pytest.approx(3.5 * 0.8)
+
+
+def test_turning_is_capped_at_the_angular_speed_limit():
+    world = world_b()
+    world.add_robot(BLUE, 0, 0.0, 0.0, 0.0)
+    world.command(BLUE, 0, RobotCommand(omega=-100.0))
+    world.step(0.5)
+    robot = world.truth().robot(BLUE, 0)
+    assert robot is not None and robot.omega == pytest.approx(-MotorConfig().max_angular_speed)
+    assert -math.pi < robot.theta <= math.pi
+
+
+def test_the_kicker_recharges_before_it_fires_again():
+    world = world_b()
+    world.add_robot(BLUE, 0, 0.0, 0.0, 0.0)
+    world.set_ball(FRONT, 0.0)
+    assert world.ball_at_bar(BLUE, 0)
+    world.command(BLUE, 0, RobotCommand(kick=KickKind.FLAT, kick_speed=1.0))
+    world.step(0.05)
+    assert not world.ball_at_bar(BLUE, 0)
+    world.set_ball(FRONT, 0.0)
+    world.command(BLUE, 0, RobotCommand(kick=KickKind.FLAT, kick_speed=1.0))
+    world.step(0.15)  # re-armed, but still recharging: the ball stays
+    assert world.ball_at_bar(BLUE, 0)
+    world.step(0.1)  # recharged 0.2 s after the first kick: it fires
+    kicks = [e for e in world.pop_events() if isinstance(e, Kick)]
+    assert len(kicks) == 2
+    assert kicks[0].time == pytest.approx(
+        0.012
+    )  # 5 steps of latency, then the first step with the ball there
+    assert kicks[1].time == pytest.approx(kicks[0].time + 0.2)
+
+
+def test_a_ball_bounces_off_the_boundary_wall_with_the_wall_restitution():
+    geometry = FieldGeometry.division_b()
+    world = SimWorld(geometry)
+    wall = geometry.half_width + geometry.boundary_width
+    world.set_ball(0.0, wall - 0.1, vy=2.0)
+    world.step(0.02)  # about to hit: sliding at acc_slide
+    before = world.truth().ball
+    world.step(0.06)
+    after = world.truth().ball
+    assert before is not None and after is not None
+    assert after.vy < 0.0
+    # the bounce restarts the sliding phase; allow for the few steps of sliding around it
+    assert -after.vy == pytest.approx(0.6 * before.vy, abs=0.2)
