@@ -7,6 +7,7 @@ game-controller, transceiver and firmware models plug into :class:`SimWorld` thr
 """
 
 from sim.config import BallConfig, DribblerConfig, KickerConfig, MotorConfig, RobotConfig, WorldConfig
+from sim.dribbling import chip_speed_for_distance
 from sim.errors import DuplicateRobotError, SimError, StepError, UnknownRobotError
 from sim.events import BallOut, Collision, Event, Goal, GoalSide, Kick, OutLine, RobotKey, Touch
 from sim.motor import STOP, KickKind, RobotCommand
@@ -40,4 +41,5 @@ __all__ = [
     "Truth",
     "UnknownRobotError",
     "WorldConfig",
+    "chip_speed_for_distance",
 ]

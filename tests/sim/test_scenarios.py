@@ -18,6 +18,7 @@ from sim import (
     MotorConfig,
     OutLine,
     RobotCommand,
+    RobotTruth,
     SimWorld,
     Touch,
     WorldConfig,
@@ -42,18 +43,21 @@ def division_b() -> SimWorld:
     return SimWorld(FieldGeometry.division_b())
 
 
-def go_to(color: TeamColor, robot_id: int, x: float, y: float, cruise: float = 2.0):
-    """A plain point controller: full speed towards the target, braking on a √(2·a·d) profile with margin."""
+def toward(robot: RobotTruth, x: float, y: float, cruise: float = 2.0, dribbler: float = 0.0) -> RobotCommand:
+    """A plain point controller: cruise towards (x, y), braking on a √(2·a·d) profile with margin; robot frame."""
+    dx, dy = x - robot.x, y - robot.y
+    distance = math.hypot(dx, dy)
+    speed = min(cruise, math.sqrt(2.0 * 0.6 * LIMITS.max_acceleration * distance), 4.0 * distance)
+    wx, wy = (dx / distance * speed, dy / distance * speed) if distance > 1e-6 else (0.0, 0.0)
+    c, s = math.cos(robot.theta), math.sin(robot.theta)
+    return RobotCommand(vx=c * wx + s * wy, vy=-s * wx + c * wy, dribbler=dribbler)
 
+
+def go_to(color: TeamColor, robot_id: int, x: float, y: float) -> Callable[[SimWorld], None]:
     def controller(world: SimWorld) -> None:
         robot = world.truth().robot(color, robot_id)
         assert robot is not None
-        dx, dy = x - robot.x, y - robot.y
-        distance = math.hypot(dx, dy)
-        speed = min(cruise, math.sqrt(2.0 * 0.6 * LIMITS.max_acceleration * distance), 4.0 * distance)
-        wx, wy = (dx / distance * speed, dy / distance * speed) if distance > 1e-6 else (0.0, 0.0)
-        c, s = math.cos(robot.theta), math.sin(robot.theta)
-        world.command(color, robot_id, RobotCommand(vx=c * wx + s * wy, vy=-s * wx + c * wy))
+        world.command(color, robot_id, toward(robot, x, y))
 
     return controller
 
@@ -291,3 +295,39 @@ def test_command_latency_delays_the_response_by_the_configured_steps():
     assert speeds[steps] == pytest.approx(
         LIMITS.max_acceleration * world.dt, rel=0.05
     )  # one step at the limit
+
+
+def test_a_robot_with_its_dribbler_on_takes_a_resting_ball_and_carries_it_to_a_point():
+    target = (1.0, 1.0)
+
+    def setup(world: SimWorld) -> None:
+        world.add_robot(BLUE, 5, -1.0, 0.0, 0.0)
+        world.set_ball(0.0, 0.0)
+
+    def controller(world: SimWorld) -> None:
+        robot = world.truth().robot(BLUE, 5)
+        assert robot is not None
+        if robot.has_ball:  # carry: put the ball, not the robot, on the target
+            x, y = target[0] - FRONT * math.cos(robot.theta), target[1] - FRONT * math.sin(robot.theta)
+            world.command(BLUE, 5, toward(robot, x, y, cruise=1.0, dribbler=1.0))
+        else:  # approach until the bar meets the ball
+            world.command(BLUE, 5, toward(robot, -FRONT + 0.005, 0.0, cruise=1.0, dribbler=1.0))
+
+    def carried_to_target(seen: Observation) -> bool:
+        robot, ball = seen.truth.robot(BLUE, 5), seen.truth.ball
+        return (
+            robot is not None
+            and ball is not None
+            and robot.has_ball
+            and math.dist((ball.x, ball.y), target) < 0.05
+        )
+
+    scenario = Scenario(
+        "dribble to (1, 1)",
+        setup=setup,
+        controller=controller,
+        eventually=[Check("BLUE 5 holds the ball within 5 cm of (1, 1)", carried_to_target)],
+        timeout=6.0,
+    )
+    result = run(scenario, division_b())
+    assert result.passed, result.explain()

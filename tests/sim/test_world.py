@@ -346,3 +346,31 @@ def test_a_ball_bounces_off_the_boundary_wall_with_the_wall_restitution():
     assert after.vy < 0.0
     # the bounce restarts the sliding phase; allow for the few steps of sliding around it
     assert -after.vy == pytest.approx(0.6 * before.vy, abs=0.2)
+
+
+def test_a_chip_commanded_by_distance_lands_there():
+    from sim import KickerConfig, chip_speed_for_distance
+
+    speed = chip_speed_for_distance(1.5, KickerConfig().chip_angle)
+    world = SimWorld(FieldGeometry.division_a())
+    world.add_robot(BLUE, 0, 0.0, 0.0, 0.0)
+    world.set_ball(FRONT, 0.0)
+    world.command(BLUE, 0, RobotCommand(kick=KickKind.CHIP, kick_speed=speed))
+    previous_z = 0.0
+    while True:
+        world.step(world.dt)
+        ball = world.truth().ball
+        assert ball is not None and world.time < 2.0
+        if previous_z > 0.0 and ball.z == 0.0:
+            break
+        previous_z = ball.z
+    assert ball.x - (FRONT + 0.001) == pytest.approx(1.5, abs=0.01)
+
+
+def test_a_robot_leaving_the_field_drops_the_ball_it_held():
+    world = world_b()
+    _captured_ball(world)
+    world.remove_robot(BLUE, 0)
+    world.step(0.1)
+    assert world.truth().robots == ()
+    assert world.truth().ball is not None
