@@ -26,7 +26,7 @@ command = st.builds(RobotCommand, vx=absurd, vy=absurd, omega=absurd)
     y=st.floats(-3.1, 3.1),
     theta=st.floats(-math.pi, math.pi),
 )
-def test_random_commands_never_push_a_robot_through_a_wall_or_past_its_speed_limit(commands, x, y, theta):
+def test_random_commands_never_push_a_robot_through_a_wall(commands, x, y, theta):
     world = SimWorld(GEOMETRY)
     world.add_robot(TeamColor.BLUE, 0, x, y, theta)
     world.set_ball(x + 0.3, y)
@@ -39,6 +39,22 @@ def test_random_commands_never_push_a_robot_through_a_wall_or_past_its_speed_lim
             robot = world.truth().robot(TeamColor.BLUE, 0)
             assert robot is not None
             assert abs(robot.x) < wall_x and abs(robot.y) < wall_y
+
+
+@settings(max_examples=25)
+@given(commands=st.lists(command, min_size=1, max_size=6), theta=st.floats(-math.pi, math.pi))
+def test_random_commands_never_drive_a_robot_past_its_speed_or_turn_limit(commands, theta):
+    # In free space: 1.2 s at most at 3.5 m/s cannot reach a wall from the centre of a Division A field. A
+    # collision (a goal post, another robot) may spin or throw a robot faster than its motors can; that is physics.
+    world = SimWorld(FieldGeometry.division_a())
+    world.add_robot(TeamColor.BLUE, 0, 0.0, 0.0, theta)
+    world.set_ball(5.8, 4.3)
+    for sent in commands:
+        world.command(TeamColor.BLUE, 0, sent)
+        for _ in range(10):
+            world.step(0.02)
+            robot = world.truth().robot(TeamColor.BLUE, 0)
+            assert robot is not None
             assert robot.speed <= LIMITS.max_speed + 1e-6
             assert abs(robot.omega) <= LIMITS.max_angular_speed + 1e-6
 
