@@ -14,7 +14,9 @@ Commands are in the **robot frame**, as the radio carries them: ``vx`` forward, 
    robot accelerates, brakes and pushes another robot no harder than its wheels grip. This is pymunk's
    "top-down friction" pattern: a kinematic control body, a ``PivotJoint`` and a ``GearJoint`` with
    ``max_bias = 0``. Physics needs no Python per step for robots; the drive is re-aimed at the control rate
-   (the command is in the robot frame, so the world velocity turns with the robot).
+   (the command is in the robot frame, so the world velocity turns with the robot), at the heading the robot
+   will have one control period later: held for a period and tracked through the joint, that cancels the lag
+   (a robot driving forward while turning follows its circle within a millimetre instead of a centimetre).
 """
 
 from __future__ import annotations
@@ -68,8 +70,11 @@ STOP = RobotCommand()
 class Drive:
     """A robot's motors: the latency FIFO, the limits, and the joints that pull its body."""
 
-    def __init__(self, space: pymunk.Space, body: pymunk.Body, config: MotorConfig) -> None:
+    def __init__(
+        self, space: pymunk.Space, body: pymunk.Body, config: MotorConfig, *, lead: float = 0.0
+    ) -> None:
         self.config = config
+        self.lead = lead  # s: aim at the heading the robot will have this much later (one control period)
         self.control = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
         self.control.position = body.position
         self.pivot = pymunk.PivotJoint(self.control, body, (0.0, 0.0), (0.0, 0.0))
@@ -86,6 +91,7 @@ class Drive:
         )
         self._aimed_angle = body.angle
         self._local = (0.0, 0.0)  # the active command's planar velocity after limits and slip, robot frame
+        self._omega = 0.0  # and its turn rate after the limit
         space.add(self.control, self.pivot, self.gear)
 
     def remove(self, space: pymunk.Space) -> None:
@@ -131,9 +137,8 @@ class Drive:
             if rng is not None and noisy:
                 scale *= max(0.0, 1.0 + config.slip_noise * float(rng.standard_normal()))
             self._local = (vx * scale, vy * scale)
-            self.control.angular_velocity = max(
-                -config.max_angular_speed, min(config.max_angular_speed, command.omega)
-            )
+            self._omega = max(-config.max_angular_speed, min(config.max_angular_speed, command.omega))
+            self.control.angular_velocity = self._omega
         lvx, lvy = self._local
         if lvx == 0.0 and lvy == 0.0:
             if fresh:
@@ -143,5 +148,6 @@ class Drive:
         if not fresh and abs(angle - self._aimed_angle) < AIM_TOLERANCE:
             return
         self._aimed_angle = angle
+        angle += self._omega * self.lead
         c, s = math.cos(angle), math.sin(angle)
         self.control.velocity = (c * lvx - s * lvy, s * lvx + c * lvy)

@@ -55,7 +55,7 @@ class SimRobot:
         self.shape.collision_type = ROBOT_TYPE
         self.shape.filter = pymunk.ShapeFilter(categories=ROBOT_CATEGORY, mask=ALL_CATEGORIES)
         space.add(self.body, self.shape)
-        self.drive = Drive(space, self.body, world.motor)
+        self.drive = Drive(space, self.body, world.motor, lead=1.0 / world.control_hz)
         self.recharged_at = 0.0  # sim time from which the kicker can fire again
         self.kick_spent = False  # the active command's kick has fired
 

@@ -374,3 +374,19 @@ def test_a_robot_leaving_the_field_drops_the_ball_it_held():
     world.step(0.1)
     assert world.truth().robots == ()
     assert world.truth().ball is not None
+
+
+def test_a_robot_driving_forward_while_turning_follows_its_circle():
+    world = SimWorld(FieldGeometry.division_a())
+    world.add_robot(BLUE, 0, 0.0, 0.0, 0.0)
+    world.set_robot(BLUE, 0, 0.0, 0.0, 0.0, vx=1.0, omega=2.0)
+    world.command(BLUE, 0, RobotCommand(vx=1.0, omega=2.0))  # radius v / ω = 0.5 m around (0, 0.5)
+    world.step(0.1)  # the latency (10 ms) and the first control periods
+    for _ in range(300):
+        world.step(0.01)
+        robot = world.truth().robot(BLUE, 0)
+        assert robot is not None
+        assert math.hypot(robot.x, robot.y - 0.5) == pytest.approx(0.5, abs=0.002)
+        assert math.remainder(math.atan2(robot.vy, robot.vx) - robot.theta, math.tau) == pytest.approx(
+            0.0, abs=0.01
+        )
