@@ -331,3 +331,39 @@ def test_a_robot_with_its_dribbler_on_takes_a_resting_ball_and_carries_it_to_a_p
     )
     result = run(scenario, division_b())
     assert result.passed, result.explain()
+
+
+@pytest.mark.parametrize("division", [FieldGeometry.division_a, FieldGeometry.division_b], ids=["A", "B"])
+@pytest.mark.parametrize("side", [GoalSide.POSITIVE_X, GoalSide.NEGATIVE_X])
+def test_both_goals_of_both_divisions_count_a_ball_rolled_in_and_stop_it(division, side):
+    geometry = division()
+    sign = 1.0 if side is GoalSide.POSITIVE_X else -1.0
+    inside_goal = Check(
+        "the ball stays in the goal box",
+        lambda seen: (
+            seen.truth.ball is not None
+            and (
+                abs(seen.truth.ball.x) <= geometry.half_length
+                or (
+                    abs(seen.truth.ball.x) < geometry.half_length + geometry.goal_depth
+                    and abs(seen.truth.ball.y) < geometry.goal_width / 2
+                )
+            )
+        ),
+    )
+    scenario = Scenario(
+        f"roll into {side.value}",
+        setup=lambda world: world.set_ball(sign * (geometry.half_length - 1.0), 0.2, vx=sign * 3.0),
+        eventually=[
+            Check(
+                f"a goal in {side.value}", lambda seen: [g.scored_on for g in seen.of_kind(Goal)] == [side]
+            ),
+            ball_slower_than(0.01),
+        ],
+        always=[inside_goal, count_of(Goal, 1), count_of(BallOut, 0)],
+        timeout=10.0,
+    )
+    result = run(scenario, SimWorld(geometry))
+    assert result.passed, result.explain()
+    (goal,) = result.events
+    assert isinstance(goal, Goal) and goal.by is None  # placed, not touched
