@@ -31,19 +31,27 @@ def _segments_of_goal(
     return [((line, post), (back, post)), ((line, -post), (back, -post)), ((back, -post), (back, post))]
 
 
+BOUNDARY_DEPTH = 0.5
+"""m: how thick the boundary walls are modelled. Nothing lies behind them, so they are made deep enough that no
+ball or robot can tunnel through in one physics step even at low physics rates (the inner face is what counts)."""
+
+
 def add_walls(space: pymunk.Space, geometry: FieldGeometry, thickness: float, restitution: float) -> None:
-    """Put the run-off boundary walls and both goals into ``space`` as static segments."""
-    half = thickness / 2.0
-    wx = geometry.half_length + geometry.boundary_width_goal_line + half
-    wy = geometry.half_width + geometry.boundary_width + half
+    """Put the run-off boundary walls and both goals into ``space`` as static segments.
+
+    The boundary walls' inner faces stand at the edge of the run-off; the goal walls are ``thickness`` thick.
+    """
+    half, deep = thickness / 2.0, BOUNDARY_DEPTH / 2.0
+    wx = geometry.half_length + geometry.boundary_width_goal_line + deep
+    wy = geometry.half_width + geometry.boundary_width + deep
     corners = [(-wx, -wy), (wx, -wy), (wx, wy), (-wx, wy)]
-    walls: list[tuple[tuple[tuple[float, float], tuple[float, float]], int]] = [
-        ((corners[i], corners[(i + 1) % 4]), BOUNDARY_CATEGORY) for i in range(4)
+    walls: list[tuple[tuple[tuple[float, float], tuple[float, float]], float, int]] = [
+        ((corners[i], corners[(i + 1) % 4]), deep, BOUNDARY_CATEGORY) for i in range(4)
     ]
     for sign in (1.0, -1.0):
-        walls += [(segment, GOAL_CATEGORY) for segment in _segments_of_goal(geometry, sign, half)]
-    for (a, b), category in walls:
-        shape = pymunk.Segment(space.static_body, a, b, half)
+        walls += [(segment, half, GOAL_CATEGORY) for segment in _segments_of_goal(geometry, sign, half)]
+    for (a, b), radius, category in walls:
+        shape = pymunk.Segment(space.static_body, a, b, radius)
         shape.elasticity = restitution
         shape.friction = 0.0
         shape.collision_type = WALL_TYPE

@@ -106,3 +106,22 @@ def test_the_line_judge_reports_one_goal_or_one_out_per_exit_over_a_goal_line(y,
             assert isinstance(event, BallOut) and (event.last_touch, event.last_touch_id) == last
             over_goal_line = abs(x) > GEOMETRY.half_length + margin
             assert event.where is (OutLine.GOAL_LINE if over_goal_line else OutLine.TOUCH_LINE)
+
+
+@settings(max_examples=30)
+@given(
+    speed=st.floats(0.5, 8.0),
+    heading=st.floats(-math.pi, math.pi),
+    vz=st.floats(0.0, 4.0),
+    physics_hz=st.sampled_from([100, 200, 500, 1000]),
+)
+def test_a_ball_at_any_kick_speed_stays_inside_the_boundary_walls(speed, heading, vz, physics_hz):
+    world = SimWorld(GEOMETRY, physics_hz=physics_hz)
+    world.set_ball(0.0, 0.0, vx=speed * math.cos(heading), vy=speed * math.sin(heading), vz=vz)
+    wall_x = GEOMETRY.half_length + GEOMETRY.boundary_width_goal_line
+    wall_y = GEOMETRY.half_width + GEOMETRY.boundary_width
+    for _ in range(60):
+        world.step(0.05)
+        ball = world.truth().ball
+        assert ball is not None
+        assert abs(ball.x) < wall_x and abs(ball.y) < wall_y
