@@ -8,7 +8,7 @@ game-controller, transceiver and firmware models plug into :class:`SimWorld` thr
 
 from sim.config import BallConfig, DribblerConfig, KickerConfig, MotorConfig, RobotConfig, WorldConfig
 from sim.dribbling import chip_speed_for_distance
-from sim.errors import DuplicateRobotError, SimError, StepError, UnknownRobotError
+from sim.errors import DuplicateRobotError, SimError, StateError, StepError, UnknownRobotError
 from sim.events import BallOut, Collision, Event, Goal, GoalSide, Kick, OutLine, RobotKey, Touch
 from sim.motor import STOP, KickKind, RobotCommand
 from sim.truth import BallTruth, RobotTruth, Truth
@@ -36,6 +36,7 @@ __all__ = [
     "RobotTruth",
     "SimError",
     "SimWorld",
+    "StateError",
     "StepError",
     "Touch",
     "Truth",

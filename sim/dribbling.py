@@ -137,7 +137,7 @@ class BallHandling:
         ax, ay = (vx - pvx) / self._dt, (vy - pvy) / self._dt
         forward = c * ax + s * ay - omega * omega * reach  # the bar's acceleration in the robot frame
         left = -s * ax + c * ay + (omega - pomega) / self._dt * reach
-        grip = self._dribbler.release_acceleration * robot.drive.active.dribbler
+        grip = self._dribbler.release_acceleration * min(1.0, robot.drive.active.dribbler)
         if grip <= 0.0 or math.hypot(max(0.0, -forward), left) > grip:
             self._held_by = None
             ball.strike(math.hypot(*ball.body.velocity))

@@ -17,5 +17,9 @@ class DuplicateRobotError(SimError, ValueError):
     """A robot with this colour and id is already on the simulated field."""
 
 
+class StateError(SimError, ValueError):
+    """A state to set exactly (a pose, a velocity, a ball position) that is not finite: it would poison pymunk."""
+
+
 class StepError(SimError, ValueError):
     """A step that is not a whole, non-negative number of physics steps (the sim clock is fixed-rate)."""

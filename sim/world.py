@@ -21,7 +21,7 @@ from robostack.world import FieldGeometry
 from sim.ball import SimBall
 from sim.config import WorldConfig
 from sim.dribbling import BallHandling
-from sim.errors import DuplicateRobotError, StepError, UnknownRobotError
+from sim.errors import DuplicateRobotError, StateError, StepError, UnknownRobotError
 from sim.events import Collision, Event, RobotKey, Touch
 from sim.field import BALL_TYPE, ROBOT_TYPE, WALL_TYPE, LineJudge, add_walls
 from sim.motor import RobotCommand
@@ -30,6 +30,11 @@ from sim.truth import BallTruth, RobotTruth, Truth
 
 _log = logging.getLogger(__name__)
 MAX_ROBOT_ID = 15
+
+
+def _finite(what: str, *values: float) -> None:
+    if not all(math.isfinite(value) for value in values):
+        raise StateError(f"{what} must be finite, got {values!r}")
 
 
 def _wrap(angle: float) -> float:
@@ -109,6 +114,7 @@ class SimWorld:
 
     def add_robot(self, color: TeamColor, robot_id: int, x: float, y: float, theta: float = 0.0) -> None:
         """Put a robot on the field, at rest, with its drive stopped."""
+        _finite("a robot's pose", x, y, theta)
         key = (TeamColor(color), robot_id)
         if key in self._robots:
             raise DuplicateRobotError(f"robot {key[0].name} {robot_id} is already on the field")
@@ -139,6 +145,7 @@ class SimWorld:
     ) -> None:
         """Set a robot's exact state (field frame); its command, kicker and dribbler are untouched."""
         robot = self._robot(color, robot_id)
+        _finite("a robot's state", x, y, theta, vx, vy, omega)
         robot.place(x, y, theta, vx=vx, vy=vy, omega=omega)
         self._space.reindex_shapes_for_body(robot.body)
 
@@ -163,6 +170,7 @@ class SimWorld:
         self, x: float, y: float, z: float = 0.0, *, vx: float = 0.0, vy: float = 0.0, vz: float = 0.0
     ) -> None:
         """Place the ball exactly (field frame); nobody touched it last, and play is live if it is in the field."""
+        _finite("the ball's state", x, y, z, vx, vy, vz)
         self._handling.release()
         self._ball.place(x, y, z, vx=vx, vy=vy, vz=vz)
         self._space.reindex_shapes_for_body(self._ball.body)

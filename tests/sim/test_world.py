@@ -390,3 +390,20 @@ def test_a_robot_driving_forward_while_turning_follows_its_circle():
         assert math.remainder(math.atan2(robot.vy, robot.vx) - robot.theta, math.tau) == pytest.approx(
             0.0, abs=0.01
         )
+
+
+def test_a_non_finite_state_to_set_is_refused_before_it_reaches_pymunk():
+    from sim import StateError
+
+    world = world_b()
+    world.add_robot(BLUE, 0, 1.0, 1.0)
+    with pytest.raises(StateError):
+        world.set_ball(math.nan, 0.0)
+    with pytest.raises(StateError):
+        world.set_robot(BLUE, 0, 0.0, 0.0, 0.0, vx=math.inf)
+    with pytest.raises(StateError):
+        world.add_robot(BLUE, 1, 0.0, math.nan)
+    world.step(0.1)
+    truth = world.truth()
+    assert truth.ball is not None and (truth.ball.x, truth.ball.y) == (0.0, 0.0)
+    assert world.robot_keys == ((BLUE, 0),)
