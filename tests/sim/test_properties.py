@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 
 from robostack.vision.detections import TeamColor
 from robostack.world import FieldGeometry
-from sim import BallOut, Goal, MotorConfig, OutLine, RobotCommand, SimWorld
+from sim import BallOut, Goal, Kick, KickKind, MotorConfig, OutLine, RobotCommand, SimWorld, WorldConfig
 from sim.field import LineJudge
 
 GEOMETRY = FieldGeometry.division_b()
@@ -125,3 +125,50 @@ def test_a_ball_at_any_kick_speed_stays_inside_the_boundary_walls(speed, heading
         ball = world.truth().ball
         assert ball is not None
         assert abs(ball.x) < wall_x and abs(ball.y) < wall_y
+
+
+full_command = st.builds(
+    RobotCommand,
+    vx=absurd,
+    vy=absurd,
+    omega=absurd,
+    kick=st.sampled_from(list(KickKind)),
+    kick_speed=st.floats(-5.0, 20.0),
+    dribbler=st.floats(0.0, 2.0),
+)
+
+
+@settings(max_examples=15)
+@given(
+    script=st.lists(st.lists(full_command, min_size=4, max_size=4), min_size=1, max_size=10),
+    seed=st.integers(0, 9),
+)
+def test_a_melee_of_robots_kicking_chipping_and_dribbling_keeps_everything_finite_and_inside(script, seed):
+    world = SimWorld(GEOMETRY, seed=seed, config=WorldConfig(motor=MotorConfig(slip_noise=0.1)))
+    keys = [(TeamColor.BLUE, 0), (TeamColor.BLUE, 1), (TeamColor.YELLOW, 0), (TeamColor.YELLOW, 1)]
+    for n, (color, i) in enumerate(keys):
+        world.add_robot(
+            color,
+            i,
+            0.4 * math.cos(n * math.pi / 2),
+            0.4 * math.sin(n * math.pi / 2),
+            n * math.pi / 2 + math.pi,
+        )
+    wall_x = GEOMETRY.half_length + GEOMETRY.boundary_width_goal_line
+    wall_y = GEOMETRY.half_width + GEOMETRY.boundary_width
+    for slot in script:
+        for (color, i), sent in zip(keys, slot, strict=True):
+            world.command(color, i, sent)
+        for _ in range(5):
+            world.step(0.04)
+            truth = world.truth()
+            assert truth.ball is not None
+            bodies = [(r.x, r.y, r.vx, r.vy, r.theta, r.omega) for r in truth.robots]
+            ball = truth.ball
+            assert all(math.isfinite(v) for body in bodies for v in body)
+            assert all(math.isfinite(v) for v in (ball.x, ball.y, ball.z, ball.vx, ball.vy, ball.vz))
+            assert all(abs(x) < wall_x and abs(y) < wall_y for x, y, *_ in bodies)
+            assert abs(ball.x) < wall_x and abs(ball.y) < wall_y and ball.z >= 0.0
+            assert sum(r.has_ball for r in truth.robots) <= 1
+    kicks = [e for e in world.pop_events() if isinstance(e, Kick)]
+    assert all(0.0 <= k.speed <= 6.5 for k in kicks)
