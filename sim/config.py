@@ -1,8 +1,8 @@
 """The simulated field's physical parameters, one frozen dataclass per part, checked when built.
 
-Defaults are typical of current F180 robots (ER-Force, TIGERs, grSim's defaults) and the SSL rules; every value is
-in SI units. A wrong value raises :class:`~robostack.errors.ConfigError` naming the key, so a TOML loader added
-later can report it as one line.
+Defaults are round numbers of the order current F180 robots reach, and the SSL rules' limits (0.18 m diameter,
+0.15 m height, 6.5 m/s ball speed); every value is in SI units. A wrong value raises
+:class:`~robostack.errors.ConfigError` naming the key, so a TOML loader added later can report it as one line.
 """
 
 from __future__ import annotations
