@@ -43,6 +43,10 @@ def _wrap(angle: float) -> float:
     return math.pi if wrapped == -math.pi else wrapped
 
 
+COLLISION_SLOP_M = 0.0005
+"""m: the overlap Chipmunk tolerates between touching shapes before it pushes them apart."""
+
+
 class SimWorld:
     """The pymunk field with robots keyed by (``TeamColor``, id) and one ball."""
 
@@ -68,6 +72,9 @@ class SimWorld:
         self._control_every = physics_hz // config.control_hz
         self._rng = np.random.default_rng(seed)
         self._space = pymunk.Space()
+        # Chipmunk's default slop (0.1) is meant for pixel units; in metres it would let a ball sink 10 cm
+        # into a robot or a wall before being pushed out. Half a millimetre keeps contacts stable and honest.
+        self._space.collision_slop = COLLISION_SLOP_M
         add_walls(self._space, geometry, config.wall_thickness, config.ball.wall_restitution)
         self._ball = SimBall(self._space, geometry, config.ball, config.robot.height)
         self._judge = LineJudge(geometry)

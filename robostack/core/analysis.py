@@ -87,9 +87,17 @@ def failure_weights(p: Sequence[float]) -> list[float]:
 
 def rate(p: Sequence[float]) -> float:
     """r, the Perron root of P̂: the unique positive root of Σ_j a_j r^{-j} = 1 (0 if every p̂ is 1)."""
+    return math.exp(log_rate(p))
+
+
+def log_rate(p: Sequence[float]) -> float:
+    """log r, accurate to a few ulps even when r is within 1e-17 of 1 (-∞ if every p̂ is 1).
+
+    ``1 - r`` is then ``-math.expm1(log_rate(p))`` without the cancellation of ``1 - rate(p)``.
+    """
     terms = [(math.log(a), j) for j, a in enumerate(failure_weights(p), start=1) if a > 0.0]
     if not terms:
-        return 0.0  # every p̂ is 1: P̂ is nilpotent, the mission is reached after exactly L symbols
+        return -math.inf  # every p̂ is 1: P̂ is nilpotent, the mission is reached after exactly L symbols
 
     def f_and_slope(u: float) -> tuple[float, float]:
         exponents = [log_a - j * u for log_a, j in terms]
@@ -105,9 +113,9 @@ def rate(p: Sequence[float]) -> float:
         value, slope = f_and_slope(u)
         step = value / slope
         u -= step
-        if abs(step) <= 4e-16 * max(1.0, abs(u)):
+        if abs(step) <= 4e-16 * abs(u) or abs(step) < 1e-300:
             break
-    return min(math.exp(u), 1.0)
+    return min(u, 0.0)
 
 
 def perron_vector(p: Sequence[float]) -> FloatArray:
@@ -126,9 +134,28 @@ def perron_vector(p: Sequence[float]) -> FloatArray:
     return scaled
 
 
+def perron_gaps(p: Sequence[float]) -> FloatArray:
+    """ρ_j - ρ_{j+1} for j = 1 … L-1, computed so that the sign is right even when ρ_j rounds to ρ_{j+1}.
+
+    From the recursion, ρ_j - ρ_{j+1} = ((1 - p̂_j)(1 - ρ_{j+1}) + (1 - r) ρ_{j+1}) / r: both terms are
+    non-negative (ρ ≤ 1), and 1 - r comes from ``log_rate`` without cancellation. Subtracting the computed
+    ρ's instead would read "not decreasing" whenever r is within float resolution of 1.
+    """
+    probabilities = np.asarray(_probabilities(p))
+    rho = perron_vector(p)
+    u = log_rate(p)
+    if u == -math.inf:
+        gaps: FloatArray = -np.diff(rho)
+        return gaps
+    r, deficit = math.exp(u), -math.expm1(u)
+    after = rho[1:]
+    gaps = ((1.0 - probabilities[:-1]) * np.maximum(0.0, 1.0 - after) + deficit * after) / r
+    return gaps
+
+
 def is_sorted(p: Sequence[float]) -> bool:
     """Sortedness: is ρ strictly decreasing? (True whenever p̂_L < 1; see the module docstring.)"""
-    return bool(np.all(np.diff(perron_vector(p)) < 0.0))
+    return bool(np.all(perron_gaps(p) > 0.0))
 
 
 def bound_constant(p: Sequence[float]) -> float:

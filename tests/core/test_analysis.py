@@ -47,10 +47,22 @@ def _mp_rate(p: list[float]) -> mpmath.mpf:
         [0.02] * 30,  # r very close to 1
         [0.999999] * 30,  # r very small
         [0.3, 0.999, 0.01, 1.0, 0.5] * 6,
+        [1.0] * 3 + [0.5] * 6 + [0.25] * 5 + [0.125] * 3 + [0.0625, 0.03125] + [0.015625] * 3,
     ],
 )
 def test_rate_matches_fifty_digit_reference_to_1e_9(p: list[float]) -> None:
-    assert analysis.rate(p) == pytest.approx(float(_mp_rate(p)), rel=1e-9)
+    reference = _mp_rate(p)
+    assert analysis.rate(p) == pytest.approx(float(reference), rel=1e-9)
+    # and 1 - r too, which is all that is left of r when the mission is unlikely
+    assert -math.expm1(analysis.log_rate(p)) == pytest.approx(float(1 - reference), rel=1e-9)
+
+
+def test_sortedness_survives_r_within_float_resolution_of_one() -> None:
+    # Leading certain EAs give ρ_2 = r ρ_1 with r = 1 - 3e-17: equal in float64, yet strictly smaller.
+    p = [1.0] * 3 + [0.5] * 6 + [0.25] * 5 + [0.125] * 3 + [0.0625, 0.03125] + [0.015625] * 3
+    assert analysis.rate(p) == 1.0
+    assert analysis.is_sorted(p)
+    assert analysis.perron_gaps(p)[0] == pytest.approx(float(1 - _mp_rate(p)), rel=1e-9)
 
 
 @settings(max_examples=60)

@@ -116,15 +116,24 @@ def test_the_line_judge_reports_one_goal_or_one_out_per_exit_over_a_goal_line(y,
     physics_hz=st.sampled_from([100, 200, 500, 1000]),
 )
 def test_a_ball_at_any_kick_speed_stays_inside_the_boundary_walls(speed, heading, vz, physics_hz):
+    # Collisions are discrete: a fast ball can sink into a wall for up to one physics step of travel before
+    # it is pushed back (≈ 2 mm at the default 500 Hz, up to 8 cm at 100 Hz and 8 m/s). What must never
+    # happen is more than that: tunnelling, or a ball that stays in the wall.
     world = SimWorld(GEOMETRY, physics_hz=physics_hz)
     world.set_ball(0.0, 0.0, vx=speed * math.cos(heading), vy=speed * math.sin(heading), vz=vz)
     wall_x = GEOMETRY.half_length + GEOMETRY.boundary_width_goal_line
     wall_y = GEOMETRY.half_width + GEOMETRY.boundary_width
+    one_step = speed / physics_hz
     for _ in range(60):
         world.step(0.05)
         ball = world.truth().ball
         assert ball is not None
-        assert abs(ball.x) < wall_x and abs(ball.y) < wall_y
+        sunk = max(abs(ball.x) - wall_x, abs(ball.y) - wall_y) + GEOMETRY.ball_radius
+        assert sunk <= one_step
+        if physics_hz >= 500:
+            assert abs(ball.x) < wall_x and abs(ball.y) < wall_y
+    final = world.truth().ball
+    assert final is not None and abs(final.x) < wall_x and abs(final.y) < wall_y
 
 
 full_command = st.builds(
