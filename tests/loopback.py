@@ -20,12 +20,25 @@ def sending(
     port: int, datagrams: Sequence[bytes], rounds: int = 300, period_s: float = 0.01
 ) -> Iterator[None]:
     """Send ``datagrams`` to 127.0.0.1:``port`` every ``period_s``, at most ``rounds`` times (about 3 s)."""
+    with _sender(port, [list(datagrams)] * rounds, period_s):
+        yield
+
+
+@contextmanager
+def streaming(port: int, datagrams: Sequence[bytes], period_s: float = 0.01) -> Iterator[None]:
+    """Send each of ``datagrams`` once, one every ``period_s``, like a camera (a changing scene)."""
+    with _sender(port, [[datagram] for datagram in datagrams], period_s):
+        yield
+
+
+@contextmanager
+def _sender(port: int, bursts: Sequence[Sequence[bytes]], period_s: float) -> Iterator[None]:
     stop = threading.Event()
 
     def run() -> None:
         with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as sender:
-            for _ in range(rounds):
-                for datagram in datagrams:
+            for burst in bursts:
+                for datagram in burst:
                     sender.sendto(datagram, ("127.0.0.1", port))
                 if stop.wait(period_s):
                     return

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from collections.abc import Sequence
 
-from robostack.commands._common import Parser, stderr
+from robostack.commands._common import Parser
 from robostack.commands._listen import add_listen_options, check_listen_options, emit, listen
 
 
@@ -13,25 +13,30 @@ def _dump(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     check_listen_options(args, parser)
     from robostack.net.decoding import Datagram, DecodingReceiver
     from robostack.vision.codec import VisionPacket
-    from robostack.vision.dump import FrameView, RawView, text_line
+    from robostack.vision.dump import FrameView, RawView, TrackedView, text_line
     from robostack.vision.receiver import open_vision
+    from robostack.vision.tracked import TrackerConfig
+    from robostack.vision.tracker import Tracker
+    from robostack.world import FieldGeometry
 
-    # The tracker (the other half of issue 4) plugs in here as a FrameView when --raw is not given.
-    view: FrameView = RawView()
-
-    def notice() -> None:
-        if not args.raw:
-            stderr(f"{parser.prog}: tracked output awaits the tracker; printing raw detections")
+    # Until a geometry packet arrives the tracker assumes the larger Division A field: it only bounds
+    # what counts as "far outside the field".
+    tracker = None if args.raw else Tracker(TrackerConfig(), FieldGeometry.division_a())
+    view: FrameView = RawView() if tracker is None else TrackedView(tracker)
 
     def handle(datagram: Datagram[VisionPacket], receiver: DecodingReceiver[VisionPacket]) -> bool:
         packet = datagram.message
-        if packet is None or packet.detection is None:
+        if packet is None:
+            return False
+        if packet.geometry is not None and tracker is not None:
+            tracker.set_geometry(packet.geometry)
+        if packet.detection is None:
             return False
         view.update(packet.detection, datagram.receive_time)
         emit({**view.line(), "rejected": receiver.rejections.total}, args.json, text_line)
         return True
 
-    return listen(args, parser.prog, open_vision, handle, on_open=notice)
+    return listen(args, parser.prog, open_vision, handle)
 
 
 def main(argv: Sequence[str], prog: str) -> int:

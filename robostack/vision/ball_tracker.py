@@ -273,7 +273,9 @@ class BallTracker:
         ready = [c for c in self._candidates if c.count >= self._config.ball_min_detections]
         if not ready:
             return
-        best = max(ready, key=lambda c: (c.count, c.last.t))
+        # The most persistent blob; between equally persistent ones (a ghost in every frame), the one SSL-Vision
+        # is surer of.
+        best = max(ready, key=lambda c: (c.count, c.last.confidence, c.last.t))
         if self._filter is not None:
             self._stats.count("ball_relocated", now, f"ball moved to ({best.last.x:.2f}, {best.last.y:.2f})")
         span = best.last.t - best.first.t

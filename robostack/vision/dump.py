@@ -1,8 +1,8 @@
-"""What ``robostack vision dump`` prints per frame, and the seam where the tracker plugs in.
+"""What ``robostack vision dump`` prints per frame: the raw camera frame, or the tracker's belief.
 
-A *view* turns decoded camera frames into one JSON-able line: ``RawView`` shows the frame it was just given
-(metres, SSL-Vision frame, team colours); a tracker that offers ``update(frame, now)`` and ``line()`` can
-stand in its place unchanged (``FrameView``), which is how the tracked output will arrive.
+A *view* turns decoded camera frames into one JSON-able line, in metres, SSL-Vision frame, team colours:
+``RawView`` shows the frame it was just given; ``TrackedView`` feeds a ``Tracker`` and shows its snapshot at
+the receive time (cameras merged, filtered, predicted to "now"). Both are a ``FrameView``.
 """
 
 from __future__ import annotations
@@ -10,6 +10,7 @@ from __future__ import annotations
 from typing import Protocol
 
 from robostack.vision.detections import DetectionFrame, TeamColor
+from robostack.vision.tracker import Tracker
 
 JsonLine = dict[str, object]
 DIGITS = 6  # micrometres and microradians: finer than the float32 millimetres on the wire can tell apart
@@ -46,7 +47,7 @@ class RawView:
             "ball": None if ball is None else {"x": _round(ball.x), "y": _round(ball.y)},
             "robots": [
                 {
-                    "team": "yellow" if robot.color is TeamColor.YELLOW else "blue",
+                    "team": _team(robot.color),
                     "id": robot.robot_id,
                     "x": _round(robot.x),
                     "y": _round(robot.y),
@@ -55,6 +56,42 @@ class RawView:
                 for robot in frame.robots
             ],
         }
+
+
+class TrackedView:
+    """The tracker's snapshot at the receive time of the latest frame: one ball, every robot it believes in."""
+
+    def __init__(self, tracker: Tracker) -> None:
+        self.tracker = tracker
+        self._now: float | None = None
+
+    def update(self, frame: DetectionFrame, now: float) -> None:
+        self.tracker.update(frame, now)
+        self._now = now
+
+    def line(self) -> JsonLine:
+        if self._now is None:
+            return {"t": None, "ball": None, "robots": []}
+        state = self.tracker.snapshot(self._now)
+        ball = state.ball
+        return {
+            "t": state.t,
+            "ball": None if ball is None else {"x": _round(ball.x), "y": _round(ball.y)},
+            "robots": [
+                {
+                    "team": _team(robot.color),
+                    "id": robot.id,
+                    "x": _round(robot.x),
+                    "y": _round(robot.y),
+                    "theta": _round(robot.theta),
+                }
+                for _, robot in sorted(state.robots.items())
+            ],
+        }
+
+
+def _team(color: TeamColor) -> str:
+    return "yellow" if color is TeamColor.YELLOW else "blue"
 
 
 def text_line(line: JsonLine) -> str:

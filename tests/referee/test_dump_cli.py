@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 
 import pytest
 
@@ -24,7 +25,7 @@ MESSAGE = RefereeMessage(
 )
 
 
-def test_referee_dump_prints_decoded_packets_as_json_lines(capsys: pytest.CaptureFixture[str]) -> None:
+def test_raw_referee_dump_prints_decoded_packets_as_json_lines(capsys: pytest.CaptureFixture[str]) -> None:
     port = free_udp_port()
     with sending(port, [b"\x08", encode_referee(MESSAGE)]):
         code = main(
@@ -39,6 +40,7 @@ def test_referee_dump_prints_decoded_packets_as_json_lines(capsys: pytest.Captur
                 "2",
                 "--timeout",
                 "10",
+                "--raw",
                 "--json",
             ]
         )
@@ -57,7 +59,7 @@ def test_referee_dump_prints_decoded_packets_as_json_lines(capsys: pytest.Captur
     assert line["rejected"] >= 1
 
 
-def test_referee_dump_text(capsys: pytest.CaptureFixture[str]) -> None:
+def test_raw_referee_dump_text(capsys: pytest.CaptureFixture[str]) -> None:
     port = free_udp_port()
     with sending(port, [encode_referee(MESSAGE)]):
         assert (
@@ -73,9 +75,47 @@ def test_referee_dump_text(capsys: pytest.CaptureFixture[str]) -> None:
                     "1",
                     "--timeout",
                     "10",
+                    "--raw",
                 ]
             )
             == 0
         )
     out = capsys.readouterr().out
     assert "BALL_PLACEMENT_BLUE#12 at (+1.500,-2.000)" in out and "TIGERs Mannheim 1:2 ER-Force" in out
+
+
+def dump(port: int, *extra: str) -> int:
+    argv = ["referee", "dump", "--address", "127.0.0.1", "--port", str(port), "--timeout", "10", *extra]
+    return main(argv)
+
+
+def test_referee_dump_shows_the_game_in_our_terms(capsys: pytest.CaptureFixture[str]) -> None:
+    # ER-Force (blue) is placing the ball; blue's goal is at +x, so ER-Force attacks -x and the target flips.
+    port = free_udp_port()
+    message = replace(MESSAGE, blue_team_on_positive_half=True)
+    with sending(port, [encode_referee(message)]):
+        code = dump(port, "--frames", "1", "--our-name", "ER-Force", "--json")
+    captured = capsys.readouterr()
+    assert code == 0, captured.err
+    line = json.loads(captured.out)
+    assert (line["phase"], line["side"], line["ready"]) == ("BALL_PLACEMENT", "US", False)
+    assert line["our_color"] == "BLUE" and line["we_attack_positive_x"] is False
+    assert line["ball_placement_target"] == pytest.approx([-1.5, 2.0])
+    assert (line["our_score"], line["their_score"], line["their_name"]) == (2, 1, "TIGERs Mannheim")
+    assert (line["next_phase"], line["next_side"]) == ("FREE_KICK", "US")
+    assert {"t", "max_speed", "ball_distance", "rejected"} <= set(line)
+
+
+def test_referee_dump_text_names_phase_side_and_limits(capsys: pytest.CaptureFixture[str]) -> None:
+    port = free_udp_port()
+    with sending(port, [encode_referee(replace(MESSAGE, command=Command.STOP, command_counter=13))]):
+        assert dump(port, "--frames", "1", "--our-color", "yellow") == 0
+    out = capsys.readouterr().out
+    assert "STOP (max 1.5 m/s, 0.5 m from the ball) TIGERs Mannheim 1:2 ER-Force" in out
+
+
+def test_game_state_dump_needs_to_know_our_team(capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit) as stop:
+        dump(free_udp_port(), "--frames", "1")
+    err = capsys.readouterr().err
+    assert stop.value.code == 2 and "--our-color or --our-name: expected exactly one" in err

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 
 import pytest
 
@@ -10,7 +11,7 @@ from robostack.cli import main
 from robostack.vision.codec import encode_detection, encode_geometry
 from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection, TeamColor
 from robostack.world import FieldGeometry
-from tests.loopback import free_udp_port, sending
+from tests.loopback import free_udp_port, sending, streaming
 
 FRAME = DetectionFrame(
     camera_id=0,
@@ -60,27 +61,32 @@ def test_raw_dump_prints_one_json_line_per_frame_in_metres(capsys: pytest.Captur
     assert lines[-1]["rejected"] >= 1  # the garbage between frames was counted
 
 
-def test_dump_without_raw_says_that_tracking_awaits_the_tracker(capsys: pytest.CaptureFixture[str]) -> None:
+def test_tracked_dump_merges_cameras_and_drops_what_it_cannot_track(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    # Two cameras see the same robot and ball; the unidentified robot of FRAME cannot be tracked.
+    frames = [
+        replace(FRAME, camera_id=k % 2, frame_number=k, t_capture=12.5 + k / 120, t_sent=12.501 + k / 120)
+        for k in range(300)
+    ]
     port = free_udp_port()
-    with sending(port, [encode_detection(FRAME)]):
+    with streaming(port, [encode_detection(frame) for frame in frames], period_s=0.005):
         code = main(
-            [
-                "vision",
-                "dump",
-                "--address",
-                "127.0.0.1",
-                "--port",
-                str(port),
-                "--frames",
-                "1",
-                "--timeout",
-                "10",
-            ]
+            ["vision", "dump", "--address", "127.0.0.1", "--port", str(port), "--frames", "20", "--json"]
         )
     captured = capsys.readouterr()
-    assert code == 0
-    assert "tracker" in captured.err
-    assert captured.out.startswith("t=12.500 ball=(-1.250,+0.500) Y3=(+0.500,-0.500,+1.00) B?=")
+    assert code == 0, captured.err
+    last = json.loads(captured.out.splitlines()[-1])
+    assert set(last) == {"t", "ball", "robots", "rejected"}
+    assert [(r["team"], r["id"]) for r in last["robots"]] == [("yellow", 3)]
+    robot = last["robots"][0]
+    assert robot["x"] == pytest.approx(0.5, abs=0.01) and robot["y"] == pytest.approx(-0.5, abs=0.01)
+    assert robot["theta"] == pytest.approx(1.0, abs=0.02)
+    assert last["ball"]["x"] == pytest.approx(-1.25, abs=0.01) and last["ball"]["y"] == pytest.approx(
+        0.5, abs=0.01
+    )
+    # The tracked time is the receiver's clock, not the camera's.
+    assert last["t"] != pytest.approx(frames[-1].t_capture, abs=1.0)
 
 
 def test_a_timeout_before_the_frames_is_exit_1(capsys: pytest.CaptureFixture[str]) -> None:

@@ -162,6 +162,15 @@ def test_a_false_ball_blob_does_not_move_the_ball(tracker: Tracker) -> None:
     assert (tracked.x, tracked.y) == pytest.approx((0.5, 0.5), abs=0.005)
 
 
+def test_of_two_blobs_in_every_frame_the_surer_one_is_the_ball(tracker: Tracker) -> None:
+    camera = Camera(tracker)
+    for step in range(30):
+        now = camera.shoot(step / 60.0, balls=(BallDetection(3.0, -2.0, 0.3), BallDetection(0.5, 0.5, 0.9)))
+    tracked = tracker.snapshot(now).ball
+    assert tracked is not None
+    assert (tracked.x, tracked.y) == pytest.approx((0.5, 0.5), abs=0.005)
+
+
 def test_a_ball_picked_up_and_put_down_elsewhere_is_found_there(tracker: Tracker) -> None:
     camera = Camera(tracker)
     for step in range(30):
