@@ -1,0 +1,73 @@
+"""``python -m firmware_proto encode|decode [--can]``: the same filter as the C program ``fwproto``.
+
+encode: one JSON frame a line on stdin, its wire bytes as hex a line on stdout (``--can``: the CAN frames in
+cansend notation, space-separated). decode: the reverse, one JSON a line. A rejected line prints
+``{"error": kind, "field": ..., "message": ...}`` and the filter carries on, so a vector file can be piped
+through both codecs and the outputs compared line by line.
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Sequence
+from typing import TextIO
+
+from firmware_proto import can_mapping, frames, jsonio
+from firmware_proto.errors import ErrorKind, FrameError
+
+USAGE = "usage: python -m firmware_proto encode|decode [--can] < lines"
+
+
+def encode_line(line: str, can: bool = False) -> str:
+    """One output line for one JSON frame."""
+    try:
+        frame = jsonio.loads(line)
+        if can:
+            return " ".join(str(can_frame) for can_frame in can_mapping.encode(frame))
+        return frames.encode(frame).hex()
+    except FrameError as error:
+        return jsonio.dumps(jsonio.error_json(error))
+
+
+def parse_hex(text: str) -> bytes:
+    text = text.strip()
+    try:
+        if any(ch not in "0123456789abcdefABCDEF" for ch in text):
+            raise ValueError(text)
+        return bytes.fromhex(text)
+    except ValueError:
+        raise FrameError(ErrorKind.HEX, f"expected an even number of hex digits, got {text[:40]!r}") from None
+
+
+def decode_line(line: str, can: bool = False) -> str:
+    """One output line for one hex frame (or one line of cansend frames with ``can``)."""
+    try:
+        if can:
+            frame = can_mapping.decode([can_mapping.CanFrame.parse(token) for token in line.split()])
+        else:
+            frame = frames.decode(parse_hex(line))
+        return jsonio.dumps(jsonio.to_json(frame))
+    except FrameError as error:
+        return jsonio.dumps(jsonio.error_json(error))
+
+
+def run(command: str, can: bool, lines: TextIO, out: TextIO) -> None:
+    convert = encode_line if command == "encode" else decode_line
+    for line in lines:
+        if line.strip():
+            out.write(convert(line, can) + "\n")
+
+
+def main(argv: Sequence[str]) -> int:
+    args = list(argv)
+    can = "--can" in args
+    rest = [arg for arg in args if arg != "--can"]
+    if len(rest) != 1 or rest[0] not in ("encode", "decode"):
+        print(USAGE, file=sys.stderr)
+        return 2
+    run(rest[0], can, sys.stdin, sys.stdout)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

@@ -1,0 +1,59 @@
+"""Consistent Overhead Byte Stuffing (Cheshire & Baker, 1999): a frame without 0x00 bytes, so 0x00 delimits.
+
+COBS costs at most one byte per 254 and lets a receiver find the next frame boundary after any garbage by
+scanning for 0x00, which is why the serial link uses it (SPEC.md §5).
+"""
+
+from __future__ import annotations
+
+from firmware_proto.errors import ErrorKind, FrameError
+
+DELIMITER = 0x00
+
+
+def encoded_size(size: int) -> int:
+    """The longest COBS encoding of ``size`` bytes (without the delimiter)."""
+    return size + size // 254 + 1
+
+
+def encode(data: bytes) -> bytes:
+    """Stuff ``data``; the result has no 0x00 byte. The caller appends the delimiter."""
+    out = bytearray()
+    block = bytearray()
+    full = False  # the last block was a full one (code 255), which implies no zero after it
+    for byte in data:
+        full = False
+        if byte == DELIMITER:
+            out.append(len(block) + 1)
+            out += block
+            block.clear()
+        else:
+            block.append(byte)
+            if len(block) == 254:
+                out.append(255)
+                out += block
+                block.clear()
+                full = True
+    if not full or not data:
+        out.append(len(block) + 1)
+        out += block
+    return bytes(out)
+
+
+def decode(data: bytes) -> bytes:
+    """Unstuff one frame (delimiter already removed); ``FrameError(COBS)`` if the blocks do not add up."""
+    out = bytearray()
+    index, size = 0, len(data)
+    while index < size:
+        code = data[index]
+        end = index + code
+        if code == DELIMITER or end > size:
+            raise FrameError(ErrorKind.COBS, f"block at byte {index} runs past the end of the frame")
+        block = data[index + 1 : end]
+        if DELIMITER in block:
+            raise FrameError(ErrorKind.COBS, f"0x00 inside the block at byte {index}")
+        out += block
+        index = end
+        if code != 255 and index < size:
+            out.append(DELIMITER)
+    return bytes(out)

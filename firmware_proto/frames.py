@@ -1,0 +1,170 @@
+"""Frames: what the base station sends (``RadioFrame``) and what a robot answers (``TelemetryFrame``).
+
+A frame's payload is ``version, kind, body, CRC-32``; on serial the payload is COBS-stuffed and ends with 0x00
+(SPEC.md §4–§5). ``pack``/``unpack`` give and take the payload; ``encode``/``decode`` the serial wire bytes.
+Decoding checks in a fixed order (length, CRC, version, kind, count, length, fields, duplicates), so the C and
+Python codecs report the same ``ErrorKind`` for the same bytes.
+"""
+
+from __future__ import annotations
+
+import zlib
+from collections.abc import Iterable
+from dataclasses import dataclass
+from enum import IntEnum
+from typing import Self
+
+from firmware_proto import cobs
+from firmware_proto.errors import ErrorKind, FrameError
+from firmware_proto.records import RobotCommand, Telemetry
+
+PROTOCOL_VERSION = 1
+MAX_COMMANDS = 16
+MAX_SEQ = 0xFFFF
+CRC_SIZE = 4
+COMMANDS_HEADER = 5  # version, kind, seq (u16 LE), count
+TELEMETRY_HEADER = 2  # version, kind
+MIN_PAYLOAD = COMMANDS_HEADER + CRC_SIZE
+MAX_PAYLOAD = COMMANDS_HEADER + MAX_COMMANDS * RobotCommand.SIZE + CRC_SIZE
+MAX_WIRE = cobs.encoded_size(MAX_PAYLOAD) + 1  # with the delimiter
+
+
+class FrameKind(IntEnum):
+    """Byte 1 of every payload."""
+
+    COMMANDS = 1
+    TELEMETRY = 2
+
+
+def crc32(data: bytes) -> int:
+    """CRC-32 as in IEEE 802.3 / zlib: poly 0x04C11DB7 reflected, init and xorout 0xFFFFFFFF."""
+    return zlib.crc32(data)
+
+
+def _seal(body: bytes) -> bytes:
+    return body + crc32(body).to_bytes(CRC_SIZE, "little")
+
+
+@dataclass(frozen=True)
+class RadioFrame:
+    """One control tick for up to 16 robots, stamped with a sequence number the robots echo back."""
+
+    seq: int
+    commands: tuple[RobotCommand, ...] = ()
+
+    @classmethod
+    def of(cls, seq: int, commands: Iterable[RobotCommand]) -> Self:
+        return cls(seq, tuple(commands))
+
+    def pack(self) -> bytes:
+        """The payload (version .. CRC); ``FrameError(VALUE)`` naming the field that cannot be encoded."""
+        seq, commands = self.seq, self.commands
+        if isinstance(seq, bool) or not isinstance(seq, int) or not 0 <= seq <= MAX_SEQ:
+            raise FrameError(ErrorKind.VALUE, f"expected an integer 0..{MAX_SEQ}, got {seq!r}", "seq")
+        if len(commands) > MAX_COMMANDS:
+            raise FrameError(
+                ErrorKind.VALUE, f"expected at most {MAX_COMMANDS} commands, got {len(commands)}", "commands"
+            )
+        parts = [
+            bytes((PROTOCOL_VERSION, FrameKind.COMMANDS)),
+            seq.to_bytes(2, "little"),
+            bytes((len(commands),)),
+        ]
+        seen: set[int] = set()
+        for index, command in enumerate(commands):
+            parts.append(command.pack(f"commands[{index}]"))
+            if command.robot_id in seen:
+                raise FrameError(
+                    ErrorKind.VALUE,
+                    f"robot {command.robot_id} commanded twice",
+                    f"commands[{index}].robot_id",
+                )
+            seen.add(command.robot_id)
+        return _seal(b"".join(parts))
+
+    @classmethod
+    def unpack_body(cls, payload: bytes) -> Self:
+        """Decode a payload whose CRC, version and kind were already checked (``unpack`` does that)."""
+        count = payload[4]
+        if count > MAX_COMMANDS:
+            raise FrameError(ErrorKind.COUNT, f"robot count {count} above {MAX_COMMANDS}", "count")
+        expected = MIN_PAYLOAD + count * RobotCommand.SIZE
+        if len(payload) != expected:
+            raise FrameError(ErrorKind.LENGTH, f"{count} commands need {expected} bytes, got {len(payload)}")
+        commands = []
+        seen: set[int] = set()
+        size = RobotCommand.SIZE
+        for index in range(count):
+            start = COMMANDS_HEADER + index * size
+            command = RobotCommand.unpack(payload[start : start + size], f"commands[{index}]")
+            if command.robot_id in seen:
+                raise FrameError(
+                    ErrorKind.DUPLICATE, f"robot {command.robot_id} twice", f"commands[{index}].robot_id"
+                )
+            seen.add(command.robot_id)
+            commands.append(command)
+        return cls(int.from_bytes(payload[2:4], "little"), tuple(commands))
+
+    @classmethod
+    def unpack(cls, payload: bytes) -> Self:
+        frame = unpack(payload)
+        if not isinstance(frame, cls):
+            raise FrameError(ErrorKind.FRAME_KIND, "a telemetry frame, not a commands frame", "kind")
+        return frame
+
+
+@dataclass(frozen=True)
+class TelemetryFrame:
+    """One robot's ``Telemetry`` in the same checked framing as commands."""
+
+    telemetry: Telemetry
+
+    def pack(self) -> bytes:
+        return _seal(bytes((PROTOCOL_VERSION, FrameKind.TELEMETRY)) + self.telemetry.pack())
+
+    @classmethod
+    def unpack_body(cls, payload: bytes) -> Self:
+        expected = TELEMETRY_HEADER + Telemetry.SIZE + CRC_SIZE
+        if len(payload) != expected:
+            raise FrameError(ErrorKind.LENGTH, f"telemetry needs {expected} bytes, got {len(payload)}")
+        return cls(Telemetry.unpack(payload[TELEMETRY_HEADER:-CRC_SIZE]))
+
+    @classmethod
+    def unpack(cls, payload: bytes) -> Self:
+        frame = unpack(payload)
+        if not isinstance(frame, cls):
+            raise FrameError(ErrorKind.FRAME_KIND, "a commands frame, not a telemetry frame", "kind")
+        return frame
+
+
+Frame = RadioFrame | TelemetryFrame
+
+
+def unpack(payload: bytes) -> Frame:
+    """Check and decode a payload of either kind (SPEC.md §7 gives the order of the checks)."""
+    if len(payload) < MIN_PAYLOAD:
+        raise FrameError(ErrorKind.TRUNCATED, f"{len(payload)} bytes, the smallest frame has {MIN_PAYLOAD}")
+    body, trailer = payload[:-CRC_SIZE], payload[-CRC_SIZE:]
+    if crc32(body) != int.from_bytes(trailer, "little"):
+        raise FrameError(ErrorKind.CRC, f"CRC-32 {crc32(body):08x} != received {trailer[::-1].hex()}")
+    if payload[0] != PROTOCOL_VERSION:
+        raise FrameError(ErrorKind.VERSION, f"version {payload[0]}, this codec speaks {PROTOCOL_VERSION}")
+    if payload[1] == FrameKind.COMMANDS:
+        return RadioFrame.unpack_body(payload)
+    if payload[1] == FrameKind.TELEMETRY:
+        return TelemetryFrame.unpack_body(payload)
+    raise FrameError(ErrorKind.FRAME_KIND, f"unknown frame kind {payload[1]}", "kind")
+
+
+def encode(frame: Frame) -> bytes:
+    """The serial wire bytes of one frame: COBS(payload) followed by the 0x00 delimiter."""
+    return cobs.encode(frame.pack()) + bytes((cobs.DELIMITER,))
+
+
+def decode(wire: bytes) -> Frame:
+    """Decode exactly one serial frame, delimiter included (``StreamDecoder`` handles a byte stream)."""
+    if not wire or wire[-1] != cobs.DELIMITER:
+        raise FrameError(ErrorKind.TRUNCATED, "a serial frame ends with its 0x00 delimiter")
+    if len(wire) > MAX_WIRE:
+        raise FrameError(ErrorKind.OVERSIZED, f"{len(wire)} bytes, the longest frame has {MAX_WIRE}")
+    return unpack(cobs.decode(wire[:-1]))
