@@ -36,15 +36,15 @@ class CanFrame:
 
     @classmethod
     def parse(cls, text: str) -> Self:
+        """Read ``ID#HEXDATA``: 1 to 3 hex digits of id, an even number of hex digits of data."""
         ident, sep, data = text.strip().partition("#")
-        try:
-            if not sep or not 1 <= len(ident) <= 3:
-                raise ValueError(text)
-            return cls(int(ident, 16), bytes.fromhex(data))
-        except ValueError:
-            raise FrameError(
-                ErrorKind.CAN_ID, f"expected ID#HEXDATA (cansend notation), got {text!r}"
-            ) from None
+        if not sep or not 1 <= len(ident) <= 3 or not _is_hex(ident) or not _is_hex(data) or len(data) % 2:
+            raise FrameError(ErrorKind.HEX, f"expected ID#HEXDATA (cansend notation), got {text[:40]!r}")
+        return cls(int(ident, 16), bytes.fromhex(data))
+
+
+def _is_hex(text: str) -> bool:
+    return all(ch in "0123456789abcdefABCDEF" for ch in text)
 
 
 def encode(frame: Frame) -> list[CanFrame]:
