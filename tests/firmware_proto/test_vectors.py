@@ -1,0 +1,140 @@
+"""Golden vectors for both codecs, and the C <-> Python cross-check on thousands of random frames."""
+
+from __future__ import annotations
+
+import json
+import random
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from robostack.radio import vectors
+
+SEED = 20261214
+
+
+def test_python_codec_reproduces_the_vectors() -> None:
+    compared, mismatches = vectors.check(vectors.python_codec)
+    assert compared > 100
+    assert not mismatches, "\n".join(map(str, mismatches))
+
+
+def test_c_codec_reproduces_the_vectors(fwproto_binary: Path) -> None:
+    compared, mismatches = vectors.check(vectors.c_codec(fwproto_binary))
+    assert compared > 100
+    assert not mismatches, "\n".join(map(str, mismatches))
+
+
+def test_vectors_cover_every_frame_kind_and_error_kind() -> None:
+    from firmware_proto import ErrorKind
+
+    rejected = vectors.load("rejected.json")
+    kinds = {entry["error"] for group in ("encode", "decode", "decode_can") for entry in rejected[group]}
+    assert kinds == {kind.value for kind in ErrorKind}
+    assert len(vectors.load("commands.json")["vectors"]) >= 10
+    assert len(vectors.load("telemetry.json")["vectors"]) >= 3
+
+
+def _value(rng: random.Random, low: float, high: float, per_unit: int) -> float | int | str:
+    roll = rng.random() * (1.0 if rng.random() < 0.02 else 0.9)  # rarely out of range: most frames are valid
+    if roll < 0.45:
+        return rng.uniform(low, high)
+    if roll < 0.75:  # exact halves and their neighbours: where rounding rules differ
+        code = rng.randint(round(low * per_unit), round(high * per_unit) - 1)
+        return (code + 0.5) / per_unit
+    if roll < 0.9:
+        return round(rng.uniform(low, high), rng.randint(0, 4))
+    if roll < 0.97:
+        return rng.choice([low, high, low - 1e-9, high + 1e-9, 0, -0.0, 2 * high + 1])
+    return rng.choice(["NaN", "Infinity", "-Infinity"])
+
+
+def _command(rng: random.Random, robot_id: int) -> dict[str, Any]:
+    command: dict[str, Any] = {
+        "robot_id": robot_id,
+        "vx": _value(rng, -5.0, 5.0, 1000),
+        "vy": _value(rng, -5.0, 5.0, 1000),
+        "omega": _value(rng, -30.0, 30.0, 250),
+        "kick": rng.choice(["none", "flat", "chip"]),
+        "kick_speed": _value(rng, 0.0, 6.5, 20),
+        "dribbler": _value(rng, 0.0, 1.0, 50),
+        "stop": rng.random() < 0.1,
+        "estop": rng.random() < 0.05,
+    }
+    for key in rng.sample(sorted(command)[1:], rng.randint(0, 3)):
+        del command[key]
+    return command
+
+
+def _json_line(document: dict[str, Any]) -> str:
+    text = json.dumps(document)
+    for literal in ("NaN", "Infinity", "-Infinity"):
+        text = text.replace(f'"{literal}"', literal)
+    return text
+
+
+def _random_frames(rng: random.Random, count: int) -> list[str]:
+    lines = []
+    for _ in range(count):
+        if rng.random() < 0.15:
+            telemetry = {
+                "robot_id": rng.randint(0, 15),
+                "seq_echo": rng.randint(0, 0xFFFF),
+                "battery": _value(rng, 0.0, 60.0, 1000),
+                "ball_in_dribbler": rng.random() < 0.5,
+                "kicker_charged": rng.random() < 0.5,
+                "faults": rng.randint(0, 255),
+            }
+            lines.append(_json_line({"telemetry": telemetry}))
+            continue
+        ids = rng.sample(range(16), rng.randint(0, 16))
+        lines.append(_json_line({"seq": rng.randint(0, 0xFFFF), "commands": [_command(rng, i) for i in ids]}))
+    return lines
+
+
+def _damaged(rng: random.Random, hex_lines: list[str]) -> list[str]:
+    out = []
+    for line in hex_lines:
+        wire = bytearray(bytes.fromhex(line))
+        roll = rng.random()
+        if roll < 0.3:
+            for _ in range(rng.randint(1, 6)):
+                wire[rng.randrange(len(wire) - 1)] ^= 1 << rng.randrange(8)
+        elif roll < 0.5:
+            wire = wire[: rng.randrange(1, len(wire))] + b"\x00"
+        elif roll < 0.7:
+            wire = bytearray(rng.randbytes(rng.randint(1, 160)))
+        elif roll < 0.85:  # a re-sealed payload with one byte changed: past the CRC, into the later checks
+            from firmware_proto import cobs, frames
+
+            payload = bytearray(cobs.decode(bytes(wire[:-1])))
+            payload[rng.randrange(len(payload) - 4)] = rng.randrange(256)
+            body = bytes(payload[:-4])
+            wire = bytearray(cobs.encode(body + frames.crc32(body).to_bytes(4, "little")) + b"\x00")
+        out.append(wire.hex())
+    return out
+
+
+def _same(python: list[str], c: list[str]) -> list[tuple[str, str]]:
+    return [(p, q) for p, q in zip(python, c, strict=True) if vectors.outcome(p) != vectors.outcome(q)]
+
+
+@pytest.mark.parametrize("can", [False, True], ids=["serial", "can"])
+def test_c_and_python_agree_on_thousands_of_random_frames(fwproto_binary: Path, can: bool) -> None:
+    rng = random.Random(SEED + can)
+    c_codec = vectors.c_codec(fwproto_binary)
+    lines = _random_frames(rng, 3000)
+    py_encoded = vectors.python_codec("encode", can, lines)
+    c_encoded = c_codec("encode", can, lines)
+    mismatches = _same(py_encoded, c_encoded)
+    assert not mismatches, mismatches[:3]
+    accepted = [line for line in py_encoded if not line.startswith("{")]
+    assert len(accepted) > 1000  # the generator is not rejecting everything
+    assert len(accepted) < len(lines)  # and it does exercise the rejections
+    py_decoded = vectors.python_codec("decode", can, accepted)
+    assert py_decoded == c_codec("decode", can, accepted)  # byte-identical JSON text
+    if not can:
+        damaged = _damaged(rng, accepted)
+        mismatches = _same(vectors.python_codec("decode", False, damaged), c_codec("decode", False, damaged))
+        assert not mismatches, mismatches[:3]
