@@ -42,5 +42,6 @@ class FrameError(ValueError):
     def __init__(self, kind: ErrorKind, message: str, field: str | None = None) -> None:
         self.kind = kind
         self.field = field
+        self.detail = message
         where = f"{field}: " if field else ""
         super().__init__(f"{kind.value}: {where}{message}")

@@ -25,6 +25,7 @@ GROUPS: dict[str, tuple[str, str]] = {
         "Theorem 1 bounds, coding complexity, Monte-Carlo of the chain",
     ),
     "plan": ("robostack.commands.plan", "merge plans into orderings (Fig. 3) and check Theorem 1"),
+    "radio": ("robostack.commands.radio", "radio frames: encode, decode, golden vectors, ping a link"),
 }
 
 EXIT_USAGE = 2

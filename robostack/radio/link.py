@@ -1,0 +1,306 @@
+"""``RadioLink``: the one interface the stack talks to, whatever carries the bytes (python-can's ``BusABC``).
+
+The public methods do the work every transport shares: sequence numbers, the bounded send queue and its
+writer thread (so ``send`` never blocks the control loop), statistics, rate-limited logging of bad input,
+link-loss detection and the stop-on-close. A backend fills four private methods: ``_encode`` (pure
+framing, from firmware_proto), ``_write`` (blocking, on the writer thread), ``_recv_internal`` and
+``_close_transport``.
+"""
+
+from __future__ import annotations
+
+import logging
+import threading
+import weakref
+from abc import ABC, abstractmethod
+from collections import Counter, deque
+from collections.abc import Iterable, Mapping
+from types import TracebackType
+from typing import Any, ClassVar, Self
+
+from firmware_proto import ErrorKind, Frame, FrameError, RadioFrame, RobotCommand, TelemetryFrame
+from robostack.radio.errors import LinkError, RadioFrameError
+from robostack.radio.stats import Clock, LinkStats, RateLimitedLog, RttTracker
+
+log = logging.getLogger(__name__)
+
+ALL_ROBOTS = tuple(range(16))
+MAX_READS = 1000  # backend reads per recv() call
+LOOPBACK_RESPONDER = -1  # the RTT responder id of our own frames heard back (loop://)
+
+
+class RadioLink(ABC):
+    """Send ``RobotCommand`` frames, receive ``Telemetry``, report ``LinkStats``; close with stop commands.
+
+    ``queue_size`` frames wait for the writer; when the link stalls the oldest is dropped and counted (a
+    stale command is worse than none). A robot that sent telemetry is *lost* after ``loss_timeout`` seconds
+    of silence; the link is lost when frames were sent and nothing came back for that long. ``close()`` sends
+    ``stop_repeats`` stop frames to ``stop_robots`` (all 16 ids by default) and waits up to ``close_timeout``.
+    """
+
+    _open_links: ClassVar[weakref.WeakSet[RadioLink]] = weakref.WeakSet()
+
+    def __init__(
+        self,
+        url: str,
+        *,
+        clock: Clock,
+        queue_size: int = 4,
+        loss_timeout: float = 0.5,
+        stop_robots: Iterable[int] = ALL_ROBOTS,
+        stop_repeats: int = 3,
+        close_timeout: float = 1.0,
+    ) -> None:
+        if queue_size < 1 or stop_repeats < 1 or loss_timeout <= 0 or close_timeout <= 0:
+            raise ValueError("queue_size and stop_repeats >= 1, loss_timeout and close_timeout > 0")
+        self.url = url
+        self._clock = clock
+        self._loss_timeout = loss_timeout
+        self._stop_robots = tuple(stop_robots)
+        self._stop_repeats = stop_repeats
+        self._close_timeout = close_timeout
+        self._queue: deque[tuple[int, Any]] = deque(maxlen=queue_size)
+        self._wakeup = threading.Condition()
+        self._lock = threading.Lock()  # the counters below, shared with the writer thread
+        self._seq = 0
+        self._sent = 0
+        self._dropped = 0
+        self._write_errors = 0
+        self._telemetry = 0
+        self._echoes = 0
+        self._first_send: float | None = None
+        self._last_heard: float | None = None
+        self._last_telemetry: dict[int, float] = {}
+        self._lost: set[int] = set()
+        self._link_lost = False
+        self._rtt = RttTracker()
+        self._errors_seen: Counter[ErrorKind] = Counter()
+        self._pending: deque[Frame] = deque()
+        self._log = RateLimitedLog(log, clock)
+        self._closing = False
+        self._closed = False
+        self._writer = threading.Thread(target=self._write_loop, name=f"radio-writer {url}", daemon=True)
+        self._writer.start()
+        RadioLink._open_links.add(self)
+
+    # ---- what a backend provides ----
+
+    @abstractmethod
+    def _encode(self, frame: RadioFrame) -> Any:
+        """The wire units for one frame (bytes, CAN messages); pure, called on the caller's thread."""
+
+    @abstractmethod
+    def _write(self, encoded: Any) -> None:
+        """Put one encoded frame on the wire; may block (bounded by the backend's write timeout)."""
+
+    @abstractmethod
+    def _recv_internal(self, timeout: float) -> tuple[list[Frame], bool]:
+        """Wait up to ``timeout`` s for input: the frames it completed, and whether any input arrived."""
+
+    @abstractmethod
+    def _decode_errors(self) -> Mapping[ErrorKind, int]:
+        """The backend decoder's running error counts by kind."""
+
+    @abstractmethod
+    def _close_transport(self) -> None:
+        """Release the port or bus; safe to call once."""
+
+    # ---- sending ----
+
+    def send(self, commands: Iterable[RobotCommand]) -> int:
+        """Queue one frame for the given commands and return its seq; never blocks.
+
+        Raises ``RadioFrameError`` naming the field when a command cannot be encoded (nothing is queued) and
+        ``LinkError`` once the link is closing.
+        """
+        if self._closing:
+            raise LinkError(f"{self.url}: the link is closed")
+        with self._lock:
+            seq = self._seq
+            self._seq = (seq + 1) & 0xFFFF
+        try:
+            encoded = self._encode(RadioFrame(seq, tuple(commands)))
+        except FrameError as error:
+            raise RadioFrameError.from_frame_error(error) from error
+        self._enqueue(seq, encoded)
+        return seq
+
+    def _enqueue(self, seq: int, encoded: Any) -> None:
+        with self._wakeup:
+            if len(self._queue) == self._queue.maxlen:
+                with self._lock:
+                    self._dropped += 1
+                self._log.warning("dropped", "%s: link stalled, dropped the oldest queued frame", self.url)
+            self._queue.append((seq, encoded))
+            self._wakeup.notify()
+
+    def _write_loop(self) -> None:
+        while True:
+            with self._wakeup:
+                while not self._queue and not self._closed:
+                    self._wakeup.wait()
+                if not self._queue:
+                    return
+                seq, encoded = self._queue.popleft()
+                self._wakeup.notify_all()  # close() waits for the queue to drain
+            try:
+                self._write(encoded)
+            except Exception as error:  # a failing port must not kill the writer
+                with self._lock:
+                    self._write_errors += 1
+                self._log.warning("write", "%s: write failed: %s", self.url, error)
+                continue
+            now = self._clock()
+            with self._lock:
+                self._sent += 1
+                self._rtt.sent(seq, now)
+                if self._first_send is None:
+                    self._first_send = now
+
+    # ---- receiving ----
+
+    def recv(self, timeout: float = 0.0) -> Frame | None:
+        """The next incoming frame (``TelemetryFrame``, or a ``RadioFrame`` heard back), or ``None``.
+
+        Waits at most ``timeout`` seconds. Malformed input is counted, logged at a bounded rate and dropped;
+        it never raises. Also updates RTT and link-loss state.
+        """
+        if self._closed:
+            raise LinkError(f"{self.url}: the link is closed")
+        if not timeout >= 0:
+            raise ValueError(f"timeout: expected seconds >= 0, got {timeout!r}")
+        deadline = self._clock() + timeout
+        remaining = timeout
+        for _ in range(MAX_READS):  # bounded even if input trickles in forever and the clock stands still
+            if self._pending:
+                break
+            frames, any_input = self._recv_internal(remaining)
+            self._note_errors()
+            now = self._clock()
+            for frame in frames:
+                self._account(frame, now)
+            self._pending.extend(frames)
+            remaining = deadline - now
+            if not any_input or remaining <= 0:
+                break
+        self._check_loss(self._clock())
+        return self._pending.popleft() if self._pending else None
+
+    def _account(self, frame: Frame, now: float) -> None:
+        with self._lock:
+            self._last_heard = now
+            if isinstance(frame, TelemetryFrame):
+                robot = frame.telemetry.robot_id
+                self._telemetry += 1
+                self._last_telemetry[robot] = now
+                if robot in self._lost:
+                    self._lost.discard(robot)
+                    log.info("%s: robot %d is back", self.url, robot)
+                self._rtt.echoed(robot, frame.telemetry.seq_echo, now)
+            else:
+                self._echoes += 1
+                self._rtt.echoed(LOOPBACK_RESPONDER, frame.seq, now)
+
+    def _note_errors(self) -> None:
+        for kind, count in self._decode_errors().items():
+            new = count - self._errors_seen[kind]
+            if new > 0:
+                self._errors_seen[kind] = count
+                self._log.warning(
+                    f"frame:{kind}", "%s: dropped %d malformed frame(s): %s", self.url, new, kind.value
+                )
+
+    def _check_loss(self, now: float) -> None:
+        with self._lock:
+            for robot, last in self._last_telemetry.items():
+                if now - last > self._loss_timeout and robot not in self._lost:
+                    self._lost.add(robot)
+                    log.warning("%s: robot %d silent for %.3f s", self.url, robot, now - last)
+            heard = self._last_heard if self._last_heard is not None else self._first_send
+            lost = heard is not None and now - heard > self._loss_timeout
+            if lost != self._link_lost:
+                self._link_lost = lost
+                (log.warning if lost else log.info)("%s: link %s", self.url, "lost" if lost else "restored")
+
+    # ---- statistics ----
+
+    def stats(self) -> LinkStats:
+        now = self._clock()
+        self._check_loss(now)
+        with self._lock:
+            return LinkStats(
+                url=self.url,
+                frames_sent=self._sent,
+                frames_dropped=self._dropped,
+                write_errors=self._write_errors,
+                telemetry_received=self._telemetry,
+                echoes_received=self._echoes,
+                errors={kind.value: count for kind, count in sorted(self._decode_errors().items()) if count},
+                rtt=self._rtt.summary(),
+                telemetry_age={robot: now - last for robot, last in self._last_telemetry.items()},
+                lost_robots=tuple(sorted(self._lost)),
+                link_lost=self._link_lost,
+            )
+
+    # ---- shutdown ----
+
+    def close(self) -> None:
+        """Send stop commands to every robot, drain the queue, stop the writer, release the port. Idempotent."""
+        if self._closing:
+            return
+        self._closing = True
+        try:
+            self._send_stops()
+            with self._wakeup:
+                self._closed = True
+                self._wakeup.notify_all()
+            self._writer.join(self._close_timeout)
+            if self._writer.is_alive():
+                log.error(
+                    "%s: writer still blocked after %.1f s; closing the port under it",
+                    self.url,
+                    self._close_timeout,
+                )
+        finally:
+            self._closed = True
+            self._close_transport()
+            self._writer.join(self._close_timeout)
+            RadioLink._open_links.discard(self)
+
+    shutdown = close
+
+    def _send_stops(self) -> None:
+        stops = [RobotCommand.halt(robot) for robot in self._stop_robots]
+        with self._wakeup:
+            with self._lock:
+                self._dropped += len(self._queue)  # stale commands must not go out after the stop
+            self._queue.clear()
+        for _ in range(self._stop_repeats):
+            with self._lock:
+                seq = self._seq
+                self._seq = (seq + 1) & 0xFFFF
+            self._enqueue(seq, self._encode(RadioFrame(seq, tuple(stops))))
+            with self._wakeup:  # wait for room: every stop frame must go out, none may be dropped
+                self._wakeup.wait_for(
+                    lambda: len(self._queue) < (self._queue.maxlen or 1), self._close_timeout
+                )
+
+    @property
+    def closed(self) -> bool:
+        return self._closed
+
+    def __enter__(self) -> Self:
+        return self
+
+    def __exit__(
+        self, kind: type[BaseException] | None, value: BaseException | None, tb: TracebackType | None
+    ) -> None:
+        self.close()
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}({self.url!r})"
+
+    @classmethod
+    def open_links(cls) -> list[RadioLink]:
+        """Links not yet closed (tests use it to fail a leak)."""
+        return [link for link in cls._open_links if not link.closed]

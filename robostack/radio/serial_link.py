@@ -1,0 +1,61 @@
+"""The serial backend: any pyserial URL or device, COBS-framed (firmware_proto SPEC.md §5).
+
+pyserial makes ``loop://``, ``socket://host:port``, a pty and ``/dev/ttyUSB0`` look the same; this backend
+only moves bytes and lets firmware_proto's ``StreamDecoder`` find the frames in them.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+import serial
+
+from firmware_proto import ErrorKind, Frame, RadioFrame, StreamDecoder, frames
+from robostack.radio.errors import LinkError
+from robostack.radio.link import RadioLink
+
+READ_LIMIT = 4096  # bytes taken per read: a few dozen frames, so one recv() stays short
+
+
+class SerialLink(RadioLink):
+    """A ``RadioLink`` over an open pyserial port (``open_link`` opens it from a URL)."""
+
+    def __init__(self, port: serial.SerialBase, url: str, **options: Any) -> None:
+        self._port = port
+        self._decoder = StreamDecoder()
+        self._timeout: float | None = port.timeout
+        super().__init__(url, **options)
+        self._write(bytes((0,)))  # end whatever partial frame the receiver holds (SPEC.md §5)
+
+    def _encode(self, frame: RadioFrame) -> bytes:
+        return frames.encode(frame)
+
+    def _write(self, encoded: Any) -> None:
+        self._port.write(encoded)
+
+    def _recv_internal(self, timeout: float) -> tuple[list[Frame], bool]:
+        try:
+            if self._timeout != timeout:  # pyserial reconfigures the port on every change
+                self._port.timeout = self._timeout = timeout
+            data = self._port.read(1)
+            while data and len(data) < READ_LIMIT:
+                waiting = self._port.in_waiting
+                if not waiting:
+                    break
+                data += self._port.read(min(waiting, READ_LIMIT - len(data)))
+        except (serial.SerialException, OSError) as error:
+            raise LinkError(f"{self.url}: read failed: {error}") from error
+        return (self._decoder.feed(data) if data else []), bool(data)
+
+    def _decode_errors(self) -> Mapping[ErrorKind, int]:
+        return self._decoder.errors
+
+    def _close_transport(self) -> None:
+        try:
+            if self._port.is_open:
+                self._port.flush()
+        except (serial.SerialException, OSError):
+            pass  # the stop frames were tried; nothing more to do for a dead port
+        finally:
+            self._port.close()
