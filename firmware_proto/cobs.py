@@ -17,24 +17,22 @@ def encoded_size(size: int) -> int:
 
 
 def encode(data: bytes) -> bytes:
-    """Stuff ``data``; the result has no 0x00 byte. The caller appends the delimiter."""
+    """Stuff ``data``; the result has no 0x00 byte. The caller appends the delimiter.
+
+    Canonical COBS: a full block (code 0xFF, 254 data bytes) implies no zero after it, and a final full
+    block is not followed by an empty one (SPEC.md §5; the C codec produces the same bytes).
+    """
     out = bytearray()
-    block = bytearray()
-    full = False  # the last block was a full one (code 255), which implies no zero after it
-    for byte in data:
-        full = False
-        if byte == DELIMITER:
-            out.append(len(block) + 1)
-            out += block
-            block.clear()
-        else:
-            block.append(byte)
-            if len(block) == 254:
-                out.append(255)
-                out += block
-                block.clear()
-                full = True
-    if not full or not data:
+    chunks = data.split(b"\x00")
+    last = len(chunks) - 1
+    for index, run in enumerate(chunks):  # the runs of non-zero bytes between zeros
+        block = run
+        while len(block) >= 254:
+            out.append(255)
+            out += block[:254]
+            block = block[254:]
+            if not block and index == last:
+                return bytes(out)
         out.append(len(block) + 1)
         out += block
     return bytes(out)

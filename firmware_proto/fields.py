@@ -12,7 +12,8 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from functools import cached_property
 
 from firmware_proto.errors import ErrorKind, FrameError
 
@@ -38,35 +39,26 @@ class Field:
     signed: bool = False
     unit: str = ""
 
-    @property
+    @cached_property
     def code_min(self) -> int:
         return round_half_away(self.minimum * self.per_unit)
 
-    @property
+    @cached_property
     def code_max(self) -> int:
         return round_half_away(self.maximum * self.per_unit)
 
     def quantise(self, value: float, path: str) -> int:
-        """The code for ``value``; a ``FrameError`` naming ``path`` for NaN, ±inf or out of range."""
-        if not math.isfinite(value):
-            raise FrameError(ErrorKind.VALUE, f"expected a finite number, got {value!r}", path)
-        if not self.minimum <= value <= self.maximum:
-            raise FrameError(
-                ErrorKind.VALUE, f"expected {_num(self.minimum)}..{_num(self.maximum)}, got {value!r}", path
-            )
+        """The code for ``value``; a ``FrameError`` naming ``path.name`` for NaN, ±inf or out of range."""
+        if not self.minimum <= value <= self.maximum:  # NaN fails every comparison
+            if not math.isfinite(value):
+                raise FrameError(ErrorKind.VALUE, f"expected a finite number, got {value!r}", self.path(path))
+            expected = f"expected {_num(self.minimum)}..{_num(self.maximum)}, got {value!r}"
+            raise FrameError(ErrorKind.VALUE, expected, self.path(path))
         return round_half_away(value * self.per_unit)
 
-    def extract(self, word: int, path: str) -> int:
-        """The field's code from a record word; ``FrameError(RANGE)`` if it is outside the declared range."""
-        code = (word >> self.offset) & ((1 << self.width) - 1)
-        if self.signed and code >> (self.width - 1):
-            code -= 1 << self.width
-        if not self.code_min <= code <= self.code_max:
-            raise FrameError(ErrorKind.RANGE, f"code {code} outside {self.code_min}..{self.code_max}", path)
-        return code
-
-    def insert(self, code: int) -> int:
-        return (code & ((1 << self.width) - 1)) << self.offset
+    def path(self, record: str) -> str:
+        """The name errors give this field inside the record at ``record`` (built only on errors)."""
+        return f"{record}.{self.name}"
 
 
 @dataclass(frozen=True)
@@ -76,30 +68,50 @@ class Layout:
     name: str
     size: int
     fields: tuple[Field, ...]
+    # (offset, mask, sign bit or 0, code_min, code_max) per field, precomputed: unpack is on the hot path
+    _specs: tuple[tuple[int, int, int, int, int], ...] = field(init=False, repr=False, compare=False)
 
-    @property
+    def __post_init__(self) -> None:
+        specs = tuple(
+            (f.offset, (1 << f.width) - 1, 1 << (f.width - 1) if f.signed else 0, f.code_min, f.code_max)
+            for f in self.fields
+        )
+        object.__setattr__(self, "_specs", specs)
+
+    @cached_property
     def reserved_mask(self) -> int:
         used = 0
-        for field in self.fields:
-            used |= ((1 << field.width) - 1) << field.offset
+        for f in self.fields:
+            used |= ((1 << f.width) - 1) << f.offset
         return ((1 << (8 * self.size)) - 1) & ~used
 
     def by_name(self) -> Mapping[str, Field]:
-        return {field.name: field for field in self.fields}
+        return {f.name: f for f in self.fields}
 
     def pack(self, codes: Sequence[int]) -> bytes:
+        """Codes already checked by the record (``Field.quantise``) into the record's bytes."""
         word = 0
-        for field, code in zip(self.fields, codes, strict=True):
-            word |= field.insert(code)
+        for spec, code in zip(self._specs, codes, strict=True):
+            word |= (code & spec[1]) << spec[0]
         return word.to_bytes(self.size, "little")
 
     def unpack(self, data: bytes, path: str) -> list[int]:
+        """The codes of ``data``; ``FrameError(RANGE)`` naming the field for a code outside its range."""
         if len(data) != self.size:
             raise FrameError(ErrorKind.TRUNCATED, f"expected {self.size} bytes, got {len(data)}", path)
         word = int.from_bytes(data, "little")
         if word & self.reserved_mask:
             raise FrameError(ErrorKind.RANGE, "reserved bit set", path)
-        return [field.extract(word, f"{path}.{field.name}") for field in self.fields]
+        codes = []
+        for index, (offset, mask, sign, low, high) in enumerate(self._specs):
+            code = (word >> offset) & mask
+            if code & sign:
+                code -= sign << 1
+            if not low <= code <= high:
+                where = self.fields[index].path(path)
+                raise FrameError(ErrorKind.RANGE, f"code {code} outside {low}..{high}", where)
+            codes.append(code)
+        return codes
 
 
 # Robot command: one robot, 8 bytes, so that it fits one classic CAN frame.

@@ -38,8 +38,17 @@ class RobotFault(IntFlag):
 
 
 def _number(field: Field, value: object, path: str) -> int:
+    if value.__class__ is float and field.minimum <= value <= field.maximum:
+        # The common case, inlined (it is most of the encoding time): round_half_away(value * per_unit).
+        scaled: float = value * field.per_unit
+        whole = int(scaled)  # truncates toward zero; scaled - whole is exact
+        if scaled - whole >= 0.5:
+            return whole + 1
+        if scaled - whole <= -0.5:
+            return whole - 1
+        return whole
     if isinstance(value, bool) or not isinstance(value, int | float):
-        raise FrameError(ErrorKind.VALUE, f"expected a number, got {value!r}", path)
+        raise FrameError(ErrorKind.VALUE, f"expected a number, got {value!r}", field.path(path))
     try:
         number = float(value)
     except OverflowError:  # an int beyond any double; the C codec reads it as inf
@@ -49,22 +58,35 @@ def _number(field: Field, value: object, path: str) -> int:
 
 def _integer(field: Field, value: object, path: str) -> int:
     if isinstance(value, bool) or not isinstance(value, int):
-        raise FrameError(ErrorKind.VALUE, f"expected an integer, got {value!r}", path)
+        raise FrameError(ErrorKind.VALUE, f"expected an integer, got {value!r}", field.path(path))
     if not field.minimum <= value <= field.maximum:
-        raise FrameError(
-            ErrorKind.VALUE, f"expected {field.minimum:g}..{field.maximum:g}, got {value!r}", path
-        )
+        expected = f"expected {field.minimum:g}..{field.maximum:g}, got {value!r}"
+        raise FrameError(ErrorKind.VALUE, expected, field.path(path))
     return value
 
 
-def _flag(value: object, path: str) -> int:
-    if not isinstance(value, bool):
-        raise FrameError(ErrorKind.VALUE, f"expected true or false, got {value!r}", path)
-    return int(value)
+def _flag(field: Field, value: object, path: str) -> int:
+    if value is True:
+        return 1
+    if value is False:
+        return 0
+    raise FrameError(ErrorKind.VALUE, f"expected true or false, got {value!r}", field.path(path))
 
 
 _C = COMMAND.by_name()
 _T = TELEMETRY.by_name()
+_ROBOT_ID, _STOP, _ESTOP, _VX, _VY, _OMEGA = (
+    _C["robot_id"],
+    _C["stop"],
+    _C["estop"],
+    _C["vx"],
+    _C["vy"],
+    _C["omega"],
+)
+_KICK_SPEED, _DRIBBLER = _C["kick_speed"], _C["dribbler"]
+_VX_K, _VY_K, _OMEGA_K = _VX.per_unit, _VY.per_unit, _OMEGA.per_unit
+_KICK_SPEED_K, _DRIBBLER_K = _KICK_SPEED.per_unit, _DRIBBLER.per_unit
+_KICKS = tuple(Kick)
 
 
 @dataclass(frozen=True)
@@ -90,15 +112,15 @@ class RobotCommand:
             raise FrameError(ErrorKind.VALUE, f"expected none, flat or chip, got {kick!r}", f"{path}.kick")
         return COMMAND.pack(
             (
-                _integer(_C["robot_id"], self.robot_id, f"{path}.robot_id"),
+                _integer(_ROBOT_ID, self.robot_id, path),
                 int(kick),
-                _flag(self.stop, f"{path}.stop"),
-                _flag(self.estop, f"{path}.estop"),
-                _number(_C["vx"], self.vx, f"{path}.vx"),
-                _number(_C["vy"], self.vy, f"{path}.vy"),
-                _number(_C["omega"], self.omega, f"{path}.omega"),
-                _number(_C["kick_speed"], self.kick_speed, f"{path}.kick_speed"),
-                _number(_C["dribbler"], self.dribbler, f"{path}.dribbler"),
+                _flag(_STOP, self.stop, path),
+                _flag(_ESTOP, self.estop, path),
+                _number(_VX, self.vx, path),
+                _number(_VY, self.vy, path),
+                _number(_OMEGA, self.omega, path),
+                _number(_KICK_SPEED, self.kick_speed, path),
+                _number(_DRIBBLER, self.dribbler, path),
             )
         )
 
@@ -106,15 +128,15 @@ class RobotCommand:
     def unpack(cls, data: bytes, path: str = "command") -> Self:
         robot_id, kick, stop, estop, vx, vy, omega, kick_speed, dribbler = COMMAND.unpack(data, path)
         return cls(
-            robot_id=robot_id,
-            vx=vx / _C["vx"].per_unit,
-            vy=vy / _C["vy"].per_unit,
-            omega=omega / _C["omega"].per_unit,
-            kick=Kick(kick),
-            kick_speed=kick_speed / _C["kick_speed"].per_unit,
-            dribbler=dribbler / _C["dribbler"].per_unit,
-            stop=bool(stop),
-            estop=bool(estop),
+            robot_id,
+            vx / _VX_K,
+            vy / _VY_K,
+            omega / _OMEGA_K,
+            _KICKS[kick],
+            kick_speed / _KICK_SPEED_K,
+            dribbler / _DRIBBLER_K,
+            stop == 1,
+            estop == 1,
         )
 
     @classmethod
@@ -139,12 +161,12 @@ class Telemetry:
     def pack(self, path: str = "telemetry") -> bytes:
         return TELEMETRY.pack(
             (
-                _integer(_T["robot_id"], self.robot_id, f"{path}.robot_id"),
-                _flag(self.ball_in_dribbler, f"{path}.ball_in_dribbler"),
-                _flag(self.kicker_charged, f"{path}.kicker_charged"),
-                _integer(_T["seq_echo"], self.seq_echo, f"{path}.seq_echo"),
-                _number(_T["battery"], self.battery, f"{path}.battery"),
-                _integer(_T["faults"], self.faults, f"{path}.faults"),
+                _integer(_T["robot_id"], self.robot_id, path),
+                _flag(_T["ball_in_dribbler"], self.ball_in_dribbler, path),
+                _flag(_T["kicker_charged"], self.kicker_charged, path),
+                _integer(_T["seq_echo"], self.seq_echo, path),
+                _number(_T["battery"], self.battery, path),
+                _integer(_T["faults"], self.faults, path),
             )
         )
 

@@ -149,3 +149,24 @@ def test_unpack_of_the_wrong_kind_is_an_error() -> None:
     with pytest.raises(FrameError) as caught:
         RadioFrame.unpack(telemetry.pack())
     assert caught.value.kind is ErrorKind.FRAME_KIND
+
+
+@pytest.mark.parametrize(
+    ("data", "encoded"),
+    [  # the examples of Cheshire & Baker's paper as listed on Wikipedia's COBS page
+        (b"\x00", "0101"),
+        (b"\x00\x00", "010101"),
+        (b"\x00\x11\x00", "01021101"),
+        (b"\x11\x22\x00\x33", "0311220233"),
+        (b"\x11\x22\x33\x44", "0511223344"),
+        (b"\x11\x00\x00\x00", "02110101 01".replace(" ", "")),
+        (bytes(range(1, 255)), "ff" + bytes(range(1, 255)).hex()),
+        (bytes(range(0, 255)), "01ff" + bytes(range(1, 255)).hex()),
+        (bytes(range(1, 256)), "ff" + bytes(range(1, 255)).hex() + "02ff"),
+        (bytes(range(2, 256)) + b"\x00", "ff" + bytes(range(2, 256)).hex() + "0101"),
+        (bytes(range(3, 256)) + b"\x00\x01", "fe" + bytes(range(3, 256)).hex() + "0201"),
+    ],
+)
+def test_cobs_is_canonical(data: bytes, encoded: str) -> None:
+    assert cobs.encode(data).hex() == encoded
+    assert cobs.decode(bytes.fromhex(encoded)) == data
