@@ -1,5 +1,6 @@
 /*
  * fwproto encode|decode [--can]: the cross-check filter, the C twin of `python -m firmware_proto`.
+ * fwproto stream: hex chunks of one serial byte stream in, a JSON per decoded frame and a summary out.
  *
  * encode reads one JSON frame a line and prints its wire bytes as hex (--can: cansend notation); decode the
  * reverse. A rejected line prints {"error": kind, "field": ..., "message": ...}. The JSON reader understands
@@ -640,17 +641,57 @@ static void decode_line(char *text, int can) {
     print_frame(&frame);
 }
 
+/* stream: every line is the next chunk of one serial byte stream, pushed byte by byte through fwp_stream. */
+static fwp_stream stream;
+
+static void stream_line(char *text) {
+    fwp_frame frame;
+    fwp_error error;
+    size_t start = 0, end = strlen(text), n = 0, i;
+    while (start < end && is_space(text[start])) start++;
+    while (end > start && is_space(text[end - 1])) end--;
+    if (!hex_bytes(text + start, end - start, bytes, &n)) {
+        print_error(FWP_E_HEX, NULL);
+        return;
+    }
+    for (i = 0; i < n; i++) {
+        if (fwp_stream_push(&stream, bytes[i], &frame, &error) == 1) print_frame(&frame);
+    }
+}
+
+static void stream_summary(void) {
+    int status, first = 1;
+    printf("{\"frames\": %lu, \"errors\": {", (unsigned long)stream.frames);
+    for (status = 1; status < FWP_STATUS_COUNT; status++) {
+        if (stream.errors[status] != 0u) {
+            printf("%s\"%s\": %lu", first ? "" : ", ", fwp_status_name((fwp_status)status),
+                   (unsigned long)stream.errors[status]);
+            first = 0;
+        }
+    }
+    puts("}}");
+}
+
 int main(int argc, char **argv) {
     int can = 0, encode = -1, i;
     for (i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--can") == 0) can = 1;
         else if (strcmp(argv[i], "encode") == 0 && encode < 0) encode = 1;
         else if (strcmp(argv[i], "decode") == 0 && encode < 0) encode = 0;
+        else if (strcmp(argv[i], "stream") == 0 && encode < 0) encode = 3;
         else encode = 2;
     }
-    if (encode < 0 || encode > 1) {
-        fputs("usage: fwproto encode|decode [--can] < lines\n", stderr);
+    if (encode < 0 || encode == 2 || (encode == 3 && can)) {
+        fputs("usage: fwproto encode|decode [--can] < lines, or fwproto stream < hex chunks\n", stderr);
         return 2;
+    }
+    if (encode == 3) {
+        fwp_stream_init(&stream);
+        while (fgets(line, sizeof line, stdin) != NULL) {
+            stream_line(line);
+        }
+        stream_summary();
+        return 0;
     }
     while (fgets(line, sizeof line, stdin) != NULL) {
         size_t length = strlen(line), k;

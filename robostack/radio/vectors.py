@@ -38,7 +38,7 @@ def build_c(source_dir: Path = C_DIR, timeout: float = 120.0) -> Path:
 
 def c_codec(binary: Path = C_BINARY, timeout: float = 60.0) -> Codec:
     def run(command: str, can: bool, lines: Sequence[str]) -> list[str]:
-        argv = [str(binary), command, *(["--can"] if can else [])]
+        argv = [str(binary), command, *(["--can"] if can else [])]  # command: encode, decode or stream
         done = subprocess.run(  # noqa: S603 (our own binary, fixed arguments)
             argv,
             input="".join(f"{line}\n" for line in lines),

@@ -138,3 +138,32 @@ def test_c_and_python_agree_on_thousands_of_random_frames(fwproto_binary: Path, 
         damaged = _damaged(rng, accepted)
         mismatches = _same(vectors.python_codec("decode", False, damaged), c_codec("decode", False, damaged))
         assert not mismatches, mismatches[:3]
+
+
+def test_c_and_python_stream_decoders_agree_on_damaged_streams(fwproto_binary: Path) -> None:
+    """Random frames, garbage, cuts and oversized runs, in random chunks, through both stream decoders."""
+    from firmware_proto import __main__ as fwproto
+
+    rng = random.Random(SEED + 7)
+    wires = [
+        bytes.fromhex(line)
+        for line in vectors.python_codec("encode", False, _random_frames(rng, 400))
+        if not line.startswith("{")
+    ]
+    for trial in range(20):
+        stream = bytearray()
+        for wire in rng.sample(wires, 15):
+            roll = rng.random()
+            if roll < 0.15:
+                stream += rng.randbytes(rng.randint(1, 300))  # line noise, sometimes with delimiters
+            elif roll < 0.25:
+                stream += wire[: rng.randrange(1, len(wire))]  # a sender reset mid-frame
+            elif roll < 0.3:
+                stream += b"\x55" * rng.randint(139, 400)  # oversized
+            stream += wire
+        cuts = sorted(rng.sample(range(1, len(stream)), 12))
+        chunks = [stream[a:b].hex() for a, b in zip([0, *cuts], [*cuts, len(stream)], strict=True)]
+        python = fwproto.stream_lines(chunks)
+        c = vectors.c_codec(fwproto_binary)("stream", False, chunks)
+        assert python == c, f"trial {trial}"
+        assert json.loads(python[-1])["frames"] >= 1
