@@ -4,7 +4,7 @@ CFLAGS  ?= -O2
 CFLAGS  += -std=c99 -Wall -Wextra -Werror -pedantic -ffp-contract=off
 BUILD   := build
 
-.PHONY: all clean
+.PHONY: all sanitize clean
 
 all: $(BUILD)/fwproto $(BUILD)/libfwproto.a
 
@@ -19,6 +19,13 @@ $(BUILD)/libfwproto.a: $(BUILD)/fwproto.o $(BUILD)/fwproto_si.o
 
 $(BUILD)/fwproto: $(BUILD)/main.o $(BUILD)/libfwproto.a
 	$(CC) $(CFLAGS) $^ -o $@ -lm
+
+# The cross-check filter under AddressSanitizer and UBSan (the slow test suite runs the fuzz through it).
+sanitize: $(BUILD)/fwproto-sanitized
+
+$(BUILD)/fwproto-sanitized: main.c fwproto.c fwproto_si.c fwproto.h fwproto_si.h | $(BUILD)
+	$(CC) -std=c99 -Wall -Wextra -Werror -pedantic -ffp-contract=off -g -O1 \
+		-fsanitize=address,undefined -fno-sanitize-recover=all main.c fwproto.c fwproto_si.c -o $@ -lm
 
 clean:
 	rm -rf $(BUILD)

@@ -327,7 +327,10 @@ fwp_status fwp_frame_pack(const fwp_frame *frame, uint8_t *out, size_t *length, 
     for (i = 0; i < frame->count; i++) {
         status = fwp_command_pack(&frame->commands[i], out + FWP_COMMANDS_HEADER + i * FWP_COMMAND_SIZE, i, error);
         if (status == FWP_OK && check_duplicate(frame, i, error) != FWP_OK) {
-            status = fail(error, FWP_E_VALUE, error->field, NULL); /* encoding: a caller mistake */
+            if (error != NULL) {
+                error->status = FWP_E_VALUE; /* on encoding a robot twice is the caller's mistake */
+            }
+            status = FWP_E_VALUE;
         }
         if (status != FWP_OK) {
             return status;

@@ -25,8 +25,8 @@ class SerialLink(RadioLink):
         self._port = port
         self._decoder = StreamDecoder()
         self._timeout: float | None = port.timeout
+        port.write(bytes((0,)))  # end whatever partial frame the receiver holds (SPEC.md §5)
         super().__init__(url, **options)
-        self._write(bytes((0,)))  # end whatever partial frame the receiver holds (SPEC.md §5)
 
     def _encode(self, frame: RadioFrame) -> bytes:
         return frames.encode(frame)

@@ -90,6 +90,9 @@ def open_serial(url: str, *, clock: Clock, **options: Any) -> RadioLink:
         raise LinkError(f"{url}: cannot open: {error}") from error
     try:
         return SerialLink(port, url, clock=clock, **options)
+    except (serial.SerialException, OSError) as error:
+        port.close()
+        raise LinkError(f"{url}: cannot write: {error}") from error
     except BaseException:
         port.close()
         raise

@@ -167,3 +167,54 @@ def test_c_and_python_stream_decoders_agree_on_damaged_streams(fwproto_binary: P
         c = vectors.c_codec(fwproto_binary)("stream", False, chunks)
         assert python == c, f"trial {trial}"
         assert json.loads(python[-1])["frames"] >= 1
+
+
+def _junk_json(rng: random.Random, lines: list[str]) -> list[str]:
+    junk = []
+    for line in lines:
+        chars = list(line)
+        for _ in range(rng.randint(1, 5)):
+            chars[rng.randrange(len(chars))] = rng.choice('{}[]",:0123456789.eE-+ntfaluNIy\\')
+        junk.append("".join(chars))
+    return [
+        *junk,
+        "[" * 600 + "]" * 600,
+        '{"a":' * 700,
+        '"\\u12',
+        "-",
+        "1e",
+        '{"seq": 1e400, "commands": []}',
+    ]
+
+
+def test_c_and_python_agree_on_mangled_json(fwproto_binary: Path) -> None:
+    rng = random.Random(SEED + 11)
+    junk = _junk_json(rng, _random_frames(rng, 1500))
+    python = vectors.python_codec("encode", False, junk)
+    c = vectors.c_codec(fwproto_binary)("encode", False, junk)
+    mismatches = [
+        (j, p, q) for j, p, q in zip(junk, python, c, strict=True) if vectors.outcome(p) != vectors.outcome(q)
+    ]
+    assert not mismatches, mismatches[:3]
+
+
+@pytest.mark.slow
+def test_the_c_codec_is_clean_under_address_and_undefined_behaviour_sanitizers() -> None:
+    import subprocess
+
+    subprocess.run(
+        ["make", "-s", "-C", str(vectors.C_DIR), "sanitize"], check=True, capture_output=True, timeout=300
+    )
+    codec = vectors.c_codec(vectors.C_DIR / "build" / "fwproto-sanitized", timeout=300)
+    assert not vectors.check(codec)[1]
+    rng = random.Random(SEED + 13)
+    lines = _random_frames(rng, 3000)
+    encoded = codec("encode", False, lines)
+    assert encoded == vectors.python_codec("encode", False, lines) or not _same(
+        encoded, vectors.python_codec("encode", False, lines)
+    )
+    accepted = [line for line in encoded if not line.startswith("{")]
+    codec("decode", False, accepted + _damaged(rng, accepted))
+    codec("encode", False, _junk_json(rng, lines))
+    codec("encode", True, lines)
+    codec("stream", False, [rng.randbytes(rng.randint(1, 400)).hex() for _ in range(500)])
