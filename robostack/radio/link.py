@@ -143,6 +143,9 @@ class RadioLink(ABC):
                     return
                 seq, encoded = self._queue.popleft()
                 self._wakeup.notify_all()  # close() waits for the queue to drain
+            now = self._clock()
+            with self._lock:  # before the write: the echo may come back before _write returns
+                self._rtt.sent(seq, now)
             try:
                 self._write(encoded)
             except Exception as error:  # a failing port must not kill the writer
@@ -150,10 +153,8 @@ class RadioLink(ABC):
                     self._write_errors += 1
                 self._log.warning("write", "%s: write failed: %s", self.url, error)
                 continue
-            now = self._clock()
             with self._lock:
                 self._sent += 1
-                self._rtt.sent(seq, now)
                 if self._first_send is None:
                     self._first_send = now
 

@@ -88,3 +88,65 @@ def test_ping_without_an_echo_times_out_and_stops(capsys: pytest.CaptureFixture[
     argv = ["radio", "ping", "--url", "can://virtual/robostack-cli-ping", "--count", "2", "--timeout", "0.05"]
     assert main([*argv, "--interval", "0"]) == 1
     assert "0/2 answered" in capsys.readouterr().out
+
+
+class _PtyRobot:
+    """A robot behind a pty: answers every commands frame with a telemetry echoing its seq (like the sim)."""
+
+    def __init__(self) -> None:
+        import os
+        import pty
+        import threading
+
+        self.master, self.slave = pty.openpty()
+        self.path = os.ttyname(self.slave)
+        self.stop = threading.Event()
+        self.thread = threading.Thread(target=self._run, name="pty-robot")
+        self.thread.start()
+
+    def _run(self) -> None:
+        import os
+        import select
+
+        from firmware_proto import RadioFrame, StreamDecoder, Telemetry, TelemetryFrame, frames
+
+        decoder = StreamDecoder()
+        while not self.stop.is_set():
+            if not select.select([self.master], [], [], 0.05)[0]:
+                continue
+            for frame in decoder.feed(os.read(self.master, 4096)):
+                if isinstance(frame, RadioFrame):
+                    os.write(
+                        self.master, frames.encode(TelemetryFrame(Telemetry(6, frame.seq, battery=15.5)))
+                    )
+
+    def close(self) -> None:
+        import os
+
+        self.stop.set()
+        self.thread.join(5.0)
+        os.close(self.master)
+        os.close(self.slave)
+
+
+def test_ping_against_a_robot_measures_the_telemetry_echo(capsys: pytest.CaptureFixture[str]) -> None:
+    robot = _PtyRobot()
+    try:
+        argv = [
+            "radio",
+            "ping",
+            "--url",
+            f"{robot.path}?baud=115200",
+            "--count",
+            "3",
+            "--interval",
+            "0",
+            "--json",
+        ]
+        assert main(argv) == 0
+    finally:
+        robot.close()
+    report = json.loads(capsys.readouterr().out)
+    assert report["received"] == 3
+    assert [p["echo"] for p in report["pings"]] == ["telemetry from robot 6"] * 3
+    assert report["link"]["telemetry_received"] >= 3 and report["link"]["rtt"]["samples"] == 3

@@ -140,3 +140,22 @@ def test_virtual_can_bus(request: pytest.FixtureRequest) -> None:
         _assert_stop_frames(stops)
     finally:
         robot.shutdown()
+
+
+HARDWARE_URL = os.environ.get("ROBOSTACK_RADIO_URL")
+
+
+@pytest.mark.skipif(
+    not HARDWARE_URL, reason="set ROBOSTACK_RADIO_URL to a link whose robots answer with telemetry"
+)
+def test_a_real_link_echoes_the_sequence_number() -> None:
+    """The same contract on hardware (python-can's pattern): a keep-alive goes out, a telemetry echoes it."""
+    assert HARDWARE_URL is not None
+    with open_link(HARDWARE_URL, clock=time.monotonic) as link:
+        seq = link.send([])  # moves no robot
+        deadline = time.monotonic() + 2.0
+        echoed = False
+        while not echoed and time.monotonic() < deadline:
+            frame = link.recv(timeout=0.1)
+            echoed = isinstance(frame, TelemetryFrame) and frame.telemetry.seq_echo == seq
+        assert echoed, link.stats()
