@@ -14,276 +14,9 @@
 
 #include "fwproto.h"
 #include "fwproto_si.h"
+#include "jsonread.h"
 
-#define MAX_LINE (1u << 20)
-#define MAX_NODES 4096
-#define MAX_DEPTH 512
-
-/* ---- a fixed-pool JSON document ---- */
-
-typedef enum { J_NULL, J_FALSE, J_TRUE, J_NUMBER, J_STRING, J_ARRAY, J_OBJECT } jtype;
-
-typedef struct {
-    jtype type;
-    double number;
-    int integer;   /* a JSON number without fraction or exponent */
-    size_t text;   /* J_STRING: offset of the NUL-terminated value in `strings` */
-    size_t key;    /* object members: offset of the key in `strings` */
-    int first;     /* arrays, objects: first child, or -1 */
-    int next;      /* next sibling, or -1 */
-} jnode;
-
-static jnode nodes[MAX_NODES];
-static int node_count;
-static char strings[MAX_LINE + 16];
-static size_t strings_used;
-static const char *cursor;
-static char json_field[48]; /* the key of a repeated-key error */
-static int json_failed;
-static int json_duplicate;
-
-static void json_error(void) {
-    json_failed = 1;
-}
-
-static void skip_ws(void) {
-    while (*cursor == ' ' || *cursor == '\t' || *cursor == '\n' || *cursor == '\r') {
-        cursor++;
-    }
-}
-
-static int new_node(jtype type) {
-    if (node_count >= MAX_NODES) {
-        json_error();
-        return 0;
-    }
-    nodes[node_count].type = type;
-    nodes[node_count].first = -1;
-    nodes[node_count].next = -1;
-    nodes[node_count].integer = 0;
-    return node_count++;
-}
-
-static int hex_digit(char c) {
-    if (c >= '0' && c <= '9') return c - '0';
-    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-    return -1;
-}
-
-static void put_utf8(unsigned long cp) {
-    if (cp < 0x80u) {
-        strings[strings_used++] = (char)cp;
-    } else if (cp < 0x800u) {
-        strings[strings_used++] = (char)(0xC0u | (cp >> 6));
-        strings[strings_used++] = (char)(0x80u | (cp & 0x3Fu));
-    } else {
-        strings[strings_used++] = (char)(0xE0u | (cp >> 12));
-        strings[strings_used++] = (char)(0x80u | ((cp >> 6) & 0x3Fu));
-        strings[strings_used++] = (char)(0x80u | (cp & 0x3Fu));
-    }
-}
-
-static size_t parse_string(void) {
-    size_t start = strings_used;
-    cursor++; /* the opening quote */
-    while (!json_failed) {
-        unsigned char c = (unsigned char)*cursor;
-        if (c == '"') {
-            cursor++;
-            break;
-        }
-        if (c < 0x20u) { /* includes the end of the line: strict JSON has no raw control characters */
-            json_error();
-            break;
-        }
-        if (c != '\\') {
-            strings[strings_used++] = (char)c;
-            cursor++;
-            continue;
-        }
-        cursor++;
-        switch (*cursor) {
-        case '"': case '\\': case '/': strings[strings_used++] = *cursor; break;
-        case 'b': strings[strings_used++] = '\b'; break;
-        case 'f': strings[strings_used++] = '\f'; break;
-        case 'n': strings[strings_used++] = '\n'; break;
-        case 'r': strings[strings_used++] = '\r'; break;
-        case 't': strings[strings_used++] = '\t'; break;
-        case 'u': {
-            unsigned long cp = 0;
-            int i;
-            for (i = 1; i <= 4; i++) {
-                int d = hex_digit(cursor[i]);
-                if (d < 0) {
-                    json_error();
-                    return start;
-                }
-                cp = cp * 16u + (unsigned long)d;
-            }
-            put_utf8(cp);
-            cursor += 4;
-            break;
-        }
-        default: json_error(); return start;
-        }
-        cursor++;
-    }
-    strings[strings_used++] = '\0';
-    return start;
-}
-
-static int is_digit(char c) {
-    return c >= '0' && c <= '9';
-}
-
-static int parse_number(int node) {
-    const char *start = cursor;
-    char *end = NULL;
-    int integer = 1;
-    if (*cursor == '-') cursor++;
-    if (strncmp(cursor, "Infinity", 8) == 0) {
-        cursor += 8;
-        nodes[node].number = *start == '-' ? -HUGE_VAL : HUGE_VAL;
-        return 1;
-    }
-    if (*cursor == '0') {
-        cursor++;
-    } else if (is_digit(*cursor)) {
-        while (is_digit(*cursor)) cursor++;
-    } else {
-        return 0;
-    }
-    if (*cursor == '.' && is_digit(cursor[1])) {
-        integer = 0;
-        cursor++;
-        while (is_digit(*cursor)) cursor++;
-    }
-    if ((*cursor == 'e' || *cursor == 'E') &&
-        (is_digit(cursor[1]) || ((cursor[1] == '+' || cursor[1] == '-') && is_digit(cursor[2])))) {
-        integer = 0;
-        cursor += 2;
-        while (is_digit(*cursor)) cursor++;
-    }
-    nodes[node].number = strtod(start, &end);
-    nodes[node].integer = integer;
-    return end == cursor;
-}
-
-static int parse_value(int depth);
-
-static int parse_container(int node, char close, int depth) {
-    int last = -1;
-    cursor++;
-    skip_ws();
-    if (*cursor == close) {
-        cursor++;
-        return node;
-    }
-    for (;;) {
-        size_t key = 0;
-        int child;
-        if (close == '}') {
-            int sibling;
-            if (*cursor != '"') {
-                json_error();
-                return node;
-            }
-            key = parse_string();
-            skip_ws();
-            if (json_failed || *cursor != ':') {
-                json_error();
-                return node;
-            }
-            cursor++;
-            for (sibling = nodes[node].first; sibling >= 0; sibling = nodes[sibling].next) {
-                if (!json_duplicate && strcmp(strings + nodes[sibling].key, strings + key) == 0) {
-                    json_duplicate = -1; /* reported when the object closes, as Python's hook does */
-                }
-            }
-        }
-        skip_ws();
-        child = parse_value(depth + 1);
-        if (json_failed) {
-            return node;
-        }
-        nodes[child].key = key;
-        if (last < 0) {
-            nodes[node].first = child;
-        } else {
-            nodes[last].next = child;
-        }
-        last = child;
-        if (json_duplicate == -1) {
-            json_duplicate = node + 1;
-            json_field[0] = '\0';
-            strncat(json_field, strings + key, sizeof json_field - 1);
-        }
-        skip_ws();
-        if (*cursor == ',') {
-            cursor++;
-            skip_ws();
-            continue;
-        }
-        if (*cursor == close) {
-            cursor++;
-            if (json_duplicate == node + 1) {
-                json_failed = 2; /* a repeated key: error "json" naming the key */
-            }
-            return node;
-        }
-        json_error();
-        return node;
-    }
-}
-
-static int parse_value(int depth) {
-    int node;
-    if (depth > MAX_DEPTH) {
-        json_error();
-        return 0;
-    }
-    skip_ws();
-    switch (*cursor) {
-    case '{': node = new_node(J_OBJECT); return json_failed ? 0 : parse_container(node, '}', depth);
-    case '[': node = new_node(J_ARRAY); return json_failed ? 0 : parse_container(node, ']', depth);
-    case '"': node = new_node(J_STRING); if (!json_failed) nodes[node].text = parse_string(); return node;
-    default: break;
-    }
-    if (strncmp(cursor, "true", 4) == 0) { cursor += 4; return new_node(J_TRUE); }
-    if (strncmp(cursor, "false", 5) == 0) { cursor += 5; return new_node(J_FALSE); }
-    if (strncmp(cursor, "null", 4) == 0) { cursor += 4; return new_node(J_NULL); }
-    node = new_node(J_NUMBER);
-    if (json_failed) return 0;
-    if (strncmp(cursor, "NaN", 3) == 0) {
-        cursor += 3;
-        nodes[node].number = NAN;
-        return node;
-    }
-    if (!parse_number(node)) json_error();
-    return node;
-}
-
-/* 0: parsed; 1: syntax error; 2: repeated key (json_field names it). */
-static int parse_document(const char *text, int *root) {
-    node_count = 0;
-    strings_used = 0;
-    json_failed = 0;
-    json_duplicate = 0;
-    cursor = text;
-    *root = parse_value(0);
-    if (json_failed) return json_failed;
-    skip_ws();
-    return *cursor == '\0' ? 0 : 1;
-}
-
-static int member(int object, const char *key) {
-    int child;
-    for (child = nodes[object].first; child >= 0; child = nodes[child].next) {
-        if (strcmp(strings + nodes[child].key, key) == 0) return child;
-    }
-    return -1;
-}
+#define MAX_LINE JR_MAX_TEXT
 
 /* ---- JSON frame -> fwp_frame, in the order of firmware_proto/jsonio.py ---- */
 
@@ -307,46 +40,46 @@ static fwp_status object_keys(int node, const char *const *keys, const char *con
                               check *c) {
     int child;
     size_t i;
-    if (nodes[node].type != J_OBJECT) return reject(c, FWP_E_JSON, path, NULL);
-    for (child = nodes[node].first; child >= 0; child = nodes[child].next) {
+    if (jr_node(node)->type != J_OBJECT) return reject(c, FWP_E_JSON, path, NULL);
+    for (child = jr_node(node)->first; child >= 0; child = jr_node(child)->next) {
         int known = 0;
-        for (i = 0; keys[i] != NULL; i++) known |= strcmp(keys[i], strings + nodes[child].key) == 0;
-        if (!known) return reject(c, FWP_E_JSON, path, strings + nodes[child].key);
+        for (i = 0; keys[i] != NULL; i++) known |= strcmp(keys[i], jr_text(jr_node(child)->key)) == 0;
+        if (!known) return reject(c, FWP_E_JSON, path, jr_text(jr_node(child)->key));
     }
     for (i = 0; required[i] != NULL; i++) {
-        if (member(node, required[i]) < 0) return reject(c, FWP_E_JSON, path, required[i]);
+        if (jr_member(node, required[i]) < 0) return reject(c, FWP_E_JSON, path, required[i]);
     }
     return FWP_OK;
 }
 
 static fwp_status integer_of(int object, const char *key, double minimum, double maximum, const char *path,
                              int32_t *out, check *c) {
-    int node = member(object, key);
+    int node = jr_member(object, key);
     if (node < 0) {
         *out = 0;
         return FWP_OK;
     }
-    if (nodes[node].type != J_NUMBER || !nodes[node].integer) return reject(c, FWP_E_VALUE, path, key);
-    if (!(nodes[node].number >= minimum && nodes[node].number <= maximum)) return reject(c, FWP_E_VALUE, path, key);
-    *out = (int32_t)nodes[node].number;
+    if (jr_node(node)->type != J_NUMBER || !jr_node(node)->integer) return reject(c, FWP_E_VALUE, path, key);
+    if (!(jr_node(node)->number >= minimum && jr_node(node)->number <= maximum)) return reject(c, FWP_E_VALUE, path, key);
+    *out = (int32_t)jr_node(node)->number;
     return FWP_OK;
 }
 
 static fwp_status flag_of(int object, const char *key, const char *path, bool *out, check *c) {
-    int node = member(object, key);
+    int node = jr_member(object, key);
     *out = false;
     if (node < 0) return FWP_OK;
-    if (nodes[node].type != J_TRUE && nodes[node].type != J_FALSE) return reject(c, FWP_E_VALUE, path, key);
-    *out = nodes[node].type == J_TRUE;
+    if (jr_node(node)->type != J_TRUE && jr_node(node)->type != J_FALSE) return reject(c, FWP_E_VALUE, path, key);
+    *out = jr_node(node)->type == J_TRUE;
     return FWP_OK;
 }
 
 static fwp_status scaled_of(int object, const char *key, const char *path, int32_t *out, check *c) {
-    int node = member(object, key);
+    int node = jr_member(object, key);
     *out = 0;
     if (node < 0) return FWP_OK;
-    if (nodes[node].type != J_NUMBER) return reject(c, FWP_E_VALUE, path, key);
-    if (fwp_si_quantise(fwp_si_field_named(key), nodes[node].number, out) != FWP_OK) {
+    if (jr_node(node)->type != J_NUMBER) return reject(c, FWP_E_VALUE, path, key);
+    if (fwp_si_quantise(fwp_si_field_named(key), jr_node(node)->number, out) != FWP_OK) {
         return reject(c, FWP_E_VALUE, path, key);
     }
     return FWP_OK;
@@ -363,7 +96,7 @@ static const char *const TELEMETRY_ONLY[] = {"telemetry", NULL};
 static const char *const KICKS[] = {"none", "flat", "chip"};
 
 static fwp_status telemetry_from_json(int root, fwp_frame *frame, check *c) {
-    int t = member(root, "telemetry");
+    int t = jr_member(root, "telemetry");
     int32_t robot_id = 0, seq = 0, battery = 0, faults = 0;
     if (object_keys(root, TELEMETRY_ONLY, TELEMETRY_ONLY, "", c) != FWP_OK) return c->status;
     if (object_keys(t, TELEMETRY_KEYS, TELEMETRY_REQUIRED, "telemetry", c) != FWP_OK) return c->status;
@@ -389,29 +122,29 @@ static fwp_status commands_from_json(int root, fwp_frame *frame, check *c) {
     char path[24];
     int32_t seq = 0;
     if (object_keys(root, FRAME_KEYS, FRAME_KEYS, "", c) != FWP_OK) return c->status;
-    list = member(root, "commands");
-    if (nodes[list].type != J_ARRAY) return reject(c, FWP_E_JSON, NULL, "commands");
+    list = jr_member(root, "commands");
+    if (jr_node(list)->type != J_ARRAY) return reject(c, FWP_E_JSON, NULL, "commands");
     /* pass 1, as jsonio builds its RobotCommands: structure and the kick name of every command */
-    for (item = nodes[list].first; item >= 0; item = nodes[item].next, count++) {
+    for (item = jr_node(list)->first; item >= 0; item = jr_node(item)->next, count++) {
         int kick;
         snprintf(path, sizeof path, "commands[%d]", count);
         if (object_keys(item, COMMAND_KEYS, ROBOT_ID, path, c) != FWP_OK) return c->status;
-        kick = member(item, "kick");
+        kick = jr_member(item, "kick");
         if (kick >= 0) {
-            if (nodes[kick].type != J_STRING) return reject(c, FWP_E_VALUE, path, "kick");
-            if (strcmp(strings + nodes[kick].text, KICKS[0]) != 0 && strcmp(strings + nodes[kick].text, KICKS[1]) != 0 &&
-                strcmp(strings + nodes[kick].text, KICKS[2]) != 0) {
+            if (jr_node(kick)->type != J_STRING) return reject(c, FWP_E_VALUE, path, "kick");
+            if (strcmp(jr_text(jr_node(kick)->text), KICKS[0]) != 0 && strcmp(jr_text(jr_node(kick)->text), KICKS[1]) != 0 &&
+                strcmp(jr_text(jr_node(kick)->text), KICKS[2]) != 0) {
                 return reject(c, FWP_E_VALUE, path, "kick");
             }
         }
         if (count < (int)FWP_MAX_COMMANDS) items[count] = item;
     }
     /* pass 2, as RadioFrame.pack: seq, count, then each command's values and duplicates */
-    node = member(root, "seq");
-    if (nodes[node].type != J_NUMBER || !nodes[node].integer || !(nodes[node].number >= 0 && nodes[node].number <= 65535)) {
+    node = jr_member(root, "seq");
+    if (jr_node(node)->type != J_NUMBER || !jr_node(node)->integer || !(jr_node(node)->number >= 0 && jr_node(node)->number <= 65535)) {
         return reject(c, FWP_E_VALUE, NULL, "seq");
     }
-    seq = (int32_t)nodes[node].number;
+    seq = (int32_t)jr_node(node)->number;
     if (count > (int)FWP_MAX_COMMANDS) return reject(c, FWP_E_VALUE, NULL, "commands");
     frame->kind = FWP_KIND_COMMANDS;
     frame->seq = (uint16_t)seq;
@@ -419,7 +152,7 @@ static fwp_status commands_from_json(int root, fwp_frame *frame, check *c) {
     for (item = 0; item < count; item++) {
         fwp_command *command = &frame->commands[item];
         int32_t robot_id = 0, vx = 0, vy = 0, omega = 0, kick_speed = 0, dribbler = 0;
-        int kick = member(items[item], "kick");
+        int kick = jr_member(items[item], "kick");
         int j;
         snprintf(path, sizeof path, "commands[%d]", item);
         if (integer_of(items[item], "robot_id", 0, 15, path, &robot_id, c) != FWP_OK ||
@@ -434,7 +167,7 @@ static fwp_status commands_from_json(int root, fwp_frame *frame, check *c) {
         command->robot_id = (uint8_t)robot_id;
         command->kick = FWP_KICK_NONE;
         for (j = 0; kick >= 0 && j < 3; j++) {
-            if (strcmp(strings + nodes[kick].text, KICKS[j]) == 0) command->kick = (uint8_t)j;
+            if (strcmp(jr_text(jr_node(kick)->text), KICKS[j]) == 0) command->kick = (uint8_t)j;
         }
         command->vx = (int16_t)vx;
         command->vy = (int16_t)vy;
@@ -450,10 +183,11 @@ static fwp_status commands_from_json(int root, fwp_frame *frame, check *c) {
 
 static fwp_status frame_from_json(const char *line, fwp_frame *frame, check *c) {
     int root = 0;
-    int parsed = parse_document(line, &root);
+    const char *repeated = NULL;
+    int parsed = jr_parse(line, &root, &repeated);
     if (parsed == 1) return reject(c, FWP_E_JSON, NULL, NULL);
-    if (parsed == 2) return reject(c, FWP_E_JSON, NULL, json_field);
-    if (nodes[root].type == J_OBJECT && member(root, "telemetry") >= 0) return telemetry_from_json(root, frame, c);
+    if (parsed == 2) return reject(c, FWP_E_JSON, NULL, repeated);
+    if (jr_node(root)->type == J_OBJECT && jr_member(root, "telemetry") >= 0) return telemetry_from_json(root, frame, c);
     return commands_from_json(root, frame, c);
 }
 
@@ -528,7 +262,7 @@ static int hex_bytes(const char *text, size_t length, uint8_t *out, size_t *n) {
     size_t i;
     if (length % 2u != 0u) return 0;
     for (i = 0; i < length; i += 2) {
-        int hi = hex_digit(text[i]), lo = hex_digit(text[i + 1]);
+        int hi = jr_hex_digit(text[i]), lo = jr_hex_digit(text[i + 1]);
         if (hi < 0 || lo < 0) return 0;
         out[i / 2] = (uint8_t)(hi * 16 + lo);
     }
@@ -596,8 +330,8 @@ static void decode_can_line(char *text) {
             size_t i;
             int ok = hash != NULL && ident_length >= 1u && ident_length <= 3u;
             for (i = 0; ok && i < ident_length; i++) {
-                ok = hex_digit(token[i]) >= 0;
-                id = id * 16u + (unsigned)hex_digit(token[i]);
+                ok = jr_hex_digit(token[i]) >= 0;
+                id = id * 16u + (unsigned)jr_hex_digit(token[i]);
             }
             if (ok) ok = hex_bytes(hash + 1, data_length, data, &n);
             if (!ok) {
