@@ -19,7 +19,7 @@ class ErrorKind(StrEnum):
     HEX = "hex"  # fwproto/CLI: an input line is not an even number of hex digits
     JSON = "json"  # fwproto/CLI: the JSON frame text is not JSON, or not a frame object
     COBS = "cobs"  # serial: the COBS block structure is broken
-    TRUNCATED = "truncated"  # shorter than the smallest legal frame
+    TRUNCATED = "truncated"  # shorter than the smallest legal frame, or a serial frame without its delimiter
     LENGTH = "length"  # the length disagrees with what the header announces
     OVERSIZED = "oversized"  # serial: no delimiter within the longest legal frame
     CRC = "crc"  # serial: CRC-32 mismatch

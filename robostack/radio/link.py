@@ -36,6 +36,8 @@ class RadioLink(ABC):
     stale command is worse than none). A robot that sent telemetry is *lost* after ``loss_timeout`` seconds
     of silence; the link is lost when frames were sent and nothing came back for that long. ``close()`` sends
     ``stop_repeats`` stop frames to ``stop_robots`` (all 16 ids by default) and waits up to ``close_timeout``.
+
+    One thread uses a link (the control loop); the link's own writer thread is the only other one.
     """
 
     _open_links: ClassVar[weakref.WeakSet[RadioLink]] = weakref.WeakSet()
@@ -163,8 +165,8 @@ class RadioLink(ABC):
     def recv(self, timeout: float = 0.0) -> Frame | None:
         """The next incoming frame (``TelemetryFrame``, or a ``RadioFrame`` heard back), or ``None``.
 
-        Waits at most ``timeout`` seconds. Malformed input is counted, logged at a bounded rate and dropped;
-        it never raises. Also updates RTT and link-loss state.
+        Waits at most ``timeout`` seconds. Malformed input is counted, logged at a bounded rate and dropped,
+        never raised; a port that fails raises ``LinkError``. Also updates RTT and link-loss state.
         """
         if self._closed:
             raise LinkError(f"{self.url}: the link is closed")

@@ -27,6 +27,7 @@ class ScriptedLink(RadioLink):
         self.errors: Counter[ErrorKind] = Counter()
         self.gate = threading.Event()
         self.gate.set()
+        self.entered = threading.Event()  # the writer is inside _write (possibly stalled at the gate)
         self.wrote = threading.Semaphore(0)
         self.transport_closed = False
         super().__init__("scripted://", clock=clock, **options)
@@ -36,6 +37,7 @@ class ScriptedLink(RadioLink):
         return frame
 
     def _write(self, encoded: Any) -> None:
+        self.entered.set()
         self.gate.wait(5.0)
         self.written.append(encoded)
         self.wrote.release()
@@ -61,7 +63,7 @@ def test_send_never_blocks_and_drops_the_oldest_when_stalled(clock: FakeClock) -
     try:
         link.gate.clear()  # the port stalls
         first = link.send([RobotCommand(1)])
-        time.sleep(0.05)  # the writer takes frame `first` and blocks in _write
+        assert link.entered.wait(5.0)  # the writer took frame `first` and is stuck in _write
         started = time.perf_counter()
         seqs = [link.send([RobotCommand(1, vx=0.1 * i)]) for i in range(10)]
         assert time.perf_counter() - started < 0.5  # ten sends against a stalled port return at once
@@ -94,11 +96,14 @@ def test_close_discards_stale_queued_commands(clock: FakeClock) -> None:
     link = ScriptedLink(clock, stop_robots=[2, 5], stop_repeats=1)
     link.gate.clear()
     link.send([RobotCommand(2, vx=1.0)])
-    time.sleep(0.05)
+    assert link.entered.wait(5.0)
     link.send([RobotCommand(2, vx=3.0)])  # still queued when close() starts: must never go out
     closer = threading.Thread(target=link.close)
     closer.start()
-    time.sleep(0.05)
+    for _ in range(500):  # close() has replaced the queue by the stop frame once `closed` is set
+        if link.closed:
+            break
+        time.sleep(0.01)
     link.gate.set()
     closer.join(5.0)
     assert [c.vx for c in link.written[0].commands] == [1.0]
