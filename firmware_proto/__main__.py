@@ -9,6 +9,7 @@ serial byte stream; each decoded frame prints as it completes, and a last line g
 
 from __future__ import annotations
 
+import io
 import sys
 from collections.abc import Iterable, Sequence
 from typing import TextIO
@@ -87,7 +88,8 @@ def main(argv: Sequence[str]) -> int:
     if len(rest) != 1 or rest[0] not in ("encode", "decode", "stream") or (can and rest[0] == "stream"):
         print(USAGE, file=sys.stderr)
         return 2
-    run(rest[0], can, sys.stdin, sys.stdout)
+    # Bytes that are not UTF-8 become U+FFFD instead of stopping the filter.
+    run(rest[0], can, io.TextIOWrapper(sys.stdin.buffer, encoding="utf-8", errors="replace"), sys.stdout)
     return 0
 
 

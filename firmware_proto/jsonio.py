@@ -33,7 +33,7 @@ def loads(text: str) -> Frame:
     """Parse one JSON frame; ``FrameError`` (``json`` or ``value``) naming the key that is wrong."""
     try:
         document = json.loads(text, object_pairs_hook=_no_repeats)
-    except (json.JSONDecodeError, RecursionError) as error:
+    except (ValueError, RecursionError) as error:  # ValueError: also integers beyond 4300 digits
         raise FrameError(ErrorKind.JSON, f"not JSON: {error}") from None
     return from_json(document)
 

@@ -6,7 +6,8 @@
 #include <string.h>
 
 #define MAX_NODES 4096
-#define MAX_DEPTH 512
+#define MAX_DEPTH 512 /* deeper nesting is rejected as json */
+#define MAX_INT_DIGITS 4300
 
 static jnode nodes[MAX_NODES];
 static int node_count;
@@ -116,6 +117,7 @@ static int parse_number(int node) {
     const char *start = cursor;
     char *end = NULL;
     int integer = 1;
+    size_t digits;
     if (*cursor == '-') cursor++;
     if (strncmp(cursor, "Infinity", 8) == 0) {
         cursor += 8;
@@ -129,6 +131,7 @@ static int parse_number(int node) {
     } else {
         return 0;
     }
+    digits = (size_t)(cursor - start) - (*start == '-' ? 1u : 0u);
     if (*cursor == '.' && is_digit(cursor[1])) {
         integer = 0;
         cursor++;
@@ -139,6 +142,9 @@ static int parse_number(int node) {
         integer = 0;
         cursor += 2;
         while (is_digit(*cursor)) cursor++;
+    }
+    if (integer && digits > MAX_INT_DIGITS) {
+        return 0; /* Python's json refuses integers this long (int_max_str_digits) */
     }
     nodes[node].number = strtod(start, &end);
     nodes[node].integer = integer;
