@@ -33,6 +33,8 @@ def loads(text: str) -> Frame:
     """Parse one JSON frame; ``FrameError`` (``json`` or ``value``) naming the key that is wrong."""
     try:
         document = json.loads(text, object_pairs_hook=_no_repeats)
+    except FrameError:  # a repeated key, from _no_repeats
+        raise
     except (ValueError, RecursionError) as error:  # ValueError: also integers beyond 4300 digits
         raise FrameError(ErrorKind.JSON, f"not JSON: {error}") from None
     return from_json(document)

@@ -184,6 +184,7 @@ def _junk_json(rng: random.Random, lines: list[str]) -> list[str]:
         "-",
         "1e",
         '{"seq": 1e400, "commands": []}',
+        *(f'{{"seq": 1, "commands": [{{"robot_id": {"7" * digits}}}]}}' for digits in (4300, 4301)),
     ]
 
 
