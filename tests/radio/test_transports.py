@@ -14,6 +14,8 @@ import time
 
 import can
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from firmware_proto import (
     CanAssembler,
@@ -27,6 +29,7 @@ from firmware_proto import (
     frames,
 )
 from robostack.radio import open_link
+from tests.firmware_proto.strategies import radio_frames
 
 COMMANDS = [RobotCommand(3, vx=1.25, vy=-0.5, omega=2.0), RobotCommand(7, kick_speed=3.0)]
 
@@ -159,3 +162,20 @@ def test_a_real_link_echoes_the_sequence_number() -> None:
             frame = link.recv(timeout=0.1)
             echoed = isinstance(frame, TelemetryFrame) and frame.telemetry.seq_echo == seq
         assert echoed, link.stats()
+
+
+@settings(max_examples=25)
+@given(st.lists(radio_frames(), min_size=1, max_size=4))
+def test_loop_delivers_any_frames_exactly_as_decoded(sent: list[RadioFrame]) -> None:
+    with open_link("loop://", clock=time.monotonic, queue_size=8) as link:
+        seqs = [link.send(frame.commands) for frame in sent]
+        got = []
+        for _ in range(len(sent) * 10):
+            frame = link.recv(timeout=0.5)
+            if frame is not None:
+                got.append(frame)
+            if len(got) == len(sent):
+                break
+        assert [(f.seq, f.pack()[5:-4]) for f in got if isinstance(f, RadioFrame)] == [
+            (seq, RadioFrame(seq, frame.commands).pack()[5:-4]) for seq, frame in zip(seqs, sent, strict=True)
+        ]
