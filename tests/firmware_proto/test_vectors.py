@@ -219,3 +219,30 @@ def test_the_c_codec_is_clean_under_address_and_undefined_behaviour_sanitizers()
     codec("encode", False, _junk_json(rng, lines))
     codec("encode", True, lines)
     codec("stream", False, [rng.randbytes(rng.randint(1, 400)).hex() for _ in range(500)])
+
+
+def test_the_firmware_example_in_the_spec_compiles(fwproto_binary: Path, tmp_path: Path) -> None:
+    """SPEC.md §11's robot-side loop is real code against fwproto.h, not a sketch that drifts."""
+    import re
+    import subprocess
+
+    spec = (vectors.PACKAGE_DIR / "SPEC.md").read_text()
+    example = re.search(r"## 11\..*?```c\n(.*?)```", spec, re.DOTALL)
+    assert example, "SPEC.md §11 has no C example"
+    robot = (
+        "#define MY_ROBOT_ID 3u\n"
+        + example.group(1).replace(
+            '#include "fwproto.h"\n',
+            '#include "fwproto.h"\nstatic void apply_command(const fwp_command *c) { (void)c; }\n',
+        )
+        + "int main(void) { fwp_stream_init(&rx); on_uart_byte(0); return (int)last_seq; }\n"
+    )
+    (tmp_path / "robot.c").write_text(robot)
+    flags = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", f"-I{vectors.C_DIR}"]
+    library = vectors.C_DIR / "build" / "libfwproto.a"
+    subprocess.run(
+        ["cc", *flags, str(tmp_path / "robot.c"), str(library), "-o", str(tmp_path / "robot")],
+        check=True,
+        capture_output=True,
+        timeout=60,
+    )
