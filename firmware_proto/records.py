@@ -87,6 +87,11 @@ _KICK_SPEED, _DRIBBLER = _C["kick_speed"], _C["dribbler"]
 _VX_K, _VY_K, _OMEGA_K = _VX.per_unit, _VY.per_unit, _OMEGA.per_unit
 _KICK_SPEED_K, _DRIBBLER_K = _KICK_SPEED.per_unit, _DRIBBLER.per_unit
 _KICKS = tuple(Kick)
+# (offset, mask) of every command field, in table order: RobotCommand.pack composes the word directly
+(_ID_AT, _), (_KICK_AT, _), (_STOP_AT, _), (_ESTOP_AT, _), *_SCALED = [
+    (f.offset, (1 << f.width) - 1) for f in COMMAND.fields
+]
+(_VX_AT, _VX_MASK), (_VY_AT, _VY_MASK), (_OMEGA_AT, _OMEGA_MASK), (_KS_AT, _), (_DR_AT, _) = _SCALED
 
 
 @dataclass(frozen=True)
@@ -110,19 +115,19 @@ class RobotCommand:
         kick: object = self.kick  # typed Kick, but a caller may hand in anything
         if isinstance(kick, bool) or not isinstance(kick, int) or kick not in Kick._value2member_map_:
             raise FrameError(ErrorKind.VALUE, f"expected none, flat or chip, got {kick!r}", f"{path}.kick")
-        return COMMAND.pack(
-            (
-                _integer(_ROBOT_ID, self.robot_id, path),
-                int(kick),
-                _flag(_STOP, self.stop, path),
-                _flag(_ESTOP, self.estop, path),
-                _number(_VX, self.vx, path),
-                _number(_VY, self.vy, path),
-                _number(_OMEGA, self.omega, path),
-                _number(_KICK_SPEED, self.kick_speed, path),
-                _number(_DRIBBLER, self.dribbler, path),
-            )
+        # Layout.pack unrolled (the hot path of every tick); after kick, the checks run in table order.
+        word = (
+            _integer(_ROBOT_ID, self.robot_id, path) << _ID_AT
+            | kick << _KICK_AT
+            | _flag(_STOP, self.stop, path) << _STOP_AT
+            | _flag(_ESTOP, self.estop, path) << _ESTOP_AT
+            | (_number(_VX, self.vx, path) & _VX_MASK) << _VX_AT
+            | (_number(_VY, self.vy, path) & _VY_MASK) << _VY_AT
+            | (_number(_OMEGA, self.omega, path) & _OMEGA_MASK) << _OMEGA_AT
+            | _number(_KICK_SPEED, self.kick_speed, path) << _KS_AT
+            | _number(_DRIBBLER, self.dribbler, path) << _DR_AT
         )
+        return word.to_bytes(8, "little")
 
     @classmethod
     def unpack(cls, data: bytes, path: str = "command") -> Self:
