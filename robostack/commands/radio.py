@@ -32,12 +32,14 @@ def _input_error(source: str, what: str, error: FrameError) -> ConfigError:
 def _encode(args: argparse.Namespace) -> int:
     try:
         frame = jsonio.loads(args.frame)
-        if args.can:
-            print(" ".join(str(c) for c in can_mapping.encode(frame)))
-        else:
-            print(frames.encode(frame).hex())
+        can_frames = [str(c) for c in can_mapping.encode(frame)] if args.can else None
+        wire = frames.encode(frame)
     except FrameError as error:
         raise _input_error("frame", "a JSON frame as in firmware_proto/SPEC.md §8", error) from error
+    if args.json:
+        print_json({"can": can_frames} if can_frames is not None else {"hex": wire.hex(), "bytes": len(wire)})
+    else:
+        print(" ".join(can_frames) if can_frames is not None else wire.hex())
     return 0
 
 
@@ -172,6 +174,9 @@ def main(argv: Sequence[str], prog: str) -> int:
         "frame", metavar="JSON", help='e.g. \'{"seq": 1, "commands": [{"robot_id": 3, "vx": 1.0}]}\''
     )
     encode.add_argument("--can", action="store_true", help="print the CAN frames (cansend notation)")
+    encode.add_argument(
+        "--json", action="store_true", help='print {"hex": ..., "bytes": n} (or {"can": [...]})'
+    )
     encode.set_defaults(run=_encode)
 
     decode = commands.add_parser("decode", help="wire bytes as hex (or CAN frames) -> the JSON frame")

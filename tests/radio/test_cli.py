@@ -25,6 +25,10 @@ def test_encode_and_decode_round_trip(capsys: pytest.CaptureFixture[str]) -> Non
     assert can_frames == ["100#01110001", "113#03E204834F1F0064"]
     assert main(["radio", "decode", "--can", *can_frames]) == 0
     assert json.loads(capsys.readouterr().out) == json.loads(EXAMPLE)
+    assert main(["radio", "encode", "--json", EXAMPLE]) == 0
+    assert json.loads(capsys.readouterr().out) == {"hex": EXAMPLE_HEX, "bytes": 19}
+    assert main(["radio", "encode", "--json", "--can", EXAMPLE]) == 0
+    assert json.loads(capsys.readouterr().out) == {"can": can_frames}
 
 
 @pytest.mark.parametrize(
