@@ -92,6 +92,10 @@ _KICKS = tuple(Kick)
     (f.offset, (1 << f.width) - 1) for f in COMMAND.fields
 ]
 (_VX_AT, _VX_MASK), (_VY_AT, _VY_MASK), (_OMEGA_AT, _OMEGA_MASK), (_KS_AT, _), (_DR_AT, _) = _SCALED
+_VX_SIGN, _VY_SIGN, _OMEGA_SIGN = (1 << (f.width - 1) for f in (_VX, _VY, _OMEGA))  # (x ^ s) - s sign-extends
+_KICK_MAX = _C["kick"].code_max
+if not (COMMAND.fields[0].width == 4 and _C["kick_speed"].width == 8 and _DR_AT + _DRIBBLER.width == 64):
+    raise RuntimeError("RobotCommand.unpack: the fast path assumes the version 1 layout")
 
 
 @dataclass(frozen=True)
@@ -131,6 +135,33 @@ class RobotCommand:
 
     @classmethod
     def unpack(cls, data: bytes, path: str = "command") -> Self:
+        if len(data) == 8:  # the fast path: every code in range (robot id, flags and dribbler always are)
+            word = int.from_bytes(data, "little")
+            kick = (word >> _KICK_AT) & 3
+            vx = ((word >> _VX_AT) & _VX_MASK ^ _VX_SIGN) - _VX_SIGN
+            vy = ((word >> _VY_AT) & _VY_MASK ^ _VY_SIGN) - _VY_SIGN
+            omega = ((word >> _OMEGA_AT) & _OMEGA_MASK ^ _OMEGA_SIGN) - _OMEGA_SIGN
+            kick_speed, dribbler = (word >> _KS_AT) & 0xFF, word >> _DR_AT
+            if (
+                kick <= _KICK_MAX
+                and _VX.code_min <= vx <= _VX.code_max
+                and _VY.code_min <= vy <= _VY.code_max
+                and _OMEGA.code_min <= omega <= _OMEGA.code_max
+                and kick_speed <= _KICK_SPEED.code_max
+                and dribbler <= _DRIBBLER.code_max
+            ):
+                return cls(
+                    word & 15,
+                    vx / _VX_K,
+                    vy / _VY_K,
+                    omega / _OMEGA_K,
+                    _KICKS[kick],
+                    kick_speed / _KICK_SPEED_K,
+                    dribbler / _DRIBBLER_K,
+                    bool(word >> _STOP_AT & 1),
+                    bool(word >> _ESTOP_AT & 1),
+                )
+        # The general path: the same checks, and an error naming the field that fails.
         robot_id, kick, stop, estop, vx, vy, omega, kick_speed, dribbler = COMMAND.unpack(data, path)
         return cls(
             robot_id,
