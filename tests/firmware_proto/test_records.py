@@ -112,3 +112,21 @@ def test_telemetry_rejects_reserved_bits_and_bad_values() -> None:
         Telemetry(1, 2, faults=RobotFault(256)).pack()
     with pytest.raises(FrameError, match=r"telemetry\.seq_echo"):
         Telemetry(1, 70000).pack()
+
+
+@given(st.binary(min_size=8, max_size=8))
+def test_unpack_fast_path_agrees_with_the_table_on_any_bytes(data: bytes) -> None:
+    try:
+        codes = COMMAND.unpack(data, "command")
+    except FrameError as error:
+        with pytest.raises(FrameError) as caught:
+            RobotCommand.unpack(data)
+        assert (caught.value.kind, caught.value.field) == (error.kind, error.field)
+        return
+    command = RobotCommand.unpack(data)
+    fields = COMMAND.fields
+    values = [getattr(command, f.name) for f in fields]
+    assert [
+        int(v) if f.per_unit == 1 else v * f.per_unit for f, v in zip(fields, values, strict=True)
+    ] == pytest.approx(codes)
+    assert command.pack() == data
