@@ -28,6 +28,7 @@ GROUPS: dict[str, tuple[str, str]] = {
     "log": ("robostack.commands.log", "official SSL log files: info"),
     "vision": ("robostack.commands.vision", "SSL-Vision input: dump what the cameras send"),
     "referee": ("robostack.commands.referee", "game-controller input: dump the Referee packets"),
+    "radio": ("robostack.commands.radio", "radio frames: encode, decode, golden vectors, ping a link"),
 }
 
 EXIT_USAGE = 2
