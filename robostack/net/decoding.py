@@ -1,7 +1,9 @@
 """A UDP receiver that decodes each datagram, counts rejections by kind and logs them at a bounded rate.
 
 One mechanism for every wire input (vision, referee): the receiver drains the socket, a pure decoder turns
-bytes into a message or raises a ``DecodeError``, and ``Rejections`` keeps the tally. Bad input never raises
+bytes into a message or raises a ``DecodeError``, and an ``InputStats`` keeps the tally by kind (the same
+counter the tracker and the game state use), logging each kind at most once per ``LOG_INTERVAL_S`` of receive
+time. Bad input never raises
 out of ``poll``: a hostile sender can fill the counters but not stop the loop. Every datagram, accepted or
 not, comes back from ``poll`` with its bytes, so the recorder can keep what the field really sent.
 """
@@ -9,13 +11,13 @@ not, comes back from ``poll`` with its bytes, so the recorder can keep what the 
 from __future__ import annotations
 
 import logging
-from collections import Counter
 from collections.abc import Callable
 from dataclasses import dataclass
 from types import TracebackType
 from typing import Generic, TypeVar
 
 from robostack.errors import DecodeError
+from robostack.input_stats import InputStats
 from robostack.net.udp import UdpReceiver
 
 T = TypeVar("T")
@@ -35,41 +37,12 @@ class Datagram(Generic[T]):
     rejection: str | None = None
 
 
-class Rejections:
-    """Rejected inputs counted by kind; each kind is logged at most once per ``interval_s`` of input time.
-
-    The rate limit runs on the receive times it is given, not on a clock of its own, so a replay logs the same.
-    """
-
-    def __init__(self, logger: logging.Logger, interval_s: float = LOG_INTERVAL_S) -> None:
-        self.counts: Counter[str] = Counter()
-        self._logger = logger
-        self._interval_s = interval_s
-        self._last_logged: dict[str, float] = {}
-        self._unlogged: Counter[str] = Counter()
-
-    @property
-    def total(self) -> int:
-        return sum(self.counts.values())
-
-    def add(self, error: DecodeError, now: float) -> None:
-        self.counts[error.kind] += 1
-        last = self._last_logged.get(error.kind)
-        if last is not None and now - last < self._interval_s:
-            self._unlogged[error.kind] += 1
-            return
-        self._last_logged[error.kind] = now
-        suppressed = self._unlogged.pop(error.kind, 0)
-        more = f" (+{suppressed} more since the last report)" if suppressed else ""
-        self._logger.warning("dropped datagram: %s%s", error, more)
-
-
 class DecodingReceiver(Generic[T]):
-    """``UdpReceiver`` + a pure decoder + ``Rejections``. A context manager; ``close`` is safe twice."""
+    """``UdpReceiver`` + a pure decoder + ``InputStats``. A context manager; ``close`` is safe twice."""
 
     def __init__(self, receiver: UdpReceiver, decode: Callable[[bytes], T], logger: logging.Logger) -> None:
         self.receiver = receiver
-        self.rejections = Rejections(logger)
+        self.rejections = InputStats(logger, LOG_INTERVAL_S)
         self.accepted = 0
         self._decode = decode
 
@@ -80,7 +53,7 @@ class DecodingReceiver(Generic[T]):
             try:
                 message = self._decode(payload)
             except DecodeError as error:
-                self.rejections.add(error, receive_time)
+                self.rejections.count(error.kind, receive_time, f"dropped datagram: {error}")
                 out.append(Datagram(receive_time, payload, rejection=error.kind))
                 continue
             self.accepted += 1

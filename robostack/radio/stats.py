@@ -13,6 +13,8 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
+from robostack.input_stats import InputStats
+
 Clock = Callable[[], float]
 
 SEQ_MEMORY = 512  # send times kept for RTT; at 100 Hz this covers 5 s, far above any sane round trip
@@ -106,22 +108,15 @@ class LinkStats:
 
 
 class RateLimitedLog:
-    """Log a message per kind at most once per ``interval`` seconds, saying how many were suppressed."""
+    """Log a message per kind at most once per ``interval`` seconds of ``clock``, saying how many were held back.
+
+    The counting and the rate limit are ``InputStats``' (one mechanism for every adapter); this only reads the
+    link's clock and formats the message.
+    """
 
     def __init__(self, logger: logging.Logger, clock: Clock, interval: float = 5.0) -> None:
-        self._logger = logger
         self._clock = clock
-        self._interval = interval
-        self._last: dict[str, float] = {}
-        self._suppressed: dict[str, int] = {}
+        self.stats = InputStats(logger, interval)
 
     def warning(self, kind: str, message: str, *args: object) -> None:
-        now = self._clock()
-        last = self._last.get(kind)
-        if last is not None and now - last < self._interval:
-            self._suppressed[kind] = self._suppressed.get(kind, 0) + 1
-            return
-        self._last[kind] = now
-        suppressed = self._suppressed.pop(kind, 0)
-        suffix = f" ({suppressed} more since the last report)" if suppressed else ""
-        self._logger.warning(message + suffix, *args)
+        self.stats.count(kind, self._clock(), message % args if args else message)

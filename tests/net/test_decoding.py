@@ -8,11 +8,10 @@ import socket
 import numpy as np
 import pytest
 
-from robostack.net.decoding import Rejections
 from robostack.referee.codec import encode_referee
 from robostack.referee.messages import Command, RefereeMessage, Stage
 from robostack.referee.receiver import open_referee
-from robostack.vision.codec import VisionDecodeError, encode_detection
+from robostack.vision.codec import encode_detection
 from robostack.vision.detections import BallDetection, DetectionFrame
 from robostack.vision.receiver import open_tracker, open_vision
 from robostack.vision.tracker_packet import TrackedFrame, TrackerPacket, encode_tracked
@@ -66,16 +65,3 @@ def test_a_receiver_keeps_counting_through_hostile_traffic(
     # every datagram came at the same receive time: one log line per kind, however many were dropped
     warnings = [record for record in caplog.records if record.levelno == logging.WARNING]
     assert len(warnings) == len(receiver.rejections.counts)
-
-
-def test_rejections_are_logged_once_per_kind_per_interval(caplog: pytest.LogCaptureFixture) -> None:
-    rejections = Rejections(logging.getLogger("test.rejections"), interval_s=10.0)
-    with caplog.at_level(logging.WARNING, logger="test.rejections"):
-        for step in range(100):
-            rejections.add(VisionDecodeError("not_protobuf", "garbage"), now=step * 0.1)  # 10 s of garbage
-            rejections.add(VisionDecodeError("non_finite", "NaN"), now=step * 0.1)
-        rejections.add(VisionDecodeError("not_protobuf", "garbage"), now=10.5)
-    assert rejections.counts == {"not_protobuf": 101, "non_finite": 100}
-    messages = [record.getMessage() for record in caplog.records]
-    assert len(messages) == 3
-    assert "+99 more" in messages[-1]  # the 99 held back after the first report

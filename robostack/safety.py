@@ -1,0 +1,103 @@
+"""The safety layer: whatever the policy says, the rules and the state of the inputs win.
+
+It sits between the policy and the radio, and only ever removes motion:
+
+* HALT, stale vision (no camera frame for ``stale_vision_s``) or no game state yet: every robot gets a stop
+  command, including robots the policy said nothing about.
+* A speed limit (STOP: 1.5 m/s, less a margin for tracking error) scales the commanded velocity down.
+* A ball distance (STOP, the other team's set piece): a robot closer to the ball than the distance may not
+  move towards it, and the kicker and dribbler are off; robots exempt from it (our kicker at our set piece)
+  are named by the caller.
+
+Everything here is a pure function of its arguments; the caller passes the clock reading.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, replace
+
+from robostack.command import Command, KickKind, field_velocity_to_robot, robot_velocity_to_field
+from robostack.referee.game_phase import GamePhase, GameState
+from robostack.world import Robot, WorldState
+
+
+@dataclass(frozen=True, slots=True)
+class SafetyConfig:
+    """Margins under the rules' limits, because the referee measures with its own tracker.
+
+    Attributes:
+        speed_margin: fraction of a speed limit kept in reserve (1.5 m/s → 1.35 m/s at 0.1).
+        distance_margin: metres added to a ball distance.
+        stale_vision_s: seconds without a camera frame after which every robot stops.
+    """
+
+    speed_margin: float = 0.1
+    distance_margin: float = 0.1
+    stale_vision_s: float = 0.25
+
+
+def enforce(
+    commands: Sequence[Command],
+    robot_ids: Iterable[int],
+    world: WorldState | None,
+    game: GameState | None,
+    *,
+    vision_age: float,
+    exempt: frozenset[int] = frozenset(),
+    config: SafetyConfig = SafetyConfig(),
+) -> list[Command]:
+    """The commands as the rules and the inputs allow them, one for every id in ``robot_ids``.
+
+    Args:
+        commands: what the policy asked for (robots it left out get a stop command).
+        robot_ids: every robot of ours that must receive a command this tick.
+        world, game: the tracked world and the game state, or ``None`` when not (yet) known.
+        vision_age: seconds since the last camera frame.
+        exempt: robots to which the ball distance does not apply (our kicker at our set piece).
+    """
+    by_id = {command.robot_id: command for command in commands}
+    ids = sorted(set(robot_ids) | set(by_id))
+    if world is None or game is None or game.phase is GamePhase.HALT or vision_age > config.stale_vision_s:
+        return [Command.halt(robot_id) for robot_id in ids]
+    speed_limit = game.max_speed * (1.0 - config.speed_margin)
+    distance = game.ball_distance + config.distance_margin if game.ball_distance > 0.0 else 0.0
+    robots = {robot.id: robot for robot in world.ours}
+    safe = []
+    for robot_id in ids:
+        command = by_id.get(robot_id, Command.halt(robot_id))
+        robot = robots.get(robot_id)
+        if not command.stop and robot is not None:
+            if distance > 0.0 and robot_id not in exempt and world.ball is not None:
+                command = _keep_off_ball(command, robot, world.ball.x, world.ball.y, distance)
+            command = _cap_speed(command, speed_limit)
+        safe.append(command)
+    return safe
+
+
+def _cap_speed(command: Command, limit: float) -> Command:
+    speed = command.speed
+    if math.isinf(limit) or speed <= limit:
+        return command
+    scale = limit / speed if speed > 0.0 else 0.0
+    return replace(command, vx=command.vx * scale, vy=command.vy * scale)
+
+
+def _keep_off_ball(command: Command, robot: Robot, ball_x: float, ball_y: float, distance: float) -> Command:
+    """Inside ``distance`` of the ball: no motion towards it, no kicking, no dribbling."""
+    dx, dy = ball_x - robot.x, ball_y - robot.y
+    gap = math.hypot(dx, dy)
+    if gap >= distance:
+        return command
+    command = replace(command, kick=KickKind.NONE, kick_speed=0.0, dribbler=0.0)
+    if gap == 0.0:
+        return command
+    ux, uy = dx / gap, dy / gap
+    vx, vy = robot_velocity_to_field(command.vx, command.vy, robot.theta)
+    towards = vx * ux + vy * uy
+    if towards <= 0.0:
+        return command
+    vx, vy = vx - towards * ux, vy - towards * uy
+    forward, left = field_velocity_to_robot(vx, vy, robot.theta)
+    return replace(command, vx=forward, vy=left)

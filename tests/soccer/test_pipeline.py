@@ -1,0 +1,111 @@
+"""The team pipeline: real datagrams in, safe commands and wire records out, on the caller's clock."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from robostack.command import KickKind, robot_velocity_to_field
+from robostack.pipeline import PipelineConfig, TeamPipeline
+from robostack.referee.codec import encode_referee
+from robostack.referee.game_phase import GamePhase
+from robostack.referee.game_state import GameStateConfig
+from robostack.referee.messages import Command, RefereeMessage, Stage, TeamInfo
+from robostack.soccer.scripted import ScriptedTeam
+from robostack.vision.codec import encode_detection
+from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection, TeamColor
+from robostack.world import FieldGeometry
+
+
+def referee(command: Command, counter: int, t: float, *, blue_positive: bool = True) -> bytes:
+    """Blue's goal at +x by default: yellow attacks +x, so yellow's frame is the vision frame."""
+    return encode_referee(
+        RefereeMessage(
+            packet_timestamp=1000.0 + t,
+            stage=Stage.NORMAL_FIRST_HALF,
+            command=command,
+            command_counter=counter,
+            command_timestamp=1000.0 + t,
+            yellow=TeamInfo("Yellows", goalkeeper=0),
+            blue=TeamInfo("Blues", goalkeeper=0),
+            blue_team_on_positive_half=blue_positive,
+        )
+    )
+
+
+def camera(k: int, ball: tuple[float, float] = (1.0, 0.5)) -> bytes:
+    t = 2000.0 + k / 60.0
+    robots = (
+        RobotDetection(TeamColor.YELLOW, 0, -4.2, 0.0, 0.0, 0.9),
+        RobotDetection(TeamColor.YELLOW, 1, 0.0, 0.5, 0.0, 0.9),
+        RobotDetection(TeamColor.BLUE, 0, 4.2, 0.0, math.pi, 0.9),
+    )
+    return encode_detection(DetectionFrame(0, k, t, t + 0.01, (BallDetection(*ball, 0.9),), robots))
+
+
+def pipeline(color: TeamColor = TeamColor.YELLOW) -> TeamPipeline:
+    config = PipelineConfig(GameStateConfig(our_color=color), geometry=FieldGeometry.division_b())
+    return TeamPipeline(config, ScriptedTeam())
+
+
+def feed(stack: TeamPipeline, command: Command, frames: int = 20, **kwargs: bool) -> float:
+    now = 0.0
+    for k in range(frames):
+        now = k / 60.0
+        stack.vision(camera(k), now)
+        if k % 6 == 0:
+            stack.referee(referee(command, 1, now, **kwargs), now)
+    return now
+
+
+def test_halt_sends_stop_to_every_robot() -> None:
+    stack = pipeline()
+    now = feed(stack, Command.HALT)
+    tick = stack.tick(now)
+    assert tick.game.phase is GamePhase.HALT
+    assert [(w.robot_id, w.stop) for w in tick.wire] == [(0, True), (1, True)]
+
+
+def test_running_play_sends_the_attacker_to_the_ball_and_arms_no_one_else() -> None:
+    stack = pipeline()
+    now = feed(stack, Command.FORCE_START)
+    tick = stack.tick(now)
+    assert tick.game.phase is GamePhase.RUNNING and tick.world is not None
+    by_id = {c.robot_id: c for c in tick.commands}
+    attacker, ball = tick.world.ours[1], tick.world.ball
+    assert ball is not None and (ball.x, ball.y) == pytest.approx((1.0, 0.5), abs=0.01)
+    vx, vy = robot_velocity_to_field(by_id[1].vx, by_id[1].vy, attacker.theta)
+    assert vx * (ball.x - attacker.x) + vy * (ball.y - attacker.y) > 0.0  # heading for the ball
+    assert by_id[0].kick is KickKind.NONE  # the keeper stays home
+    assert all(not w.stop for w in tick.wire)
+
+
+def test_we_attack_minus_x_when_our_goal_is_at_plus_x() -> None:
+    # Blue's goal is on the positive half, and we are blue: our frame is the vision frame turned by 180°.
+    stack = pipeline(TeamColor.BLUE)
+    now = feed(stack, Command.FORCE_START)
+    tick = stack.tick(now)
+    assert tick.world is not None and tick.game.we_attack_positive_x is False
+    keeper = tick.world.ours[0]
+    assert keeper.x == pytest.approx(-4.2, abs=0.01)  # vision +4.2 is our own goal line, at -x for us
+    assert keeper.theta == pytest.approx(0.0, abs=0.02)  # it faced vision -x: towards their goal
+    assert tick.world.ball is not None and tick.world.ball.x == pytest.approx(-1.0, abs=0.01)
+
+
+def test_stale_vision_stops_the_robots() -> None:
+    stack = pipeline()
+    now = feed(stack, Command.FORCE_START)
+    assert all(not w.stop for w in stack.tick(now).wire)
+    assert all(w.stop for w in stack.tick(now + 0.3).wire)
+
+
+def test_garbage_is_counted_by_kind_and_does_not_stop_the_loop() -> None:
+    stack = pipeline()
+    stack.vision(b"\xff\x00garbage", 0.0)
+    stack.referee(b"", 0.0)
+    now = feed(stack, Command.STOP)
+    assert stack.stats["vision_not_protobuf"] == 1 and stack.stats.total == 2
+    tick = stack.tick(now)
+    assert tick.game.phase is GamePhase.STOP
+    assert all(c.speed <= 1.5 for c in tick.commands)

@@ -1,0 +1,99 @@
+"""Safety outranks the policy: HALT, stale vision, STOP's speed cap and ball distance."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from robostack.command import Command, KickKind, robot_velocity_to_field
+from robostack.referee.game_phase import GamePhase, GameState, safety_limits
+from robostack.safety import SafetyConfig, enforce
+from robostack.world import Ball, FieldGeometry, Robot, Side, WorldState
+
+GEOMETRY = FieldGeometry.division_b()
+
+
+BALL = Ball(0.0, 0.0)
+
+
+def world(*robots: Robot, ball: Ball | None = BALL) -> WorldState:
+    return WorldState(t=0.0, geometry=GEOMETRY, ours=robots, ball=ball)
+
+
+def game(phase: GamePhase, side: Side | None = None) -> GameState:
+    speed, distance = safety_limits(phase, side)
+    return GameState(phase=phase, side=side, max_speed=speed, ball_distance=distance)
+
+
+FAST = Command(1, vx=3.0, vy=0.0, kick=KickKind.FLAT, kick_speed=5.0, dribbler=1.0)
+
+
+def test_halt_stops_every_robot_including_unseen_ones() -> None:
+    out = enforce(
+        [FAST], [1, 2, 7], world(Robot(Side.US, 1, -2.0, 0.0, 0.0)), game(GamePhase.HALT), vision_age=0
+    )
+    assert [(c.robot_id, c.stop) for c in out] == [(1, True), (2, True), (7, True)]
+
+
+@pytest.mark.parametrize("age", [0.26, math.inf])
+def test_stale_vision_stops_everything(age: float) -> None:
+    out = enforce(
+        [FAST], [1], world(Robot(Side.US, 1, -2.0, 0.0, 0.0)), game(GamePhase.RUNNING), vision_age=age
+    )
+    assert out == [Command.halt(1)]
+
+
+def test_no_world_or_no_game_yet_stops_everything() -> None:
+    assert enforce([FAST], [1], None, game(GamePhase.RUNNING), vision_age=0) == [Command.halt(1)]
+    assert enforce([FAST], [1], world(), None, vision_age=0) == [Command.halt(1)]
+
+
+def test_stop_caps_speed_below_the_rule() -> None:
+    robot = Robot(Side.US, 1, -2.0, 0.0, 0.0)
+    (out,) = enforce([FAST], [1], world(robot), game(GamePhase.STOP), vision_age=0)
+    assert out.speed == pytest.approx(1.5 * (1 - SafetyConfig().speed_margin))
+    assert out.kick is KickKind.FLAT  # far from the ball: kicking is the rules' business, not a hazard
+
+
+def test_near_the_ball_in_stop_no_motion_towards_it_and_no_kicking() -> None:
+    # Robot 0.3 m left of the ball facing +x (towards it), told to drive forward and to the side.
+    robot = Robot(Side.US, 1, -0.3, 0.0, 0.0)
+    command = Command(1, vx=1.0, vy=0.5, kick=KickKind.FLAT, kick_speed=4.0, dribbler=1.0)
+    (out,) = enforce([command], [1], world(robot), game(GamePhase.STOP), vision_age=0)
+    vx, vy = robot_velocity_to_field(out.vx, out.vy, robot.theta)
+    assert vx == pytest.approx(0.0, abs=1e-12) and vy == pytest.approx(0.5)
+    assert (out.kick, out.dribbler) == (KickKind.NONE, 0.0)
+
+
+def test_our_kicker_is_exempt_from_the_distance_at_our_free_kick() -> None:
+    robot = Robot(Side.US, 1, -0.3, 0.0, 0.0)
+    command = Command(1, vx=1.0, kick=KickKind.FLAT, kick_speed=4.0)
+    phase = game(GamePhase.FREE_KICK, Side.THEM)
+    (kept,) = enforce([command], [1], world(robot), phase, vision_age=0, exempt=frozenset({1}))
+    (held,) = enforce([command], [1], world(robot), phase, vision_age=0)
+    assert kept.vx == 1.0 and kept.kick is KickKind.FLAT
+    assert held.vx == pytest.approx(0.0, abs=1e-12) and held.kick is KickKind.NONE
+
+
+def test_a_robot_the_policy_forgot_is_stopped() -> None:
+    out = enforce([], [4], world(Robot(Side.US, 4, 1.0, 1.0, 0.0)), game(GamePhase.RUNNING), vision_age=0)
+    assert out == [Command.halt(4)]
+
+
+@given(
+    x=st.floats(-4.0, 4.0), y=st.floats(-3.0, 3.0), theta=st.floats(-math.pi, math.pi),
+    vx=st.floats(-5.0, 5.0), vy=st.floats(-5.0, 5.0),
+)  # fmt: skip
+def test_in_stop_no_robot_is_ever_commanded_faster_than_the_limit_or_towards_a_near_ball(
+    x: float, y: float, theta: float, vx: float, vy: float
+) -> None:
+    robot = Robot(Side.US, 1, x, y, theta)
+    (out,) = enforce([Command(1, vx=vx, vy=vy)], [1], world(robot), game(GamePhase.STOP), vision_age=0)
+    assert out.speed <= 1.5 + 1e-9
+    gap = math.hypot(x, y)
+    if 0.0 < gap < 0.6:
+        fx, fy = robot_velocity_to_field(out.vx, out.vy, theta)
+        assert (fx * -x + fy * -y) / gap <= 1e-9
