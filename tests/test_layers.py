@@ -40,3 +40,17 @@ def test_the_core_imports_nothing_else_of_the_project() -> None:
             name for name in names if name.startswith("robostack") and not name.startswith("robostack.core")
         }
         assert not others, f"{path.relative_to(ROOT)} imports {sorted(others)}"
+
+
+@pytest.mark.parametrize("path", MODULES, ids=lambda path: str(path.relative_to(ROOT)))
+def test_robostack_never_imports_the_simulator(path: Path) -> None:
+    # robostack/cli.py names sim.cli in its table of groups as a string and imports it only when asked.
+    sim = {name for name in _imports(path) if name == "sim" or name.startswith("sim.")}
+    assert not sim, f"{path.relative_to(ROOT)} imports {sorted(sim)}"
+
+
+def test_the_decision_layers_see_no_wire_types() -> None:
+    for area in ("core", "soccer"):
+        for path in (ROOT / area).rglob("*.py"):
+            wire = {name for name in _imports(path) if name.startswith(("firmware_proto", *WIRE))}
+            assert not wire, f"{path.relative_to(ROOT)} imports {sorted(wire)}"
