@@ -165,6 +165,12 @@ class SimWorld:
         due = robot.drive.submit(command, self._step)
         self._next_due = min(self._next_due, due)
 
+    def last_command(self, color: TeamColor, robot_id: int) -> RobotCommand:
+        """The newest command sent to a robot, queued or active (``STOP`` after :meth:`halt`): what a protocol
+        whose unset fields mean "unchanged" builds the next command on."""
+        drive = self._robot(color, robot_id).drive
+        return drive.pending[-1][1] if drive.pending else drive.active
+
     def halt(self, color: TeamColor, robot_id: int) -> None:
         """Stop a robot now (the firmware's own stop, no latency): queued commands are dropped, it brakes at its
         acceleration limit, kicker and dribbler go off. The next :meth:`command` drives it again."""

@@ -4,7 +4,8 @@ protoc runs from the repository root with ``-I .`` so that the generated modules
 ``robostack.proto.<name>_pb2`` (a package-relative layout needs no ``sys.path`` tricks). The test in
 tests/proto regenerates into a temporary folder and compares with the committed files; ``normalized`` masks
 the protobuf version that protoc stamps into each ``_pb2.py``, so a newer grpcio-tools does not fail the
-comparison while any change of schema still does.
+comparison while any change of schema still does. The simulation-protocol schemas import
+``google/protobuf/any.proto``: the well-known types ship inside grpc_tools, whose folder is added to ``-I``.
 """
 
 from __future__ import annotations
@@ -30,8 +31,9 @@ def generate(out: Path) -> list[Path]:
     from grpc_tools import protoc  # type: ignore[import-untyped]  # no stubs; dev-only tool
 
     sources = [str(path.relative_to(ROOT)) for path in proto_sources()]
+    well_known = Path(protoc.__file__).resolve().parent / "_proto"  # google/protobuf/*.proto
     # protoc resolves -I and the sources against the working directory; pass absolute paths instead.
-    args = ["protoc", f"-I{ROOT}", f"--python_out={out}", f"--pyi_out={out}"]
+    args = ["protoc", f"-I{ROOT}", f"-I{well_known}", f"--python_out={out}", f"--pyi_out={out}"]
     args += [str(ROOT / source) for source in sources]
     code = protoc.main(args)
     if code != 0:

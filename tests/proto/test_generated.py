@@ -40,6 +40,10 @@ def test_normalized_masks_only_the_version_stamp() -> None:
         ("ssl_vision_wrapper_legacy_pb2", "SSL_WrapperPacket"),
         ("ssl_vision_wrapper_tracked_pb2", "TrackerWrapperPacket"),
         ("ssl_gc_referee_message_pb2", "Referee"),
+        ("ssl_simulation_robot_control_pb2", "RobotControl"),
+        ("ssl_simulation_robot_feedback_pb2", "RobotControlResponse"),
+        ("ssl_simulation_control_pb2", "SimulatorCommand"),
+        ("ssl_simulation_config_pb2", "SimulatorConfig"),
     ],
 )
 def test_all_schemas_load_into_one_descriptor_pool(module: str, name: str) -> None:
