@@ -279,3 +279,26 @@ def _replay(seed: int) -> list[tuple[float, ...]]:
 def test_the_same_datagrams_give_bit_identical_worlds():
     assert _replay(7) == _replay(7)
     assert _replay(7) != _replay(8)
+
+
+VALID = command(0, local(1.0, 0.5, 0.2), f32(3, 3.0) + f32(4, 20.0) + f32(5, 800.0)) + command(
+    1, wheels(1, 2, 3, 4)
+)
+
+
+@settings(max_examples=200)
+@given(
+    st.integers(0, len(VALID)),
+    st.lists(st.tuples(st.integers(0, len(VALID) - 1), st.integers(0, 255)), max_size=4),
+)
+def test_a_truncated_or_corrupted_valid_datagram_never_raises(cut, flips):
+    data = bytearray(VALID)
+    for index, value in flips:
+        data[index] = value
+    world = world_with((BLUE, 0, 0.0, 0.0, 0.0), (BLUE, 1, 1.0, 0.0, 0.0))
+    counts: Counter[str] = Counter()
+    response = respond(world, bytes(data[:cut]), counts=counts)
+    assert sum(counts.values()) == len(response.errors)
+    world.step(0.05)
+    for robot in world.truth().robots:
+        assert all(math.isfinite(v) for v in (robot.x, robot.y, robot.theta, robot.vx, robot.vy, robot.omega))
