@@ -134,3 +134,16 @@ def test_a_port_in_use_closes_what_was_already_bound(client):
             yellow_port=taken,
             clock=lambda: 0.0,
         )
+
+
+def test_refusals_are_logged_at_most_once_per_second_per_kind(client, caplog):
+    now = [0.0]
+    world = SimWorld(FieldGeometry.division_b())
+    with SimProtocolPorts(world, control_port=0, blue_port=0, yellow_port=0, clock=lambda: now[0]) as ports:
+        for at in (0.0, 0.5, 1.2):
+            now[0] = at
+            client.sendto(b"\xff", (LOOPBACK, ports.ports["control"]))
+            assert poll_until(ports, 1) == 1
+            client.recv(65535)
+    logged = [record for record in caplog.records if "DECODE_FAILED" in record.getMessage()]
+    assert len(logged) == 2 and ports.counts["DECODE_FAILED"] == 3

@@ -407,3 +407,18 @@ def test_a_non_finite_state_to_set_is_refused_before_it_reaches_pymunk():
     truth = world.truth()
     assert truth.ball is not None and (truth.ball.x, truth.ball.y) == (0.0, 0.0)
     assert world.robot_keys == ((BLUE, 0),)
+
+
+def test_last_command_is_the_newest_sent_queued_or_active_and_stop_after_halt():
+    world = world_b()
+    world.add_robot(BLUE, 0, 0.0, 0.0)
+    assert world.last_command(BLUE, 0) == RobotCommand()
+    world.command(BLUE, 0, RobotCommand(vx=1.0))
+    world.command(BLUE, 0, RobotCommand(vx=2.0))
+    assert world.last_command(BLUE, 0) == RobotCommand(vx=2.0)  # still queued behind the latency
+    world.step(0.1)
+    assert world.last_command(BLUE, 0) == RobotCommand(vx=2.0)  # now active
+    world.halt(BLUE, 0)
+    assert world.last_command(BLUE, 0) == RobotCommand()
+    with pytest.raises(UnknownRobotError):
+        world.last_command(YELLOW, 0)
