@@ -115,7 +115,28 @@ def log_rate(p: Sequence[float]) -> float:
         u -= step
         if abs(step) <= 4e-16 * abs(u) or abs(step) < 1e-300:
             break
+    if u > -0.5:
+        u = _polish_near_one(p, min(u, 0.0))
     return min(u, 0.0)
+
+
+def _polish_near_one(p: Sequence[float], u: float) -> float:
+    """Newton on H(u) = Σ_j a_j (e^{-j u} - 1) - q_L, the renewal equation less its value at r = 1.
+
+    When the mission is unlikely (q_L = p̂_1 ⋯ p̂_L below 1e-16), Σ a_j = 1 - q_L rounds to 1 and the
+    log-sum-exp cannot tell r from 1. H keeps q_L explicitly and uses expm1, so 1 - r comes out to full
+    relative precision; H is convex and decreasing like the log form, so Newton converges from either side.
+    """
+    weights = failure_weights(p)
+    success = math.prod(p)
+    for _ in range(100):
+        value = math.fsum(a * math.expm1(-j * u) for j, a in enumerate(weights, start=1) if a > 0.0) - success
+        slope = -math.fsum(j * a * math.exp(-j * u) for j, a in enumerate(weights, start=1) if a > 0.0)
+        step = value / slope
+        u -= step
+        if abs(step) <= 4e-16 * abs(u) or abs(step) < 1e-300:
+            break
+    return u
 
 
 def perron_vector(p: Sequence[float]) -> FloatArray:
