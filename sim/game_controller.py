@@ -1,0 +1,319 @@
+"""The simulated game controller: runs a match on a :class:`~sim.world.SimWorld` and sends real Referee packets.
+
+It is the one consumer of the world's events (goal, ball out, ...) and hands them on through its own
+:meth:`GameController.pop_events`. Its match flow follows the real ssl-game-controller with a minimal
+auto-referee:
+
+- each half: HALT → STOP → PREPARE_KICKOFF_<team> → NORMAL_START (the stage turns from ``*_PRE`` to the half);
+- a goal → STOP → kickoff for the team that conceded; the ball out → STOP → DIRECT_FREE for the team that did
+  not touch it last, at :func:`~sim.match.restart_point` (placed by the GC, or by the robots through
+  BALL_PLACEMENT when ``auto_placement`` is off);
+- a kickoff or free kick not taken in the rules' time (10 s; 5 s / 10 s for A / B) → FORCE_START, as the real
+  GC's no-progress handling would;
+- during STOP, after the 2 s grace, a robot nearer than 0.5 m to the ball or faster than 1.5 m/s is counted once
+  per robot per stoppage in ``rule_violations["stop_distance"]`` (counted, not punished);
+- the stage clock runs in the halves; at zero the first half goes to NORMAL_HALF_TIME (STOP) and then to the
+  second half, kicked off by the other team with the sides kept; the second half ends in POST_GAME + HALT.
+
+Packets leave every 1/``packet_hz`` s of sim time; timestamps are ``packet_epoch`` + sim time, in seconds (the
+codec writes microseconds).
+"""
+
+from __future__ import annotations
+
+import math
+
+from robostack.referee.codec import encode_referee
+from robostack.referee.messages import Command, GameEvent, MatchType, RefereeMessage, Stage, TeamInfo
+from robostack.referee.rules import (
+    BALL_IN_PLAY_DISTANCE,
+    BALL_PLACEMENT_TOLERANCE,
+    KICKOFF_TIMEOUT,
+    STOP_BALL_DISTANCE,
+    STOP_GRACE,
+    STOP_MAX_SPEED,
+    TIMEOUT_TOTAL_TIME,
+    TIMEOUTS_PER_GAME,
+    free_kick_timeout,
+    max_robots,
+)
+from robostack.vision.detections import TeamColor
+from sim.events import BallOut, Event, Goal, GoalSide, OutLine, RobotKey
+from sim.match import MatchConfig, other, restart_point
+from sim.world import SimWorld
+
+__all__ = ["GameController", "MatchConfig"]
+
+_KICKOFF = {TeamColor.YELLOW: Command.PREPARE_KICKOFF_YELLOW, TeamColor.BLUE: Command.PREPARE_KICKOFF_BLUE}
+_FREE = {TeamColor.YELLOW: Command.DIRECT_FREE_YELLOW, TeamColor.BLUE: Command.DIRECT_FREE_BLUE}
+_PLACE = {TeamColor.YELLOW: Command.BALL_PLACEMENT_YELLOW, TeamColor.BLUE: Command.BALL_PLACEMENT_BLUE}
+_RUNNING = {Command.NORMAL_START, Command.FORCE_START, Command.DIRECT_FREE_YELLOW, Command.DIRECT_FREE_BLUE}
+_SETTLED_SPEED = 0.1  # m/s: a placed ball slower than this counts as stationary
+
+
+class GameController:
+    """The match state machine, the auto-referee and the Referee packet stream.
+
+    Call :meth:`tick` at every control tick (it reads ``world.time``), then :meth:`due` for the packets.
+    """
+
+    def __init__(
+        self, config: MatchConfig, *, packet_epoch: float = 1.7e9, source_identifier: str = "robostack-sim"
+    ) -> None:
+        self.config = config
+        self.packet_epoch = packet_epoch
+        self.source_identifier = source_identifier
+        self._score = {TeamColor.YELLOW: 0, TeamColor.BLUE: 0}
+        self._violations: dict[str, int] = {"stop_distance": 0}
+        self._stage = Stage.NORMAL_FIRST_HALF_PRE
+        self._command = Command.HALT
+        self._counter = 0
+        self._command_time = 0.0
+        self._now = 0.0
+        self._stage_time_left: float | None = None
+        self._next: Command | None = None  # the restart that follows the stoppage or placement
+        self._restart_at: tuple[float, float] = (0.0, 0.0)
+        self._kickoff_ball: tuple[float, float] | None = None  # where the ball was when the restart was given
+        self._flagged: set[RobotKey] = set()  # robots already counted in this stoppage
+        self._game_events: list[GameEvent] = []
+        self._events: list[Event] = []
+        self._outbox: list[tuple[float, bytes]] = []
+        self._next_packet = 0
+        self._second_half_kickoff = other(config.first_kickoff)
+        self._next = _KICKOFF[config.first_kickoff]
+
+    # -- what the runner and the scenarios read ------------------------------------------------------------
+    @property
+    def score(self) -> dict[TeamColor, int]:
+        return dict(self._score)
+
+    @property
+    def command(self) -> Command:
+        return self._command
+
+    @property
+    def stage(self) -> Stage:
+        return self._stage
+
+    @property
+    def command_counter(self) -> int:
+        return self._counter
+
+    @property
+    def rule_violations(self) -> dict[str, int]:
+        return dict(self._violations)
+
+    @property
+    def finished(self) -> bool:
+        return self._stage is Stage.POST_GAME
+
+    def pop_events(self) -> list[Event]:
+        """The world's events the game controller drained since the last call, oldest first."""
+        events, self._events = self._events, []
+        return events
+
+    def due(self, t: float) -> list[bytes]:
+        """The Referee datagrams sent by sim time ``t`` (ticks put them out; this hands them over, once)."""
+        cut = t + 1e-9
+        out = [datagram for sent, datagram in self._outbox if sent <= cut]
+        self._outbox = [(sent, datagram) for sent, datagram in self._outbox if sent > cut]
+        return out
+
+    # -- the match -----------------------------------------------------------------------------------------
+    def tick(self, world: SimWorld) -> None:
+        """Advance the match to ``world.time``: referee what happened, issue commands, queue packets."""
+        now = world.time
+        elapsed, self._now = max(0.0, now - self._now), now
+        events = world.pop_events()
+        self._events.extend(events)
+        if self._stage_time_left is not None:  # only the halves and the half-time break have a clock
+            self._stage_time_left -= elapsed
+        if not self.finished:
+            if self._command in _RUNNING:
+                self._referee(world, events)
+            self._advance(world)
+        while self._next_packet / self.config.packet_hz <= now + 1e-9:
+            sent = self._next_packet / self.config.packet_hz
+            self._outbox.append((sent, encode_referee(self._message(sent))))
+            self._next_packet += 1
+
+    def _issue(self, command: Command) -> None:
+        self._command, self._counter, self._command_time = command, self._counter + 1, self._now
+
+    def _since(self) -> float:
+        return self._now - self._command_time
+
+    def _referee(self, world: SimWorld, events: list[Event]) -> None:
+        """The auto-referee while the ball is in play: goals and the ball leaving the field."""
+        for event in events:
+            if isinstance(event, Goal):
+                conceding = self.config.goal_team(event.scored_on is GoalSide.POSITIVE_X)
+                self._score[other(conceding)] += 1
+                self._game_events.append(GameEvent("GOAL", created_timestamp=self.packet_epoch + event.time))
+                self._stoppage(world, _KICKOFF[conceding], (0.0, 0.0))
+                return
+            if isinstance(event, BallOut):
+                if event.last_touch in (TeamColor.YELLOW, TeamColor.BLUE):
+                    kicker = other(event.last_touch)
+                else:  # nobody touched it since it was placed: the team defending that half restarts
+                    kicker = self.config.goal_team(event.x > 0.0)
+                name = "TOUCH_LINE" if event.where is OutLine.TOUCH_LINE else "GOAL_LINE"
+                created = self.packet_epoch + event.time
+                self._game_events.append(GameEvent(f"BALL_LEFT_FIELD_{name}", created_timestamp=created))
+                self._stoppage(world, _FREE[kicker], restart_point(world.geometry, event.x, event.y))
+                return
+
+    def _stoppage(self, world: SimWorld, restart: Command, at: tuple[float, float]) -> None:
+        self._issue(Command.STOP)
+        self._next, self._restart_at, self._flagged = restart, at, set()
+        if self.config.auto_placement:
+            world.set_ball(*at)
+
+    def _advance(self, world: SimWorld) -> None:
+        """Time-driven transitions: the half's clock, the end of each stoppage, and kicks not taken."""
+        config, command, since = self.config, self._command, self._since()
+        if self._stage_time_left is not None and self._stage_time_left <= 0.0:
+            self._end_stage(world)
+            return
+        if command is Command.HALT and self._stage in (
+            Stage.NORMAL_FIRST_HALF_PRE,
+            Stage.NORMAL_SECOND_HALF_PRE,
+        ):
+            if since >= config.halt_time_s:
+                self._stoppage(world, self._next or _KICKOFF[config.first_kickoff], (0.0, 0.0))
+        elif command is Command.STOP:
+            self._check_stop_distance(world)
+            if (
+                since >= config.stop_time_s
+                and self._stage is not Stage.NORMAL_HALF_TIME
+                and self._next is not None
+            ):
+                self._restart(world)
+        elif command in _PLACE.values():
+            self._check_placement(world)
+        elif command in _KICKOFF.values() and since >= config.prepare_time_s:
+            self._issue(Command.NORMAL_START)
+            self._kickoff_ball = self._ball(world)
+            if self._stage is Stage.NORMAL_FIRST_HALF_PRE:
+                self._begin_half(Stage.NORMAL_FIRST_HALF)
+            elif self._stage is Stage.NORMAL_SECOND_HALF_PRE:
+                self._begin_half(Stage.NORMAL_SECOND_HALF)
+        elif command is Command.NORMAL_START or command in _FREE.values():
+            self._force_start_if_not_taken(world)
+
+    def _restart(self, world: SimWorld) -> None:
+        """End the STOP: place the ball (or have it placed), then the restart command."""
+        restart, at = self._next, self._restart_at
+        if restart is None:
+            return
+        bx, by = self._ball(world)
+        if math.hypot(bx - at[0], by - at[1]) > BALL_PLACEMENT_TOLERANCE:
+            if not self.config.auto_placement:
+                yellow = restart in (_FREE[TeamColor.YELLOW], _KICKOFF[TeamColor.YELLOW])
+                self._issue(_PLACE[TeamColor.YELLOW if yellow else TeamColor.BLUE])
+                return
+            world.set_ball(*at)
+        self._give(world, restart)
+
+    def _give(self, world: SimWorld, restart: Command) -> None:
+        self._issue(restart)
+        self._next, self._kickoff_ball = None, self._ball(world)
+        self._game_events.clear()
+
+    def _check_placement(self, world: SimWorld) -> None:
+        """Robots placing the ball: done when it rests within tolerance; after the placement time the GC does it."""
+        at, ball, restart = self._restart_at, world.truth().ball, self._next
+        if restart is None:
+            return
+        placed = ball is not None and math.hypot(ball.x - at[0], ball.y - at[1]) <= BALL_PLACEMENT_TOLERANCE
+        if placed and ball is not None and ball.speed < _SETTLED_SPEED:
+            self._give(world, restart)
+        elif self._since() >= self.config.placement_time_s:
+            world.set_ball(*at)
+            self._give(world, restart)
+
+    def _force_start_if_not_taken(self, world: SimWorld) -> None:
+        if self._kickoff_ball is None:
+            return
+        bx, by = self._ball(world)
+        if math.hypot(bx - self._kickoff_ball[0], by - self._kickoff_ball[1]) >= BALL_IN_PLAY_DISTANCE:
+            self._kickoff_ball = None  # taken: the ball is in play
+            return
+        limit = (
+            KICKOFF_TIMEOUT
+            if self._command is Command.NORMAL_START
+            else free_kick_timeout(self.config.division)
+        )
+        if self._since() >= limit:
+            self._issue(Command.FORCE_START)
+            self._kickoff_ball = None
+
+    def _check_stop_distance(self, world: SimWorld) -> None:
+        if self._since() < STOP_GRACE:
+            return
+        truth = world.truth()
+        if truth.ball is None:
+            return
+        for robot in truth.robots:
+            key = (robot.color, robot.id)
+            too_close = robot.distance_to(truth.ball.x, truth.ball.y) < STOP_BALL_DISTANCE
+            if key not in self._flagged and (too_close or robot.speed > STOP_MAX_SPEED):
+                self._flagged.add(key)
+                self._violations["stop_distance"] += 1
+
+    def _begin_half(self, stage: Stage) -> None:
+        self._stage, self._stage_time_left = stage, self.config.half_duration_s
+
+    def _end_stage(self, world: SimWorld) -> None:
+        if self._stage is Stage.NORMAL_FIRST_HALF:
+            self._stage, self._stage_time_left = Stage.NORMAL_HALF_TIME, self.config.half_time_s
+            self._issue(Command.STOP)
+            self._next, self._flagged = None, set()
+        elif self._stage is Stage.NORMAL_HALF_TIME:
+            self._stage, self._stage_time_left = Stage.NORMAL_SECOND_HALF_PRE, None
+            self._next = _KICKOFF[self._second_half_kickoff]
+            self._issue(Command.HALT)
+        else:
+            self._stage, self._stage_time_left, self._next = Stage.POST_GAME, None, None
+            self._issue(Command.HALT)
+
+    @staticmethod
+    def _ball(world: SimWorld) -> tuple[float, float]:
+        ball = world.truth().ball
+        return (ball.x, ball.y) if ball is not None else (0.0, 0.0)
+
+    # -- the packet ----------------------------------------------------------------------------------------
+    def _team(self, color: TeamColor) -> TeamInfo:
+        yellow = color is TeamColor.YELLOW
+        config = self.config
+        return TeamInfo(
+            name=config.yellow_name if yellow else config.blue_name,
+            score=self._score[color],
+            timeouts=TIMEOUTS_PER_GAME,
+            timeout_time=TIMEOUT_TOTAL_TIME,
+            goalkeeper=config.yellow_goalkeeper if yellow else config.blue_goalkeeper,
+            foul_counter=0,
+            ball_placement_failures=0,
+            can_place_ball=True,
+            max_allowed_bots=max_robots(config.division),
+        )
+
+    def _message(self, sent: float) -> RefereeMessage:
+        placing = self._command in _PLACE.values()
+        message = RefereeMessage(
+            packet_timestamp=self.packet_epoch + sent,
+            stage=self._stage,
+            command=self._command,
+            command_counter=self._counter,
+            command_timestamp=self.packet_epoch + self._command_time,
+            yellow=self._team(TeamColor.YELLOW),
+            blue=self._team(TeamColor.BLUE),
+            stage_time_left=self._stage_time_left,
+            designated_position=self._restart_at if placing else None,
+            blue_team_on_positive_half=self.config.blue_team_on_positive_half,
+            next_command=self._next if self._command is Command.STOP or placing else None,
+            source_identifier=self.source_identifier,
+            match_type=MatchType.FRIENDLY,
+            game_events=tuple(self._game_events),
+        )
+        return message
