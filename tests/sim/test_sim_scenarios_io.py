@@ -1,0 +1,131 @@
+"""Scenarios across the sim's wire: the stack's own adapters read what the simulated camera and referee send.
+
+Hand-rolled loops rather than :func:`sim.scenario.run`: the harness drains the world's events itself, while here
+the game controller must be their one consumer, and the camera check is an RMS over the whole run, not a
+predicate at each moment.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from robostack.referee.codec import decode_referee
+from robostack.referee.messages import Command, RefereeMessage
+from robostack.vision.codec import decode_vision
+from robostack.vision.detections import TeamColor
+from robostack.vision.tracked import TrackerConfig
+from robostack.vision.tracker import Tracker
+from robostack.world import FieldGeometry
+from sim import KickKind, RobotCommand, SimWorld
+from sim.camera import PROFILES, CameraSystem
+from sim.game_controller import GameController, MatchConfig
+
+TICK = 0.01  # s: the control tick; the camera is ticked after every 2 ms physics step
+
+
+def test_the_camera_packets_decode_with_the_vision_adapter_and_track_within_the_profiles_error() -> None:
+    geometry, profile = FieldGeometry.division_b(), PROFILES["realistic"]
+    world = SimWorld(geometry, seed=3)
+    cameras = CameraSystem(geometry, profile, seed=4)
+    tracker = Tracker(TrackerConfig(), geometry)
+    starts = [(-3.0, -1.5), (-1.0, 1.5), (0.5, -0.5), (2.0, 1.0), (3.0, -2.0), (-2.0, 0.0)]
+    for robot_id, (x, y) in enumerate(starts):
+        world.add_robot(TeamColor.YELLOW if robot_id % 2 else TeamColor.BLUE, robot_id, x, y, 0.3 * robot_id)
+    world.set_ball(-1.0, -2.2, vx=2.0, vy=0.4)
+    robot_errors: list[float] = []
+    ball_errors: list[float] = []
+    decoded = 0
+    for tick in range(1, 401):
+        if tick % 50 == 1:  # a new command every 0.5 s: drive, strafe and turn
+            for robot_id, key in enumerate(world.robot_keys):
+                phase = tick / 50 + robot_id
+                command = RobotCommand(vx=1.2 * math.cos(phase), vy=0.8 * math.sin(phase), omega=1.5)
+                world.command(*key, command)
+        for _ in range(5):
+            world.step(0.002)
+            cameras.tick(world.truth())
+        now = world.time
+        for datagram in cameras.due(now):
+            packet = decode_vision(datagram)
+            decoded += 1
+            if packet.geometry is not None:
+                tracker.set_geometry(packet.geometry)
+            if packet.detection is not None:
+                tracker.update(packet.detection, now)
+        if now < 1.0:  # the filters and the camera clocks settle
+            continue
+        tracked, truth = tracker.snapshot(now), world.truth()
+        for robot in truth.robots:
+            seen = tracked.robots.get((robot.color, robot.id))
+            assert seen is not None, f"{robot.color.name} {robot.id} lost at {now:.2f} s"
+            robot_errors.append(math.hypot(seen.x - robot.x, seen.y - robot.y))
+        if tracked.ball is not None and truth.ball is not None:
+            ball_errors.append(math.hypot(tracked.ball.x - truth.ball.x, tracked.ball.y - truth.ball.y))
+    # What the tracker cannot remove: the noise it averages (σ per axis, √2 σ in the plane) and what a
+    # latency-compensating prediction misses when a robot changes its command (a ≈ 4 m/s² over 35 ms).
+    noise, acceleration = profile.position_sigma * math.sqrt(2.0), 4.0
+    prediction = 0.5 * acceleration * (profile.latency_s + 1.0 / profile.rate_hz) ** 2
+    bound = 2.0 * noise + 4.0 * prediction
+    robot_rms = float(np.sqrt(np.mean(np.square(robot_errors))))
+    ball_rms = float(np.sqrt(np.mean(np.square(ball_errors))))
+    report = (
+        f"robot RMS {robot_rms * 1000:.2f} mm, ball RMS {ball_rms * 1000:.2f} mm, bound {bound * 1000:.2f} mm"
+    )
+    assert decoded > 500 and len(ball_errors) > 250, report
+    assert robot_rms < bound, report
+    assert ball_rms < bound, report
+    assert all(offset is not None for offset in tracker.camera_offsets.values()), "camera clocks learned"
+
+
+def test_a_goal_is_counted_and_the_game_controller_restarts_with_a_kickoff_for_the_other_team() -> None:
+    geometry = FieldGeometry.division_b()
+    world = SimWorld(geometry, seed=5)
+    config = MatchConfig(blue_team_on_positive_half=True, first_kickoff=TeamColor.YELLOW, stop_time_s=2.0)
+    gc = GameController(config)
+    world.add_robot(TeamColor.YELLOW, 0, 3.0, 0.0, 0.0)
+    packets: list[RefereeMessage] = []
+    kicked = False
+    for _ in range(round(20.0 / TICK)):
+        if (
+            gc.command is Command.NORMAL_START and not kicked
+        ):  # the kickoff: yellow 0 shoots at blue's +x goal
+            world.set_ball(3.0 + 0.1, 0.0)
+            world.command(TeamColor.YELLOW, 0, RobotCommand(vx=0.3, kick=KickKind.FLAT, kick_speed=4.0))
+            kicked = True
+        world.step(TICK)
+        gc.tick(world)
+        packets += [decode_referee(datagram) for datagram in gc.due(world.time)]
+        if gc.command_counter >= 6 and gc.command is Command.NORMAL_START:
+            world.halt(TeamColor.YELLOW, 0)
+            break
+    packets += [decode_referee(datagram) for datagram in _more(world, gc, 0.2)]
+    sequence: list[Command] = []
+    for packet in packets:
+        if not sequence or sequence[-1] != packet.command:
+            sequence.append(packet.command)
+    assert sequence == [
+        Command.HALT,
+        Command.STOP,
+        Command.PREPARE_KICKOFF_YELLOW,
+        Command.NORMAL_START,
+        Command.STOP,
+        Command.PREPARE_KICKOFF_BLUE,
+        Command.NORMAL_START,
+    ], sequence
+    last = packets[-1]
+    assert (last.yellow.score, last.blue.score) == (1, 0), "yellow scored into blue's goal"
+    kickoff = next(packet for packet in packets if packet.command is Command.PREPARE_KICKOFF_BLUE)
+    assert kickoff.command_counter == 5, "one new command each: STOP 4, PREPARE_KICKOFF_BLUE 5"
+    ball = world.truth().ball
+    assert ball is not None and math.hypot(ball.x, ball.y) < 0.05, "the kickoff ball is at the centre mark"
+
+
+def _more(world: SimWorld, gc: GameController, seconds: float) -> list[bytes]:
+    out: list[bytes] = []
+    for _ in range(round(seconds / TICK)):
+        world.step(TICK)
+        gc.tick(world)
+        out += gc.due(world.time)
+    return out
