@@ -73,7 +73,7 @@ class GameController:
         self._stage_time_left: float | None = None
         self._next: Command | None = None  # the restart that follows the stoppage or placement
         self._restart_at: tuple[float, float] = (0.0, 0.0)
-        self._kickoff_ball: tuple[float, float] | None = None  # where the ball was when the restart was given
+        self._restart_ball: tuple[float, float] | None = None  # where the ball was when the restart was given
         self._flagged: set[RobotKey] = set()  # robots already counted in this stoppage
         self._game_events: list[GameEvent] = []
         self._events: list[Event] = []
@@ -193,7 +193,7 @@ class GameController:
             self._check_placement(world)
         elif command in _KICKOFF.values() and since >= config.prepare_time_s:
             self._issue(Command.NORMAL_START)
-            self._kickoff_ball = self._ball(world)
+            self._restart_ball = self._ball(world)
             if self._stage is Stage.NORMAL_FIRST_HALF_PRE:
                 self._begin_half(Stage.NORMAL_FIRST_HALF)
             elif self._stage is Stage.NORMAL_SECOND_HALF_PRE:
@@ -217,7 +217,7 @@ class GameController:
 
     def _give(self, world: SimWorld, restart: Command) -> None:
         self._issue(restart)
-        self._next, self._kickoff_ball = None, self._ball(world)
+        self._next, self._restart_ball = None, self._ball(world)
         self._game_events.clear()
 
     def _check_placement(self, world: SimWorld) -> None:
@@ -233,11 +233,11 @@ class GameController:
             self._give(world, restart)
 
     def _force_start_if_not_taken(self, world: SimWorld) -> None:
-        if self._kickoff_ball is None:
+        if self._restart_ball is None:
             return
         bx, by = self._ball(world)
-        if math.hypot(bx - self._kickoff_ball[0], by - self._kickoff_ball[1]) >= BALL_IN_PLAY_DISTANCE:
-            self._kickoff_ball = None  # taken: the ball is in play
+        if math.hypot(bx - self._restart_ball[0], by - self._restart_ball[1]) >= BALL_IN_PLAY_DISTANCE:
+            self._restart_ball = None  # taken: the ball is in play
             return
         limit = (
             KICKOFF_TIMEOUT
@@ -246,7 +246,7 @@ class GameController:
         )
         if self._since() >= limit:
             self._issue(Command.FORCE_START)
-            self._kickoff_ball = None
+            self._restart_ball = None
 
     def _check_stop_distance(self, world: SimWorld) -> None:
         if self._since() < STOP_GRACE:
@@ -283,6 +283,16 @@ class GameController:
         return (ball.x, ball.y) if ball is not None else (0.0, 0.0)
 
     # -- the packet ----------------------------------------------------------------------------------------
+    def _action_time_left(self) -> float | None:
+        """Seconds left to place the ball, or to take the kickoff or free kick before FORCE_START."""
+        if self._command in _PLACE.values():
+            return self.config.placement_time_s - self._since()
+        if self._restart_ball is not None and self._command is Command.NORMAL_START:
+            return KICKOFF_TIMEOUT - self._since()
+        if self._restart_ball is not None and self._command in _FREE.values():
+            return free_kick_timeout(self.config.division) - self._since()
+        return None
+
     def _team(self, color: TeamColor) -> TeamInfo:
         yellow = color is TeamColor.YELLOW
         config = self.config
@@ -312,6 +322,7 @@ class GameController:
             designated_position=self._restart_at if placing else None,
             blue_team_on_positive_half=self.config.blue_team_on_positive_half,
             next_command=self._next if self._command is Command.STOP or placing else None,
+            current_action_time_remaining=self._action_time_left(),
             source_identifier=self.source_identifier,
             match_type=MatchType.FRIENDLY,
             game_events=tuple(self._game_events),

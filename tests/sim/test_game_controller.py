@@ -170,7 +170,11 @@ def test_a_free_kick_not_taken_in_time_is_force_started_division_a() -> None:
     until(world, gc, lambda gc: gc.command is Command.NORMAL_START)
     world.set_ball(0.0, 4.0, vy=2.0)
     given = until(world, gc, lambda gc: gc.command is Command.DIRECT_FREE_BLUE)[-1]
+    assert (
+        given.current_action_time_remaining is not None and 4.8 <= given.current_action_time_remaining <= 5.0
+    )
     forced = until(world, gc, lambda gc: gc.command is Command.FORCE_START)[-1]
+    assert forced.current_action_time_remaining is None
     assert forced.command_timestamp - given.command_timestamp == pytest.approx(5.0, abs=2 * TICK)
 
 
