@@ -12,12 +12,15 @@ import math
 import numpy as np
 
 from robostack.referee.codec import decode_referee
+from robostack.referee.game_phase import GamePhase
+from robostack.referee.game_state import GameStateConfig, GameStateMachine
 from robostack.referee.messages import Command, RefereeMessage
+from robostack.referee.rules import Division
 from robostack.vision.codec import decode_vision
 from robostack.vision.detections import TeamColor
 from robostack.vision.tracked import TrackerConfig
 from robostack.vision.tracker import Tracker
-from robostack.world import FieldGeometry
+from robostack.world import FieldGeometry, Side
 from sim import KickKind, RobotCommand, SimWorld
 from sim.camera import PROFILES, CameraSystem
 from sim.game_controller import GameController, MatchConfig
@@ -77,6 +80,8 @@ def test_the_camera_packets_decode_with_the_vision_adapter_and_track_within_the_
     assert robot_rms < bound, report
     assert ball_rms < bound, report
     assert all(offset is not None for offset in tracker.camera_offsets.values()), "camera clocks learned"
+    refused = {kind: count for kind, count in tracker.stats.as_dict().items() if "ball" not in kind}
+    assert not refused, f"the tracker refused real-looking robot frames: {refused}"
 
 
 def test_a_goal_is_counted_and_the_game_controller_restarts_with_a_kickoff_for_the_other_team() -> None:
@@ -86,7 +91,17 @@ def test_a_goal_is_counted_and_the_game_controller_restarts_with_a_kickoff_for_t
     gc = GameController(config)
     world.add_robot(TeamColor.YELLOW, 0, 3.0, 0.0, 0.0)
     packets: list[RefereeMessage] = []
+    stack = GameStateMachine(GameStateConfig(our_color=TeamColor.BLUE, division=Division.B))
+    phases: list[tuple[GamePhase, Side | None]] = []
     kicked = False
+
+    def receive(datagram: bytes) -> None:
+        packets.append(decode_referee(datagram))
+        stack.update(packets[-1], world.time)
+        state = stack.state(world.time)
+        if not phases or phases[-1] != (state.phase, state.side):
+            phases.append((state.phase, state.side))
+
     for _ in range(round(20.0 / TICK)):
         if (
             gc.command is Command.NORMAL_START and not kicked
@@ -96,11 +111,13 @@ def test_a_goal_is_counted_and_the_game_controller_restarts_with_a_kickoff_for_t
             kicked = True
         world.step(TICK)
         gc.tick(world)
-        packets += [decode_referee(datagram) for datagram in gc.due(world.time)]
+        for datagram in gc.due(world.time):
+            receive(datagram)
         if gc.command_counter >= 6 and gc.command is Command.NORMAL_START:
             world.halt(TeamColor.YELLOW, 0)
             break
-    packets += [decode_referee(datagram) for datagram in _more(world, gc, 0.2)]
+    for datagram in _more(world, gc, 0.2):
+        receive(datagram)
     sequence: list[Command] = []
     for packet in packets:
         if not sequence or sequence[-1] != packet.command:
@@ -114,6 +131,12 @@ def test_a_goal_is_counted_and_the_game_controller_restarts_with_a_kickoff_for_t
         Command.PREPARE_KICKOFF_BLUE,
         Command.NORMAL_START,
     ], sequence
+    assert phases[-3:] == [
+        (GamePhase.STOP, None),
+        (GamePhase.PREPARE_KICKOFF, Side.US),
+        (GamePhase.KICKOFF, Side.US),
+    ], f"the stack's game state (we are blue): {phases}"
+    assert stack.stats.total == 0, stack.stats.as_dict()
     last = packets[-1]
     assert (last.yellow.score, last.blue.score) == (1, 0), "yellow scored into blue's goal"
     kickoff = next(packet for packet in packets if packet.command is Command.PREPARE_KICKOFF_BLUE)
