@@ -8,8 +8,10 @@ predicate at each moment.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
+import pytest
 
 from robostack.referee.codec import decode_referee
 from robostack.referee.game_phase import GamePhase
@@ -22,14 +24,25 @@ from robostack.vision.tracked import TrackerConfig
 from robostack.vision.tracker import Tracker
 from robostack.world import FieldGeometry, Side
 from sim import KickKind, RobotCommand, SimWorld
-from sim.camera import PROFILES, CameraSystem
+from sim.camera import PROFILES, CameraProfile, CameraSystem
 from sim.game_controller import GameController, MatchConfig
 
 TICK = 0.01  # s: the control tick; the camera is ticked after every 2 ms physics step
 
 
-def test_the_camera_packets_decode_with_the_vision_adapter_and_track_within_the_profiles_error() -> None:
-    geometry, profile = FieldGeometry.division_b(), PROFILES["realistic"]
+@dataclass(frozen=True)
+class TrackingRun:
+    robot_rms: float
+    ball_rms: float
+    datagrams: int
+    ball_samples: int
+    tracker: Tracker
+
+
+def track(profile: CameraProfile) -> TrackingRun:
+    """Six robots driving, strafing and turning and a rolling ball for 4 s; camera → decode → tracker each
+    tick, tracked snapshot at delivery time against the truth at that time (after 1 s to settle)."""
+    geometry = FieldGeometry.division_b()
     world = SimWorld(geometry, seed=3)
     cameras = CameraSystem(geometry, profile, seed=4)
     tracker = Tracker(TrackerConfig(), geometry)
@@ -41,7 +54,7 @@ def test_the_camera_packets_decode_with_the_vision_adapter_and_track_within_the_
     ball_errors: list[float] = []
     decoded = 0
     for tick in range(1, 401):
-        if tick % 50 == 1:  # a new command every 0.5 s: drive, strafe and turn
+        if tick % 50 == 1:  # a new command every 0.5 s
             for robot_id, key in enumerate(world.robot_keys):
                 phase = tick / 50 + robot_id
                 command = RobotCommand(vx=1.2 * math.cos(phase), vy=0.8 * math.sin(phase), omega=1.5)
@@ -62,23 +75,38 @@ def test_the_camera_packets_decode_with_the_vision_adapter_and_track_within_the_
         tracked, truth = tracker.snapshot(now), world.truth()
         for robot in truth.robots:
             seen = tracked.robots.get((robot.color, robot.id))
-            assert seen is not None, f"{robot.color.name} {robot.id} lost at {now:.2f} s"
+            assert seen is not None, f"{profile.name}: {robot.color.name} {robot.id} lost at {now:.2f} s"
             robot_errors.append(math.hypot(seen.x - robot.x, seen.y - robot.y))
         if tracked.ball is not None and truth.ball is not None:
             ball_errors.append(math.hypot(tracked.ball.x - truth.ball.x, tracked.ball.y - truth.ball.y))
-    # What the tracker cannot remove: the noise it averages (σ per axis, √2 σ in the plane) and what a
-    # latency-compensating prediction misses when a robot changes its command (a ≈ 4 m/s² over 35 ms).
+    rms = [float(np.sqrt(np.mean(np.square(errors)))) for errors in (robot_errors, ball_errors)]
+    return TrackingRun(rms[0], rms[1], decoded, len(ball_errors), tracker)
+
+
+@pytest.mark.parametrize("name", ["realistic", "harsh"])
+def test_the_camera_packets_decode_with_the_vision_adapter_and_track_within_the_profiles_error(
+    name: str,
+) -> None:
+    profile = PROFILES[name]
+    floor = track(PROFILES["ideal"])  # the tracker's own lag on robots that accelerate all the time
+    run = track(profile)
+    # Above that floor, what the tracker cannot remove: the noise it averages (σ per axis, √2 σ in the plane),
+    # and what its latency compensation misses when a robot changes its command (a ≈ 4 m/s² over latency +
+    # one frame), each with a safety factor.
     noise, acceleration = profile.position_sigma * math.sqrt(2.0), 4.0
     prediction = 0.5 * acceleration * (profile.latency_s + 1.0 / profile.rate_hz) ** 2
-    bound = 2.0 * noise + 4.0 * prediction
-    robot_rms = float(np.sqrt(np.mean(np.square(robot_errors))))
-    ball_rms = float(np.sqrt(np.mean(np.square(ball_errors))))
+    margin = 2.0 * noise + 4.0 * prediction
+    robot_bound, ball_bound = floor.robot_rms + margin, floor.ball_rms + margin
     report = (
-        f"robot RMS {robot_rms * 1000:.2f} mm, ball RMS {ball_rms * 1000:.2f} mm, bound {bound * 1000:.2f} mm"
+        f"{name}: robot RMS {run.robot_rms * 1000:.2f} mm (bound {robot_bound * 1000:.2f}, ideal "
+        f"{floor.robot_rms * 1000:.2f}), ball RMS {run.ball_rms * 1000:.2f} mm (bound {ball_bound * 1000:.2f}, "
+        f"ideal {floor.ball_rms * 1000:.2f})"
     )
-    assert decoded > 500 and len(ball_errors) > 250, report
-    assert robot_rms < bound, report
-    assert ball_rms < bound, report
+    assert run.datagrams > 500 and run.ball_samples > 250, report
+    assert run.robot_rms < robot_bound, report
+    assert run.ball_rms < ball_bound, report
+    assert floor.robot_rms < 0.01 and floor.ball_rms < 0.01, f"perfect cameras, tracked badly: {report}"
+    tracker = run.tracker
     assert all(offset is not None for offset in tracker.camera_offsets.values()), "camera clocks learned"
     refused = {kind: count for kind, count in tracker.stats.as_dict().items() if "ball" not in kind}
     assert not refused, f"the tracker refused real-looking robot frames: {refused}"
