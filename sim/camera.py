@@ -1,12 +1,12 @@
 """The simulated SSL-Vision: N ceiling cameras that turn :class:`~sim.truth.Truth` into real wrapper datagrams.
 
-Each camera sees a rectangle of the field (the field and its run-off tiled 1 × 2 for two cameras, 2 × 2 for four,
-each tile widened by ``overlap`` so an object near a seam is seen twice, as on a real field), captures at its own
-rate and phase so frames of different cameras are not synchronised, and sends every frame ``latency_s`` after
-capture. What a real SSL-Vision does to the truth is modelled per object and per frame: Gaussian position and
-heading noise, independent drops, the ball hidden by robots (see :func:`hidden_by_robot`), and now and then a
-false ball blob. Geometry is announced once a second. All randomness comes from one
-``numpy.random.default_rng(seed)``, so a seed and the same ticks give the same bytes.
+Each camera sees a rectangle of the field and its run-off (tiled by :func:`tile_views`: 1 × 2 for two cameras,
+2 × 2 for four), widened by ``overlap`` past every inner seam so an object near a seam is seen twice, as on a
+real field. It captures at its own rate and phase, so frames of different cameras are not synchronised, and
+sends every frame ``latency_s`` after capture. What a real SSL-Vision does to the truth is modelled per object
+and per frame: Gaussian position and heading noise, independent drops, the ball hidden by robots (see
+:func:`hidden_by_robot`), and now and then a false ball blob. Geometry is announced once a second. All
+randomness comes from one ``numpy.random.default_rng(seed)``, so a seed and the same ticks give the same bytes.
 
 Timing approximation: :meth:`CameraSystem.tick` is called after world steps, so a capture scheduled between two
 ticks is taken from the later truth extrapolated back to the capture time with the truth's own velocities
@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from robostack.errors import ConfigError
 from robostack.vision.codec import VisionSource, encode_detection, encode_geometry
 from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection
 from robostack.world import FieldGeometry
@@ -70,18 +71,23 @@ class CameraStats:
 def tile_views(
     geometry: FieldGeometry, cameras: int, overlap: float, height: float
 ) -> tuple[CameraView, ...]:
-    """The field plus run-off, tiled into ``cameras`` views (1 × n for up to 2, 2 columns otherwise) with overlap."""
+    """The field plus run-off, tiled into ``cameras`` views with overlap at every inner seam.
+
+    One or two cameras split the length; more hang in two rows along it (4 = 2 × 2, 6 = 3 × 2, 8 = 4 × 2, as
+    real SSL fields do), and an odd camera out spans the whole second row, so every point is covered.
+    """
     half_x = geometry.half_length + geometry.boundary_width_goal_line
     half_y = geometry.half_width + geometry.boundary_width
-    columns = min(cameras, 2)
-    rows = math.ceil(cameras / columns)
+    rows = 1 if cameras <= 2 else 2
+    per_row = math.ceil(cameras / rows)
     views = []
     for camera_id in range(cameras):
-        column, row = camera_id % columns, camera_id // columns
+        row, column = divmod(camera_id, per_row)
+        columns = min(per_row, cameras - row * per_row)
         x0 = -half_x + 2.0 * half_x * column / columns
-        x1 = -half_x + 2.0 * half_x * (column + 1) / columns
+        x1 = -half_x + 2.0 * half_x * (column + 1) / columns if column < columns - 1 else half_x  # exact edge
         y0 = -half_y + 2.0 * half_y * row / rows
-        y1 = -half_y + 2.0 * half_y * (row + 1) / rows
+        y1 = -half_y + 2.0 * half_y * (row + 1) / rows if row < rows - 1 else half_y
         views.append(
             CameraView(
                 camera_id,
@@ -135,7 +141,7 @@ class CameraSystem:
     ) -> None:
         count = cameras if cameras is not None else (4 if geometry.length >= 10.0 else 2)
         if not 1 <= count <= 8:
-            raise ValueError(f"cameras must be 1..8, got {count!r}")
+            raise ConfigError("CameraSystem", "cameras", "1..8 cameras", count)
         self.geometry = geometry
         self.profile = profile
         self.vision_epoch = vision_epoch

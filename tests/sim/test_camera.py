@@ -7,6 +7,8 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from robostack.errors import ConfigError
 from robostack.vision.codec import VisionPacket, decode_vision
@@ -234,3 +236,30 @@ def test_a_bad_profile_is_a_config_error() -> None:
         CameraProfile("x", 60.0, 0.0, 0.0, 0.01, 0.01, 0.0, 0.0, rates_hz=(60.0, math.nan))
     with pytest.raises(ConfigError, match="processing_s"):
         replace(PROFILES["ideal"], processing_s=1.0)
+
+
+@given(
+    cameras=st.integers(1, 8),
+    x=st.floats(-1.0, 1.0),
+    y=st.floats(-1.0, 1.0),
+    division_a=st.booleans(),
+)
+def test_the_cameras_cover_the_whole_field_and_run_off(
+    cameras: int, x: float, y: float, division_a: bool
+) -> None:
+    geometry = FieldGeometry.division_a() if division_a else FieldGeometry.division_b()
+    views = CameraSystem(geometry, PROFILES["ideal"], seed=0, cameras=cameras).views
+    px = x * (geometry.half_length + geometry.boundary_width_goal_line)
+    py = y * (geometry.half_width + geometry.boundary_width)
+    assert any(view.sees(px, py) for view in views), f"({px}, {py}) seen by none of {cameras} cameras"
+
+
+def test_division_a_has_four_cameras_in_two_rows_and_a_bad_count_is_a_config_error() -> None:
+    views = CameraSystem(FieldGeometry.division_a(), PROFILES["ideal"], seed=0).views
+    assert (
+        len(views) == 4
+        and {view.y_max > 0 for view in views} == {True}
+        and len({v.y_min for v in views}) == 2
+    )
+    with pytest.raises(ConfigError, match="cameras"):
+        CameraSystem(FieldGeometry.division_a(), PROFILES["ideal"], seed=0, cameras=0)
