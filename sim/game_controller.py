@@ -132,6 +132,11 @@ class GameController:
             if self._command in _RUNNING:
                 self._referee(world, events)
             self._advance(world)
+        latest = math.floor(now * self.config.packet_hz + 1e-6)
+        if (
+            latest - self._next_packet > self.config.packet_hz
+        ):  # not ticked for over a second: send the latest
+            self._next_packet = latest
         while self._next_packet / self.config.packet_hz <= now + 1e-9:
             sent = self._next_packet / self.config.packet_hz
             self._outbox.append((sent, encode_referee(self._message(sent))))

@@ -274,3 +274,12 @@ def test_a_restart_point_keeps_off_the_lines_and_the_defense_areas(
         assert math.hypot(dx, dy) >= DEFENSE_AREA_MARGIN - 1e-9, (
             f"({px}, {py}) near the {side:+} defense area"
         )
+
+
+def test_a_game_controller_ticked_late_sends_the_latest_packet_not_a_backlog() -> None:
+    world, gc = field(), GameController(FAST)
+    world.step(5.0)
+    gc.tick(world)
+    (packet,) = [decode_referee(datagram) for datagram in gc.due(world.time)]
+    assert packet.packet_timestamp == pytest.approx(EPOCH + 5.0)
+    assert gc.due(world.time) == [], "handed out once"
