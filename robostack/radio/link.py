@@ -79,6 +79,7 @@ class RadioLink(ABC):
         self._errors_seen: Counter[ErrorKind] = Counter()
         self._pending: deque[Frame] = deque()
         self._log = RateLimitedLog(log, clock)
+        self._writing = False  # the writer holds a frame it took from the queue (guarded by _wakeup)
         self._closing = False
         self._closed = False
         self._writer = threading.Thread(target=self._write_loop, name=f"radio-writer {url}", daemon=True)
@@ -144,21 +145,42 @@ class RadioLink(ABC):
                 if not self._queue:
                     return
                 seq, encoded = self._queue.popleft()
+                self._writing = True
                 self._wakeup.notify_all()  # close() waits for the queue to drain
-            now = self._clock()
-            with self._lock:  # before the write: the echo may come back before _write returns
-                self._rtt.sent(seq, now)
             try:
-                self._write(encoded)
-            except Exception as error:  # a failing port must not kill the writer
-                with self._lock:
-                    self._write_errors += 1
-                self._log.warning("write", "%s: write failed: %s", self.url, error)
-                continue
+                self._write_one(seq, encoded)
+            finally:
+                with self._wakeup:
+                    self._writing = False
+                    self._wakeup.notify_all()  # flush() waits for the frame to be written
+
+    def _write_one(self, seq: int, encoded: Any) -> None:
+        now = self._clock()
+        with self._lock:  # before the write: the echo may come back before _write returns
+            self._rtt.sent(seq, now)
+        try:
+            self._write(encoded)
+        except Exception as error:  # a failing port must not kill the writer
             with self._lock:
-                self._sent += 1
-                if self._first_send is None:
-                    self._first_send = now
+                self._write_errors += 1
+            self._log.warning("write", "%s: write failed: %s", self.url, error)
+            return
+        with self._lock:
+            self._sent += 1
+            if self._first_send is None:
+                self._first_send = now
+
+    def flush(self, timeout: float) -> bool:
+        """Wait until every queued frame has been handed to the transport; False if ``timeout`` s ran out.
+
+        The in-process simulator calls it after ``send`` so that the base station's next poll sees the bytes
+        (the writer thread would otherwise race it). It waits on the writer, not on a clock: ``timeout`` only
+        bounds the wait when the transport stalls. A frame whose write failed counts as handed over.
+        """
+        if not timeout >= 0:
+            raise ValueError(f"timeout: expected seconds >= 0, got {timeout!r}")
+        with self._wakeup:
+            return self._wakeup.wait_for(lambda: not self._queue and not self._writing, timeout)
 
     # ---- receiving ----
 

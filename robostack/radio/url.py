@@ -6,6 +6,7 @@
 ``/dev/ttyUSB0?baud=921600``       a serial device or pty path; ``serial:///dev/ttyUSB0?baud=...`` too
 ``spy://``, ``rfc2217://``, ...    any other pyserial URL handler
 ``can://virtual/<channel>``        python-can virtual bus (in-process)
+``pair://<name>``                  an in-process serial cable; the other end is ``pair.open_end(url)``
 ``can://socketcan/can0``           python-can socketcan; ``can://<interface>/<channel>?bitrate=...``
 =================================  ==================================================================
 
@@ -35,6 +36,7 @@ BACKENDS: dict[str, tuple[str, str]] = {
     "hwgrep": ("robostack.radio.url", "open_serial"),
     "alt": ("robostack.radio.url", "open_serial"),
     "can": ("robostack.radio.url", "open_can"),
+    "pair": ("robostack.radio.pair", "open_pair"),
 }
 
 DEFAULT_BAUD = 921_600

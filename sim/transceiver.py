@@ -1,0 +1,276 @@
+"""The simulated base station of one team: radio bytes in, robot firmware driven, telemetry out.
+
+The stack cannot tell it from the field's: it opens the endpoint's ``stack_url`` with ``open_link`` and sends
+the real firmware_proto frames. At every control tick the runner calls :meth:`Transceiver.tick` with the sim
+time, and the transceiver
+
+1. reads every byte (or CAN frame) the endpoint holds, without blocking;
+2. passes it through the link faults (loss, extra latency, corruption before decoding, outages);
+3. decodes it with firmware_proto's own decoders — ``StreamDecoder`` (COBS, CRC-32) on serial,
+   ``CanAssembler`` on CAN — the decoders the C reference codec is cross-checked against, so a frame is
+   accepted here exactly when a robot running the C codec accepts it;
+4. hands each command to the :class:`~sim.firmware.RobotFirmware` of its robot (one per robot of this colour
+   on the field, created as robots appear) and feeds the watchdogs;
+5. sends each robot's telemetry at ``telemetry_hz``, echoing the seq of the last valid frame heard.
+
+A robot sends no telemetry before the base station heard its first valid frame: an echo of a seq the stack
+never sent could otherwise be paired with a later frame of the same number and fake a round-trip time.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from collections import Counter
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from types import TracebackType
+from typing import Self, cast
+
+import numpy as np
+
+from firmware_proto import (
+    CanAssembler,
+    CanFrame,
+    Frame,
+    RadioFrame,
+    StreamDecoder,
+    TelemetryFrame,
+    can_mapping,
+    frames,
+)
+from firmware_proto.frames import MAX_WIRE
+from robostack.errors import ConfigError
+from robostack.radio.stats import RateLimitedLog
+from robostack.vision.detections import TeamColor
+from sim.endpoints import CanEndpoint, Endpoint, SerialEndpoint, open_endpoint
+from sim.faults import FaultyChannel, LinkFaults
+from sim.firmware import FirmwareConfig, RobotFirmware
+from sim.world import SimWorld
+
+__all__ = ["LinkFaults", "Transceiver", "TransceiverStats"]
+
+log = logging.getLogger(__name__)
+FrameTap = Callable[[RadioFrame, float], None]
+
+
+@dataclass(frozen=True)
+class TransceiverStats:
+    """A snapshot of what the base station saw and did (``Transceiver.stats``)."""
+
+    bytes_received: int
+    frames_received: int  # valid commands frames
+    errors: Mapping[str, int]  # rejected input by firmware_proto ErrorKind (crc, cobs, ...)
+    commands_dispatched: int
+    unknown_robot: int  # commands for a robot of ours that is not on the field
+    not_commands: int  # valid frames that are not commands (telemetry heard on the downlink)
+    faults: Mapping[str, int]  # lost, corrupted, outage, delayed (sim.faults)
+    telemetry_sent: int
+    telemetry_blocked: int  # not sent: the link was in an outage
+    watchdog_stops: int
+    clamps: Mapping[str, int] = field(default_factory=dict)
+
+    @property
+    def dropped_by_fault(self) -> int:
+        return self.faults.get("lost", 0) + self.faults.get("outage", 0)
+
+
+class _SerialSplitter:
+    """Cut a byte stream into wire frames (each ending with its 0x00) so faults act per frame."""
+
+    def __init__(self) -> None:
+        self._buffer = bytearray()
+
+    def feed(self, data: bytes) -> list[bytes]:
+        self._buffer += data
+        units: list[bytes] = []
+        start = 0
+        while (end := self._buffer.find(0, start)) >= 0:
+            units.append(bytes(self._buffer[start : end + 1]))
+            start = end + 1
+        del self._buffer[:start]
+        if len(self._buffer) > 2 * MAX_WIRE:  # garbage without delimiters: let the decoder count it
+            units.append(bytes(self._buffer))
+            self._buffer.clear()
+        return units
+
+
+class Transceiver:
+    """The base station of team ``color`` on ``world``; ``endpoint`` is a spec (``open_endpoint``) or one.
+
+    One thread uses a transceiver (the runner's). ``on_frame`` is called with every valid commands frame and
+    its sim time, after faults and decoding (a tap for logs and cross-checks).
+    """
+
+    def __init__(
+        self,
+        world: SimWorld,
+        color: TeamColor,
+        *,
+        endpoint: str | Endpoint,
+        faults: LinkFaults = LinkFaults(),  # noqa: B008 (frozen, so one shared default is safe)
+        seed: int = 0,
+        firmware: FirmwareConfig = FirmwareConfig(),  # noqa: B008
+        telemetry_hz: float = 50.0,
+        on_frame: FrameTap | None = None,
+    ) -> None:
+        if not (isinstance(telemetry_hz, int | float) and math.isfinite(telemetry_hz) and telemetry_hz > 0):
+            raise ConfigError("Transceiver", "telemetry_hz", "a rate > 0 (Hz)", telemetry_hz)
+        color = TeamColor(color)
+        if color not in (TeamColor.YELLOW, TeamColor.BLUE):
+            raise ConfigError("Transceiver", "color", "YELLOW or BLUE", color)
+        self.world = world
+        self.color = color
+        self.faults = faults
+        self.firmware_config = firmware
+        self.endpoint: Endpoint = open_endpoint(endpoint) if isinstance(endpoint, str) else endpoint
+        self._is_can = self.endpoint.carries == "can"
+        self._can = cast(CanEndpoint, self.endpoint)
+        self._serial = cast(SerialEndpoint, self.endpoint)
+        self._rng = np.random.default_rng(seed)
+        self._serial_channel: FaultyChannel[bytes] = FaultyChannel(faults, self._rng)
+        self._can_channel: FaultyChannel[CanFrame] = FaultyChannel(faults, self._rng)
+        self._splitter = _SerialSplitter()
+        self._stream = StreamDecoder()
+        self._assembler = CanAssembler()
+        self._on_frame = on_frame
+        self._period = 1.0 / telemetry_hz
+        self._next_telemetry: float | None = None
+        self._firmware: dict[int, RobotFirmware] = {}
+        self._last_seq: int | None = None
+        self._counts: Counter[str] = Counter()
+        self._log = RateLimitedLog(log, lambda: self.world.time)
+        self._closed = False
+        self._sync_robots()
+
+    @property
+    def stack_url(self) -> str:
+        """What the stack passes to ``open_link`` to reach this base station."""
+        return self.endpoint.stack_url
+
+    @property
+    def firmware(self) -> Mapping[int, RobotFirmware]:
+        """The firmware of every robot of this colour on the field, by id."""
+        return self._firmware
+
+    @property
+    def last_seq(self) -> int | None:
+        """The seq of the last valid commands frame heard (``None``: none yet)."""
+        return self._last_seq
+
+    # -- the tick ----------------------------------------------------------------------------------------
+    def tick(self, t: float) -> None:
+        """Everything the base station and the robots do at sim time ``t``; never blocks, never raises on input."""
+        if self._closed:
+            return
+        self._sync_robots()
+        for frame in self._receive(t):
+            self._dispatch(frame, t)
+        for firmware in self._firmware.values():
+            firmware.tick(t)
+        self._send_telemetry(t)
+
+    def _receive(self, t: float) -> list[Frame]:
+        if self._is_can:
+            can_frames = self._can.read()
+            self._counts["bytes"] += sum(len(f.data) for f in can_frames)
+            self._can_channel.send(can_frames, t)
+            return self._assembler.feed(self._can_channel.deliver(t))
+        data = self._serial.read()
+        self._counts["bytes"] += len(data)
+        self._serial_channel.send(self._splitter.feed(data), t)
+        delivered = self._serial_channel.deliver(t)
+        return self._stream.feed(b"".join(delivered)) if delivered else []
+
+    def _dispatch(self, frame: Frame, t: float) -> None:
+        if not isinstance(frame, RadioFrame):
+            self._counts["not_commands"] += 1
+            return
+        self._counts["frames"] += 1
+        self._last_seq = frame.seq
+        if self._on_frame is not None:
+            self._on_frame(frame, t)
+        for command in frame.commands:
+            firmware = self._firmware.get(command.robot_id)
+            if firmware is None:
+                self._counts["unknown_robot"] += 1
+                self._log.warning(
+                    "unknown", "%s: command for robot %d, not on the field", self, command.robot_id
+                )
+                continue
+            firmware.on_command(command, t)
+            self._counts["dispatched"] += 1
+        if not frame.commands:  # a keep-alive refreshes every robot's watchdog (SPEC.md §4)
+            for firmware in self._firmware.values():
+                firmware.heard(t)
+
+    def _send_telemetry(self, t: float) -> None:
+        if self._next_telemetry is None:
+            self._next_telemetry = t
+        if t + 1e-9 < self._next_telemetry:
+            return
+        self._next_telemetry = max(self._next_telemetry + self._period, t)
+        if self._last_seq is None or not self._firmware:
+            return
+        if self.faults.dead(t):
+            self._counts["telemetry_blocked"] += len(self._firmware)
+            return
+        reports = [
+            TelemetryFrame(self._firmware[rid].telemetry(self._last_seq)) for rid in sorted(self._firmware)
+        ]
+        if self._is_can:
+            self._can.write([c for report in reports for c in can_mapping.encode(report)])
+        else:
+            self._serial.write(b"".join(frames.encode(report) for report in reports))
+        self._counts["telemetry"] += len(reports)
+
+    def _sync_robots(self) -> None:
+        present = {robot_id for color, robot_id in self.world.robot_keys if color == self.color}
+        for robot_id in sorted(present - self._firmware.keys()):
+            self._firmware[robot_id] = RobotFirmware(self.color, robot_id, self.world, self.firmware_config)
+        for robot_id in self._firmware.keys() - present:
+            del self._firmware[robot_id]
+
+    # -- statistics and shutdown ---------------------------------------------------------------------------
+    @property
+    def stats(self) -> TransceiverStats:
+        decoder_errors = self._assembler.errors if self._is_can else self._stream.errors
+        channel = self._can_channel if self._is_can else self._serial_channel
+        clamps: Counter[str] = Counter()
+        for firmware in self._firmware.values():
+            clamps.update(firmware.clamps)
+        return TransceiverStats(
+            bytes_received=self._counts["bytes"],
+            frames_received=self._counts["frames"],
+            errors={kind.value: n for kind, n in sorted(decoder_errors.items()) if n},
+            commands_dispatched=self._counts["dispatched"],
+            unknown_robot=self._counts["unknown_robot"],
+            not_commands=self._counts["not_commands"],
+            faults=dict(channel.counts),
+            telemetry_sent=self._counts["telemetry"],
+            telemetry_blocked=self._counts["telemetry_blocked"],
+            watchdog_stops=sum(f.watchdog_stops for f in self._firmware.values()),
+            clamps=dict(clamps),
+        )
+
+    def close(self) -> None:
+        """Close the endpoint; safe twice."""
+        if self._closed:
+            return
+        self._closed = True
+        self.endpoint.close()
+
+    @property
+    def closed(self) -> bool:
+        return self._closed
+
+    def __enter__(self) -> Self:
+        return self
+
+    def __exit__(
+        self, kind: type[BaseException] | None, value: BaseException | None, tb: TracebackType | None
+    ) -> None:
+        self.close()
+
+    def __repr__(self) -> str:
+        return f"Transceiver({self.color.name}, {self.stack_url!r})"
