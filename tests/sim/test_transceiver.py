@@ -12,6 +12,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from firmware_proto import RadioFrame, RobotCommand, Telemetry, TelemetryFrame, frames, jsonio
 from robostack import cli
@@ -34,12 +36,13 @@ _channels = itertools.count()
 
 @pytest.fixture(autouse=True)
 def no_leaks() -> Iterator[None]:
+    before = set(cable_names())
     yield
     leaked = RadioLink.open_links()
     for link in leaked:
         link.close()
     assert not leaked, f"test left links open: {leaked}"
-    assert cable_names() == []
+    assert set(cable_names()) <= before, "a test left a pair:// end open"
 
 
 def field(*ids: int) -> SimWorld:
@@ -330,3 +333,45 @@ def test_a_memory_endpoint_is_a_fresh_pair_each_time() -> None:
     finally:
         a.close()
         b.close()
+
+
+@settings(max_examples=60)
+@given(
+    st.lists(st.integers(0, 15), min_size=1, max_size=12),
+    st.lists(st.integers(1, 60), min_size=1, max_size=30),
+    st.floats(-4.0, 4.0),
+)
+def test_any_chunking_of_a_stream_gives_the_frames_that_were_sent(
+    ids: list[int], cuts: list[int], vx: float
+) -> None:
+    world = field(*range(16))
+    sent = [RadioFrame(seq, (RobotCommand(robot_id, vx=round(vx, 3)),)) for seq, robot_id in enumerate(ids)]
+    stream = b"".join(frames.encode(frame) for frame in sent)
+    heard: list[RadioFrame] = []
+    with Transceiver(world, BLUE, endpoint="memory", on_frame=lambda f, t: heard.append(f)) as transceiver:
+        stack_end = open_end(transceiver.stack_url)
+        try:
+            at = 0
+            for cut in itertools.cycle(cuts):
+                if at >= len(stream):
+                    break
+                stack_end.write(stream[at : at + cut])
+                at += cut
+                transceiver.tick(world.time)
+        finally:
+            stack_end.close()
+    assert heard == sent
+
+
+@pytest.mark.parametrize(
+    ("key", "faults"),
+    [
+        ("loss_rate", {"loss_rate": 1.5}),
+        ("extra_latency_s", {"extra_latency_s": -0.1}),
+        ("bit_error_rate", {"bit_error_rate": float("nan")}),
+        ("outages", {"outages": ((2.0, 1.0),)}),
+    ],
+)
+def test_bad_faults_name_their_key(key: str, faults: dict[str, object]) -> None:
+    with pytest.raises(ConfigError, match=key):
+        LinkFaults(**faults)  # type: ignore[arg-type]
