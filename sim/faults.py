@@ -2,10 +2,12 @@
 
 The faults act on what travels from the stack to the robots, unit by unit: a wire frame on serial (the bytes
 up to and including a 0x00 delimiter) or one CAN frame. They act *before* decoding, so a corrupted serial
-frame reaches the decoder and the CRC must catch it. On CAN a corrupted frame is dropped instead: the
-controller's CRC-15 discards it (SPEC.md §6), which to the robot is a loss. Outages kill the link both ways
-(the transceiver asks :meth:`LinkFaults.dead` before sending telemetry); loss, latency and corruption apply to
-the commands only, so that "extra latency delays the robot's response by exactly that" holds.
+frame reaches the decoder and the CRC must catch it. On CAN a corrupted frame never reaches anyone: the
+receivers' CRC-15 rejects it and the sender's controller retransmits it at once (SPEC.md §6), so it is counted
+as ``corrupted`` and delivered intact (bit errors cost CAN bus time, never content). Outages kill the link
+both ways (the transceiver asks :meth:`LinkFaults.dead` before sending telemetry); loss, latency and
+corruption apply to the commands only, so that "extra latency delays the robot's response by exactly that"
+holds.
 """
 
 from __future__ import annotations
@@ -87,8 +89,6 @@ class FaultyChannel(Generic[U]):
                 self.counts["lost"] += 1
                 continue
             damaged = self._corrupt(unit)
-            if damaged is None:
-                continue
             if faults.extra_latency_s:
                 self.counts["delayed"] += 1
             self._in_flight.append((t + faults.extra_latency_s, damaged))
@@ -108,7 +108,7 @@ class FaultyChannel(Generic[U]):
     def in_flight(self) -> int:
         return len(self._in_flight)
 
-    def _corrupt(self, unit: U) -> U | None:
+    def _corrupt(self, unit: U) -> U:
         faults = self.faults
         if not (faults.bit_error_rate or faults.corrupt_probability):
             return unit
@@ -121,7 +121,7 @@ class FaultyChannel(Generic[U]):
             return unit
         self.counts["corrupted"] += 1
         if isinstance(unit, CanFrame):
-            return None  # CAN's CRC-15 drops it on the bus
+            return unit  # CAN's CRC-15 rejects it and the controller retransmits it
         damaged = bytearray(unit)
         for position in self._rng.integers(0, bits, size=flips):
             damaged[int(position) // 8] ^= 1 << (int(position) % 8)

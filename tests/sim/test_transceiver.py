@@ -23,7 +23,7 @@ from robostack.radio.pair import cable_names, open_end
 from robostack.vision.detections import TeamColor
 from robostack.world import FieldGeometry
 from sim.endpoints import PairEndpoint, open_endpoint
-from sim.transceiver import LinkFaults, Transceiver
+from sim.transceiver import LinkFaults, Transceiver, TransceiverStats
 from sim.world import SimWorld
 from tests.firmware_proto.conftest import fwproto_binary
 
@@ -375,3 +375,46 @@ def test_any_chunking_of_a_stream_gives_the_frames_that_were_sent(
 def test_bad_faults_name_their_key(key: str, faults: dict[str, object]) -> None:
     with pytest.raises(ConfigError, match=key):
         LinkFaults(**faults)  # type: ignore[arg-type]
+
+
+def can_run(faults: LinkFaults) -> tuple[list[RadioFrame], list[RadioFrame], TransceiverStats]:
+    world = field(1, 2)
+    heard: list[RadioFrame] = []
+    spec = f"can://virtual/faulty-{next(_channels)}"
+    transceiver = Transceiver(
+        world, BLUE, endpoint=spec, faults=faults, seed=4, on_frame=lambda f, t: heard.append(f)
+    )
+    rig = Rig(world, transceiver)
+    sent: list[RadioFrame] = []
+    try:
+        for i in range(300):
+            commands = [RobotCommand(1, vx=i / 1000), RobotCommand(2, vy=-i / 1000)]
+            sent.append(RadioFrame(rig.step(commands), tuple(commands)))
+        return sent, heard, rig.transceiver.stats
+    finally:
+        rig.close()
+
+
+def test_on_can_a_corrupted_frame_is_retransmitted_by_the_controller() -> None:
+    sent, heard, stats = can_run(LinkFaults(corrupt_probability=0.3))
+    assert stats.faults["corrupted"] > 200  # of 900 CAN frames
+    assert heard == sent and not stats.errors
+
+
+def test_on_can_lost_frames_never_yield_a_command_that_was_not_sent() -> None:
+    sent, heard, stats = can_run(LinkFaults(loss_rate=0.2))
+    assert stats.errors.get("length")  # a header whose commands were lost is incomplete
+    commands_sent = {command for frame in sent for command in frame.commands}
+    assert heard and all(command in commands_sent for frame in heard for command in frame.commands)
+    # The CAN mapping can pair a header with the commands of a later frame when frames in between are lost
+    # (SPEC.md §6 assembles by count); each command is genuine, the seq may be an earlier frame's.
+    assert stats.frames_received == len(heard) < 300
+
+
+@pytest.mark.parametrize(
+    ("key", "kwargs"), [("telemetry_hz", {"telemetry_hz": 0.0}), ("color", {"color": TeamColor.UNKNOWN})]
+)
+def test_a_bad_transceiver_setting_names_its_key(key: str, kwargs: dict[str, object]) -> None:
+    options: dict[str, object] = {"color": BLUE, **kwargs}
+    with pytest.raises(ConfigError, match=key):
+        Transceiver(field(1), endpoint="memory", **options)  # type: ignore[arg-type]
