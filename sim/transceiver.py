@@ -48,7 +48,7 @@ from sim.faults import FaultyChannel, LinkFaults
 from sim.firmware import FirmwareConfig, RobotFirmware
 from sim.world import SimWorld
 
-__all__ = ["LinkFaults", "Transceiver", "TransceiverStats"]
+__all__ = ["LinkFaults", "Transceiver", "TransceiverStats", "open_endpoint"]
 
 log = logging.getLogger(__name__)
 FrameTap = Callable[[RadioFrame, float], None]

@@ -62,17 +62,17 @@ class Rig:
         self.pty = transceiver.stack_url.startswith("/dev/")
 
     def step(self, commands: list[RobotCommand]) -> int:
-        before = self.transceiver.stats.bytes_received
+        before = self.transceiver.stats.frames_received
         seq = self.link.send(commands)
         assert self.link.flush(1.0)
         self.transceiver.tick(self.world.time)
-        for _ in range(200):  # a pty hands the bytes over through the kernel: wait for them, bounded
-            if not self.pty or self.transceiver.stats.bytes_received > before:
+        for _ in range(500):  # a pty hands the bytes over through the kernel: wait for the frame, bounded
+            if not self.pty or self.transceiver.stats.frames_received > before:
                 break
             time.sleep(0.001)
             self.transceiver.tick(self.world.time)
         self.world.step(TICK)
-        for _ in range(20 if self.pty else 1):
+        for _ in range(250 if self.pty else 1):
             frame = self.link.recv(0.002 if self.pty else 0.0)
             while frame is not None:
                 if isinstance(frame, TelemetryFrame):
