@@ -119,6 +119,9 @@ class Transceiver:
         color = TeamColor(color)
         if color not in (TeamColor.YELLOW, TeamColor.BLUE):
             raise ConfigError("Transceiver", "color", "YELLOW or BLUE", color)
+        if not math.isclose(firmware.chip_angle, world.config.kicker.chip_angle):
+            expected = f"the world kicker's chip_angle {world.config.kicker.chip_angle}"
+            raise ConfigError("FirmwareConfig", "chip_angle", expected, firmware.chip_angle)
         self.world = world
         self.color = color
         self.faults = faults

@@ -23,6 +23,7 @@ from robostack.radio.pair import cable_names, open_end
 from robostack.vision.detections import TeamColor
 from robostack.world import FieldGeometry
 from sim.endpoints import PairEndpoint, open_endpoint
+from sim.firmware import FirmwareConfig
 from sim.transceiver import LinkFaults, Transceiver, TransceiverStats
 from sim.world import SimWorld
 from tests.firmware_proto.conftest import fwproto_binary
@@ -412,7 +413,12 @@ def test_on_can_lost_frames_never_yield_a_command_that_was_not_sent() -> None:
 
 
 @pytest.mark.parametrize(
-    ("key", "kwargs"), [("telemetry_hz", {"telemetry_hz": 0.0}), ("color", {"color": TeamColor.UNKNOWN})]
+    ("key", "kwargs"),
+    [
+        ("telemetry_hz", {"telemetry_hz": 0.0}),
+        ("color", {"color": TeamColor.UNKNOWN}),
+        ("chip_angle", {"firmware": FirmwareConfig(chip_angle=0.3)}),
+    ],
 )
 def test_a_bad_transceiver_setting_names_its_key(key: str, kwargs: dict[str, object]) -> None:
     options: dict[str, object] = {"color": BLUE, **kwargs}
