@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed-stamp
 
-.PHONY: venv test test-slow lint typecheck sim bench clean
+.PHONY: venv test test-slow lint typecheck sim theory bench clean
 
 # Re-install only when the project metadata changed; otherwise this is a no-op.
 $(STAMP): pyproject.toml
@@ -27,13 +27,15 @@ test: lint typecheck
 test-slow: venv
 	$(PY) -m pytest -m slow
 
-# Until the simulator lands: a Monte-Carlo run of the worst-case chain of the paper's nine soccer EAs,
-# lowest priority first: wander, acquire-to-maneuver, maneuver, acquire-for-passing, pass, defense,
-# avoid-collision, acquire-for-shooting, shoot (p-hat and Theta in seconds are illustrative).
-SIM_P     := 0.95,0.7,0.8,0.7,0.6,0.7,0.95,0.7,0.5
-SIM_THETA := 2,3,4,3,2,3,0.5,3,1
+# A 2v2 match of 60 s of sim time: the whole stack (tracker, game state, the scripted team, safety, radio codec)
+# against the simulated field (pymunk world, cameras, game controller, base stations), in one process.
 sim: venv
-	$(VENV)/bin/robostack analyze simulate --p $(SIM_P) --theta $(SIM_THETA) --trials 20000 --seed 1
+	$(VENV)/bin/robostack sim --match 2v2 --duration 60 --seed 1
+
+# Theorem 1 on the paper's soccer chain: a Monte-Carlo of the worst-case chain against both bounds.
+theory: venv
+	$(VENV)/bin/robostack analyze simulate --p 0.95,0.7,0.8,0.7,0.6,0.7,0.95,0.7,0.5 --theta 2,3,4,3,2,3,0.5,3,1 \
+		--trials 20000 --seed 1
 
 bench: venv
 	$(PY) -m tools.bench --out build/bench.json

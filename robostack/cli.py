@@ -29,6 +29,8 @@ GROUPS: dict[str, tuple[str, str]] = {
     "vision": ("robostack.commands.vision", "SSL-Vision input: dump what the cameras send"),
     "referee": ("robostack.commands.referee", "game-controller input: dump the Referee packets"),
     "radio": ("robostack.commands.radio", "radio frames: encode, decode, golden vectors, ping a link"),
+    # The simulator is not part of the stack: its command group lives in sim/ and loads only when asked.
+    "sim": ("sim.cli", "the simulated field: play an in-process match, or serve it to another process"),
 }
 
 EXIT_USAGE = 2

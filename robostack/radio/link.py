@@ -37,7 +37,10 @@ class RadioLink(ABC):
     of silence; the link is lost when frames were sent and nothing came back for that long. ``close()`` sends
     ``stop_repeats`` stop frames to ``stop_robots`` (all 16 ids by default) and waits up to ``close_timeout``.
 
-    One thread uses a link (the control loop); the link's own writer thread is the only other one.
+    One thread uses a link (the control loop); the link's own writer thread is the only other one. A backend
+    whose writes cannot block (``pair://``, an in-process pipe) passes ``inline_writes=True``: frames are then
+    written on the caller's thread, with no writer thread and no queue, which keeps an in-process simulation
+    free of thread hand-offs and deterministic.
     """
 
     _open_links: ClassVar[weakref.WeakSet[RadioLink]] = weakref.WeakSet()
@@ -52,6 +55,7 @@ class RadioLink(ABC):
         stop_robots: Iterable[int] = ALL_ROBOTS,
         stop_repeats: int = 3,
         close_timeout: float = 1.0,
+        inline_writes: bool = False,
     ) -> None:
         if queue_size < 1 or stop_repeats < 1 or loss_timeout <= 0 or close_timeout <= 0:
             raise ValueError("queue_size and stop_repeats >= 1, loss_timeout and close_timeout > 0")
@@ -82,8 +86,12 @@ class RadioLink(ABC):
         self._writing = False  # the writer holds a frame it took from the queue (guarded by _wakeup)
         self._closing = False
         self._closed = False
-        self._writer = threading.Thread(target=self._write_loop, name=f"radio-writer {url}", daemon=True)
-        self._writer.start()
+        # A transport whose writes cannot block (an in-process pipe) is written on the caller's thread: no
+        # writer thread and no queue, so `send` still never blocks and `flush` has nothing to wait for.
+        self._writer: threading.Thread | None = None
+        if not inline_writes:
+            self._writer = threading.Thread(target=self._write_loop, name=f"radio-writer {url}", daemon=True)
+            self._writer.start()
         RadioLink._open_links.add(self)
 
     # ---- what a backend provides ----
@@ -129,6 +137,9 @@ class RadioLink(ABC):
         return seq
 
     def _enqueue(self, seq: int, encoded: Any) -> None:
+        if self._writer is None:
+            self._write_one(seq, encoded)
+            return
         with self._wakeup:
             if len(self._queue) == self._queue.maxlen:
                 with self._lock:
@@ -279,8 +290,9 @@ class RadioLink(ABC):
             with self._wakeup:
                 self._closed = True
                 self._wakeup.notify_all()
-            self._writer.join(self._close_timeout)
-            if self._writer.is_alive():
+            if self._writer is not None:
+                self._writer.join(self._close_timeout)
+            if self._writer is not None and self._writer.is_alive():
                 log.error(
                     "%s: writer still blocked after %.1f s; closing the port under it",
                     self.url,
@@ -289,7 +301,8 @@ class RadioLink(ABC):
         finally:
             self._closed = True
             self._close_transport()
-            self._writer.join(self._close_timeout)
+            if self._writer is not None:
+                self._writer.join(self._close_timeout)
             RadioLink._open_links.discard(self)
 
     shutdown = close

@@ -174,7 +174,9 @@ def open_pair(url: str, *, clock: Clock, **options: Any) -> RadioLink:
     except serial.SerialException as error:
         raise LinkError(f"{url}: cannot open: {error}") from error
     try:
-        return SerialLink(port, url, clock=clock, **options)
+        # Writing into the cable cannot block, so the link writes on the caller's thread (no writer thread):
+        # the in-process simulator's tick then sees every frame at once, and pays no thread hand-offs.
+        return SerialLink(port, url, clock=clock, **{"inline_writes": True, **options})
     except BaseException:
         port.close()
         raise

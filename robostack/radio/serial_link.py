@@ -6,6 +6,7 @@ only moves bytes and lets firmware_proto's ``StreamDecoder`` find the frames in 
 
 from __future__ import annotations
 
+import logging
 from collections.abc import Mapping
 from typing import Any
 
@@ -16,6 +17,9 @@ from robostack.radio.errors import LinkError
 from robostack.radio.link import RadioLink
 
 READ_LIMIT = 4096  # bytes taken per read: a few dozen frames, so one recv() stays short
+
+
+log = logging.getLogger(__name__)
 
 
 class SerialLink(RadioLink):
@@ -55,7 +59,9 @@ class SerialLink(RadioLink):
         try:
             if self._port.is_open:
                 self._port.flush()
-        except (serial.SerialException, OSError):
-            pass  # the stop frames were tried; nothing more to do for a dead port
+        except Exception as error:
+            # A vanished port (the pty's other end closed, a USB dongle pulled) may raise whatever pyserial's
+            # backend raises, termios.error included, which is no OSError; the stop frames were tried already.
+            log.warning("%s: closing a port that is gone: %s", self.url, error)
         finally:
             self._port.close()

@@ -162,3 +162,23 @@ def test_after_flush_the_other_end_holds_every_frame_sent(clock: FakeClock) -> N
                 assert base.read(1000) == frames.encode(RadioFrame(seq, (RobotCommand(1, vx=0.5),)))
     finally:
         base.close()
+
+
+def test_a_pair_link_writes_inline_without_a_writer_thread() -> None:
+    import threading
+
+    from firmware_proto import RobotCommand
+    from robostack.radio import open_link
+    from robostack.radio.pair import open_end
+
+    before = {thread.name for thread in threading.enumerate()}
+    with open_link("pair://inline-test", clock=lambda: 0.0) as link:
+        end = open_end("pair://inline-test")
+        try:
+            end.read(end.in_waiting)  # the link's opening delimiter
+            link.send([RobotCommand(3, vx=1.0)])
+            assert end.in_waiting > 0  # there at once: no flush, no thread
+            assert link.flush(0.0)
+            assert {thread.name for thread in threading.enumerate()} == before
+        finally:
+            end.close()

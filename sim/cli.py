@@ -1,0 +1,156 @@
+"""``robostack sim``: play a match in-process (``robostack sim --match 2v2``), or serve the simulated field to
+another process (``robostack sim serve``).
+
+This module lives in ``sim/`` because ``robostack`` never imports the simulator: ``robostack/cli.py`` only names
+it in its table of groups and imports it when ``robostack sim`` is run. It reads the wall clock, and only to
+report how much faster than real time the match ran.
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import sys
+import time
+from collections.abc import Sequence
+
+from robostack.commands._common import Parser, print_json
+from sim.camera import PROFILES
+from sim.runner import MATCHES, InProcessMatch, MatchOptions
+
+
+def _match(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
+    if not args.duration > 0:
+        parser.error(f"--duration: expected seconds of sim time > 0, got {args.duration:g}")
+    # The stack's adapters log dropped input at a bounded rate; a match summary shows them only on request.
+    logging.basicConfig(
+        level=logging.WARNING if args.verbose else logging.ERROR, format=f"{parser.prog}: %(message)s"
+    )
+    options = MatchOptions(MATCHES[args.match], duration_s=args.duration, seed=args.seed, camera=args.camera)
+    start = time.perf_counter()
+    with InProcessMatch(options) as match:
+        result = match.run()
+    wall = time.perf_counter() - start
+    report = {
+        "score": result.score,
+        "sim_time_s": round(result.sim_time_s, 6),
+        "wall_time_s": round(wall, 3),
+        "realtime_factor": round(result.sim_time_s / wall, 2) if wall > 0 else None,
+        "radio": result.radio,
+        "rule_violations": result.rule_violations,
+    }
+    if args.json:
+        print_json(report)
+        return 0
+    score = result.score
+    violations = ", ".join(f"{kind} {count}" for kind, count in result.rule_violations.items()) or "none"
+    print(
+        f"{args.match}, {result.sim_time_s:g} s of sim time in {wall:.2f} s ({report['realtime_factor']}x real "
+        f"time), seed {args.seed}, camera {args.camera}"
+    )
+    print(f"score: yellow {score['yellow']} : {score['blue']} blue")
+    print(
+        f"radio: {result.radio['frames']} frames, {result.radio['errors']} errors; rule violations: {violations}"
+    )
+    return 0
+
+
+def _serve(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
+    from robostack.commands._common import stderr
+    from sim.serve import FieldServer
+
+    for option in ("vision_port", "referee_port"):
+        if not 1 <= getattr(args, option) <= 65_535:
+            parser.error(
+                f"--{option.replace('_', '-')}: expected a UDP port 1..65535, got {getattr(args, option)}"
+            )
+    if not args.speed > 0:
+        parser.error(f"--speed: expected a factor > 0, got {args.speed:g}")
+    if args.duration is not None and not args.duration > 0:
+        parser.error(f"--duration: expected seconds of sim time > 0, got {args.duration:g}")
+    logging.basicConfig(level=logging.WARNING, format=f"{parser.prog}: %(message)s")
+    options = MatchOptions(
+        MATCHES[args.match], duration_s=args.duration or 600.0, seed=args.seed, camera=args.camera
+    )
+    simulation = None if args.no_simulation_protocol else args.simulation_port
+    try:
+        server = FieldServer(
+            options,
+            vision_port=args.vision_port,
+            referee_port=args.referee_port,
+            radio=args.radio,
+            simulation_port=simulation,
+        )
+    except OSError as error:
+        stderr(f"{parser.prog}: cannot open the simulated field: {error}")
+        return 2
+    with server:
+        print_json(server.info())
+        sys.stdout.flush()  # the line a supervising process waits for, before the first datagram
+        speed = args.speed
+        start, start_sim = time.monotonic(), server.time
+        try:
+            while args.duration is None or server.time < args.duration - 1e-9:
+                requested = server.step()
+                if requested is not None and requested > 0:  # the simulation protocol asked for a new speed
+                    speed, start, start_sim = requested, time.monotonic(), server.time
+                delay = start + (server.time - start_sim) / speed - time.monotonic()
+                if delay > 0:
+                    time.sleep(delay)
+        except KeyboardInterrupt:
+            pass
+    return 0
+
+
+def main(argv: Sequence[str], prog: str) -> int:
+    if argv and argv[0] == "serve":
+        return _serve_main(argv[1:], f"{prog} serve")
+    parser = Parser(
+        prog=prog, description=__doc__, epilog="robostack sim serve --help: the field for another process"
+    )
+    parser.add_argument("--match", choices=sorted(MATCHES), default="2v2", help="match format (default 2v2)")
+    parser.add_argument("--duration", type=float, default=60.0, help="seconds of sim time (default 60)")
+    parser.add_argument(
+        "--seed", type=int, default=0, help="seed of the world, cameras and links (default 0)"
+    )
+    parser.add_argument(
+        "--camera", choices=sorted(PROFILES), default="realistic", help="camera profile (default realistic)"
+    )
+    parser.add_argument("--json", action="store_true", help="print JSON instead of text")
+    parser.add_argument("--verbose", action="store_true", help="show the adapters' rate-limited warnings")
+    args = parser.parse_args(list(argv))
+    return _match(args, parser)
+
+
+def _serve_main(argv: Sequence[str], prog: str) -> int:
+    parser = Parser(
+        prog=prog,
+        description="Serve the simulated field in real time: SSL-Vision and Referee datagrams to 127.0.0.1, one "
+        "radio pty per team, the SSL simulation protocol on 10300-10302. Prints one JSON line with the ports "
+        "and the radio URLs, then runs until --duration or Ctrl-C.",
+    )
+    parser.add_argument("--match", choices=sorted(MATCHES), default="2v2", help="match format (default 2v2)")
+    parser.add_argument("--vision-port", type=int, default=10006, help="UDP port on 127.0.0.1 for SSL-Vision")
+    parser.add_argument("--referee-port", type=int, default=10003, help="UDP port on 127.0.0.1 for Referee")
+    parser.add_argument(
+        "--radio",
+        default="pty",
+        help="base stations: pty (default) or can://virtual/<channel> (in-process only)",
+    )
+    parser.add_argument(
+        "--simulation-port",
+        type=int,
+        default=10300,
+        help="simulation protocol control port; +1 blue, +2 yellow; 0: any",
+    )
+    parser.add_argument(
+        "--no-simulation-protocol", action="store_true", help="do not open the simulation ports"
+    )
+    parser.add_argument("--speed", type=float, default=1.0, help="sim seconds per wall second (default 1)")
+    parser.add_argument("--duration", type=float, help="stop after this many seconds of sim time")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the world and the cameras (default 0)")
+    parser.add_argument(
+        "--camera", choices=sorted(PROFILES), default="realistic", help="camera profile (default realistic)"
+    )
+    args = parser.parse_args(list(argv))
+    return _serve(args, parser)

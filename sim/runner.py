@@ -1,0 +1,269 @@
+"""An in-process match: the whole stack against the simulated field on one sim clock, as fast as the CPU goes.
+
+Per control tick (100 Hz by default), in this order:
+
+1. each team's ``TeamPipeline`` decides on what it has received and sends one radio frame over its link
+   (a ``pair://`` in-memory serial port by default, so the real bytes, COBS and CRC go through); the runner
+   flushes the link so that the base station sees the frame in this tick, deterministically;
+2. each team's simulated base station (``Transceiver``) decodes the bytes and drives its robots' firmware;
+3. the world advances one control period of fixed physics steps;
+4. the cameras capture the new truth, the game controller judges it;
+5. every datagram due by now — SSL-Vision from the cameras, Referee from the game controller — is handed to
+   both pipelines with the sim time as their receive time, and telemetry is drained from the links.
+
+The stack cannot tell this from the field: it only ever sees datagrams and a link. Nothing here reads the
+wall clock; ``robostack sim`` measures the real-time factor around ``run``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+from robostack.pipeline import PipelineConfig, TeamPipeline
+from robostack.radio import RadioLink, open_link
+from robostack.referee.game_state import GameStateConfig
+from robostack.referee.rules import Division
+from robostack.soccer.scripted import ScriptedTeam
+from robostack.soccer.team import Team
+from robostack.vision.detections import TeamColor
+from robostack.world import FieldGeometry
+from sim.camera import PROFILES, CameraSystem
+from sim.endpoints import open_endpoint
+from sim.faults import LinkFaults
+from sim.game_controller import GameController
+from sim.match import MatchConfig
+from sim.transceiver import Transceiver
+from sim.world import SimWorld
+
+COLORS = (TeamColor.YELLOW, TeamColor.BLUE)
+TEAM_NAMES = {TeamColor.YELLOW: "robostack yellow", TeamColor.BLUE: "robostack blue"}
+
+
+@dataclass(frozen=True, slots=True)
+class MatchKind:
+    """A match format: the division's field and rules, and robots per team."""
+
+    division: Division
+    robots: int
+
+    @property
+    def geometry(self) -> FieldGeometry:
+        return FieldGeometry.division_a() if self.division is Division.A else FieldGeometry.division_b()
+
+
+MATCHES: dict[str, MatchKind] = {
+    "2v2": MatchKind(Division.B, 2),
+    "5v5": MatchKind(Division.B, 5),
+    "6v6": MatchKind(Division.B, 6),
+    "11v11": MatchKind(Division.A, 11),
+}
+
+
+@dataclass(frozen=True)
+class MatchOptions:
+    """What to play. ``duration_s`` of sim time is split into two halves with a short break between."""
+
+    kind: MatchKind
+    duration_s: float = 60.0
+    seed: int = 0
+    camera: str = "realistic"
+    physics_hz: int = 500
+    control_hz: int = 100
+    half_time_s: float = 2.0
+    faults: LinkFaults = field(default_factory=LinkFaults)
+
+
+@dataclass(frozen=True)
+class MatchResult:
+    score: dict[str, int]
+    sim_time_s: float
+    radio: dict[str, int]
+    rule_violations: dict[str, int]
+    input_rejected: dict[str, int]
+
+
+def kickoff_positions(
+    kind: MatchKind, color: TeamColor, positive_half: bool
+) -> list[tuple[int, float, float, float]]:
+    """(id, x, y, heading) for a team in its own half, keeper (id 0) on its goal line, facing the centre."""
+    geometry = kind.geometry
+    sign = 1.0 if positive_half else -1.0
+    spots = [(0, sign * (geometry.half_length - 0.2), 0.0)]
+    field_players = kind.robots - 1
+    for index in range(field_players):
+        row, col = divmod(index, 3)
+        x = sign * (geometry.half_length * (0.25 + 0.2 * row))
+        y = (col - 1) * geometry.half_width * 0.5 if field_players > 1 else 0.0
+        spots.append((index + 1, x, y))
+    heading = math.pi if positive_half else 0.0
+    return [(robot_id, x, y, heading) for robot_id, x, y in spots]
+
+
+class SimulatedField:
+    """Everything that stands in for the field: world, cameras, game controller, one base station per team.
+
+    ``advance`` runs one control period and returns the datagrams that came due, so the same field serves an
+    in-process match (``InProcessMatch``) and another process over UDP and a pty (``sim.serve``).
+    """
+
+    def __init__(
+        self,
+        options: MatchOptions,
+        radio: str = "memory",
+        radio_spec: Callable[[str], str] | None = None,
+    ) -> None:
+        """``radio`` names the base stations' endpoint (``sim.endpoints``); ``radio_spec`` may make one per
+        team from the team's name (``"yellow"``, ``"blue"``), for endpoints that cannot be shared."""
+        if options.camera not in PROFILES:
+            raise ValueError(f"camera: expected one of {sorted(PROFILES)}, got {options.camera!r}")
+        self.options = options
+        kind = options.kind
+        geometry = kind.geometry
+        self.world = SimWorld(geometry, physics_hz=options.physics_hz, seed=options.seed)
+        for color in COLORS:
+            for robot_id, x, y, heading in kickoff_positions(kind, color, color is TeamColor.BLUE):
+                self.world.add_robot(color, robot_id, x, y, heading)
+        self.world.set_ball(0.0, 0.0)
+        self.cameras = CameraSystem(geometry, PROFILES[options.camera], seed=options.seed + 1)
+        half = max(1.0, (options.duration_s - options.half_time_s) / 2.0)
+        self.game_controller = GameController(
+            MatchConfig(
+                division=kind.division,
+                yellow_name=TEAM_NAMES[TeamColor.YELLOW],
+                blue_name=TEAM_NAMES[TeamColor.BLUE],
+                yellow_goalkeeper=0,
+                blue_goalkeeper=0,
+                half_duration_s=half,
+                half_time_s=options.half_time_s,
+                blue_team_on_positive_half=True,  # blue defends +x; the stack learns it from the referee
+                first_kickoff=TeamColor.YELLOW,
+            )
+        )
+        self.dt = 1.0 / options.control_hz
+        self.stations: dict[TeamColor, Transceiver] = {}
+        for number, color in enumerate(COLORS):
+            self.stations[color] = Transceiver(
+                self.world,
+                color,
+                endpoint=open_endpoint(radio_spec(color.name.lower()) if radio_spec else radio),
+                faults=options.faults,
+                seed=options.seed + 10 + number,
+            )
+
+    @property
+    def time(self) -> float:
+        return self.world.time
+
+    def advance(self) -> tuple[list[bytes], list[bytes]]:
+        """Base stations take what arrived, the world moves one control period, cameras and referee judge it.
+
+        Returns the SSL-Vision and the Referee datagrams due by the new sim time.
+        """
+        now = self.world.time
+        for station in self.stations.values():
+            station.tick(now)
+        self.world.step(self.dt)
+        now = self.world.time
+        self.cameras.tick(self.world.truth())
+        self.game_controller.tick(self.world)
+        return self.cameras.due(now), self.game_controller.due(now)
+
+    def radio_errors(self) -> int:
+        return sum(sum(station.stats.errors.values()) for station in self.stations.values())
+
+    def close(self) -> None:
+        """Let the base stations take the links' last (stop) frames, then release them. Safe twice."""
+        for station in self.stations.values():
+            if not station.closed:
+                station.tick(self.world.time)
+                station.close()
+
+
+class InProcessMatch:
+    """One match, stack and sim in one process; see the module docstring. A context manager."""
+
+    def __init__(self, options: MatchOptions, teams: dict[TeamColor, Team] | None = None) -> None:
+        self.options = options
+        self.field = SimulatedField(options, radio="memory")
+        self.world = self.field.world
+        self.game_controller = self.field.game_controller
+        kind = options.kind
+        self.links: dict[TeamColor, RadioLink] = {}
+        self.pipelines: dict[TeamColor, TeamPipeline] = {}
+        teams = teams or {color: ScriptedTeam() for color in COLORS}
+        for color in COLORS:
+            link = open_link(
+                self.field.stations[color].stack_url, clock=self._clock, stop_robots=range(kind.robots)
+            )
+            self.links[color] = link
+            config = PipelineConfig(
+                GameStateConfig(our_color=color, division=kind.division),
+                geometry=kind.geometry,
+                robot_ids=tuple(range(kind.robots)),
+            )
+            self.pipelines[color] = TeamPipeline(config, teams[color], link)
+
+    def _clock(self) -> float:
+        return self.world.time
+
+    @property
+    def time(self) -> float:
+        return self.world.time
+
+    def step(self) -> None:
+        """One control tick (see the module docstring)."""
+        now = self.world.time
+        for color in COLORS:
+            self.pipelines[color].tick(now)
+            self.links[color].flush(1.0)
+        vision, referee = self.field.advance()
+        now = self.world.time
+        for pipeline in self.pipelines.values():
+            for datagram in vision:
+                pipeline.vision(datagram, now)
+            for datagram in referee:
+                pipeline.referee(datagram, now)
+        for link in self.links.values():
+            while link.recv(0.0) is not None:
+                pass
+
+    def run(self) -> MatchResult:
+        """Play until ``duration_s`` of sim time passed or the game controller ended the match."""
+        ticks = round(self.options.duration_s / self.field.dt)
+        for _ in range(ticks):
+            if self.game_controller.finished:
+                break
+            self.step()
+        return self.result()
+
+    def result(self) -> MatchResult:
+        score = self.game_controller.score
+        frames = sum(link.stats().frames_sent for link in self.links.values())
+        errors = self.field.radio_errors() + sum(
+            sum(link.stats().errors.values()) for link in self.links.values()
+        )
+        rejected: dict[str, int] = {}
+        for color, pipeline in self.pipelines.items():
+            for kind, count in {**pipeline.stats.as_dict(), **pipeline.tracker.stats.as_dict()}.items():
+                rejected[f"{color.name.lower()}.{kind}"] = count
+        return MatchResult(
+            score={"yellow": score[TeamColor.YELLOW], "blue": score[TeamColor.BLUE]},
+            sim_time_s=self.world.time,
+            radio={"frames": frames, "errors": errors},
+            rule_violations=dict(self.game_controller.rule_violations),
+            input_rejected=rejected,
+        )
+
+    def close(self) -> None:
+        """Stop every robot over its link (the links send stop frames), then release the base stations."""
+        for pipeline in self.pipelines.values():
+            pipeline.close()
+        self.field.close()
+
+    def __enter__(self) -> InProcessMatch:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()

@@ -1,0 +1,102 @@
+"""The simulated field for a stack in another process: UDP datagrams to 127.0.0.1, radio bytes on a pty.
+
+``FieldServer`` wraps the same ``SimulatedField`` the in-process match uses. Each ``step`` runs one control
+period and sends what came due — SSL-Vision to the vision port, Referee to the referee port, both on
+127.0.0.1 only — and answers the SSL simulation protocol (robot control on 10301/10302, simulator control on
+10300) so another team's software can drive our robots. The base stations listen on one pty per team (the
+stack opens the printed path as its radio URL), or on a python-can virtual channel per team, which only
+reaches a stack in this same process. Pacing against the wall clock is the caller's (``robostack sim serve``).
+"""
+
+from __future__ import annotations
+
+import socket
+
+from sim.runner import COLORS, MatchOptions, SimulatedField
+from sim.simproto_server import SimProtocolPorts
+
+LOOPBACK = "127.0.0.1"
+
+
+def _radio_spec(radio: str, color_name: str) -> str:
+    """One endpoint per team: a pty each, or the virtual CAN channel with the team's name appended."""
+    return f"{radio}-{color_name}" if radio.startswith("can://") else radio
+
+
+class FieldServer:
+    """The simulated field served over loopback; see the module docstring. A context manager."""
+
+    def __init__(
+        self,
+        options: MatchOptions,
+        *,
+        vision_port: int = 10006,
+        referee_port: int = 10003,
+        radio: str = "pty",
+        simulation_port: int | None = 10300,
+    ) -> None:
+        self.vision_port = vision_port
+        self.referee_port = referee_port
+        self.field = SimulatedField(options, radio=radio, radio_spec=lambda color: _radio_spec(radio, color))
+        self._sender = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        self.sent = {"vision": 0, "referee": 0}
+        self.simulation: SimProtocolPorts | None = None
+        try:
+            if simulation_port is not None:
+                ports = (
+                    (simulation_port, simulation_port + 1, simulation_port + 2)
+                    if simulation_port
+                    else (0, 0, 0)
+                )
+                self.simulation = SimProtocolPorts(
+                    self.field.world,
+                    control_port=ports[0],
+                    blue_port=ports[1],
+                    yellow_port=ports[2],
+                    host=LOOPBACK,
+                    clock=lambda: self.field.time,
+                )
+        except BaseException:
+            self.close()
+            raise
+
+    @property
+    def time(self) -> float:
+        return self.field.time
+
+    def info(self) -> dict[str, object]:
+        """What a stack needs to connect: where the datagrams go and which radio URL reaches each team."""
+        return {
+            "vision": {"address": LOOPBACK, "port": self.vision_port},
+            "referee": {"address": LOOPBACK, "port": self.referee_port},
+            "radio": {color.name.lower(): self.field.stations[color].stack_url for color in COLORS},
+            "simulation": None if self.simulation is None else self.simulation.ports,
+            "control_hz": self.field.options.control_hz,
+        }
+
+    def step(self) -> float | None:
+        """One control period; returns a simulation speed another program asked for, if any."""
+        vision, referee = self.field.advance()
+        for datagram in vision:
+            self._sender.sendto(datagram, (LOOPBACK, self.vision_port))
+        for datagram in referee:
+            self._sender.sendto(datagram, (LOOPBACK, self.referee_port))
+        self.sent["vision"] += len(vision)
+        self.sent["referee"] += len(referee)
+        if self.simulation is None:
+            return None
+        self.simulation.poll()
+        return self.simulation.take_speed_request()
+
+    def close(self) -> None:
+        """Release the sockets and the base stations. Safe twice."""
+        self._sender.close()
+        if self.simulation is not None:
+            self.simulation.close()
+        self.field.close()
+
+    def __enter__(self) -> FieldServer:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()

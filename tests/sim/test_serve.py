@@ -1,0 +1,62 @@
+"""``robostack sim serve`` across processes: real datagrams on 127.0.0.1, a robot driven over its radio pty."""
+
+from __future__ import annotations
+
+import json
+import socket
+import subprocess
+import sys
+import time
+
+from firmware_proto import RobotCommand
+from robostack.radio import open_link
+from robostack.referee.codec import decode_referee
+from robostack.vision.codec import decode_vision
+from robostack.vision.detections import TeamColor
+
+
+def _receiver() -> socket.socket:
+    sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    sock.bind(("127.0.0.1", 0))
+    sock.settimeout(0.004)  # short: the loop below must feed the robot faster than its 100 ms watchdog
+    return sock
+
+
+def _drain(sock: socket.socket) -> list[bytes]:
+    out = []
+    while True:
+        try:
+            out.append(sock.recv(65_536))
+        except TimeoutError:
+            return out
+
+
+def test_a_stack_in_another_process_sees_the_field_and_drives_a_robot() -> None:
+    vision, referee = _receiver(), _receiver()
+    argv = [sys.executable, "-m", "robostack.cli", "sim", "serve", "--duration", "4", "--speed", "2",
+            "--vision-port", str(vision.getsockname()[1]), "--referee-port", str(referee.getsockname()[1]),
+            "--simulation-port", "0", "--camera", "ideal"]  # fmt: skip
+    server = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        assert server.stdout is not None
+        info = json.loads(server.stdout.readline())
+        assert info["vision"]["address"] == "127.0.0.1" and set(info["radio"]) == {"yellow", "blue"}
+        frames, packets = [], []
+        with open_link(info["radio"]["yellow"], clock=time.monotonic, stop_robots=[1]) as link:
+            deadline = time.monotonic() + 10.0
+            while server.poll() is None and time.monotonic() < deadline:
+                link.send([RobotCommand(1, vx=1.0)])  # yellow 1 drives forward (it faces +x)
+                frames += [decode_vision(d) for d in _drain(vision)]
+                packets += [decode_referee(d) for d in _drain(referee)]
+        server.wait(timeout=10)
+    finally:
+        if server.poll() is None:
+            server.kill()
+        _, errors = server.communicate(timeout=10)  # also closes the pipes
+        vision.close()
+        referee.close()
+    assert server.returncode == 0, errors
+    detections = [f.detection for f in frames if f.detection is not None]
+    assert detections and packets
+    xs = [r.x for d in detections for r in d.robots if r.color is TeamColor.YELLOW and r.robot_id == 1]
+    assert xs[-1] - xs[0] > 0.5  # it drove: the radio bytes reached its firmware through the pty
