@@ -17,11 +17,10 @@ import math
 from typing import cast
 
 from google.protobuf import unknown_fields
-from google.protobuf.message import DecodeError as ProtobufDecodeError
 from google.protobuf.message import EncodeError as ProtobufEncodeError
 
 from robostack.errors import DecodeError
-from robostack.proto import missing_fields
+from robostack.proto import parse
 from robostack.proto import ssl_gc_game_event_pb2 as event_pb2
 from robostack.proto import ssl_gc_referee_message_pb2 as referee_pb2
 from robostack.referee.messages import (
@@ -49,23 +48,19 @@ class RefereeDecodeError(DecodeError):
     """
 
 
-def decode_referee(datagram: bytes) -> RefereeMessage:
-    """Decode one ``Referee`` datagram; raise ``RefereeDecodeError`` if it is not usable."""
-    if not datagram:
-        raise RefereeDecodeError("empty", "zero-length datagram")
-    message = referee_pb2.Referee()
-    try:
-        message.ParseFromString(datagram)
-    except ProtobufDecodeError as error:
-        raise RefereeDecodeError("not_protobuf", f"{len(datagram)} bytes: {error}") from error
+def _reject_unknown_enums(message: referee_pb2.Referee) -> None:
+    """proto2 enums are closed: a number we do not know lands in the unknown fields and leaves the field unset."""
     unknown = unknown_fields.UnknownFieldSet(message)
     for index in range(len(unknown)):
         item = unknown[index]
         name = _CLOSED_ENUM_FIELDS.get(item.field_number)
         if name is not None and item.wire_type == _VARINT:
             raise RefereeDecodeError("unknown_enum", f"{name} = {item.data} is not in our schema")
-    if not message.IsInitialized():
-        raise RefereeDecodeError("missing_required", ", ".join(missing_fields(message)))
+
+
+def decode_referee(datagram: bytes) -> RefereeMessage:
+    """Decode one ``Referee`` datagram; raise ``RefereeDecodeError`` if it is not usable."""
+    message = parse(referee_pb2.Referee(), datagram, RefereeDecodeError, _reject_unknown_enums)
     return RefereeMessage(
         packet_timestamp=message.packet_timestamp / US,
         stage=Stage(message.stage),

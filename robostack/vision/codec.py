@@ -18,10 +18,9 @@ from dataclasses import dataclass
 from enum import IntEnum
 from typing import cast
 
-from google.protobuf.message import DecodeError as ProtobufDecodeError
 from google.protobuf.message import EncodeError as ProtobufEncodeError
 
-from robostack.proto import missing_fields
+from robostack.proto import parse
 from robostack.proto import ssl_vision_detection_pb2 as detection_pb2
 from robostack.proto import ssl_vision_wrapper_pb2 as wrapper_pb2
 from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection, TeamColor
@@ -67,15 +66,7 @@ class VisionPacket:
 
 def decode_vision(datagram: bytes) -> VisionPacket:
     """Decode one ``SSL_WrapperPacket`` datagram; raise ``VisionDecodeError`` if it is not usable."""
-    if not datagram:
-        raise VisionDecodeError("empty", "zero-length datagram")
-    packet = wrapper_pb2.SSL_WrapperPacket()
-    try:
-        packet.ParseFromString(datagram)
-    except ProtobufDecodeError as error:
-        raise VisionDecodeError("not_protobuf", f"{len(datagram)} bytes: {error}") from error
-    if not packet.IsInitialized():
-        raise VisionDecodeError("missing_required", ", ".join(missing_fields(packet)))
+    packet = parse(wrapper_pb2.SSL_WrapperPacket(), datagram, VisionDecodeError)
     has_detection, has_geometry = packet.HasField("detection"), packet.HasField("geometry")
     if not (has_detection or has_geometry):
         raise VisionDecodeError("empty", "wrapper without detection or geometry")

@@ -8,9 +8,7 @@ rules' rectangle replaced the quarter circles in 2018, and the bounding rectangl
 
 from __future__ import annotations
 
-from google.protobuf.message import DecodeError as ProtobufDecodeError
-
-from robostack.proto import missing_fields
+from robostack.proto import parse
 from robostack.proto import ssl_vision_geometry_legacy_pb2 as legacy_geometry_pb2
 from robostack.proto import ssl_vision_wrapper_legacy_pb2 as legacy_wrapper_pb2
 from robostack.vision.codec import VisionPacket, detection_from_proto
@@ -23,15 +21,7 @@ ABSURD_MM = 100_000
 
 def decode_vision_legacy(datagram: bytes) -> VisionPacket:
     """Decode one ``RoboCup2014Legacy.Wrapper.SSL_WrapperPacket``; raise ``VisionDecodeError`` if unusable."""
-    if not datagram:
-        raise VisionDecodeError("empty", "zero-length datagram")
-    packet = legacy_wrapper_pb2.SSL_WrapperPacket()
-    try:
-        packet.ParseFromString(datagram)
-    except ProtobufDecodeError as error:
-        raise VisionDecodeError("not_protobuf", f"{len(datagram)} bytes: {error}") from error
-    if not packet.IsInitialized():
-        raise VisionDecodeError("missing_required", ", ".join(missing_fields(packet)))
+    packet = parse(legacy_wrapper_pb2.SSL_WrapperPacket(), datagram, VisionDecodeError)
     has_detection, has_geometry = packet.HasField("detection"), packet.HasField("geometry")
     if not (has_detection or has_geometry):
         raise VisionDecodeError("empty", "wrapper without detection or geometry")

@@ -12,9 +12,7 @@ import math
 from dataclasses import dataclass
 from typing import cast
 
-from google.protobuf.message import DecodeError as ProtobufDecodeError
-
-from robostack.proto import missing_fields
+from robostack.proto import parse
 from robostack.proto import ssl_gc_common_pb2 as common_pb2
 from robostack.proto import ssl_gc_geometry_pb2 as vector_pb2
 from robostack.proto import ssl_vision_detection_tracked_pb2 as tracked_pb2
@@ -77,15 +75,7 @@ class TrackerPacket:
 
 def decode_tracked(datagram: bytes) -> TrackerPacket:
     """Decode one ``TrackerWrapperPacket``; raise ``VisionDecodeError`` if it is not usable."""
-    if not datagram:
-        raise VisionDecodeError("empty", "zero-length datagram")
-    packet = wrapper_pb2.TrackerWrapperPacket()
-    try:
-        packet.ParseFromString(datagram)
-    except ProtobufDecodeError as error:
-        raise VisionDecodeError("not_protobuf", f"{len(datagram)} bytes: {error}") from error
-    if not packet.IsInitialized():
-        raise VisionDecodeError("missing_required", ", ".join(missing_fields(packet)))
+    packet = parse(wrapper_pb2.TrackerWrapperPacket(), datagram, VisionDecodeError)
     return TrackerPacket(
         uuid=packet.uuid,
         source_name=packet.source_name if packet.HasField("source_name") else None,
