@@ -6,11 +6,12 @@ game-controller, transceiver and firmware models plug into :class:`SimWorld` thr
 / ``halt()`` and ``pop_events()`` / ``set_ball()``.
 """
 
+from robostack.command import KickKind
 from sim.config import BallConfig, DribblerConfig, KickerConfig, MotorConfig, RobotConfig, WorldConfig
 from sim.dribbling import chip_speed_for_distance
 from sim.errors import DuplicateRobotError, SimError, StateError, StepError, UnknownRobotError
 from sim.events import BallOut, Collision, Event, Goal, GoalSide, Kick, OutLine, RobotKey, Touch
-from sim.motor import STOP, KickKind, RobotCommand
+from sim.motor import STOP, RobotCommand
 from sim.truth import BallTruth, RobotTruth, Truth
 from sim.world import SimWorld
 

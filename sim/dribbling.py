@@ -19,10 +19,10 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable
 
+from robostack.command import KickKind
 from sim.ball import SimBall
 from sim.config import WorldConfig
 from sim.events import Event, Kick, RobotKey
-from sim.motor import KickKind
 from sim.robot import SimRobot
 
 

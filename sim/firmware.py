@@ -33,9 +33,9 @@ from collections import Counter
 from dataclasses import dataclass
 
 from firmware_proto import Kick, RobotCommand, RobotFault, Telemetry
+from robostack.command import KickKind
 from robostack.errors import ConfigError
 from robostack.vision.detections import TeamColor
-from sim.motor import KickKind
 from sim.motor import RobotCommand as MotorCommand
 from sim.world import SimWorld
 

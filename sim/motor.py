@@ -24,20 +24,12 @@ from __future__ import annotations
 import math
 from collections import deque
 from dataclasses import dataclass
-from enum import Enum
 
 import numpy as np
 import pymunk
 
+from robostack.command import KickKind
 from sim.config import MotorConfig
-
-
-class KickKind(Enum):
-    """What the kicker does when the ball is at the dribbler: nothing, a flat kick, or a chip."""
-
-    NONE = "none"
-    FLAT = "flat"
-    CHIP = "chip"
 
 
 @dataclass(frozen=True, slots=True)

@@ -31,6 +31,7 @@ from dataclasses import dataclass, field, replace
 
 from google.protobuf.message import DecodeError
 
+from robostack.command import KickKind
 from robostack.errors import ConfigError
 from robostack.proto import missing_fields
 from robostack.proto.ssl_simulation_error_pb2 import SimulatorError
@@ -38,7 +39,7 @@ from robostack.proto.ssl_simulation_robot_control_pb2 import RobotCommand as Wir
 from robostack.proto.ssl_simulation_robot_control_pb2 import RobotControl
 from robostack.proto.ssl_simulation_robot_feedback_pb2 import RobotControlResponse
 from robostack.vision.detections import TeamColor
-from sim.motor import KickKind, RobotCommand
+from sim.motor import RobotCommand
 from sim.simproto_control import ControlOutcome, apply_simulator_command
 from sim.simproto_errors import ErrorCode, Refused, finite, refuse
 from sim.wheels import WheelGeometry

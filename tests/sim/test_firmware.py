@@ -7,12 +7,12 @@ import math
 import pytest
 
 from firmware_proto import Kick, RobotCommand, RobotFault
+from robostack.command import KickKind
 from robostack.errors import ConfigError
 from robostack.vision.detections import TeamColor
 from robostack.world import FieldGeometry
 from sim import KickerConfig, WorldConfig
 from sim.firmware import FirmwareConfig, RobotFirmware, motor_command
-from sim.motor import KickKind
 from sim.world import SimWorld
 
 BLUE = TeamColor.BLUE

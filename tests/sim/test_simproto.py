@@ -16,6 +16,7 @@ from robostack.proto.ssl_simulation_robot_feedback_pb2 import RobotControlRespon
 from robostack.vision.detections import TeamColor
 from robostack.world import FieldGeometry
 from sim import Kick, KickKind, RobotCommand, SimWorld
+from sim.motor import AIM_TOLERANCE
 from sim.simproto import ControlLimits, ErrorCode, apply_robot_control
 from sim.wheels import WheelGeometry
 from tests.wire import f32, nested, uint
@@ -120,9 +121,13 @@ def test_local_global_and_wheel_velocity_give_the_same_motion(forward, left, ang
     by_local = _drive(local(forward, left, angular), theta)
     by_global = _drive(global_(c * forward - s * left, s * forward + c * left, angular), theta)
     by_wheels = _drive(wheels(*wheel_speeds), theta)
-    # float32 on the wire: the three commands agree to ~1e-7 relative, so the motions agree to well under 1 mm.
-    assert by_global == pytest.approx(by_local, abs=1e-4)
-    assert by_wheels == pytest.approx(by_local, abs=1e-4)
+    # float32 on the wire: the three commands agree to ~1e-7 relative. But the drive is re-aimed only after the
+    # robot turned AIM_TOLERANCE, so a world velocity may be that many radians stale: at up to 2√2 m/s that is
+    # ~3e-4 m/s, and a wheel command's float32 ω (ill-conditioned when ω is small) can land on the other side of
+    # a re-aim. Positions over 0.5 s agree to well under 1 mm all the same.
+    tolerance = 1e-4 + AIM_TOLERANCE * 2.0 * math.sqrt(2.0)
+    assert by_global == pytest.approx(by_local, abs=tolerance)
+    assert by_wheels == pytest.approx(by_local, abs=tolerance)
 
 
 def _ball_at_front(world: SimWorld) -> None:
