@@ -27,7 +27,10 @@ GROUPS: dict[str, tuple[str, str]] = {
     "plan": ("robostack.commands.plan", "merge plans into orderings (Fig. 3) and check Theorem 1"),
     "log": ("robostack.commands.log", "official SSL log files: info"),
     "vision": ("robostack.commands.vision", "SSL-Vision input: dump what the cameras send"),
-    "referee": ("robostack.commands.referee", "game-controller input: dump the Referee packets"),
+    "referee": (
+        "robostack.commands.referee",
+        "game-controller input: dump the game state (or --raw the Referee packets)",
+    ),
     "radio": ("robostack.commands.radio", "radio frames: encode, decode, golden vectors, ping a link"),
     # The simulator is not part of the stack: its command group lives in sim/ and loads only when asked.
     "sim": ("sim.cli", "the simulated field: play an in-process match, or serve it to another process"),

@@ -106,7 +106,11 @@ def main(argv: Sequence[str], prog: str) -> int:
     if argv and argv[0] == "serve":
         return _serve_main(argv[1:], f"{prog} serve")
     parser = Parser(
-        prog=prog, description=__doc__, epilog="robostack sim serve --help: the field for another process"
+        prog=prog,
+        description="Play a match in one process: both teams' stacks (scripted teams) against the simulated field "
+        "on one sim clock, as fast as the CPU allows, with the real packets and radio bytes on every interface. "
+        "The same seed plays the same match.",
+        epilog="robostack sim serve --help: the simulated field for a stack in another process",
     )
     parser.add_argument("--match", choices=sorted(MATCHES), default="2v2", help="match format (default 2v2)")
     parser.add_argument("--duration", type=float, default=60.0, help="seconds of sim time (default 60)")
