@@ -13,6 +13,7 @@ from robostack.radio import open_link
 from robostack.referee.codec import decode_referee
 from robostack.vision.codec import decode_vision
 from robostack.vision.detections import TeamColor
+from tests.sim.test_simproto import command, local
 
 
 def _receiver() -> socket.socket:
@@ -60,3 +61,41 @@ def test_a_stack_in_another_process_sees_the_field_and_drives_a_robot() -> None:
     assert detections and packets
     xs = [r.x for d in detections for r in d.robots if r.color is TeamColor.YELLOW and r.robot_id == 1]
     assert xs[-1] - xs[0] > 0.5  # it drove: the radio bytes reached its firmware through the pty
+
+
+def test_another_teams_software_drives_our_robot_over_the_simulation_protocol() -> None:
+    vision, referee = _receiver(), _receiver()
+    argv = [sys.executable, "-m", "robostack.cli", "sim", "serve", "--duration", "4", "--speed", "2",
+            "--vision-port", str(vision.getsockname()[1]), "--referee-port", str(referee.getsockname()[1]),
+            "--simulation-port", "0", "--camera", "ideal"]  # fmt: skip
+    server = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    client = _receiver()
+    try:
+        assert server.stdout is not None
+        blue_port = json.loads(server.stdout.readline())["simulation"]["blue"]
+        frames, replies = [], []
+        deadline = time.monotonic() + 10.0
+        while server.poll() is None and time.monotonic() < deadline:
+            # RobotControl for blue robot 1: 1 m/s forward in its own frame (it faces -x at the start).
+            client.sendto(command(1, local(1.0, 0.0, 0.0)), ("127.0.0.1", blue_port))
+            replies += _drain(client)
+            frames += [decode_vision(d) for d in _drain(vision)]
+            _drain(referee)
+        server.wait(timeout=10)
+    finally:
+        if server.poll() is None:
+            server.kill()
+        _, errors = server.communicate(timeout=10)
+        vision.close()
+        referee.close()
+        client.close()
+    assert server.returncode == 0, errors
+    assert replies  # every datagram is answered with a RobotControlResponse
+    xs = [
+        r.x
+        for f in frames
+        if f.detection is not None
+        for r in f.detection.robots
+        if r.color is TeamColor.BLUE and r.robot_id == 1
+    ]
+    assert xs[0] - xs[-1] > 0.5  # it drove towards -x, as commanded in its own frame
