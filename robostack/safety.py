@@ -1,15 +1,16 @@
 """The safety layer: whatever the policy says, the rules and the state of the inputs win.
 
-It sits between the policy and the radio, and only ever removes motion:
+It sits between the policy and the radio:
 
 * HALT, stale vision (no camera frame for ``stale_vision_s``) or no game state yet: every robot gets a stop
   command, including robots the policy said nothing about.
 * A speed limit (STOP: 1.5 m/s, less a margin for tracking error) scales the commanded velocity down.
 * A ball distance (STOP, the other team's set piece): a robot closer to the ball than the distance may not
-  move towards it, and the kicker and dribbler are off; robots exempt from it (our kicker at our set piece)
-  are named by the caller.
+  move towards it, backs away from it at least at ``retreat_speed``, and its kicker and dribbler are off;
+  robots exempt from it (our kicker at our set piece) are named by the caller.
 
-Everything here is a pure function of its arguments; the caller passes the clock reading.
+The safety layer adds motion only in that one case, away from the ball. Everything here is a pure function of
+its arguments; the caller passes the clock reading.
 """
 
 from __future__ import annotations
@@ -31,11 +32,13 @@ class SafetyConfig:
         speed_margin: fraction of a speed limit kept in reserve (1.5 m/s → 1.35 m/s at 0.1).
         distance_margin: metres added to a ball distance.
         stale_vision_s: seconds without a camera frame after which every robot stops.
+        retreat_speed: m/s at which a robot inside a ball distance at least backs away.
     """
 
     speed_margin: float = 0.1
     distance_margin: float = 0.1
     stale_vision_s: float = 0.25
+    retreat_speed: float = 0.5
 
 
 def enforce(
@@ -70,7 +73,14 @@ def enforce(
         robot = robots.get(robot_id)
         if not command.stop and robot is not None:
             if distance > 0.0 and robot_id not in exempt and world.ball is not None:
-                command = _keep_off_ball(command, robot, world.ball.x, world.ball.y, distance)
+                command = _keep_off_ball(
+                    command,
+                    robot,
+                    (world.ball.x, world.ball.y),
+                    distance=distance,
+                    retreat=config.retreat_speed,
+                    limit=speed_limit,
+                )
             command = _cap_speed(command, speed_limit)
         safe.append(command)
     return safe
@@ -84,20 +94,35 @@ def _cap_speed(command: Command, limit: float) -> Command:
     return replace(command, vx=command.vx * scale, vy=command.vy * scale)
 
 
-def _keep_off_ball(command: Command, robot: Robot, ball_x: float, ball_y: float, distance: float) -> Command:
-    """Inside ``distance`` of the ball: no motion towards it, no kicking, no dribbling."""
-    dx, dy = ball_x - robot.x, ball_y - robot.y
+def _keep_off_ball(
+    command: Command,
+    robot: Robot,
+    ball: tuple[float, float],
+    *,
+    distance: float,
+    retreat: float,
+    limit: float,
+) -> Command:
+    """Inside ``distance`` of the ball: no motion towards it, backing away at ``retreat`` m/s or more (within the
+    speed ``limit``: the sideways part gives way first), no kicking and no dribbling."""
+    dx, dy = ball[0] - robot.x, ball[1] - robot.y
     gap = math.hypot(dx, dy)
     if gap >= distance:
         return command
     command = replace(command, kick=KickKind.NONE, kick_speed=0.0, dribbler=0.0)
     if gap == 0.0:
         return command
-    ux, uy = dx / gap, dy / gap
+    ux, uy = dx / gap, dy / gap  # towards the ball
     vx, vy = robot_velocity_to_field(command.vx, command.vy, robot.theta)
-    towards = vx * ux + vy * uy
-    if towards <= 0.0:
-        return command
-    vx, vy = vx - towards * ux, vy - towards * uy
+    away = -(vx * ux + vy * uy)
+    if away >= retreat and math.hypot(vx, vy) <= limit:
+        return command  # already backing away fast enough
+    sideways_x, sideways_y = vx + away * ux, vy + away * uy
+    away = min(max(away, retreat), limit)
+    sideways = math.hypot(sideways_x, sideways_y)
+    room = math.sqrt(max(0.0, limit * limit - away * away)) if math.isfinite(limit) else math.inf
+    if sideways > room:
+        sideways_x, sideways_y = sideways_x * room / sideways, sideways_y * room / sideways
+    vx, vy = sideways_x - away * ux, sideways_y - away * uy
     forward, left = field_velocity_to_robot(vx, vy, robot.theta)
     return replace(command, vx=forward, vy=left)

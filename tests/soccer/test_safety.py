@@ -64,8 +64,17 @@ def test_near_the_ball_in_stop_no_motion_towards_it_and_no_kicking() -> None:
     command = Command(1, vx=1.0, vy=0.5, kick=KickKind.FLAT, kick_speed=4.0, dribbler=1.0)
     (out,) = enforce([command], [1], world(robot), game(GamePhase.STOP), vision_age=0)
     vx, vy = robot_velocity_to_field(out.vx, out.vy, robot.theta)
-    assert vx == pytest.approx(0.0, abs=1e-12) and vy == pytest.approx(0.5)
+    assert vx == pytest.approx(-SafetyConfig().retreat_speed) and vy == pytest.approx(0.5)  # backs away
     assert (out.kick, out.dribbler) == (KickKind.NONE, 0.0)
+
+
+def test_a_robot_told_to_stand_inside_the_distance_backs_away() -> None:
+    robot = Robot(Side.US, 1, 0.0, 0.2, math.pi / 2)  # above the ball, facing away from it
+    (out,) = enforce([Command(1)], [1], world(robot), game(GamePhase.STOP), vision_age=0)
+    vx, vy = robot_velocity_to_field(out.vx, out.vy, robot.theta)
+    assert (vx, vy) == pytest.approx((0.0, SafetyConfig().retreat_speed))
+    far = Robot(Side.US, 1, 0.0, 0.7, 0.0)
+    assert enforce([Command(1)], [1], world(far), game(GamePhase.STOP), vision_age=0) == [Command(1)]
 
 
 def test_our_kicker_is_exempt_from_the_distance_at_our_free_kick() -> None:
@@ -75,7 +84,7 @@ def test_our_kicker_is_exempt_from_the_distance_at_our_free_kick() -> None:
     (kept,) = enforce([command], [1], world(robot), phase, vision_age=0, exempt=frozenset({1}))
     (held,) = enforce([command], [1], world(robot), phase, vision_age=0)
     assert kept.vx == 1.0 and kept.kick is KickKind.FLAT
-    assert held.vx == pytest.approx(0.0, abs=1e-12) and held.kick is KickKind.NONE
+    assert held.vx == pytest.approx(-SafetyConfig().retreat_speed) and held.kick is KickKind.NONE
 
 
 def test_a_robot_the_policy_forgot_is_stopped() -> None:
@@ -96,4 +105,5 @@ def test_in_stop_no_robot_is_ever_commanded_faster_than_the_limit_or_towards_a_n
     gap = math.hypot(x, y)
     if 0.0 < gap < 0.6:
         fx, fy = robot_velocity_to_field(out.vx, out.vy, theta)
-        assert (fx * -x + fy * -y) / gap <= 1e-9
+        towards_ball = (fx * -x + fy * -y) / gap
+        assert towards_ball <= -SafetyConfig().retreat_speed + 1e-9  # backing away, sideways motion gives way
