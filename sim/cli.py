@@ -52,6 +52,9 @@ def _match(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     print(
         f"radio: {result.radio['frames']} frames, {result.radio['errors']} errors; rule violations: {violations}"
     )
+    if args.verbose:
+        dropped = ", ".join(f"{kind} {count}" for kind, count in sorted(result.input_rejected.items()))
+        print(f"input the stacks dropped or flagged: {dropped or 'none'}")
     return 0
 
 

@@ -84,9 +84,7 @@ class MatchResult:
     input_rejected: dict[str, int]
 
 
-def kickoff_positions(
-    kind: MatchKind, color: TeamColor, positive_half: bool
-) -> list[tuple[int, float, float, float]]:
+def kickoff_positions(kind: MatchKind, positive_half: bool) -> list[tuple[int, float, float, float]]:
     """(id, x, y, heading) for a team in its own half, keeper (id 0) on its goal line, facing the centre."""
     geometry = kind.geometry
     sign = 1.0 if positive_half else -1.0
@@ -123,7 +121,7 @@ class SimulatedField:
         geometry = kind.geometry
         self.world = SimWorld(geometry, physics_hz=options.physics_hz, seed=options.seed)
         for color in COLORS:
-            for robot_id, x, y, heading in kickoff_positions(kind, color, color is TeamColor.BLUE):
+            for robot_id, x, y, heading in kickoff_positions(kind, positive_half=color is TeamColor.BLUE):
                 self.world.add_robot(color, robot_id, x, y, heading)
         self.world.set_ball(0.0, 0.0)
         self.cameras = CameraSystem(geometry, PROFILES[options.camera], seed=options.seed + 1)
