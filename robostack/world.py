@@ -12,6 +12,12 @@ from dataclasses import dataclass, field
 from enum import Enum
 
 
+def wrap_angle(angle: float) -> float:
+    """The angle in (−π, π]: headings everywhere in the stack (and the sim) use this one convention."""
+    wrapped = math.remainder(angle, math.tau)
+    return math.pi if wrapped == -math.pi else wrapped
+
+
 class Side(Enum):
     """Whose robot: ours or the opponent's. Colours exist only in the adapters."""
 

@@ -17,7 +17,7 @@ import numpy as np
 import pymunk
 
 from robostack.vision.detections import TeamColor
-from robostack.world import FieldGeometry
+from robostack.world import FieldGeometry, wrap_angle
 from sim.ball import SimBall
 from sim.config import WorldConfig
 from sim.dribbling import BallHandling
@@ -35,12 +35,6 @@ MAX_ROBOT_ID = 15
 def _finite(what: str, *values: float) -> None:
     if not all(math.isfinite(value) for value in values):
         raise StateError(f"{what} must be finite, got {values!r}")
-
-
-def _wrap(angle: float) -> float:
-    """An angle in (-π, π]."""
-    wrapped = math.remainder(angle, 2.0 * math.pi)
-    return math.pi if wrapped == -math.pi else wrapped
 
 
 COLLISION_SLOP_M = 0.0005
@@ -212,7 +206,7 @@ class SimWorld:
             (x, y), (vx, vy) = body.position, body.velocity
             robots.append(
                 RobotTruth(
-                    key[0], key[1], x, y, _wrap(body.angle), vx, vy, body.angular_velocity, key == holder
+                    key[0], key[1], x, y, wrap_angle(body.angle), vx, vy, body.angular_velocity, key == holder
                 )
             )
         ball = self._ball

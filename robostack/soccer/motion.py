@@ -11,7 +11,7 @@ import math
 from dataclasses import dataclass
 
 from robostack.command import Command, KickKind, field_velocity_to_robot
-from robostack.world import Robot
+from robostack.world import Robot, wrap_angle
 
 
 @dataclass(frozen=True, slots=True)
@@ -23,12 +23,6 @@ class MotionLimits:
     max_omega: float = 6.0
     position_gain: float = 4.0
     heading_gain: float = 5.0
-
-
-def wrap(angle: float) -> float:
-    """An angle in (-π, π]."""
-    wrapped = math.remainder(angle, 2.0 * math.pi)
-    return math.pi if wrapped == -math.pi else wrapped
 
 
 def heading_to(robot: Robot, x: float, y: float) -> float:
@@ -53,7 +47,9 @@ def move_to(
     cap = limits.max_speed if max_speed is None else min(max_speed, limits.max_speed)
     speed = min(cap, limits.position_gain * distance, math.sqrt(2.0 * limits.max_brake * distance))
     vx, vy = (dx / distance * speed, dy / distance * speed) if distance > 1e-9 else (0.0, 0.0)
-    omega = max(-limits.max_omega, min(limits.max_omega, limits.heading_gain * wrap(theta - robot.theta)))
+    omega = max(
+        -limits.max_omega, min(limits.max_omega, limits.heading_gain * wrap_angle(theta - robot.theta))
+    )
     forward, left = field_velocity_to_robot(vx, vy, robot.theta)
     return Command(
         robot.id,

@@ -26,7 +26,7 @@ from robostack.command import Command, KickKind
 from robostack.referee.game_phase import GamePhase, GameState
 from robostack.soccer.motion import MotionLimits, heading_to, move_to
 from robostack.soccer.team import TeamDecision
-from robostack.world import Ball, Robot, Side, WorldState
+from robostack.world import Ball, Robot, Side, WorldState, wrap_angle
 
 # Formation spots as fractions of (half length, half width), filled in order.
 _SPOTS = ((-0.35, 0.0), (-0.55, 0.45), (-0.55, -0.45), (-0.15, 0.6), (-0.15, -0.6), (-0.75, 0.0),
@@ -89,9 +89,7 @@ class ScriptedTeam:
         # How far the robot stands off the ball's line to the goal, and whether it is behind the ball.
         along = (robot.x - ball.x) * ux + (robot.y - ball.y) * uy
         across = -(robot.x - ball.x) * uy + (robot.y - ball.y) * ux
-        lined_up = (
-            along < -0.05 and abs(across) < 0.06 and abs(math.remainder(robot.theta - aim, math.tau)) < 0.2
-        )
+        lined_up = along < -0.05 and abs(across) < 0.06 and abs(wrap_angle(robot.theta - aim)) < 0.2
         if lined_up:
             return move_to(
                 robot, ball.x + ux * 0.1, ball.y + uy * 0.1, aim, limits=self.config.limits, max_speed=1.5,

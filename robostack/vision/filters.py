@@ -18,11 +18,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-
-def wrap_angle(angle: float) -> float:
-    """The angle in (−π, π]."""
-    wrapped = math.remainder(angle, math.tau)
-    return math.pi if wrapped == -math.pi else wrapped
+from robostack.world import wrap_angle
 
 
 class KinematicAxis:

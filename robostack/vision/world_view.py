@@ -11,9 +11,8 @@ from __future__ import annotations
 import math
 
 from robostack.vision.detections import TeamColor
-from robostack.vision.filters import wrap_angle
 from robostack.vision.tracked import TrackedBall, TrackedRobot, TrackedState
-from robostack.world import Ball, FieldGeometry, Robot, Side, WorldState
+from robostack.world import Ball, FieldGeometry, Robot, Side, WorldState, wrap_angle
 
 
 def we_attack_positive_x(our_color: TeamColor, blue_team_on_positive_half: bool) -> bool:
