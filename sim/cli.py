@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import argparse
 import logging
-import sys
 import time
 from collections.abc import Sequence
 
@@ -88,8 +87,7 @@ def _serve(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         stderr(f"{parser.prog}: cannot open the simulated field: {error}")
         return 2
     with server:
-        print_json(server.info())
-        sys.stdout.flush()  # the line a supervising process waits for, before the first datagram
+        print_json(server.info())  # flushed: the line a supervising process waits for
         speed = args.speed
         start, start_sim = time.monotonic(), server.time
         try:

@@ -51,7 +51,8 @@ def jsonable(value: Any) -> Any:
 
 
 def print_json(value: Any) -> None:
-    print(json.dumps(jsonable(value), allow_nan=False))
+    """One line of strict JSON, flushed: a reader on a pipe (a supervisor, a dump consumer) gets it at once."""
+    print(json.dumps(jsonable(value), allow_nan=False), flush=True)
 
 
 def print_result(result: dict[str, Any], *, as_json: bool) -> None:

@@ -4,13 +4,12 @@ for long, reading the wall clock on the pipeline's behalf (the CLI is the one pl
 from __future__ import annotations
 
 import argparse
-import json
 import logging
 import time
 from collections.abc import Callable
 from typing import Any, TypeVar
 
-from robostack.commands._common import jsonable, stderr
+from robostack.commands._common import print_json, stderr
 from robostack.net.decoding import Datagram, DecodingReceiver
 from robostack.net.udp import ReceiverError, is_multicast
 
@@ -47,7 +46,10 @@ def check_listen_options(args: argparse.Namespace, parser: argparse.ArgumentPars
 
 
 def emit(line: dict[str, Any], as_json: bool, text: Callable[[dict[str, Any]], str]) -> None:
-    print(json.dumps(jsonable(line), allow_nan=False) if as_json else text(line), flush=True)
+    if as_json:
+        print_json(line)
+    else:
+        print(text(line), flush=True)
 
 
 def listen(
