@@ -22,9 +22,9 @@ from collections.abc import Mapping
 from typing import Any
 
 from robostack.errors import ConfigError
-from robostack.referee.game_state import GameStateConfig
-from robostack.referee.rules import Division
-from robostack.vision.detections import TeamColor
+from robostack.model.rules import Division
+from robostack.model.world import TeamColor
+from robostack.referee.state_machine import GameStateConfig
 from robostack.vision.filters import NoiseModel
 from robostack.vision.tracked import TrackerConfig
 

@@ -19,21 +19,21 @@ import math
 from dataclasses import dataclass, field
 
 from firmware_proto import RobotCommand
-from robostack.command import Command
 from robostack.errors import DecodeError
 from robostack.input_stats import InputStats
-from robostack.radio.commands import WireConverter
+from robostack.model.command import Command
+from robostack.model.game import GameState
+from robostack.model.world import FieldGeometry, WorldState
 from robostack.radio.link import RadioLink
+from robostack.radio.wire import WireConverter
 from robostack.referee.codec import decode_referee
-from robostack.referee.game_phase import GameState
-from robostack.referee.game_state import GameStateConfig, GameStateMachine
+from robostack.referee.state_machine import GameStateConfig, GameStateMachine
 from robostack.safety import SafetyConfig, enforce
 from robostack.soccer.team import Team, TeamDecision
 from robostack.vision.codec import decode_vision
 from robostack.vision.tracked import TrackerConfig
 from robostack.vision.tracker import Tracker
 from robostack.vision.world_view import to_world
-from robostack.world import FieldGeometry, WorldState
 
 log = logging.getLogger(__name__)
 

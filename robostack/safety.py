@@ -19,9 +19,9 @@ import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, replace
 
-from robostack.command import Command, KickKind, field_velocity_to_robot, robot_velocity_to_field
-from robostack.referee.game_phase import GamePhase, GameState
-from robostack.world import Robot, WorldState
+from robostack.model import Command, KickKind, field_velocity_to_robot, robot_velocity_to_field
+from robostack.model.game import GamePhase, GameState
+from robostack.model.world import Robot, WorldState
 
 
 @dataclass(frozen=True, slots=True)

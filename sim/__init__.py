@@ -6,21 +6,20 @@ game-controller, transceiver and firmware models plug into :class:`SimWorld` thr
 / ``halt()`` and ``pop_events()`` / ``set_ball()``.
 """
 
-from robostack.command import KickKind
+from robostack.model import Command, KickKind
 from sim.config import BallConfig, DribblerConfig, KickerConfig, MotorConfig, RobotConfig, WorldConfig
 from sim.dribbling import chip_speed_for_distance
 from sim.errors import DuplicateRobotError, SimError, StateError, StepError, UnknownRobotError
 from sim.events import BallOut, Collision, Event, Goal, GoalSide, Kick, OutLine, RobotKey, Touch
-from sim.motor import STOP, RobotCommand
 from sim.truth import BallTruth, RobotTruth, Truth
 from sim.world import SimWorld
 
 __all__ = [
-    "STOP",
     "BallConfig",
     "BallOut",
     "BallTruth",
     "Collision",
+    "Command",
     "DribblerConfig",
     "DuplicateRobotError",
     "Event",
@@ -31,7 +30,6 @@ __all__ = [
     "KickerConfig",
     "MotorConfig",
     "OutLine",
-    "RobotCommand",
     "RobotConfig",
     "RobotKey",
     "RobotTruth",

@@ -19,7 +19,7 @@ import math
 
 import pymunk
 
-from robostack.world import FieldGeometry
+from robostack.model.world import FieldGeometry
 from sim.config import BallConfig
 from sim.field import (
     ALL_CATEGORIES,

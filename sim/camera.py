@@ -22,9 +22,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from robostack.errors import ConfigError
+from robostack.model.world import FieldGeometry
 from robostack.vision.codec import VisionSource, encode_detection, encode_geometry
 from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection
-from robostack.world import FieldGeometry
 from sim.camera_profiles import PROFILES, CameraProfile
 from sim.truth import BallTruth, RobotTruth, Truth
 

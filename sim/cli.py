@@ -13,7 +13,7 @@ import logging
 import time
 from collections.abc import Sequence
 
-from robostack.commands._common import Parser, print_json
+from robostack.cli._common import Parser, print_json
 from sim.camera import PROFILES
 from sim.runner import MATCHES, InProcessMatch, MatchOptions
 
@@ -58,7 +58,7 @@ def _match(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
 
 
 def _serve(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
-    from robostack.commands._common import stderr
+    from robostack.cli._common import stderr
     from sim.serve import FieldServer
 
     for option in ("vision_port", "referee_port"):

@@ -19,7 +19,7 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable
 
-from robostack.command import KickKind
+from robostack.model.command import KickKind
 from sim.ball import SimBall
 from sim.config import WorldConfig
 from sim.events import Event, Kick, RobotKey

@@ -10,7 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from enum import Enum
 
-from robostack.vision.detections import TeamColor
+from robostack.model.world import TeamColor
 
 RobotKey = tuple[TeamColor, int]
 """A robot on the simulated field: its team colour and its id (0..15)."""

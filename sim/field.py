@@ -1,6 +1,6 @@
 """The field's static physics and its lines: boundary walls, goals with walls, and the judge of goals and outs.
 
-Built from :class:`robostack.world.FieldGeometry` (Division A 12 × 9 m, Division B 9 × 6 m) in the SSL-Vision
+Built from :class:`robostack.model.world.FieldGeometry` (Division A 12 × 9 m, Division B 9 × 6 m) in the SSL-Vision
 frame, metres. The walls stand at the edge of the run-off (``boundary_width`` beyond the touch lines,
 ``boundary_width_goal_line`` beyond the goal lines); each goal is a box of ``goal_width`` × ``goal_depth`` behind
 its goal line, open towards the field, as tall as ``goal_height``. The lines are only seen by the
@@ -11,8 +11,7 @@ from __future__ import annotations
 
 import pymunk
 
-from robostack.vision.detections import TeamColor
-from robostack.world import FieldGeometry
+from robostack.model.world import FieldGeometry, TeamColor
 from sim.events import BallOut, Event, Goal, GoalSide, OutLine
 
 # Collision types and filter categories shared by the bodies of the world.

@@ -16,7 +16,7 @@ robot running the C reference codec would, and it does what firmware_proto's SPE
 - **Telemetry.** Light barrier (``world.ball_at_bar``), kicker charge, a battery model and the fault bits.
 
 Kicks: the radio's ``kick_speed`` is the ball's launch speed (for a chip the 3-D speed along the kicker's
-elevation ``chip_angle``), as ``sim.motor.RobotCommand`` takes it, so the firmware passes it on after the
+elevation ``chip_angle``), as the model's ``Command`` takes it, so the firmware passes it on after the
 limit; :meth:`FirmwareConfig.chip_distance` tells a caller where a chip at that speed first lands.
 
 Battery model (documented so that the telemetry can be checked): a 4S LiPo whose voltage falls linearly
@@ -33,10 +33,9 @@ from collections import Counter
 from dataclasses import dataclass
 
 from firmware_proto import Kick, RobotCommand, RobotFault, Telemetry
-from robostack.command import KickKind
 from robostack.errors import ConfigError
-from robostack.vision.detections import TeamColor
-from sim.motor import RobotCommand as MotorCommand
+from robostack.model import Command, KickKind
+from robostack.model.world import TeamColor
 from sim.world import SimWorld
 
 WATCHDOG_EPSILON = 1e-9  # s: sim times are sums of tick periods; 0.1 must still count as 100 ms
@@ -84,7 +83,7 @@ class FirmwareConfig:
         return kick_speed**2 * math.sin(2.0 * self.chip_angle) / gravity
 
 
-def motor_command(command: RobotCommand, config: FirmwareConfig) -> tuple[MotorCommand, tuple[str, ...]]:
+def motor_command(command: RobotCommand, config: FirmwareConfig) -> tuple[Command, tuple[str, ...]]:
     """The motor and kicker command for a radio command, clamped to the hardware: (command, clamps).
 
     ``clamps`` names every limit that bit (``speed``, ``omega``, ``kick_speed``). The caller handles
@@ -106,7 +105,7 @@ def motor_command(command: RobotCommand, config: FirmwareConfig) -> tuple[MotorC
     elif kick_speed > config.max_kick_speed:
         kick_speed = config.max_kick_speed
         clamps.append("kick_speed")
-    return MotorCommand(vx, vy, omega, kick, kick_speed, command.dribbler), tuple(clamps)
+    return Command(command.robot_id, vx, vy, omega, kick, kick_speed, command.dribbler), tuple(clamps)
 
 
 class RobotFirmware:
@@ -132,7 +131,7 @@ class RobotFirmware:
         self._last_tick: float | None = None
         self._timed_out = False
         self._estopped = False
-        self._active: MotorCommand | None = None  # what the motors are doing (None: stopped by the firmware)
+        self._active: Command | None = None  # what the motors are doing (None: stopped by the firmware)
         self._charged_at = config.charge_time_s  # relative to boot until the first tick sets the clock
         self._battery = config.battery_full_v
 
@@ -149,7 +148,7 @@ class RobotFirmware:
         motor, clamps = motor_command(command, self.config)
         self.clamps.update(clamps)
         self._active = motor
-        self._world.command(self.color, self.robot_id, motor)
+        self._world.command(self.color, motor)
 
     def heard(self, t: float) -> None:
         """A valid frame that counts for this robot arrived (its command, or a keep-alive): feed the watchdog."""

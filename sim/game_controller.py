@@ -23,9 +23,7 @@ from __future__ import annotations
 
 import math
 
-from robostack.referee.codec import encode_referee
-from robostack.referee.messages import Command, GameEvent, MatchType, RefereeMessage, Stage, TeamInfo
-from robostack.referee.rules import (
+from robostack.model.rules import (
     BALL_IN_PLAY_DISTANCE,
     BALL_PLACEMENT_TOLERANCE,
     KICKOFF_TIMEOUT,
@@ -37,17 +35,30 @@ from robostack.referee.rules import (
     free_kick_timeout,
     max_robots,
 )
-from robostack.vision.detections import TeamColor
+from robostack.model.world import TeamColor
+from robostack.referee.codec import encode_referee
+from robostack.referee.messages import GameEvent, MatchType, RefereeCommand, RefereeMessage, Stage, TeamInfo
 from sim.events import BallOut, Event, Goal, GoalSide, OutLine, RobotKey
 from sim.match import MatchConfig, other, restart_point
 from sim.world import SimWorld
 
 __all__ = ["GameController", "MatchConfig"]
 
-_KICKOFF = {TeamColor.YELLOW: Command.PREPARE_KICKOFF_YELLOW, TeamColor.BLUE: Command.PREPARE_KICKOFF_BLUE}
-_FREE = {TeamColor.YELLOW: Command.DIRECT_FREE_YELLOW, TeamColor.BLUE: Command.DIRECT_FREE_BLUE}
-_PLACE = {TeamColor.YELLOW: Command.BALL_PLACEMENT_YELLOW, TeamColor.BLUE: Command.BALL_PLACEMENT_BLUE}
-_RUNNING = {Command.NORMAL_START, Command.FORCE_START, Command.DIRECT_FREE_YELLOW, Command.DIRECT_FREE_BLUE}
+_KICKOFF = {
+    TeamColor.YELLOW: RefereeCommand.PREPARE_KICKOFF_YELLOW,
+    TeamColor.BLUE: RefereeCommand.PREPARE_KICKOFF_BLUE,
+}
+_FREE = {TeamColor.YELLOW: RefereeCommand.DIRECT_FREE_YELLOW, TeamColor.BLUE: RefereeCommand.DIRECT_FREE_BLUE}
+_PLACE = {
+    TeamColor.YELLOW: RefereeCommand.BALL_PLACEMENT_YELLOW,
+    TeamColor.BLUE: RefereeCommand.BALL_PLACEMENT_BLUE,
+}
+_RUNNING = {
+    RefereeCommand.NORMAL_START,
+    RefereeCommand.FORCE_START,
+    RefereeCommand.DIRECT_FREE_YELLOW,
+    RefereeCommand.DIRECT_FREE_BLUE,
+}
 _SETTLED_SPEED = 0.1  # m/s: a placed ball slower than this counts as stationary
 
 
@@ -66,12 +77,12 @@ class GameController:
         self._score = {TeamColor.YELLOW: 0, TeamColor.BLUE: 0}
         self._violations: dict[str, int] = {"stop_distance": 0}
         self._stage = Stage.NORMAL_FIRST_HALF_PRE
-        self._command = Command.HALT
+        self._command = RefereeCommand.HALT
         self._counter = 0
         self._command_time = 0.0
         self._now = 0.0
         self._stage_time_left: float | None = None
-        self._next: Command | None = None  # the restart that follows the stoppage or placement
+        self._next: RefereeCommand | None = None  # the restart that follows the stoppage or placement
         self._restart_at: tuple[float, float] = (0.0, 0.0)
         self._restart_ball: tuple[float, float] | None = None  # where the ball was when the restart was given
         self._flagged: set[RobotKey] = set()  # robots already counted in this stoppage
@@ -88,7 +99,7 @@ class GameController:
         return dict(self._score)
 
     @property
-    def command(self) -> Command:
+    def command(self) -> RefereeCommand:
         return self._command
 
     @property
@@ -142,7 +153,7 @@ class GameController:
             self._outbox.append((sent, encode_referee(self._message(sent))))
             self._next_packet += 1
 
-    def _issue(self, command: Command) -> None:
+    def _issue(self, command: RefereeCommand) -> None:
         self._command, self._counter, self._command_time = command, self._counter + 1, self._now
 
     def _since(self) -> float:
@@ -168,8 +179,8 @@ class GameController:
                 self._stoppage(world, _FREE[kicker], restart_point(world.geometry, event.x, event.y))
                 return
 
-    def _stoppage(self, world: SimWorld, restart: Command, at: tuple[float, float]) -> None:
-        self._issue(Command.STOP)
+    def _stoppage(self, world: SimWorld, restart: RefereeCommand, at: tuple[float, float]) -> None:
+        self._issue(RefereeCommand.STOP)
         self._next, self._restart_at, self._flagged = restart, at, set()
         if self.config.auto_placement:
             world.set_ball(*at)
@@ -180,13 +191,13 @@ class GameController:
         if self._stage_time_left is not None and self._stage_time_left <= 0.0:
             self._end_stage(world)
             return
-        if command is Command.HALT and self._stage in (
+        if command is RefereeCommand.HALT and self._stage in (
             Stage.NORMAL_FIRST_HALF_PRE,
             Stage.NORMAL_SECOND_HALF_PRE,
         ):
             if since >= config.halt_time_s:
                 self._stoppage(world, self._next or _KICKOFF[config.first_kickoff], (0.0, 0.0))
-        elif command is Command.STOP:
+        elif command is RefereeCommand.STOP:
             self._check_stop_distance(world)
             if (
                 since >= config.stop_time_s
@@ -197,13 +208,13 @@ class GameController:
         elif command in _PLACE.values():
             self._check_placement(world)
         elif command in _KICKOFF.values() and since >= config.prepare_time_s:
-            self._issue(Command.NORMAL_START)
+            self._issue(RefereeCommand.NORMAL_START)
             self._restart_ball = self._ball(world)
             if self._stage is Stage.NORMAL_FIRST_HALF_PRE:
                 self._begin_half(Stage.NORMAL_FIRST_HALF)
             elif self._stage is Stage.NORMAL_SECOND_HALF_PRE:
                 self._begin_half(Stage.NORMAL_SECOND_HALF)
-        elif command is Command.NORMAL_START or command in _FREE.values():
+        elif command is RefereeCommand.NORMAL_START or command in _FREE.values():
             self._force_start_if_not_taken(world)
 
     def _restart(self, world: SimWorld) -> None:
@@ -220,7 +231,7 @@ class GameController:
             world.set_ball(*at)
         self._give(world, restart)
 
-    def _give(self, world: SimWorld, restart: Command) -> None:
+    def _give(self, world: SimWorld, restart: RefereeCommand) -> None:
         self._issue(restart)
         self._next, self._restart_ball = None, self._ball(world)
         self._game_events.clear()
@@ -246,11 +257,11 @@ class GameController:
             return
         limit = (
             KICKOFF_TIMEOUT
-            if self._command is Command.NORMAL_START
+            if self._command is RefereeCommand.NORMAL_START
             else free_kick_timeout(self.config.division)
         )
         if self._since() >= limit:
-            self._issue(Command.FORCE_START)
+            self._issue(RefereeCommand.FORCE_START)
             self._restart_ball = None
 
     def _check_stop_distance(self, world: SimWorld) -> None:
@@ -272,15 +283,15 @@ class GameController:
     def _end_stage(self, world: SimWorld) -> None:
         if self._stage is Stage.NORMAL_FIRST_HALF:
             self._stage, self._stage_time_left = Stage.NORMAL_HALF_TIME, self.config.half_time_s
-            self._issue(Command.STOP)
+            self._issue(RefereeCommand.STOP)
             self._next, self._flagged = None, set()
         elif self._stage is Stage.NORMAL_HALF_TIME:
             self._stage, self._stage_time_left = Stage.NORMAL_SECOND_HALF_PRE, None
             self._next = _KICKOFF[self._second_half_kickoff]
-            self._issue(Command.HALT)
+            self._issue(RefereeCommand.HALT)
         else:
             self._stage, self._stage_time_left, self._next = Stage.POST_GAME, None, None
-            self._issue(Command.HALT)
+            self._issue(RefereeCommand.HALT)
 
     @staticmethod
     def _ball(world: SimWorld) -> tuple[float, float]:
@@ -292,7 +303,7 @@ class GameController:
         """Seconds left to place the ball, or to take the kickoff or free kick before FORCE_START."""
         if self._command in _PLACE.values():
             return self.config.placement_time_s - self._since()
-        if self._restart_ball is not None and self._command is Command.NORMAL_START:
+        if self._restart_ball is not None and self._command is RefereeCommand.NORMAL_START:
             return KICKOFF_TIMEOUT - self._since()
         if self._restart_ball is not None and self._command in _FREE.values():
             return free_kick_timeout(self.config.division) - self._since()
@@ -326,7 +337,7 @@ class GameController:
             stage_time_left=self._stage_time_left,
             designated_position=self._restart_at if placing else None,
             blue_team_on_positive_half=self.config.blue_team_on_positive_half,
-            next_command=self._next if self._command is Command.STOP or placing else None,
+            next_command=self._next if self._command is RefereeCommand.STOP or placing else None,
             current_action_time_remaining=self._action_time_left(),
             source_identifier=self.source_identifier,
             match_type=MatchType.FRIENDLY,

@@ -11,9 +11,8 @@ import math
 from dataclasses import dataclass
 
 from robostack.errors import ConfigError
-from robostack.referee.rules import Division
-from robostack.vision.detections import TeamColor
-from robostack.world import FieldGeometry
+from robostack.model.rules import Division
+from robostack.model.world import FieldGeometry, TeamColor
 
 LINE_MARGIN = 0.2
 """m: a free kick's ball keeps this far inside the field lines (DIRECT_FREE placement position)."""

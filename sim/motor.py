@@ -23,49 +23,25 @@ from __future__ import annotations
 
 import math
 from collections import deque
-from dataclasses import dataclass
 
 import numpy as np
 import pymunk
 
-from robostack.command import KickKind
+from robostack.model import Command, robot_velocity_to_field
 from sim.config import MotorConfig
-
-
-@dataclass(frozen=True, slots=True)
-class RobotCommand:
-    """One command to one robot, in the robot frame, as the firmware hands it to the motors and the kicker.
-
-    ``kick_speed`` is the ball speed asked for (m/s; the 3-D speed for a chip), capped at the kicker's limit.
-    The kicker stays armed while this command is the active one and fires once when the ball is at the front.
-    ``dribbler`` is the dribbler setting 0..1.
-    """
-
-    vx: float = 0.0
-    vy: float = 0.0
-    omega: float = 0.0
-    kick: KickKind = KickKind.NONE
-    kick_speed: float = 0.0
-    dribbler: float = 0.0
-
-    def is_finite(self) -> bool:
-        return all(math.isfinite(v) for v in (self.vx, self.vy, self.omega, self.kick_speed, self.dribbler))
-
 
 AIM_TOLERANCE = 1e-4
 """rad: a robot that turned less than this since its drive was last aimed keeps its world velocity."""
-
-STOP = RobotCommand()
-"""Stand still, kicker and dribbler off."""
 
 
 class Drive:
     """A robot's motors: the latency FIFO, the limits, and the joints that pull its body."""
 
     def __init__(
-        self, space: pymunk.Space, body: pymunk.Body, config: MotorConfig, *, lead: float = 0.0
+        self, space: pymunk.Space, body: pymunk.Body, config: MotorConfig, robot_id: int, *, lead: float = 0.0
     ) -> None:
         self.config = config
+        self.idle = Command(robot_id)  # stand still, kicker and dribbler off
         self.lead = lead  # s: aim at the heading the robot will have this much later (one control period)
         self.control = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
         self.control.position = body.position
@@ -76,11 +52,11 @@ class Drive:
         self.gear.max_bias = 0.0
         self.gear.max_force = body.moment * config.max_angular_acceleration
         self.body = body
-        self.pending: deque[tuple[int, RobotCommand]] = deque()
-        self.active = STOP
-        self._aimed_command: RobotCommand | None = (
-            STOP  # what the control body points at, and at which heading
-        )
+        self.pending: deque[tuple[int, Command]] = deque()
+        self.active = self.idle
+        self._aimed_command: Command | None = (
+            self.idle
+        )  # what the control body points at, and at which heading
         self._aimed_angle = body.angle
         self._local = (0.0, 0.0)  # the active command's planar velocity after limits and slip, robot frame
         self._omega = 0.0  # and its turn rate after the limit
@@ -89,7 +65,7 @@ class Drive:
     def remove(self, space: pymunk.Space) -> None:
         space.remove(self.pivot, self.gear, self.control)
 
-    def submit(self, command: RobotCommand, now_step: int) -> int:
+    def submit(self, command: Command, now_step: int) -> int:
         """Queue ``command``; returns the physics step at which it takes effect."""
         due = now_step + self.config.latency_steps
         self.pending.append((due, command))
@@ -106,7 +82,7 @@ class Drive:
     def halt(self) -> None:
         """Drop every queued command and stop now (the firmware's own stop: no radio latency)."""
         self.pending.clear()
-        self.active = STOP
+        self.active = self.idle
         self._aimed_command = None
         self.aim(None)
 
@@ -141,5 +117,4 @@ class Drive:
             return
         self._aimed_angle = angle
         angle += self._omega * self.lead
-        c, s = math.cos(angle), math.sin(angle)
-        self.control.velocity = (c * lvx - s * lvy, s * lvx + c * lvy)
+        self.control.velocity = robot_velocity_to_field(lvx, lvy, angle)

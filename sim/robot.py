@@ -11,6 +11,7 @@ import math
 
 import pymunk
 
+from robostack.model import field_velocity_to_robot
 from sim.config import RobotConfig, WorldConfig
 from sim.events import RobotKey
 from sim.field import ALL_CATEGORIES, ROBOT_CATEGORY, ROBOT_TYPE
@@ -55,7 +56,7 @@ class SimRobot:
         self.shape.collision_type = ROBOT_TYPE
         self.shape.filter = pymunk.ShapeFilter(categories=ROBOT_CATEGORY, mask=ALL_CATEGORIES)
         space.add(self.body, self.shape)
-        self.drive = Drive(space, self.body, world.motor, lead=1.0 / world.control_hz)
+        self.drive = Drive(space, self.body, world.motor, key[1], lead=1.0 / world.control_hz)
         self.recharged_at = 0.0  # sim time from which the kicker can fire again
         self.kick_spent = False  # the active command's kick has fired
 
@@ -74,10 +75,7 @@ class SimRobot:
     def to_local(self, x: float, y: float) -> tuple[float, float]:
         """A field point in this robot's frame (x forward, y left)."""
         px, py = self.body.position
-        angle = self.body.angle
-        c, s = math.cos(angle), math.sin(angle)
-        dx, dy = x - px, y - py
-        return (c * dx + s * dy, -s * dx + c * dy)
+        return field_velocity_to_robot(x - px, y - py, self.body.angle)
 
     def in_front(self, x: float, y: float, ball_radius: float, tolerance: float) -> bool:
         """Is a ball centred at (x, y) touching the dribbler bar, within ``tolerance`` metres in front of it?"""

@@ -21,14 +21,13 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
+from robostack.model.rules import Division
+from robostack.model.world import FieldGeometry, TeamColor
 from robostack.pipeline import PipelineConfig, TeamPipeline
 from robostack.radio import RadioLink, open_link
-from robostack.referee.game_state import GameStateConfig
-from robostack.referee.rules import Division
+from robostack.referee.state_machine import GameStateConfig
 from robostack.soccer.scripted import ScriptedTeam
 from robostack.soccer.team import Team
-from robostack.vision.detections import TeamColor
-from robostack.world import FieldGeometry
 from sim.camera import PROFILES, CameraSystem
 from sim.endpoints import open_endpoint
 from sim.faults import LinkFaults

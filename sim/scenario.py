@@ -17,7 +17,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import TypeVar
 
-from robostack.vision.detections import TeamColor
+from robostack.model.world import TeamColor
 from sim.events import Event
 from sim.truth import Truth
 from sim.world import SimWorld

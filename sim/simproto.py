@@ -31,15 +31,14 @@ from dataclasses import dataclass, field, replace
 
 from google.protobuf.message import DecodeError
 
-from robostack.command import KickKind
 from robostack.errors import ConfigError
+from robostack.model import Command, KickKind, field_velocity_to_robot
+from robostack.model.world import TeamColor
 from robostack.proto import missing_fields
 from robostack.proto.ssl_simulation_error_pb2 import SimulatorError
 from robostack.proto.ssl_simulation_robot_control_pb2 import RobotCommand as WireCommand
 from robostack.proto.ssl_simulation_robot_control_pb2 import RobotControl
 from robostack.proto.ssl_simulation_robot_feedback_pb2 import RobotControlResponse
-from robostack.vision.detections import TeamColor
-from sim.motor import RobotCommand
 from sim.simproto_control import ControlOutcome, apply_simulator_command
 from sim.simproto_errors import ErrorCode, Refused, finite, refuse
 from sim.wheels import WheelGeometry
@@ -110,7 +109,7 @@ def apply_robot_control(
         seen.add(robot_id)
         try:
             command = _command(wire, world.last_command(color, robot_id), headings[robot_id], world, limits)
-            world.command(color, robot_id, command)
+            world.command(color, command)
         except Refused as refused:
             refuse(errors, counts, refused.code, f"robot {robot_id}: {refused.message}")
         response.feedback.add(id=robot_id, dribbler_ball_contact=world.ball_at_bar(color, robot_id))
@@ -129,8 +128,8 @@ def _robot_id(wire: WireCommand, present: set[int], seen: set[int]) -> int:
 
 
 def _command(
-    wire: WireCommand, last: RobotCommand, heading: float, world: SimWorld, limits: ControlLimits
-) -> RobotCommand:
+    wire: WireCommand, last: Command, heading: float, world: SimWorld, limits: ControlLimits
+) -> Command:
     """The world command for one protocol command, built on the robot's last one (unset = unchanged)."""
     missing = missing_fields(wire)
     if missing:
@@ -145,7 +144,7 @@ def _command(
 
 
 def _motion(
-    wire: WireCommand, last: RobotCommand, heading: float, wheels: WheelGeometry
+    wire: WireCommand, last: Command, heading: float, wheels: WheelGeometry
 ) -> tuple[float, float, float]:
     move = wire.move_command
     which = move.WhichOneof("command") if wire.HasField("move_command") else None
@@ -156,8 +155,7 @@ def _motion(
     if which == "global_velocity":
         glob = move.global_velocity
         finite("global_velocity", glob.x, glob.y, glob.angular)
-        c, s = math.cos(heading), math.sin(heading)
-        return c * glob.x + s * glob.y, -s * glob.x + c * glob.y, glob.angular
+        return (*field_velocity_to_robot(glob.x, glob.y, heading), glob.angular)
     if which == "wheel_velocity":
         w = move.wheel_velocity
         speeds = (w.front_right, w.back_right, w.back_left, w.front_left)

@@ -12,6 +12,7 @@ from typing import NamedTuple
 
 from google.protobuf.message import DecodeError
 
+from robostack.model.world import TeamColor
 from robostack.proto import missing_fields
 from robostack.proto.ssl_simulation_control_pb2 import (
     SimulatorCommand,
@@ -20,7 +21,6 @@ from robostack.proto.ssl_simulation_control_pb2 import (
     TeleportRobot,
 )
 from robostack.proto.ssl_simulation_error_pb2 import SimulatorError
-from robostack.vision.detections import TeamColor
 from sim.simproto_errors import ErrorCode, Refused, finite, refuse
 from sim.truth import BallTruth
 from sim.world import MAX_ROBOT_ID, SimWorld

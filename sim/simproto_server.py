@@ -21,7 +21,7 @@ from collections.abc import Callable
 from types import TracebackType
 
 from robostack.errors import ConfigError
-from robostack.vision.detections import TeamColor
+from robostack.model.world import TeamColor
 from sim.simproto import DEFAULT_LIMITS, ControlLimits, apply_robot_control, apply_simulator_command
 from sim.world import SimWorld
 

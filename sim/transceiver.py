@@ -41,8 +41,8 @@ from firmware_proto import (
 )
 from firmware_proto.frames import MAX_WIRE
 from robostack.errors import ConfigError
+from robostack.model.world import TeamColor
 from robostack.radio.stats import RateLimitedLog
-from robostack.vision.detections import TeamColor
 from sim.endpoints import CanEndpoint, Endpoint, SerialEndpoint, open_endpoint
 from sim.faults import FaultyChannel, LinkFaults
 from sim.firmware import FirmwareConfig, RobotFirmware

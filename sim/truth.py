@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from robostack.vision.detections import TeamColor
+from robostack.model.world import TeamColor
 
 
 @dataclass(frozen=True, slots=True)

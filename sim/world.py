@@ -16,15 +16,13 @@ from collections import Counter
 import numpy as np
 import pymunk
 
-from robostack.vision.detections import TeamColor
-from robostack.world import FieldGeometry, wrap_angle
+from robostack.model import Command, FieldGeometry, TeamColor, wrap_angle
 from sim.ball import SimBall
 from sim.config import WorldConfig
 from sim.dribbling import BallHandling
 from sim.errors import DuplicateRobotError, StateError, StepError, UnknownRobotError
 from sim.events import Collision, Event, RobotKey, Touch
 from sim.field import BALL_TYPE, ROBOT_TYPE, WALL_TYPE, LineJudge, add_walls
-from sim.motor import RobotCommand
 from sim.robot import SimRobot
 from sim.truth import BallTruth, RobotTruth, Truth
 
@@ -150,18 +148,22 @@ class SimWorld:
         robot.place(x, y, theta, vx=vx, vy=vy, omega=omega)
         self._space.reindex_shapes_for_body(robot.body)
 
-    def command(self, color: TeamColor, robot_id: int, command: RobotCommand) -> None:
-        """Send a robot-frame command; it takes effect after the motor latency. A non-finite one is dropped."""
-        robot = self._robot(color, robot_id)
+    def command(self, color: TeamColor, command: Command) -> None:
+        """Send a robot-frame command to robot ``command.robot_id`` of ``color``; it takes effect after the motor
+        latency. A ``stop`` command is :meth:`halt` (no latency); a non-finite one is dropped and counted."""
+        robot = self._robot(color, command.robot_id)
+        if command.stop:
+            self.halt(color, command.robot_id)
+            return
         if not command.is_finite():
             self._drop("non_finite_command", f"{robot.key}: {command}")
             return
         due = robot.drive.submit(command, self._step)
         self._next_due = min(self._next_due, due)
 
-    def last_command(self, color: TeamColor, robot_id: int) -> RobotCommand:
-        """The newest command sent to a robot, queued or active (``STOP`` after :meth:`halt`): what a protocol
-        whose unset fields mean "unchanged" builds the next command on."""
+    def last_command(self, color: TeamColor, robot_id: int) -> Command:
+        """The newest command sent to a robot, queued or active (standing still after :meth:`halt`): what a
+        protocol whose unset fields mean "unchanged" builds the next command on."""
         drive = self._robot(color, robot_id).drive
         return drive.pending[-1][1] if drive.pending else drive.active
 

@@ -8,8 +8,8 @@ import pytest
 
 from robostack.errors import ConfigError
 from robostack.input_config import game_state_config, tracker_config
-from robostack.referee.rules import Division
-from robostack.vision.detections import TeamColor
+from robostack.model.rules import Division
+from robostack.model.world import TeamColor
 from robostack.vision.tracked import TrackerConfig
 
 TOML = """

@@ -17,12 +17,12 @@ import sys
 import time
 from collections.abc import Iterator
 
+from robostack.model.world import FieldGeometry, TeamColor
 from robostack.referee.codec import encode_referee
-from robostack.referee.messages import Command, RefereeMessage, Stage, TeamInfo
+from robostack.referee.messages import RefereeCommand, RefereeMessage, Stage, TeamInfo
 from robostack.ssllog import LogWriter, MessageType
 from robostack.vision.codec import VisionSource, encode_detection, encode_geometry
-from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection, TeamColor
-from robostack.world import FieldGeometry
+from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection
 
 LOOPBACK = "127.0.0.1"
 
@@ -45,7 +45,7 @@ def frame(number: int, t: float) -> DetectionFrame:
 
 
 def referee(t: float, counter: int) -> RefereeMessage:
-    command = (Command.STOP, Command.FORCE_START)[counter % 2]
+    command = (RefereeCommand.STOP, RefereeCommand.FORCE_START)[counter % 2]
     return RefereeMessage(
         t,
         Stage.NORMAL_FIRST_HALF,

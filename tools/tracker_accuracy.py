@@ -11,10 +11,10 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from robostack.vision.detections import DetectionFrame, TeamColor
+from robostack.model.world import FieldGeometry, TeamColor
+from robostack.vision.detections import DetectionFrame
 from robostack.vision.tracked import TrackerConfig
 from robostack.vision.tracker import Tracker
-from robostack.world import FieldGeometry
 from tools.tracker_scenarios import TWO_CAMERAS, Camera, CameraNoise, Delivery, Scenario, camera_frames
 
 

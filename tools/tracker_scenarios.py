@@ -15,8 +15,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection, TeamColor
-from robostack.world import BallModels
+from robostack.model.world import BallModels, TeamColor
+from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection
 
 RobotTruth = tuple[float, float, float, float, float, float]
 """(x, y, θ, vx, vy, ω) in m, rad, m/s, rad/s."""

@@ -24,10 +24,10 @@ from robostack.proto import parse
 from robostack.proto import ssl_gc_game_event_pb2 as event_pb2
 from robostack.proto import ssl_gc_referee_message_pb2 as referee_pb2
 from robostack.referee.messages import (
-    Command,
     GameEvent,
     HullColor,
     MatchType,
+    RefereeCommand,
     RefereeMessage,
     Stage,
     TeamInfo,
@@ -64,7 +64,7 @@ def decode_referee(datagram: bytes) -> RefereeMessage:
     return RefereeMessage(
         packet_timestamp=message.packet_timestamp / US,
         stage=Stage(message.stage),
-        command=Command(message.command),
+        command=RefereeCommand(message.command),
         command_counter=message.command_counter,
         command_timestamp=message.command_timestamp / US,
         yellow=_team_from_proto(message.yellow),
@@ -76,7 +76,7 @@ def decode_referee(datagram: bytes) -> RefereeMessage:
         blue_team_on_positive_half=message.blue_team_on_positive_half
         if message.HasField("blue_team_on_positive_half")
         else None,
-        next_command=Command(message.next_command) if message.HasField("next_command") else None,
+        next_command=RefereeCommand(message.next_command) if message.HasField("next_command") else None,
         current_action_time_remaining=message.current_action_time_remaining / US
         if message.HasField("current_action_time_remaining")
         else None,

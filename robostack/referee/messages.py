@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 from enum import IntEnum
 
 
-class Command(IntEnum):
+class RefereeCommand(IntEnum):
     """``Referee.Command`` with its wire numbers."""
 
     HALT = 0
@@ -94,7 +94,7 @@ class RefereeMessage:
 
     packet_timestamp: float
     stage: Stage
-    command: Command
+    command: RefereeCommand
     command_counter: int
     command_timestamp: float
     yellow: TeamInfo = field(default_factory=TeamInfo)
@@ -102,7 +102,7 @@ class RefereeMessage:
     stage_time_left: float | None = None
     designated_position: tuple[float, float] | None = None
     blue_team_on_positive_half: bool | None = None
-    next_command: Command | None = None
+    next_command: RefereeCommand | None = None
     current_action_time_remaining: float | None = None
     source_identifier: str | None = None
     status_message: str | None = None

@@ -10,8 +10,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from robostack.command import Command, KickKind, field_velocity_to_robot
-from robostack.world import Robot, wrap_angle
+from robostack.model import Command, KickKind, field_velocity_to_robot
+from robostack.model.world import Robot, wrap_angle
 
 
 @dataclass(frozen=True, slots=True)

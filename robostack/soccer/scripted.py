@@ -22,11 +22,11 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
-from robostack.command import Command, KickKind
-from robostack.referee.game_phase import GamePhase, GameState
+from robostack.model.command import Command, KickKind
+from robostack.model.game import GamePhase, GameState
+from robostack.model.world import Ball, Robot, Side, WorldState, wrap_angle
 from robostack.soccer.motion import MotionLimits, heading_to, move_to
 from robostack.soccer.team import TeamDecision
-from robostack.world import Ball, Robot, Side, WorldState, wrap_angle
 
 # Formation spots as fractions of (half length, half width), filled in order.
 _SPOTS = ((-0.35, 0.0), (-0.55, 0.45), (-0.55, -0.45), (-0.15, 0.6), (-0.15, -0.6), (-0.75, 0.0),

@@ -5,9 +5,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Protocol
 
-from robostack.command import Command
-from robostack.referee.game_phase import GameState
-from robostack.world import WorldState
+from robostack.model.command import Command
+from robostack.model.game import GameState
+from robostack.model.world import WorldState
 
 
 @dataclass(frozen=True, slots=True)

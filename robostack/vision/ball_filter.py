@@ -10,8 +10,8 @@ from __future__ import annotations
 
 import math
 
+from robostack.model.world import BallModels
 from robostack.vision.filters import KinematicAxis, NoiseModel
-from robostack.world import BallModels
 
 
 def _decelerate(speed: float, dt: float, decel: float) -> tuple[float, float, float]:

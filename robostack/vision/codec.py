@@ -20,13 +20,13 @@ from typing import cast
 
 from google.protobuf.message import EncodeError as ProtobufEncodeError
 
+from robostack.model.world import FieldGeometry, TeamColor
 from robostack.proto import parse
 from robostack.proto import ssl_vision_detection_pb2 as detection_pb2
 from robostack.proto import ssl_vision_wrapper_pb2 as wrapper_pb2
-from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection, TeamColor
+from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection
 from robostack.vision.errors import VisionDecodeError
 from robostack.vision.geometry_codec import geometry_from_proto, geometry_to_proto, looks_legacy
-from robostack.world import FieldGeometry
 
 __all__ = [
     "VisionDecodeError",

@@ -9,15 +9,8 @@ so that our team attacks +x and maps colours to us/them.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from enum import IntEnum
 
-
-class TeamColor(IntEnum):
-    """Team colours with the SSL wire numbers (``TeamColor`` / game-controller ``Team``)."""
-
-    UNKNOWN = 0
-    YELLOW = 1
-    BLUE = 2
+from robostack.model.world import TeamColor
 
 
 @dataclass(frozen=True, slots=True)

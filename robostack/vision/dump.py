@@ -9,7 +9,8 @@ from __future__ import annotations
 
 from typing import Protocol
 
-from robostack.vision.detections import DetectionFrame, TeamColor
+from robostack.model.world import TeamColor
+from robostack.vision.detections import DetectionFrame
 from robostack.vision.tracker import Tracker
 
 JsonLine = dict[str, object]

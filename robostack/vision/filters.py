@@ -18,7 +18,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from robostack.world import wrap_angle
+from robostack.model.world import wrap_angle
 
 
 class KinematicAxis:

@@ -16,9 +16,9 @@ import math
 
 from google.protobuf import unknown_fields
 
+from robostack.model.world import BallModels, FieldGeometry
 from robostack.proto import ssl_vision_geometry_pb2 as geometry_pb2
 from robostack.vision.errors import VisionDecodeError
-from robostack.world import BallModels, FieldGeometry
 
 MM = 1000.0
 ABSURD_M = 100.0

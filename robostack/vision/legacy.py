@@ -8,12 +8,12 @@ rules' rectangle replaced the quarter circles in 2018, and the bounding rectangl
 
 from __future__ import annotations
 
+from robostack.model.world import FieldGeometry
 from robostack.proto import parse
 from robostack.proto import ssl_vision_geometry_legacy_pb2 as legacy_geometry_pb2
 from robostack.proto import ssl_vision_wrapper_legacy_pb2 as legacy_wrapper_pb2
 from robostack.vision.codec import VisionPacket, detection_from_proto
 from robostack.vision.errors import VisionDecodeError
-from robostack.world import FieldGeometry
 
 MM = 1000.0
 ABSURD_MM = 100_000

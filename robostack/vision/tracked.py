@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 from enum import Enum
 
 from robostack.errors import ConfigError
-from robostack.vision.detections import TeamColor
+from robostack.model.world import TeamColor
 from robostack.vision.filters import NoiseModel
 
 RobotKey = tuple[TeamColor, int]

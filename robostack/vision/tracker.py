@@ -21,19 +21,22 @@ from collections.abc import Iterator
 from dataclasses import dataclass, field
 
 from robostack.input_stats import InputStats
+from robostack.model.world import FieldGeometry, TeamColor
 from robostack.vision.ball_holder import RobotPose
 from robostack.vision.ball_tracker import VISIBLE_WITHIN, BallSighting, BallTracker
 from robostack.vision.camera_clock import CameraClock
-from robostack.vision.detections import DetectionFrame, RobotDetection, TeamColor
+from robostack.vision.detections import DetectionFrame, RobotDetection
 from robostack.vision.filters import RobotFilter
 from robostack.vision.tracked import RobotKey, TrackedRobot, TrackedState, TrackerConfig
-from robostack.world import FieldGeometry
 
 logger = logging.getLogger(__name__)
 
 _NEAR = 1.0  # m: robots_near's box half-size, far more than a robot moves between two frames
 
 MAX_ROBOT_ID = 15
+MAX_TIME = 1e11
+"""s: a clock reading beyond ±this (3000 years; Unix time is 1.8e9) is absurd. Past it a double resolves no
+better than 10 µs, and filters predicting across such gaps lose every digit."""
 """SSL-Vision knows 16 patterns per colour: ids 0..15."""
 
 
@@ -77,12 +80,18 @@ class Tracker:
         if not math.isfinite(now):
             self.stats.count("non_finite", now, "caller clock")
             return
+        if abs(now) > MAX_TIME:
+            self.stats.count("absurd_time", now, f"caller clock {now:g} s")
+            return
         if now < self._last_now:
             self.stats.count("clock_backwards", now, f"caller clock went back {self._last_now - now:.6f} s")
             now = self._last_now
         self._last_now = now
         if not math.isfinite(frame.t_capture):
             self.stats.count("non_finite", now, f"camera {frame.camera_id} t_capture")
+            return
+        if abs(frame.t_capture) > MAX_TIME:
+            self.stats.count("absurd_time", now, f"camera {frame.camera_id} t_capture {frame.t_capture:g} s")
             return
         t = self._capture_time(frame, now)
         if t is None:

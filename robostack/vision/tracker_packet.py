@@ -12,12 +12,12 @@ import math
 from dataclasses import dataclass
 from typing import cast
 
+from robostack.model.world import TeamColor
 from robostack.proto import parse
 from robostack.proto import ssl_gc_common_pb2 as common_pb2
 from robostack.proto import ssl_gc_geometry_pb2 as vector_pb2
 from robostack.proto import ssl_vision_detection_tracked_pb2 as tracked_pb2
 from robostack.proto import ssl_vision_wrapper_tracked_pb2 as wrapper_pb2
-from robostack.vision.detections import TeamColor
 from robostack.vision.errors import VisionDecodeError
 
 ABSURD_M = 100.0

@@ -10,9 +10,8 @@ from __future__ import annotations
 
 import math
 
-from robostack.vision.detections import TeamColor
+from robostack.model.world import Ball, FieldGeometry, Robot, Side, TeamColor, WorldState, wrap_angle
 from robostack.vision.tracked import TrackedBall, TrackedRobot, TrackedState
-from robostack.world import Ball, FieldGeometry, Robot, Side, WorldState, wrap_angle
 
 
 def we_attack_positive_x(our_color: TeamColor, blue_team_on_positive_half: bool) -> bool:

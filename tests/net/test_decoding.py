@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from robostack.referee.codec import encode_referee
-from robostack.referee.messages import Command, RefereeMessage, Stage
+from robostack.referee.messages import RefereeCommand, RefereeMessage, Stage
 from robostack.referee.receiver import open_referee
 from robostack.vision.codec import encode_detection
 from robostack.vision.detections import BallDetection, DetectionFrame
@@ -18,7 +18,7 @@ from robostack.vision.tracker_packet import TrackedFrame, TrackerPacket, encode_
 from tests.net.test_udp import drain
 
 FRAME = DetectionFrame(1, 7, 10.0, 10.001, balls=(BallDetection(0.5, -0.5, 0.9),))
-REFEREE = RefereeMessage(1.0, Stage.NORMAL_FIRST_HALF, Command.STOP, 3, 0.5)
+REFEREE = RefereeMessage(1.0, Stage.NORMAL_FIRST_HALF, RefereeCommand.STOP, 3, 0.5)
 TRACKED = TrackerPacket("uuid", "test", TrackedFrame(1, 2.0))
 
 

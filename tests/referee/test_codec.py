@@ -10,10 +10,10 @@ from hypothesis import strategies as st
 
 from robostack.referee.codec import RefereeDecodeError, decode_referee, encode_referee
 from robostack.referee.messages import (
-    Command,
     GameEvent,
     HullColor,
     MatchType,
+    RefereeCommand,
     RefereeMessage,
     Stage,
     TeamInfo,
@@ -69,7 +69,7 @@ def test_a_hand_built_referee_datagram_decodes_to_seconds_and_metres() -> None:
     assert message == RefereeMessage(
         packet_timestamp=1_700_000_000.123456,
         stage=Stage.NORMAL_FIRST_HALF,
-        command=Command.BALL_PLACEMENT_YELLOW,
+        command=RefereeCommand.BALL_PLACEMENT_YELLOW,
         command_counter=17,
         command_timestamp=1_700_000_000.0,
         yellow=TeamInfo(
@@ -88,7 +88,7 @@ def test_a_hand_built_referee_datagram_decodes_to_seconds_and_metres() -> None:
         stage_time_left=-2.5,
         designated_position=(1.5, -0.75),
         blue_team_on_positive_half=True,
-        next_command=Command.DIRECT_FREE_BLUE,
+        next_command=RefereeCommand.DIRECT_FREE_BLUE,
         current_action_time_remaining=-1.0,
         source_identifier="gc-uuid",
         status_message="Ball placement",
@@ -122,7 +122,7 @@ def test_a_2013_refbox_packet_with_only_fields_one_to_eight_decodes() -> None:
     )
     message = decode_referee(old)
     assert (message.stage, message.command, message.stage_time_left, message.match_type) == (
-        Stage.NORMAL_FIRST_HALF_PRE, Command.HALT, None, None,
+        Stage.NORMAL_FIRST_HALF_PRE, RefereeCommand.HALT, None, None,
     )  # fmt: skip
 
 
@@ -194,7 +194,7 @@ messages = st.builds(
     RefereeMessage,
     packet_timestamp=micros,
     stage=st.sampled_from(Stage),
-    command=st.sampled_from(Command),
+    command=st.sampled_from(RefereeCommand),
     command_counter=u32,
     command_timestamp=micros,
     yellow=teams,
@@ -202,7 +202,7 @@ messages = st.builds(
     stage_time_left=st.none() | signed_micros,
     designated_position=st.none() | positions,
     blue_team_on_positive_half=st.none() | st.booleans(),
-    next_command=st.none() | st.sampled_from(Command),
+    next_command=st.none() | st.sampled_from(RefereeCommand),
     current_action_time_remaining=st.none() | signed_micros,
     source_identifier=st.none() | text_st,
     status_message=st.none() | text_st,

@@ -9,19 +9,19 @@ import pytest
 
 from robostack.cli import main
 from robostack.referee.codec import encode_referee
-from robostack.referee.messages import Command, RefereeMessage, Stage, TeamInfo
+from robostack.referee.messages import RefereeCommand, RefereeMessage, Stage, TeamInfo
 from tests.loopback import free_udp_port, sending
 
 MESSAGE = RefereeMessage(
     packet_timestamp=1_700_000_000.5,
     stage=Stage.NORMAL_SECOND_HALF,
-    command=Command.BALL_PLACEMENT_BLUE,
+    command=RefereeCommand.BALL_PLACEMENT_BLUE,
     command_counter=12,
     command_timestamp=1_700_000_000.0,
     yellow=TeamInfo("TIGERs Mannheim", 1),
     blue=TeamInfo("ER-Force", 2),
     designated_position=(1.5, -2.0),
-    next_command=Command.DIRECT_FREE_BLUE,
+    next_command=RefereeCommand.DIRECT_FREE_BLUE,
 )
 
 
@@ -108,7 +108,7 @@ def test_referee_dump_shows_the_game_in_our_terms(capsys: pytest.CaptureFixture[
 
 def test_referee_dump_text_names_phase_side_and_limits(capsys: pytest.CaptureFixture[str]) -> None:
     port = free_udp_port()
-    with sending(port, [encode_referee(replace(MESSAGE, command=Command.STOP, command_counter=13))]):
+    with sending(port, [encode_referee(replace(MESSAGE, command=RefereeCommand.STOP, command_counter=13))]):
         assert dump(port, "--frames", "1", "--our-color", "yellow") == 0
     out = capsys.readouterr().out
     assert "STOP (max 1.5 m/s, 0.5 m from the ball) TIGERs Mannheim 1:2 ER-Force" in out

@@ -10,12 +10,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from robostack.errors import ConfigError
-from robostack.referee.game_phase import GamePhase
-from robostack.referee.game_state import GameStateConfig, GameStateMachine
-from robostack.referee.messages import Command, RefereeMessage, Stage, TeamInfo
-from robostack.referee.rules import Division
-from robostack.vision.detections import TeamColor
-from robostack.world import Side
+from robostack.model.game import GamePhase
+from robostack.model.rules import Division
+from robostack.model.world import Side, TeamColor
+from robostack.referee.messages import RefereeCommand, RefereeMessage, Stage, TeamInfo
+from robostack.referee.state_machine import GameStateConfig, GameStateMachine
 
 
 class Referee:
@@ -26,7 +25,7 @@ class Referee:
         self.counter, self.t = 0, 100.0
         self.last: RefereeMessage | None = None
 
-    def send(self, command: Command, now: float, **fields: object) -> None:
+    def send(self, command: RefereeCommand, now: float, **fields: object) -> None:
         self.counter += 1
         self.t += 0.1
         merged = {**self.fields, **fields}
@@ -60,12 +59,12 @@ def test_our_kickoff_runs_once_the_ball_moved_five_centimetres(
     machine: GameStateMachine, referee: Referee
 ) -> None:
     machine.observe_ball(0.0, 0.0, 0.0)
-    referee.send(Command.STOP, 1.0)
+    referee.send(RefereeCommand.STOP, 1.0)
     assert machine.state(1.0).phase is GamePhase.STOP
-    referee.send(Command.PREPARE_KICKOFF_BLUE, 2.0)
+    referee.send(RefereeCommand.PREPARE_KICKOFF_BLUE, 2.0)
     state = machine.state(2.0)
     assert (state.phase, state.side, state.ready) == (GamePhase.PREPARE_KICKOFF, Side.US, False)
-    referee.send(Command.NORMAL_START, 3.0)
+    referee.send(RefereeCommand.NORMAL_START, 3.0)
     state = machine.state(3.0)
     assert (state.phase, state.side, state.ready, state.running) == (GamePhase.KICKOFF, Side.US, True, False)
     machine.observe_ball(0.04, 0.0, 3.2)
@@ -78,10 +77,10 @@ def test_our_kickoff_runs_once_the_ball_moved_five_centimetres(
 def test_at_any_kickoff_only_the_kicker_enters_the_centre_circle(
     machine: GameStateMachine, referee: Referee
 ) -> None:
-    referee.send(Command.PREPARE_KICKOFF_YELLOW, 1.0)
+    referee.send(RefereeCommand.PREPARE_KICKOFF_YELLOW, 1.0)
     state = machine.state(1.0)
     assert (state.side, state.ball_distance) == (Side.THEM, 0.5)
-    referee.send(Command.PREPARE_KICKOFF_BLUE, 2.0)
+    referee.send(RefereeCommand.PREPARE_KICKOFF_BLUE, 2.0)
     state = machine.state(2.0)
     assert (state.side, state.ball_distance) == (Side.US, 0.5)
 
@@ -90,8 +89,8 @@ def test_a_kickoff_nobody_takes_is_running_after_ten_seconds(
     machine: GameStateMachine, referee: Referee
 ) -> None:
     machine.observe_ball(0.0, 0.0, 0.0)
-    referee.send(Command.PREPARE_KICKOFF_YELLOW, 1.0)
-    referee.send(Command.NORMAL_START, 2.0)
+    referee.send(RefereeCommand.PREPARE_KICKOFF_YELLOW, 1.0)
+    referee.send(RefereeCommand.NORMAL_START, 2.0)
     assert machine.state(11.9).phase is GamePhase.KICKOFF
     assert machine.state(12.0).phase is GamePhase.RUNNING
 
@@ -101,7 +100,7 @@ def test_a_free_kick_is_running_after_the_division_timeout(division: Division, t
     machine = GameStateMachine(GameStateConfig(our_color=TeamColor.BLUE, division=division))
     referee = Referee(machine)
     machine.observe_ball(1.0, 1.0, 0.0)
-    referee.send(Command.DIRECT_FREE_YELLOW, 1.0)
+    referee.send(RefereeCommand.DIRECT_FREE_YELLOW, 1.0)
     state = machine.state(1.0 + timeout - 0.01)
     assert (state.phase, state.side, state.ball_distance) == (GamePhase.FREE_KICK, Side.THEM, 0.5)
     assert machine.state(1.0 + timeout).phase is GamePhase.RUNNING
@@ -112,7 +111,7 @@ def test_the_ball_reference_is_where_it_lay_when_the_command_came(
 ) -> None:
     machine.observe_ball(1.0, 1.0, 0.0)
     machine.observe_ball(2.0, 1.0, 0.5)  # it rolled before the free kick was given
-    referee.send(Command.DIRECT_FREE_BLUE, 1.0)
+    referee.send(RefereeCommand.DIRECT_FREE_BLUE, 1.0)
     machine.observe_ball(2.03, 1.0, 1.1)
     assert machine.state(1.1).phase is GamePhase.FREE_KICK
     assert machine.state(1.1).ball_distance == 0.0  # ours: our other robots need not keep away
@@ -124,27 +123,30 @@ def test_a_penalty_runs_when_the_ball_moves_and_not_by_time(
     machine: GameStateMachine, referee: Referee
 ) -> None:
     machine.observe_ball(4.0, 0.0, 0.0)
-    referee.send(Command.PREPARE_PENALTY_BLUE, 1.0)
+    referee.send(RefereeCommand.PREPARE_PENALTY_BLUE, 1.0)
     assert machine.state(1.0).ball_distance == 1.0
-    referee.send(Command.NORMAL_START, 2.0)
+    referee.send(RefereeCommand.NORMAL_START, 2.0)
     assert machine.state(30.0).phase is GamePhase.PENALTY
     machine.observe_ball(4.1, 0.0, 30.0)
     assert machine.state(30.0).phase is GamePhase.RUNNING
 
 
 def test_halt_stops_and_stop_limits(machine: GameStateMachine, referee: Referee) -> None:
-    referee.send(Command.FORCE_START, 1.0)
+    referee.send(RefereeCommand.FORCE_START, 1.0)
     assert machine.state(1.0).phase is GamePhase.RUNNING
-    referee.send(Command.HALT, 2.0)
+    referee.send(RefereeCommand.HALT, 2.0)
     assert (machine.state(2.0).phase, machine.state(2.0).max_speed) == (GamePhase.HALT, 0.0)
-    referee.send(Command.STOP, 3.0)
+    referee.send(RefereeCommand.STOP, 3.0)
     assert (machine.state(3.0).max_speed, machine.state(3.0).ball_distance) == (1.5, 0.5)
 
 
 def test_ball_placement_target_is_in_our_frame(machine: GameStateMachine, referee: Referee) -> None:
     # We are blue and blue's goal is at +x: we attack −x, so the target turns half a turn.
     referee.send(
-        Command.BALL_PLACEMENT_YELLOW, 1.0, designated_position=(1.0, -2.0), blue_team_on_positive_half=True
+        RefereeCommand.BALL_PLACEMENT_YELLOW,
+        1.0,
+        designated_position=(1.0, -2.0),
+        blue_team_on_positive_half=True,
     )
     state = machine.state(1.0)
     assert (state.phase, state.side) == (GamePhase.BALL_PLACEMENT, Side.THEM)
@@ -152,7 +154,10 @@ def test_ball_placement_target_is_in_our_frame(machine: GameStateMachine, refere
     assert state.ball_placement_target == (-1.0, 2.0)
     assert (state.max_speed, state.ball_distance) == (1.5, 0.5)
     referee.send(
-        Command.BALL_PLACEMENT_BLUE, 2.0, designated_position=(1.0, -2.0), blue_team_on_positive_half=False
+        RefereeCommand.BALL_PLACEMENT_BLUE,
+        2.0,
+        designated_position=(1.0, -2.0),
+        blue_team_on_positive_half=False,
     )
     state = machine.state(2.0)
     assert (state.side, state.ball_placement_target, state.max_speed) == (Side.US, (1.0, -2.0), math.inf)
@@ -160,7 +165,7 @@ def test_ball_placement_target_is_in_our_frame(machine: GameStateMachine, refere
 
 def test_repeated_packets_do_not_restart_a_command(machine: GameStateMachine, referee: Referee) -> None:
     machine.observe_ball(0.0, 0.0, 0.0)
-    referee.send(Command.DIRECT_FREE_BLUE, 1.0)
+    referee.send(RefereeCommand.DIRECT_FREE_BLUE, 1.0)
     machine.observe_ball(0.1, 0.0, 1.5)
     assert machine.state(1.5).phase is GamePhase.RUNNING
     for step in range(5):
@@ -171,8 +176,8 @@ def test_repeated_packets_do_not_restart_a_command(machine: GameStateMachine, re
 
 def test_the_command_counter_wraps(machine: GameStateMachine, referee: Referee) -> None:
     referee.counter = 2**32 - 2
-    referee.send(Command.STOP, 1.0)  # counter 2**32 - 1
-    referee.send(Command.FORCE_START, 2.0)  # counter 2**32: on the wire, 0
+    referee.send(RefereeCommand.STOP, 1.0)  # counter 2**32 - 1
+    referee.send(RefereeCommand.FORCE_START, 2.0)  # counter 2**32: on the wire, 0
     assert machine.state(2.0).phase is GamePhase.RUNNING
     assert referee.last is not None
     machine.update(replace(referee.last, command_counter=0, packet_timestamp=referee.t + 0.1), 2.1)
@@ -182,8 +187,8 @@ def test_the_command_counter_wraps(machine: GameStateMachine, referee: Referee) 
 def test_a_stale_packet_is_dropped_and_a_restarted_controller_taken(
     machine: GameStateMachine, referee: Referee
 ) -> None:
-    referee.send(Command.FORCE_START, 1.0)
-    old = RefereeMessage(50.0, Stage.NORMAL_FIRST_HALF, Command.HALT, 99, 50.0)
+    referee.send(RefereeCommand.FORCE_START, 1.0)
+    old = RefereeMessage(50.0, Stage.NORMAL_FIRST_HALF, RefereeCommand.HALT, 99, 50.0)
     machine.update(old, 1.1)
     assert machine.state(1.1).phase is GamePhase.RUNNING
     assert machine.stats["referee_time_backwards"] == 1
@@ -194,9 +199,10 @@ def test_a_stale_packet_is_dropped_and_a_restarted_controller_taken(
 
 
 def test_a_new_game_controller_instance_is_taken_at_once(machine: GameStateMachine, referee: Referee) -> None:
-    referee.send(Command.FORCE_START, 1.0, source_identifier="gc-1")
+    referee.send(RefereeCommand.FORCE_START, 1.0, source_identifier="gc-1")
     machine.update(
-        RefereeMessage(5.0, Stage.NORMAL_FIRST_HALF, Command.STOP, 1, 5.0, source_identifier="gc-2"), 1.1
+        RefereeMessage(5.0, Stage.NORMAL_FIRST_HALF, RefereeCommand.STOP, 1, 5.0, source_identifier="gc-2"),
+        1.1,
     )
     assert machine.state(1.1).phase is GamePhase.STOP
 
@@ -208,7 +214,7 @@ def test_our_team_found_by_name_follows_a_colour_swap() -> None:
         TeamInfo(name="robostack", score=2, goalkeeper=1),
         TeamInfo(name="TIGERs", score=1, goalkeeper=0),
     )
-    referee.send(Command.DIRECT_FREE_YELLOW, 1.0, yellow=us, blue=them)
+    referee.send(RefereeCommand.DIRECT_FREE_YELLOW, 1.0, yellow=us, blue=them)
     state = machine.state(1.0)
     assert (state.our_color, state.side, state.our_score, state.their_score) == (
         TeamColor.YELLOW,
@@ -217,13 +223,15 @@ def test_our_team_found_by_name_follows_a_colour_swap() -> None:
         1,
     )
     assert (state.our_goalkeeper, state.their_name) == (1, "TIGERs")
-    referee.send(Command.DIRECT_FREE_YELLOW, 2.0, yellow=them, blue=us)
+    referee.send(RefereeCommand.DIRECT_FREE_YELLOW, 2.0, yellow=them, blue=us)
     assert (machine.state(2.0).our_color, machine.state(2.0).side) == (TeamColor.BLUE, Side.THEM)
 
 
 def test_an_unknown_team_name_is_counted_and_set_pieces_treated_as_theirs() -> None:
     machine = GameStateMachine(GameStateConfig(our_name="robostack"))
-    Referee(machine).send(Command.DIRECT_FREE_BLUE, 1.0, yellow=TeamInfo(name="a"), blue=TeamInfo(name="b"))
+    Referee(machine).send(
+        RefereeCommand.DIRECT_FREE_BLUE, 1.0, yellow=TeamInfo(name="a"), blue=TeamInfo(name="b")
+    )
     state = machine.state(1.0)
     assert (state.side, state.ball_distance) == (None, 0.5)
     assert machine.stats["our_team_not_found"] == 1
@@ -232,34 +240,34 @@ def test_an_unknown_team_name_is_counted_and_set_pieces_treated_as_theirs() -> N
 def test_which_way_we_attack_comes_from_config_until_the_referee_says(machine: GameStateMachine) -> None:
     machine = GameStateMachine(GameStateConfig(our_color=TeamColor.YELLOW, we_attack_positive_x=False))
     referee = Referee(machine)
-    referee.send(Command.STOP, 1.0)
+    referee.send(RefereeCommand.STOP, 1.0)
     assert machine.state(1.0).we_attack_positive_x is False
-    referee.send(Command.STOP, 2.0, blue_team_on_positive_half=True)
+    referee.send(RefereeCommand.STOP, 2.0, blue_team_on_positive_half=True)
     assert machine.state(2.0).we_attack_positive_x is True
 
 
 @pytest.mark.parametrize(
     ("command", "phase", "side"),
     [
-        (Command.GOAL_BLUE, GamePhase.STOP, None),
-        (Command.INDIRECT_FREE_YELLOW, GamePhase.FREE_KICK, Side.THEM),
-        (Command.TIMEOUT_BLUE, GamePhase.TIMEOUT, Side.US),
-        (Command.NORMAL_START, GamePhase.RUNNING, None),
+        (RefereeCommand.GOAL_BLUE, GamePhase.STOP, None),
+        (RefereeCommand.INDIRECT_FREE_YELLOW, GamePhase.FREE_KICK, Side.THEM),
+        (RefereeCommand.TIMEOUT_BLUE, GamePhase.TIMEOUT, Side.US),
+        (RefereeCommand.NORMAL_START, GamePhase.RUNNING, None),
     ],
 )
 def test_deprecated_and_odd_commands(
-    machine: GameStateMachine, referee: Referee, command: Command, phase: GamePhase, side: Side | None
+    machine: GameStateMachine, referee: Referee, command: RefereeCommand, phase: GamePhase, side: Side | None
 ) -> None:
-    referee.send(Command.STOP, 0.5)
+    referee.send(RefereeCommand.STOP, 0.5)
     referee.send(command, 1.0)
     state = machine.state(1.0)
     assert (state.phase, state.side) == (phase, side)
 
 
 def test_halt_keeps_a_prepared_kickoff(machine: GameStateMachine, referee: Referee) -> None:
-    referee.send(Command.PREPARE_KICKOFF_YELLOW, 1.0)
-    referee.send(Command.HALT, 2.0)
-    referee.send(Command.NORMAL_START, 3.0)
+    referee.send(RefereeCommand.PREPARE_KICKOFF_YELLOW, 1.0)
+    referee.send(RefereeCommand.HALT, 2.0)
+    referee.send(RefereeCommand.NORMAL_START, 3.0)
     assert (machine.state(3.0).phase, machine.state(3.0).side) == (GamePhase.KICKOFF, Side.THEM)
 
 
@@ -270,8 +278,8 @@ def test_the_config_names_our_team_exactly_once(kwargs: dict[str, object]) -> No
 
 
 def test_absurd_times_and_balls_are_counted(machine: GameStateMachine) -> None:
-    machine.update(RefereeMessage(math.nan, Stage.NORMAL_FIRST_HALF, Command.STOP, 1, 0.0), 1.0)
-    machine.update(RefereeMessage(1.0, Stage.NORMAL_FIRST_HALF, Command.STOP, 1, 0.0), math.inf)
+    machine.update(RefereeMessage(math.nan, Stage.NORMAL_FIRST_HALF, RefereeCommand.STOP, 1, 0.0), 1.0)
+    machine.update(RefereeMessage(1.0, Stage.NORMAL_FIRST_HALF, RefereeCommand.STOP, 1, 0.0), math.inf)
     machine.observe_ball(math.nan, 0.0, 1.0)
     assert machine.stats["non_finite"] == 3
     assert machine.state(1.0).phase is GamePhase.HALT
@@ -281,7 +289,7 @@ messages = st.builds(
     RefereeMessage,
     st.floats(allow_nan=True, allow_infinity=True),
     st.sampled_from(Stage),
-    st.sampled_from(Command),
+    st.sampled_from(RefereeCommand),
     st.integers(0, 2**33),
     st.floats(allow_nan=True),
     st.builds(TeamInfo, st.sampled_from(["", "robostack", "other"])),
@@ -305,6 +313,6 @@ def test_the_machine_never_raises_and_halt_always_means_standstill(
         if state.phase is GamePhase.HALT:
             assert state.max_speed == 0.0
         assert state.max_speed >= 0.0 and state.ball_distance >= 0.0
-    final = RefereeMessage(1e12, Stage.NORMAL_FIRST_HALF, Command.HALT, 7, 1e12, source_identifier="c")
+    final = RefereeMessage(1e12, Stage.NORMAL_FIRST_HALF, RefereeCommand.HALT, 7, 1e12, source_identifier="c")
     machine.update(final, 200.0)
     assert (machine.state(200.0).phase, machine.state(200.0).max_speed) == (GamePhase.HALT, 0.0)

@@ -5,14 +5,13 @@ Camera noise (3 mm) must not start the game; the kick must, within the vision la
 
 from __future__ import annotations
 
-from robostack.referee.game_phase import GamePhase
-from robostack.referee.game_state import GameStateConfig, GameStateMachine
-from robostack.referee.messages import Command, RefereeMessage, Stage
-from robostack.vision.detections import TeamColor
+from robostack.model.game import GamePhase
+from robostack.model.world import FieldGeometry, Side, TeamColor
+from robostack.referee.messages import RefereeCommand, RefereeMessage, Stage
+from robostack.referee.state_machine import GameStateConfig, GameStateMachine
 from robostack.vision.tracked import TrackerConfig
 from robostack.vision.tracker import Tracker
 from robostack.vision.world_view import to_world
-from robostack.world import FieldGeometry, Side
 from tools.tracker_scenarios import camera_frames, rolling_then_kicked
 
 
@@ -22,7 +21,12 @@ def test_a_free_kick_runs_when_the_tracked_ball_is_kicked() -> None:
     tracker = Tracker(TrackerConfig(), geometry)
     machine = GameStateMachine(GameStateConfig(our_color=TeamColor.YELLOW))
     free_kick = RefereeMessage(
-        1.0e9, Stage.NORMAL_FIRST_HALF, Command.DIRECT_FREE_YELLOW, 5, 1.0e9, blue_team_on_positive_half=True
+        1.0e9,
+        Stage.NORMAL_FIRST_HALF,
+        RefereeCommand.DIRECT_FREE_YELLOW,
+        5,
+        1.0e9,
+        blue_team_on_positive_half=True,
     )
     phases: list[tuple[float, GamePhase]] = []
     for delivery in camera_frames(scenario, 3.0, seed=2):

@@ -6,9 +6,9 @@ import math
 
 import pytest
 
-from robostack.referee import rules
-from robostack.referee.game_phase import GamePhase, safety_limits
-from robostack.world import Side
+from robostack.model import rules
+from robostack.model.game import GamePhase, safety_limits
+from robostack.model.world import Side
 
 
 def test_the_numbers_of_the_rule_book() -> None:

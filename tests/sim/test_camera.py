@@ -11,9 +11,9 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from robostack.errors import ConfigError
+from robostack.model.world import FieldGeometry, TeamColor
 from robostack.vision.codec import VisionPacket, decode_vision
-from robostack.vision.detections import DetectionFrame, TeamColor
-from robostack.world import FieldGeometry
+from robostack.vision.detections import DetectionFrame
 from sim.camera import PROFILES, CameraProfile, CameraSystem, hidden_by_robot
 from sim.truth import BallTruth, RobotTruth, Truth
 

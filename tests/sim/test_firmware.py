@@ -7,10 +7,9 @@ import math
 import pytest
 
 from firmware_proto import Kick, RobotCommand, RobotFault
-from robostack.command import KickKind
 from robostack.errors import ConfigError
-from robostack.vision.detections import TeamColor
-from robostack.world import FieldGeometry
+from robostack.model.command import KickKind
+from robostack.model.world import FieldGeometry, TeamColor
 from sim import KickerConfig, WorldConfig
 from sim.firmware import FirmwareConfig, RobotFirmware, motor_command
 from sim.world import SimWorld

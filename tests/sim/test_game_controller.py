@@ -11,12 +11,11 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from robostack.errors import ConfigError
+from robostack.model.rules import Division
+from robostack.model.world import FieldGeometry, TeamColor
 from robostack.referee.codec import decode_referee
-from robostack.referee.messages import Command, RefereeMessage, Stage
-from robostack.referee.rules import Division
-from robostack.vision.detections import TeamColor
-from robostack.world import FieldGeometry
-from sim import BallOut, Goal, KickKind, RobotCommand, SimWorld
+from robostack.referee.messages import RefereeCommand, RefereeMessage, Stage
+from sim import BallOut, Command, Goal, KickKind, SimWorld
 from sim.game_controller import GameController, MatchConfig
 from sim.match import DEFENSE_AREA_MARGIN, LINE_MARGIN, restart_point
 
@@ -41,9 +40,9 @@ def play(
     return packets
 
 
-def commands(packets: list[RefereeMessage]) -> list[tuple[Command, int]]:
+def commands(packets: list[RefereeMessage]) -> list[tuple[RefereeCommand, int]]:
     """The distinct (command, counter) pairs, in order."""
-    out: list[tuple[Command, int]] = []
+    out: list[tuple[RefereeCommand, int]] = []
     for packet in packets:
         if not out or out[-1] != (packet.command, packet.command_counter):
             out.append((packet.command, packet.command_counter))
@@ -70,19 +69,21 @@ def test_the_first_half_starts_halt_stop_kickoff_normal_start() -> None:
     world.set_ball(1.0, 1.0)
     packets = play(world, gc, 6.0)
     assert commands(packets) == [
-        (Command.HALT, 0),
-        (Command.STOP, 1),
-        (Command.PREPARE_KICKOFF_YELLOW, 2),
-        (Command.NORMAL_START, 3),
+        (RefereeCommand.HALT, 0),
+        (RefereeCommand.STOP, 1),
+        (RefereeCommand.PREPARE_KICKOFF_YELLOW, 2),
+        (RefereeCommand.NORMAL_START, 3),
     ]
     stages = {packet.command: packet.stage for packet in packets}
-    assert stages[Command.PREPARE_KICKOFF_YELLOW] is Stage.NORMAL_FIRST_HALF_PRE
-    assert stages[Command.NORMAL_START] is Stage.NORMAL_FIRST_HALF
+    assert stages[RefereeCommand.PREPARE_KICKOFF_YELLOW] is Stage.NORMAL_FIRST_HALF_PRE
+    assert stages[RefereeCommand.NORMAL_START] is Stage.NORMAL_FIRST_HALF
     ball = world.truth().ball
     assert ball is not None and (ball.x, ball.y) == (0.0, 0.0), "kickoff ball at the centre"
     first = {packet.command: packet for packet in reversed(packets)}
-    assert first[Command.STOP].command_timestamp == pytest.approx(EPOCH + FAST.halt_time_s, abs=TICK)
-    assert first[Command.NORMAL_START].command_timestamp == pytest.approx(EPOCH + 0.5 + 3.0 + 1.0, abs=TICK)
+    assert first[RefereeCommand.STOP].command_timestamp == pytest.approx(EPOCH + FAST.halt_time_s, abs=TICK)
+    assert first[RefereeCommand.NORMAL_START].command_timestamp == pytest.approx(
+        EPOCH + 0.5 + 3.0 + 1.0, abs=TICK
+    )
     last = packets[-1]
     assert (last.yellow.name, last.blue.name, last.source_identifier) == ("Yellow", "Blue", "robostack-sim")
     assert last.blue_team_on_positive_half is False and last.stage_time_left is not None
@@ -103,15 +104,25 @@ def test_a_goal_scores_for_the_attacker_and_the_conceding_team_kicks_off(
 ) -> None:
     config = replace(FAST, blue_team_on_positive_half=blue_positive)
     world, gc = field(), GameController(config)
-    until(world, gc, lambda gc: gc.command is Command.NORMAL_START)
+    until(world, gc, lambda gc: gc.command is RefereeCommand.NORMAL_START)
     half = world.geometry.half_length
     world.set_ball(half - 0.5 if into_positive else -half + 0.5, 0.0, vx=3.0 if into_positive else -3.0)
-    packets = until(world, gc, lambda gc: gc.command is Command.NORMAL_START and gc.command_counter > 3)
+    packets = until(
+        world, gc, lambda gc: gc.command is RefereeCommand.NORMAL_START and gc.command_counter > 3
+    )
     conceding = TeamColor.BLUE if blue_positive == into_positive else TeamColor.YELLOW
     scorer = TeamColor.YELLOW if conceding is TeamColor.BLUE else TeamColor.BLUE
     assert gc.score == {scorer: 1, conceding: 0}
-    kickoff = Command.PREPARE_KICKOFF_BLUE if conceding is TeamColor.BLUE else Command.PREPARE_KICKOFF_YELLOW
-    assert [command for command, _ in commands(packets)][-3:] == [Command.STOP, kickoff, Command.NORMAL_START]
+    kickoff = (
+        RefereeCommand.PREPARE_KICKOFF_BLUE
+        if conceding is TeamColor.BLUE
+        else RefereeCommand.PREPARE_KICKOFF_YELLOW
+    )
+    assert [command for command, _ in commands(packets)][-3:] == [
+        RefereeCommand.STOP,
+        kickoff,
+        RefereeCommand.NORMAL_START,
+    ]
     score_of = {TeamColor.YELLOW: packets[-1].yellow.score, TeamColor.BLUE: packets[-1].blue.score}
     assert score_of == gc.score
     assert any(isinstance(event, Goal) for event in gc.pop_events()), "world events are handed on"
@@ -120,60 +131,63 @@ def test_a_goal_scores_for_the_attacker_and_the_conceding_team_kicks_off(
 def test_ball_out_gives_a_free_kick_to_the_other_team_inside_the_field() -> None:
     world, gc = field(), GameController(FAST)
     world.add_robot(TeamColor.BLUE, 3, 1.0, -1.0, math.pi / 2)
-    until(world, gc, lambda gc: gc.command is Command.NORMAL_START)
+    until(world, gc, lambda gc: gc.command is RefereeCommand.NORMAL_START)
     world.set_robot(TeamColor.BLUE, 3, 1.0, 2.3, math.pi / 2)
     world.set_ball(1.0, 2.3 + 0.0965 + 0.003)
-    world.command(TeamColor.BLUE, 3, RobotCommand(vx=0.5, kick=KickKind.FLAT, kick_speed=3.0))
+    world.command(TeamColor.BLUE, Command(3, vx=0.5, kick=KickKind.FLAT, kick_speed=3.0))
     play(world, gc, 0.3)
     world.halt(TeamColor.BLUE, 3)
-    packets = until(world, gc, lambda gc: gc.command is Command.DIRECT_FREE_YELLOW)
-    assert [command for command, _ in commands(packets)][-2:] == [Command.STOP, Command.DIRECT_FREE_YELLOW]
+    packets = until(world, gc, lambda gc: gc.command is RefereeCommand.DIRECT_FREE_YELLOW)
+    assert [command for command, _ in commands(packets)][-2:] == [
+        RefereeCommand.STOP,
+        RefereeCommand.DIRECT_FREE_YELLOW,
+    ]
     out = [event for event in gc.pop_events() if isinstance(event, BallOut)]
     assert out and out[0].last_touch is TeamColor.BLUE
     ball = world.truth().ball
     assert ball is not None
     assert (ball.x, ball.y) == pytest.approx((1.0, world.geometry.half_width - LINE_MARGIN))
     assert packets[-1].game_events == (), "events cleared when play resumes"
-    stop = next(packet for packet in packets if packet.command is Command.STOP)
-    assert stop.next_command is Command.DIRECT_FREE_YELLOW
+    stop = next(packet for packet in packets if packet.command is RefereeCommand.STOP)
+    assert stop.next_command is RefereeCommand.DIRECT_FREE_YELLOW
     assert [event.type for event in stop.game_events] == ["BALL_LEFT_FIELD_TOUCH_LINE"]
 
 
 def test_without_auto_placement_the_robots_are_asked_to_place_the_ball() -> None:
     world, gc = field(), GameController(replace(FAST, auto_placement=False))
-    until(world, gc, lambda gc: gc.command is Command.NORMAL_START)
+    until(world, gc, lambda gc: gc.command is RefereeCommand.NORMAL_START)
     world.set_ball(-4.0, -1.0, vx=-2.0, vy=-2.0)  # nobody touched it: -x half is yellow's, blue restarts
-    packets = until(world, gc, lambda gc: gc.command is Command.BALL_PLACEMENT_BLUE)
+    packets = until(world, gc, lambda gc: gc.command is RefereeCommand.BALL_PLACEMENT_BLUE)
     placing = packets[-1]
-    assert placing.designated_position is not None and placing.next_command is Command.DIRECT_FREE_BLUE
+    assert placing.designated_position is not None and placing.next_command is RefereeCommand.DIRECT_FREE_BLUE
     x, y = placing.designated_position
     assert world.geometry.in_field(x, y, -LINE_MARGIN + 1e-9)
     play(world, gc, 1.0)
-    assert gc.command is Command.BALL_PLACEMENT_BLUE, "waits for the robots"
+    assert gc.command is RefereeCommand.BALL_PLACEMENT_BLUE, "waits for the robots"
     world.set_ball(x + 0.05, y)
     placed = play(world, gc, 0.2)[-1]
-    assert placed.command is Command.DIRECT_FREE_BLUE, "placed: the free kick follows"
+    assert placed.command is RefereeCommand.DIRECT_FREE_BLUE, "placed: the free kick follows"
 
 
 def test_a_kickoff_not_taken_in_10_s_is_force_started() -> None:
     world, gc = field(), GameController(FAST)
-    until(world, gc, lambda gc: gc.command is Command.NORMAL_START)
+    until(world, gc, lambda gc: gc.command is RefereeCommand.NORMAL_START)
     started = EPOCH + world.time - 0.1
-    packets = until(world, gc, lambda gc: gc.command is Command.FORCE_START)
-    assert packets[-1].command is Command.FORCE_START
+    packets = until(world, gc, lambda gc: gc.command is RefereeCommand.FORCE_START)
+    assert packets[-1].command is RefereeCommand.FORCE_START
     assert packets[-1].command_timestamp - started == pytest.approx(10.0, abs=2 * TICK)
 
 
 def test_a_free_kick_not_taken_in_time_is_force_started_division_a() -> None:
     config = replace(FAST, division=Division.A)
     world, gc = SimWorld(FieldGeometry.division_a(), seed=1), GameController(config)
-    until(world, gc, lambda gc: gc.command is Command.NORMAL_START)
+    until(world, gc, lambda gc: gc.command is RefereeCommand.NORMAL_START)
     world.set_ball(0.0, 4.0, vy=2.0)
-    given = until(world, gc, lambda gc: gc.command is Command.DIRECT_FREE_BLUE)[-1]
+    given = until(world, gc, lambda gc: gc.command is RefereeCommand.DIRECT_FREE_BLUE)[-1]
     assert (
         given.current_action_time_remaining is not None and 4.8 <= given.current_action_time_remaining <= 5.0
     )
-    forced = until(world, gc, lambda gc: gc.command is Command.FORCE_START)[-1]
+    forced = until(world, gc, lambda gc: gc.command is RefereeCommand.FORCE_START)[-1]
     assert forced.current_action_time_remaining is None
     assert forced.command_timestamp - given.command_timestamp == pytest.approx(5.0, abs=2 * TICK)
 
@@ -188,13 +202,13 @@ def test_stop_distance_is_counted_once_per_robot_per_stoppage_after_the_grace() 
         world.set_robot(TeamColor.BLUE, 2, -2.0, -2.0, 0.0, vx=2.0)
 
     play(world, gc, 0.5 + 1.9, race)
-    assert gc.command is Command.STOP and gc.rule_violations["stop_distance"] == 0, "grace period"
+    assert gc.command is RefereeCommand.STOP and gc.rule_violations["stop_distance"] == 0, "grace period"
     play(world, gc, 1.5, race)
     assert gc.rule_violations["stop_distance"] == 2
-    until(world, gc, lambda gc: gc.command is Command.NORMAL_START)
+    until(world, gc, lambda gc: gc.command is RefereeCommand.NORMAL_START)
     assert gc.rule_violations["stop_distance"] == 2, "counted once per stoppage"
     world.set_ball(4.0, 0.0, vx=3.0)
-    until(world, gc, lambda gc: gc.command is Command.STOP)
+    until(world, gc, lambda gc: gc.command is RefereeCommand.STOP)
     play(world, gc, 2.5, race)
     assert gc.rule_violations["stop_distance"] == 4, "a new stoppage counts again"
 
@@ -216,13 +230,13 @@ def test_half_time_then_the_second_half_kicked_off_by_the_other_team_then_post_g
         Stage.POST_GAME,
     ]
     kickoffs = [command for command, _ in commands(packets) if command.name.startswith("PREPARE_KICKOFF")]
-    assert kickoffs == [Command.PREPARE_KICKOFF_BLUE, Command.PREPARE_KICKOFF_YELLOW]
+    assert kickoffs == [RefereeCommand.PREPARE_KICKOFF_BLUE, RefereeCommand.PREPARE_KICKOFF_YELLOW]
     assert all(packet.blue_team_on_positive_half for packet in packets), "sides kept"
-    assert play(world, gc, 0.5)[-1].command is Command.HALT
+    assert play(world, gc, 0.5)[-1].command is RefereeCommand.HALT
     counters = [counter for _, counter in commands(packets)]
     assert counters == list(range(len(counters))), "the counter counts every new command"
     half_time = [packet for packet in packets if packet.stage is Stage.NORMAL_HALF_TIME]
-    assert half_time[0].command is Command.STOP and half_time[0].stage_time_left == pytest.approx(
+    assert half_time[0].command is RefereeCommand.STOP and half_time[0].stage_time_left == pytest.approx(
         2.0, abs=0.1
     )
 

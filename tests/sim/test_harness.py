@@ -2,9 +2,8 @@
 
 from __future__ import annotations
 
-from robostack.vision.detections import TeamColor
-from robostack.world import FieldGeometry
-from sim import GoalSide, RobotCommand, SimWorld
+from robostack.model.world import FieldGeometry, TeamColor
+from sim import Command, GoalSide, SimWorld
 from sim.field import penalty_area_at
 from sim.scenario import Check, Scenario, robot_inside, robot_near, run
 
@@ -33,7 +32,7 @@ def test_a_scenario_that_cannot_pass_stops_at_its_timeout_and_names_what_never_h
 def test_the_first_always_violation_ends_the_run_with_its_time_and_name():
     def setup(world: SimWorld) -> None:
         world.add_robot(BLUE, 0, 0.0, 0.0)
-        world.command(BLUE, 0, RobotCommand(vx=2.0))
+        world.command(BLUE, Command(0, vx=2.0))
 
     scenario = Scenario(
         "drive out of a box",

@@ -8,12 +8,12 @@ import math
 import pytest
 
 from robostack.cli import main
-from robostack.referee.messages import Command
-from robostack.vision.detections import TeamColor
+from robostack.model.world import TeamColor
+from robostack.referee.messages import RefereeCommand
 from sim.runner import MATCHES, InProcessMatch, MatchOptions
 
 
-def play(seconds: float, seed: int) -> tuple[InProcessMatch, list[tuple[float, Command, list[float]]]]:
+def play(seconds: float, seed: int) -> tuple[InProcessMatch, list[tuple[float, RefereeCommand, list[float]]]]:
     """Run a 2v2 match, recording each tick's referee command and every robot's speed."""
     match = InProcessMatch(MatchOptions(MATCHES["2v2"], duration_s=seconds, seed=seed))
     timeline = []
@@ -39,14 +39,17 @@ def test_the_same_seed_plays_the_same_match() -> None:
 def test_halt_holds_every_robot_and_stop_is_kept_through_the_whole_loop() -> None:
     match, timeline = play(12.0, seed=2)
     try:
-        halted = [speeds for t, command, speeds in timeline if command is Command.HALT and t > 0.5]
+        halted = [speeds for t, command, speeds in timeline if command is RefereeCommand.HALT and t > 0.5]
         assert halted and all(speed < 0.05 for speeds in halted for speed in speeds)
         # The referee counts every robot closer than 0.5 m to the ball or faster than 1.5 m/s after STOP's
         # 2 s grace: the safety layer must keep that at zero, whatever the scripted team asks for.
         assert match.result().rule_violations == {"stop_distance": 0}
         commands = [command for _, command, _ in timeline]
-        assert Command.NORMAL_START in commands  # the match got going: kickoff given and taken
-        assert max(max(speeds) for _, command, speeds in timeline if command is Command.NORMAL_START) > 0.5
+        assert RefereeCommand.NORMAL_START in commands  # the match got going: kickoff given and taken
+        assert (
+            max(max(speeds) for _, command, speeds in timeline if command is RefereeCommand.NORMAL_START)
+            > 0.5
+        )
     finally:
         match.close()
 

@@ -3,20 +3,20 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from robostack.vision.detections import TeamColor
-from robostack.world import FieldGeometry
-from sim import BallOut, Goal, Kick, KickKind, MotorConfig, OutLine, RobotCommand, SimWorld, WorldConfig
+from robostack.model.world import FieldGeometry, TeamColor
+from sim import BallOut, Command, Goal, Kick, KickKind, MotorConfig, OutLine, SimWorld, WorldConfig
 from sim.field import LineJudge
 
 GEOMETRY = FieldGeometry.division_b()
 LIMITS = MotorConfig()
 absurd = st.floats(min_value=-50.0, max_value=50.0, allow_nan=False)
-command = st.builds(RobotCommand, vx=absurd, vy=absurd, omega=absurd)
+command = st.builds(Command, st.just(0), vx=absurd, vy=absurd, omega=absurd)
 
 
 @settings(max_examples=25)
@@ -33,7 +33,7 @@ def test_random_commands_never_push_a_robot_through_a_wall(commands, x, y, theta
     wall_x = GEOMETRY.half_length + GEOMETRY.boundary_width_goal_line
     wall_y = GEOMETRY.half_width + GEOMETRY.boundary_width
     for sent in commands:
-        world.command(TeamColor.BLUE, 0, sent)
+        world.command(TeamColor.BLUE, sent)
         for _ in range(10):
             world.step(0.02)
             robot = world.truth().robot(TeamColor.BLUE, 0)
@@ -50,7 +50,7 @@ def test_random_commands_never_drive_a_robot_past_its_speed_or_turn_limit(comman
     world.add_robot(TeamColor.BLUE, 0, 0.0, 0.0, theta)
     world.set_ball(5.8, 4.3)
     for sent in commands:
-        world.command(TeamColor.BLUE, 0, sent)
+        world.command(TeamColor.BLUE, sent)
         for _ in range(10):
             world.step(0.02)
             robot = world.truth().robot(TeamColor.BLUE, 0)
@@ -137,7 +137,7 @@ def test_a_ball_at_any_kick_speed_stays_inside_the_boundary_walls(speed, heading
 
 
 full_command = st.builds(
-    RobotCommand,
+    Command,
     vx=absurd,
     vy=absurd,
     omega=absurd,
@@ -167,7 +167,7 @@ def test_a_melee_of_robots_kicking_chipping_and_dribbling_keeps_everything_finit
     wall_y = GEOMETRY.half_width + GEOMETRY.boundary_width
     for slot in script:
         for (color, i), sent in zip(keys, slot, strict=True):
-            world.command(color, i, sent)
+            world.command(color, replace(sent, robot_id=i))
         for _ in range(5):
             world.step(0.04)
             truth = world.truth()

@@ -7,17 +7,16 @@ from collections.abc import Callable
 
 import pytest
 
-from robostack.vision.detections import TeamColor
-from robostack.world import FieldGeometry
+from robostack.model.world import FieldGeometry, TeamColor, field_velocity_to_robot
 from sim import (
     BallOut,
+    Command,
     Goal,
     GoalSide,
     Kick,
     KickKind,
     MotorConfig,
     OutLine,
-    RobotCommand,
     RobotTruth,
     SimWorld,
     Touch,
@@ -43,21 +42,21 @@ def division_b() -> SimWorld:
     return SimWorld(FieldGeometry.division_b())
 
 
-def toward(robot: RobotTruth, x: float, y: float, cruise: float = 2.0, dribbler: float = 0.0) -> RobotCommand:
+def toward(robot: RobotTruth, x: float, y: float, cruise: float = 2.0, dribbler: float = 0.0) -> Command:
     """A plain point controller: cruise towards (x, y), braking on a √(2·a·d) profile with margin; robot frame."""
     dx, dy = x - robot.x, y - robot.y
     distance = math.hypot(dx, dy)
     speed = min(cruise, math.sqrt(2.0 * 0.6 * LIMITS.max_acceleration * distance), 4.0 * distance)
     wx, wy = (dx / distance * speed, dy / distance * speed) if distance > 1e-6 else (0.0, 0.0)
-    c, s = math.cos(robot.theta), math.sin(robot.theta)
-    return RobotCommand(vx=c * wx + s * wy, vy=-s * wx + c * wy, dribbler=dribbler)
+    forward, left = field_velocity_to_robot(wx, wy, robot.theta)
+    return Command(robot.id, forward, left, dribbler=dribbler)
 
 
 def go_to(color: TeamColor, robot_id: int, x: float, y: float) -> Callable[[SimWorld], None]:
     def controller(world: SimWorld) -> None:
         robot = world.truth().robot(color, robot_id)
         assert robot is not None
-        world.command(color, robot_id, toward(robot, x, y))
+        world.command(color, toward(robot, x, y))
 
     return controller
 
@@ -74,7 +73,7 @@ def kick_setup(
 
     def setup(world: SimWorld) -> None:
         ball_at_front(world, color, robot_id, *pose)
-        world.command(color, robot_id, RobotCommand(kick=kick, kick_speed=speed))
+        world.command(color, Command(robot_id, kick=kick, kick_speed=speed))
 
     return setup
 
@@ -121,7 +120,7 @@ def test_a_flat_kick_at_4_m_s_leaves_the_dribbler_at_4_plus_minus_0_2_m_s():
 def test_a_kick_faster_than_the_rules_allow_is_capped_at_6_5_m_s():
     world = division_b()
     ball_at_front(world, BLUE, 0, -2.0, 0.0, 0.0)
-    world.command(BLUE, 0, RobotCommand(kick=KickKind.FLAT, kick_speed=12.0))
+    world.command(BLUE, Command(0, kick=KickKind.FLAT, kick_speed=12.0))
     world.step(0.05)
     (kick,) = (event for event in world.pop_events() if isinstance(event, Kick))
     ball = world.truth().ball
@@ -134,7 +133,7 @@ def _chip_over_a_robot(kick: KickKind) -> Scenario:
     def setup(world: SimWorld) -> None:
         ball_at_front(world, BLUE, 0, 0.0, 0.0, 0.0)
         world.add_robot(YELLOW, 1, 0.5, 0.0, math.pi)
-        world.command(BLUE, 0, RobotCommand(kick=kick, kick_speed=3.0))
+        world.command(BLUE, Command(0, kick=kick, kick_speed=3.0))
 
     def never_touched(seen: Observation) -> bool:
         return not any(isinstance(e, Touch) and e.color is YELLOW for e in seen.events)
@@ -260,11 +259,11 @@ def test_a_halted_robot_brakes_below_0_05_m_s_within_its_braking_time():
     braking_time = speed / LIMITS.max_acceleration
     world = division_b()
     world.add_robot(BLUE, 1, -2.0, 0.0, 0.0)
-    world.command(BLUE, 1, RobotCommand(vx=speed))
+    world.command(BLUE, Command(1, vx=speed))
     world.step(1.0)
     robot = world.truth().robot(BLUE, 1)
     assert robot is not None and robot.speed == pytest.approx(speed)
-    world.command(BLUE, 1, RobotCommand(vx=speed))  # still queued in the latency FIFO: halt drops it
+    world.command(BLUE, Command(1, vx=speed))  # still queued in the latency FIFO: halt drops it
     halted_at = world.time
     world.halt(BLUE, 1)
     scenario = Scenario(
@@ -283,7 +282,7 @@ def test_command_latency_delays_the_response_by_the_configured_steps():
     steps = 7
     world = SimWorld(FieldGeometry.division_b(), config=WorldConfig(motor=MotorConfig(latency_steps=steps)))
     world.add_robot(BLUE, 0, 0.0, 0.0, 0.0)
-    world.command(BLUE, 0, RobotCommand(vx=1.0))
+    world.command(BLUE, Command(0, vx=1.0))
     speeds = []
     for _ in range(steps + 3):
         world.step(world.dt)
@@ -309,9 +308,9 @@ def test_a_robot_with_its_dribbler_on_takes_a_resting_ball_and_carries_it_to_a_p
         assert robot is not None
         if robot.has_ball:  # carry: put the ball, not the robot, on the target
             x, y = target[0] - FRONT * math.cos(robot.theta), target[1] - FRONT * math.sin(robot.theta)
-            world.command(BLUE, 5, toward(robot, x, y, cruise=1.0, dribbler=1.0))
+            world.command(BLUE, toward(robot, x, y, cruise=1.0, dribbler=1.0))
         else:  # approach until the bar meets the ball
-            world.command(BLUE, 5, toward(robot, -FRONT + 0.005, 0.0, cruise=1.0, dribbler=1.0))
+            world.command(BLUE, toward(robot, -FRONT + 0.005, 0.0, cruise=1.0, dribbler=1.0))
 
     def carried_to_target(seen: Observation) -> bool:
         robot, ball = seen.truth.robot(BLUE, 5), seen.truth.ball

@@ -9,10 +9,10 @@ import sys
 import time
 
 from firmware_proto import RobotCommand
+from robostack.model.world import TeamColor
 from robostack.radio import open_link
 from robostack.referee.codec import decode_referee
 from robostack.vision.codec import decode_vision
-from robostack.vision.detections import TeamColor
 from tests.sim.test_simproto import command, local
 
 

@@ -13,17 +13,16 @@ from dataclasses import dataclass
 import numpy as np
 import pytest
 
+from robostack.model.game import GamePhase
+from robostack.model.rules import Division
+from robostack.model.world import FieldGeometry, Side, TeamColor
 from robostack.referee.codec import decode_referee
-from robostack.referee.game_phase import GamePhase
-from robostack.referee.game_state import GameStateConfig, GameStateMachine
-from robostack.referee.messages import Command, RefereeMessage
-from robostack.referee.rules import Division
+from robostack.referee.messages import RefereeCommand, RefereeMessage
+from robostack.referee.state_machine import GameStateConfig, GameStateMachine
 from robostack.vision.codec import decode_vision
-from robostack.vision.detections import TeamColor
 from robostack.vision.tracked import TrackerConfig
 from robostack.vision.tracker import Tracker
-from robostack.world import FieldGeometry, Side
-from sim import KickKind, RobotCommand, SimWorld
+from sim import Command, KickKind, SimWorld
 from sim.camera import PROFILES, CameraProfile, CameraSystem
 from sim.game_controller import GameController, MatchConfig
 
@@ -57,8 +56,8 @@ def track(profile: CameraProfile) -> TrackingRun:
         if tick % 50 == 1:  # a new command every 0.5 s
             for robot_id, key in enumerate(world.robot_keys):
                 phase = tick / 50 + robot_id
-                command = RobotCommand(vx=1.2 * math.cos(phase), vy=0.8 * math.sin(phase), omega=1.5)
-                world.command(*key, command)
+                command = Command(key[1], vx=1.2 * math.cos(phase), vy=0.8 * math.sin(phase), omega=1.5)
+                world.command(key[0], command)
         for _ in range(5):
             world.step(0.002)
             cameras.tick(world.truth())
@@ -132,32 +131,32 @@ def test_a_goal_is_counted_and_the_game_controller_restarts_with_a_kickoff_for_t
 
     for _ in range(round(20.0 / TICK)):
         if (
-            gc.command is Command.NORMAL_START and not kicked
+            gc.command is RefereeCommand.NORMAL_START and not kicked
         ):  # the kickoff: yellow 0 shoots at blue's +x goal
             world.set_ball(3.0 + 0.1, 0.0)
-            world.command(TeamColor.YELLOW, 0, RobotCommand(vx=0.3, kick=KickKind.FLAT, kick_speed=4.0))
+            world.command(TeamColor.YELLOW, Command(0, vx=0.3, kick=KickKind.FLAT, kick_speed=4.0))
             kicked = True
         world.step(TICK)
         gc.tick(world)
         for datagram in gc.due(world.time):
             receive(datagram)
-        if gc.command_counter >= 6 and gc.command is Command.NORMAL_START:
+        if gc.command_counter >= 6 and gc.command is RefereeCommand.NORMAL_START:
             world.halt(TeamColor.YELLOW, 0)
             break
     for datagram in _more(world, gc, 0.2):
         receive(datagram)
-    sequence: list[Command] = []
+    sequence: list[RefereeCommand] = []
     for packet in packets:
         if not sequence or sequence[-1] != packet.command:
             sequence.append(packet.command)
     assert sequence == [
-        Command.HALT,
-        Command.STOP,
-        Command.PREPARE_KICKOFF_YELLOW,
-        Command.NORMAL_START,
-        Command.STOP,
-        Command.PREPARE_KICKOFF_BLUE,
-        Command.NORMAL_START,
+        RefereeCommand.HALT,
+        RefereeCommand.STOP,
+        RefereeCommand.PREPARE_KICKOFF_YELLOW,
+        RefereeCommand.NORMAL_START,
+        RefereeCommand.STOP,
+        RefereeCommand.PREPARE_KICKOFF_BLUE,
+        RefereeCommand.NORMAL_START,
     ], sequence
     assert phases[-3:] == [
         (GamePhase.STOP, None),
@@ -167,7 +166,7 @@ def test_a_goal_is_counted_and_the_game_controller_restarts_with_a_kickoff_for_t
     assert stack.stats.total == 0, stack.stats.as_dict()
     last = packets[-1]
     assert (last.yellow.score, last.blue.score) == (1, 0), "yellow scored into blue's goal"
-    kickoff = next(packet for packet in packets if packet.command is Command.PREPARE_KICKOFF_BLUE)
+    kickoff = next(packet for packet in packets if packet.command is RefereeCommand.PREPARE_KICKOFF_BLUE)
     assert kickoff.command_counter == 5, "one new command each: STOP 4, PREPARE_KICKOFF_BLUE 5"
     ball = world.truth().ball
     assert ball is not None and math.hypot(ball.x, ball.y) < 0.05, "the kickoff ball is at the centre mark"

@@ -11,9 +11,8 @@ from __future__ import annotations
 import pytest
 
 from firmware_proto import RobotCommand
+from robostack.model.world import FieldGeometry, TeamColor
 from robostack.radio import open_link
-from robostack.vision.detections import TeamColor
-from robostack.world import FieldGeometry
 from sim.scenario import Check, Observation, Scenario, robot_slower_than, run
 from sim.transceiver import LinkFaults, Transceiver
 from sim.world import SimWorld

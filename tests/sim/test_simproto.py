@@ -11,11 +11,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from robostack.errors import ConfigError
+from robostack.model import Command
+from robostack.model.world import FieldGeometry, TeamColor
 from robostack.proto.ssl_simulation_robot_control_pb2 import RobotControl
 from robostack.proto.ssl_simulation_robot_feedback_pb2 import RobotControlResponse
-from robostack.vision.detections import TeamColor
-from robostack.world import FieldGeometry
-from sim import Kick, KickKind, RobotCommand, SimWorld
+from sim import Kick, KickKind, SimWorld
 from sim.motor import AIM_TOLERANCE
 from sim.simproto import ControlLimits, ErrorCode, apply_robot_control
 from sim.wheels import WheelGeometry
@@ -183,14 +183,14 @@ def test_the_dribbler_holds_a_ball_and_the_feedback_reports_contact():
     world.step(1.0)
     response = respond(world, command(0))  # nothing set: dribbler and motion unchanged
     assert [(f.id, f.dribbler_ball_contact) for f in response.feedback] == [(0, True)]
-    assert world.last_command(BLUE, 0) == RobotCommand(dribbler=1.0)
+    assert world.last_command(BLUE, 0) == Command(0, dribbler=1.0)
 
 
 def test_unset_motion_keeps_the_last_one():
     world = world_with((BLUE, 0, 0.0, 0.0, 0.0))
     respond(world, command(0, local(1.0, 0.0, 0.5)))
     respond(world, command(0, extra=f32(5, 500.0)))
-    assert world.last_command(BLUE, 0) == RobotCommand(vx=1.0, omega=0.5, dribbler=0.5)
+    assert world.last_command(BLUE, 0) == Command(0, vx=1.0, omega=0.5, dribbler=0.5)
 
 
 def test_unknown_duplicate_and_idless_commands_are_refused_and_the_rest_applied():
@@ -207,7 +207,7 @@ def test_unknown_duplicate_and_idless_commands_are_refused_and_the_rest_applied(
     assert codes(response) == ["UNKNOWN_ROBOT", "DUPLICATE_ROBOT", "MISSING_FIELD", "MISSING_FIELD"]
     assert [f.id for f in response.feedback] == [0, 1]
     assert counts == Counter({"UNKNOWN_ROBOT": 1, "DUPLICATE_ROBOT": 1, "MISSING_FIELD": 2})
-    assert world.last_command(BLUE, 0).vx == 1.0 and world.last_command(BLUE, 1) == RobotCommand()
+    assert world.last_command(BLUE, 0).vx == 1.0 and world.last_command(BLUE, 1) == Command(1)
 
 
 @pytest.mark.parametrize(
@@ -226,7 +226,7 @@ def test_absurd_numbers_refuse_that_robots_command_and_keep_the_last(extra, code
     respond(world, command(0, local(0.5, 0.0, 0.0)))
     response = respond(world, command(0, extra=extra))
     assert codes(response) == [code.value] and [f.id for f in response.feedback] == [0]
-    assert world.last_command(BLUE, 0) == RobotCommand(vx=0.5)
+    assert world.last_command(BLUE, 0) == Command(0, vx=0.5)
 
 
 def test_too_many_commands_are_cut_at_the_limit():

@@ -9,9 +9,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from robostack.model.world import FieldGeometry, TeamColor
 from robostack.proto.ssl_simulation_control_pb2 import SimulatorCommand, SimulatorResponse
-from robostack.vision.detections import TeamColor
-from robostack.world import FieldGeometry
 from sim import SimWorld
 from sim.simproto import apply_simulator_command
 from tests.wire import f32, nested, uint

@@ -10,10 +10,9 @@ from collections.abc import Iterator
 import pytest
 
 from robostack.errors import ConfigError
+from robostack.model.world import FieldGeometry, TeamColor
 from robostack.proto.ssl_simulation_control_pb2 import SimulatorResponse
 from robostack.proto.ssl_simulation_robot_feedback_pb2 import RobotControlResponse
-from robostack.vision.detections import TeamColor
-from robostack.world import FieldGeometry
 from sim import SimWorld
 from sim.simproto_server import MAX_PER_POLL, SimProtocolPorts
 from tests.wire import f32, nested, uint

@@ -18,10 +18,9 @@ from hypothesis import strategies as st
 from firmware_proto import RadioFrame, RobotCommand, Telemetry, TelemetryFrame, frames, jsonio
 from robostack import cli
 from robostack.errors import ConfigError
+from robostack.model.world import FieldGeometry, TeamColor
 from robostack.radio import RadioLink, open_link
 from robostack.radio.pair import cable_names, open_end
-from robostack.vision.detections import TeamColor
-from robostack.world import FieldGeometry
 from sim.endpoints import PairEndpoint, open_endpoint
 from sim.firmware import FirmwareConfig
 from sim.transceiver import LinkFaults, Transceiver, TransceiverStats

@@ -8,15 +8,14 @@ import numpy as np
 import pytest
 
 from robostack.errors import ConfigError, RobostackError
-from robostack.vision.detections import TeamColor
-from robostack.world import FieldGeometry
+from robostack.model.world import FieldGeometry, TeamColor
 from sim import (
     Collision,
+    Command,
     DuplicateRobotError,
     Kick,
     KickKind,
     MotorConfig,
-    RobotCommand,
     RobotConfig,
     SimWorld,
     StepError,
@@ -83,7 +82,7 @@ def test_an_unknown_robot_is_a_key_error_of_the_robostack_root(call):
     world = world_b()
     world.add_robot(BLUE, 1, 0.0, 0.0)
     arguments = {
-        "command": (YELLOW, 1, RobotCommand()),
+        "command": (YELLOW, Command(1)),
         "halt": (BLUE, 2),
         "set_robot": (BLUE, 9, 0.0, 0.0, 0.0),
         "remove_robot": (YELLOW, 1),
@@ -119,9 +118,9 @@ def test_wrong_configuration_names_the_key():
 def test_a_non_finite_command_is_counted_and_dropped_and_the_robot_keeps_its_command():
     world = world_b()
     world.add_robot(BLUE, 0, 0.0, 0.0)
-    world.command(BLUE, 0, RobotCommand(vx=1.0))
-    world.command(BLUE, 0, RobotCommand(vx=math.nan))
-    world.command(BLUE, 0, RobotCommand(omega=math.inf))
+    world.command(BLUE, Command(0, vx=1.0))
+    world.command(BLUE, Command(0, vx=math.nan))
+    world.command(BLUE, Command(0, omega=math.inf))
     world.step(1.0)
     robot = world.truth().robot(BLUE, 0)
     assert robot is not None and robot.vx == pytest.approx(1.0)
@@ -155,7 +154,7 @@ def _random_match(seed: int, slip_noise: float) -> list[Truth]:
         for color, i in keys:
             vx, vy, omega, dribbler = rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-6, 6), rng.random()
             kick = KickKind.CHIP if tick % 7 == 0 else KickKind.FLAT
-            world.command(color, i, RobotCommand(vx, vy, omega, kick, 4.0, dribbler))
+            world.command(color, Command(i, vx, vy, omega, kick, 4.0, dribbler))
         world.step(0.02)
         truths.append(world.truth())
     return truths
@@ -169,7 +168,7 @@ def test_the_world_is_deterministic_for_a_seed():
 
 def _captured_ball(world: SimWorld) -> None:
     world.add_robot(BLUE, 0, 0.0, 0.0, 0.0)
-    world.command(BLUE, 0, RobotCommand(dribbler=1.0))
+    world.command(BLUE, Command(0, dribbler=1.0))
     world.set_ball(0.5, 0.0, vx=-1.2)  # rolls slowly into the bar
     world.step(1.0)
 
@@ -179,7 +178,7 @@ def test_the_dribbler_captures_a_slow_ball_and_carries_it():
     _captured_ball(world)
     robot = world.truth().robot(BLUE, 0)
     assert robot is not None and robot.has_ball
-    world.command(BLUE, 0, RobotCommand(vx=1.0, vy=0.3, dribbler=1.0))
+    world.command(BLUE, Command(0, vx=1.0, vy=0.3, dribbler=1.0))
     world.step(1.5)
     truth = world.truth()
     robot, ball = truth.robot(BLUE, 0), truth.ball
@@ -191,7 +190,7 @@ def test_the_dribbler_captures_a_slow_ball_and_carries_it():
 def test_the_dribbler_loses_the_ball_when_the_robot_turns_harder_than_its_grip():
     world = world_b()
     _captured_ball(world)
-    world.command(BLUE, 0, RobotCommand(omega=10.0, dribbler=1.0))  # ω²·r ≈ 9.7 m/s² > 6 m/s²
+    world.command(BLUE, Command(0, omega=10.0, dribbler=1.0))  # ω²·r ≈ 9.7 m/s² > 6 m/s²
     world.step(1.0)
     robot = world.truth().robot(BLUE, 0)
     assert robot is not None and not robot.has_ball
@@ -200,7 +199,7 @@ def test_the_dribbler_loses_the_ball_when_the_robot_turns_harder_than_its_grip()
 def test_the_dribbler_keeps_the_ball_while_turning_gently():
     world = world_b()
     _captured_ball(world)
-    world.command(BLUE, 0, RobotCommand(omega=2.0, dribbler=1.0))
+    world.command(BLUE, Command(0, omega=2.0, dribbler=1.0))
     world.step(1.0)
     robot = world.truth().robot(BLUE, 0)
     assert robot is not None and robot.has_ball
@@ -209,7 +208,7 @@ def test_the_dribbler_keeps_the_ball_while_turning_gently():
 def test_a_fast_ball_bounces_off_the_dribbler_instead_of_being_captured():
     world = world_b()
     world.add_robot(BLUE, 0, 0.0, 0.0, 0.0)
-    world.command(BLUE, 0, RobotCommand(dribbler=1.0))
+    world.command(BLUE, Command(0, dribbler=1.0))
     world.set_ball(1.0, 0.0, vx=-4.0)
     world.step(0.5)
     truth = world.truth()
@@ -222,7 +221,7 @@ def test_a_fast_ball_bounces_off_the_dribbler_instead_of_being_captured():
 def test_a_held_ball_is_kicked_and_released():
     world = world_b()
     _captured_ball(world)
-    world.command(BLUE, 0, RobotCommand(kick=KickKind.FLAT, kick_speed=5.0, dribbler=1.0))
+    world.command(BLUE, Command(0, kick=KickKind.FLAT, kick_speed=5.0, dribbler=1.0))
     world.step(0.1)
     kicks = [e for e in world.pop_events() if isinstance(e, Kick)]
     truth = world.truth()
@@ -236,7 +235,7 @@ def test_a_chip_flies_the_ballistic_parabola_then_bounces_lower_and_settles():
     world = SimWorld(FieldGeometry.division_a())
     world.add_robot(BLUE, 0, -3.0, 0.0, 0.0)
     world.set_ball(-3.0 + FRONT, 0.0)
-    world.command(BLUE, 0, RobotCommand(kick=KickKind.CHIP, kick_speed=4.0))
+    world.command(BLUE, Command(0, kick=KickKind.CHIP, kick_speed=4.0))
     heights, landings, previous_z = [], [], 0.0
     for _ in range(2000):
         world.step(world.dt)
@@ -259,8 +258,8 @@ def test_two_robots_driven_into_each_other_report_one_collision():
     world.add_robot(YELLOW, 1, -0.5, 0.0, 0.0)
     world.add_robot(BLUE, 1, 0.5, 0.0, math.pi)
     world.set_ball(0.0, 2.0)
-    world.command(YELLOW, 1, RobotCommand(vx=1.5))
-    world.command(BLUE, 1, RobotCommand(vx=1.5))
+    world.command(YELLOW, Command(1, vx=1.5))
+    world.command(BLUE, Command(1, vx=1.5))
     world.step(1.0)
     collisions = [e for e in world.pop_events() if isinstance(e, Collision)]
     assert len(collisions) >= 1
@@ -272,16 +271,16 @@ def test_two_robots_driven_into_each_other_report_one_collision():
 @pytest.mark.parametrize(
     ("theta", "command", "direction"),
     [
-        (0.0, RobotCommand(vx=1.0), (1.0, 0.0)),
-        (math.pi / 2, RobotCommand(vx=1.0), (0.0, 1.0)),
-        (0.0, RobotCommand(vy=1.0), (0.0, 1.0)),
-        (math.pi, RobotCommand(vy=1.0), (0.0, -1.0)),
+        (0.0, Command(0, vx=1.0), (1.0, 0.0)),
+        (math.pi / 2, Command(0, vx=1.0), (0.0, 1.0)),
+        (0.0, Command(0, vy=1.0), (0.0, 1.0)),
+        (math.pi, Command(0, vy=1.0), (0.0, -1.0)),
     ],
 )
 def test_commands_are_in_the_robot_frame_forward_and_left(theta, command, direction):
     world = world_b()
     world.add_robot(BLUE, 0, 0.0, -1.0, theta)
-    world.command(BLUE, 0, command)
+    world.command(BLUE, command)
     world.step(0.5)
     robot = world.truth().robot(BLUE, 0)
     assert robot is not None
@@ -292,8 +291,8 @@ def test_speeds_are_capped_and_slip_loses_its_fraction():
     world = SimWorld(FieldGeometry.division_a(), config=WorldConfig(motor=MotorConfig(slip=0.2)))
     world.add_robot(BLUE, 0, -5.0, 0.0, 0.0)
     world.add_robot(BLUE, 1, -5.0, 2.0, 0.0)
-    world.command(BLUE, 0, RobotCommand(vx=2.0))
-    world.command(BLUE, 1, RobotCommand(vx=30.0, omega=0.0))
+    world.command(BLUE, Command(0, vx=2.0))
+    world.command(BLUE, Command(1, vx=30.0, omega=0.0))
     world.step(2.0)
     truth = world.truth()
     slow, capped = truth.robot(BLUE, 0), truth.robot(BLUE, 1)
@@ -305,7 +304,7 @@ def test_speeds_are_capped_and_slip_loses_its_fraction():
 def test_turning_is_capped_at_the_angular_speed_limit():
     world = world_b()
     world.add_robot(BLUE, 0, 0.0, 0.0, 0.0)
-    world.command(BLUE, 0, RobotCommand(omega=-100.0))
+    world.command(BLUE, Command(0, omega=-100.0))
     world.step(0.5)
     robot = world.truth().robot(BLUE, 0)
     assert robot is not None and robot.omega == pytest.approx(-MotorConfig().max_angular_speed)
@@ -317,11 +316,11 @@ def test_the_kicker_recharges_before_it_fires_again():
     world.add_robot(BLUE, 0, 0.0, 0.0, 0.0)
     world.set_ball(FRONT, 0.0)
     assert world.ball_at_bar(BLUE, 0)
-    world.command(BLUE, 0, RobotCommand(kick=KickKind.FLAT, kick_speed=1.0))
+    world.command(BLUE, Command(0, kick=KickKind.FLAT, kick_speed=1.0))
     world.step(0.05)
     assert not world.ball_at_bar(BLUE, 0)
     world.set_ball(FRONT, 0.0)
-    world.command(BLUE, 0, RobotCommand(kick=KickKind.FLAT, kick_speed=1.0))
+    world.command(BLUE, Command(0, kick=KickKind.FLAT, kick_speed=1.0))
     world.step(0.15)  # re-armed, but still recharging: the ball stays
     assert world.ball_at_bar(BLUE, 0)
     world.step(0.1)  # recharged 0.2 s after the first kick: it fires
@@ -355,7 +354,7 @@ def test_a_chip_commanded_by_distance_lands_there():
     world = SimWorld(FieldGeometry.division_a())
     world.add_robot(BLUE, 0, 0.0, 0.0, 0.0)
     world.set_ball(FRONT, 0.0)
-    world.command(BLUE, 0, RobotCommand(kick=KickKind.CHIP, kick_speed=speed))
+    world.command(BLUE, Command(0, kick=KickKind.CHIP, kick_speed=speed))
     previous_z = 0.0
     while True:
         world.step(world.dt)
@@ -380,7 +379,7 @@ def test_a_robot_driving_forward_while_turning_follows_its_circle():
     world = SimWorld(FieldGeometry.division_a())
     world.add_robot(BLUE, 0, 0.0, 0.0, 0.0)
     world.set_robot(BLUE, 0, 0.0, 0.0, 0.0, vx=1.0, omega=2.0)
-    world.command(BLUE, 0, RobotCommand(vx=1.0, omega=2.0))  # radius v / ω = 0.5 m around (0, 0.5)
+    world.command(BLUE, Command(0, vx=1.0, omega=2.0))  # radius v / ω = 0.5 m around (0, 0.5)
     world.step(0.1)  # the latency (10 ms) and the first control periods
     for _ in range(300):
         world.step(0.01)
@@ -412,13 +411,13 @@ def test_a_non_finite_state_to_set_is_refused_before_it_reaches_pymunk():
 def test_last_command_is_the_newest_sent_queued_or_active_and_stop_after_halt():
     world = world_b()
     world.add_robot(BLUE, 0, 0.0, 0.0)
-    assert world.last_command(BLUE, 0) == RobotCommand()
-    world.command(BLUE, 0, RobotCommand(vx=1.0))
-    world.command(BLUE, 0, RobotCommand(vx=2.0))
-    assert world.last_command(BLUE, 0) == RobotCommand(vx=2.0)  # still queued behind the latency
+    assert world.last_command(BLUE, 0) == Command(0)
+    world.command(BLUE, Command(0, vx=1.0))
+    world.command(BLUE, Command(0, vx=2.0))
+    assert world.last_command(BLUE, 0) == Command(0, vx=2.0)  # still queued behind the latency
     world.step(0.1)
-    assert world.last_command(BLUE, 0) == RobotCommand(vx=2.0)  # now active
+    assert world.last_command(BLUE, 0) == Command(0, vx=2.0)  # now active
     world.halt(BLUE, 0)
-    assert world.last_command(BLUE, 0) == RobotCommand()
+    assert world.last_command(BLUE, 0) == Command(0)
     with pytest.raises(UnknownRobotError):
         world.last_command(YELLOW, 0)

@@ -6,19 +6,19 @@ import math
 
 import pytest
 
-from robostack.command import KickKind, robot_velocity_to_field
+from robostack.model import KickKind, robot_velocity_to_field
+from robostack.model.game import GamePhase
+from robostack.model.world import FieldGeometry, TeamColor
 from robostack.pipeline import PipelineConfig, TeamPipeline
 from robostack.referee.codec import encode_referee
-from robostack.referee.game_phase import GamePhase
-from robostack.referee.game_state import GameStateConfig
-from robostack.referee.messages import Command, RefereeMessage, Stage, TeamInfo
+from robostack.referee.messages import RefereeCommand, RefereeMessage, Stage, TeamInfo
+from robostack.referee.state_machine import GameStateConfig
 from robostack.soccer.scripted import ScriptedTeam
 from robostack.vision.codec import encode_detection
-from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection, TeamColor
-from robostack.world import FieldGeometry
+from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection
 
 
-def referee(command: Command, counter: int, t: float, *, blue_positive: bool = True) -> bytes:
+def referee(command: RefereeCommand, counter: int, t: float, *, blue_positive: bool = True) -> bytes:
     """Blue's goal at +x by default: yellow attacks +x, so yellow's frame is the vision frame."""
     return encode_referee(
         RefereeMessage(
@@ -49,7 +49,7 @@ def pipeline(color: TeamColor = TeamColor.YELLOW) -> TeamPipeline:
     return TeamPipeline(config, ScriptedTeam())
 
 
-def feed(stack: TeamPipeline, command: Command, frames: int = 20, **kwargs: bool) -> float:
+def feed(stack: TeamPipeline, command: RefereeCommand, frames: int = 20, **kwargs: bool) -> float:
     now = 0.0
     for k in range(frames):
         now = k / 60.0
@@ -61,7 +61,7 @@ def feed(stack: TeamPipeline, command: Command, frames: int = 20, **kwargs: bool
 
 def test_halt_sends_stop_to_every_robot() -> None:
     stack = pipeline()
-    now = feed(stack, Command.HALT)
+    now = feed(stack, RefereeCommand.HALT)
     tick = stack.tick(now)
     assert tick.game.phase is GamePhase.HALT
     assert [(w.robot_id, w.stop) for w in tick.wire] == [(0, True), (1, True)]
@@ -69,7 +69,7 @@ def test_halt_sends_stop_to_every_robot() -> None:
 
 def test_running_play_sends_the_attacker_to_the_ball_and_arms_no_one_else() -> None:
     stack = pipeline()
-    now = feed(stack, Command.FORCE_START)
+    now = feed(stack, RefereeCommand.FORCE_START)
     tick = stack.tick(now)
     assert tick.game.phase is GamePhase.RUNNING and tick.world is not None
     by_id = {c.robot_id: c for c in tick.commands}
@@ -84,7 +84,7 @@ def test_running_play_sends_the_attacker_to_the_ball_and_arms_no_one_else() -> N
 def test_we_attack_minus_x_when_our_goal_is_at_plus_x() -> None:
     # Blue's goal is on the positive half, and we are blue: our frame is the vision frame turned by 180°.
     stack = pipeline(TeamColor.BLUE)
-    now = feed(stack, Command.FORCE_START)
+    now = feed(stack, RefereeCommand.FORCE_START)
     tick = stack.tick(now)
     assert tick.world is not None and tick.game.we_attack_positive_x is False
     keeper = tick.world.ours[0]
@@ -95,7 +95,7 @@ def test_we_attack_minus_x_when_our_goal_is_at_plus_x() -> None:
 
 def test_stale_vision_stops_the_robots() -> None:
     stack = pipeline()
-    now = feed(stack, Command.FORCE_START)
+    now = feed(stack, RefereeCommand.FORCE_START)
     assert all(not w.stop for w in stack.tick(now).wire)
     assert all(w.stop for w in stack.tick(now + 0.3).wire)
 
@@ -104,7 +104,7 @@ def test_garbage_is_counted_by_kind_and_does_not_stop_the_loop() -> None:
     stack = pipeline()
     stack.vision(b"\xff\x00garbage", 0.0)
     stack.referee(b"", 0.0)
-    now = feed(stack, Command.STOP)
+    now = feed(stack, RefereeCommand.STOP)
     assert stack.stats["vision_not_protobuf"] == 1 and stack.stats.total == 2
     tick = stack.tick(now)
     assert tick.game.phase is GamePhase.STOP

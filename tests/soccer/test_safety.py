@@ -8,10 +8,10 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from robostack.command import Command, KickKind, robot_velocity_to_field
-from robostack.referee.game_phase import GamePhase, GameState, safety_limits
+from robostack.model import Command, KickKind, robot_velocity_to_field
+from robostack.model.game import GamePhase, GameState, safety_limits
+from robostack.model.world import Ball, FieldGeometry, Robot, Side, WorldState
 from robostack.safety import SafetyConfig, enforce
-from robostack.world import Ball, FieldGeometry, Robot, Side, WorldState
 
 GEOMETRY = FieldGeometry.division_b()
 

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import math
 
-from robostack.command import KickKind, robot_velocity_to_field
-from robostack.referee.game_phase import GamePhase, GameState, safety_limits
+from robostack.model import KickKind, robot_velocity_to_field
+from robostack.model.game import GamePhase, GameState, safety_limits
+from robostack.model.world import Ball, FieldGeometry, Robot, Side, WorldState
 from robostack.soccer.scripted import ScriptedTeam
-from robostack.world import Ball, FieldGeometry, Robot, Side, WorldState
 
 GEOMETRY = FieldGeometry.division_b()
 

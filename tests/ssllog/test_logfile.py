@@ -15,7 +15,7 @@ from hypothesis import strategies as st
 from robostack.cli import main
 from robostack.errors import ConfigError
 from robostack.referee.codec import encode_referee
-from robostack.referee.messages import Command, RefereeMessage, Stage, TeamInfo
+from robostack.referee.messages import RefereeCommand, RefereeMessage, Stage, TeamInfo
 from robostack.ssllog import LogFormatError, LogReader, LogRecord, LogWriter, MessageType
 
 HEADER = b"SSL_LOG_FILE\x00\x00\x00\x01"
@@ -182,7 +182,9 @@ def test_a_negative_record_size_is_a_format_error(tmp_path: Path) -> None:
 
 def _referee(yellow: str, blue: str) -> bytes:
     return encode_referee(
-        RefereeMessage(1.0, Stage.NORMAL_FIRST_HALF, Command.STOP, 1, 1.0, TeamInfo(yellow), TeamInfo(blue))
+        RefereeMessage(
+            1.0, Stage.NORMAL_FIRST_HALF, RefereeCommand.STOP, 1, 1.0, TeamInfo(yellow), TeamInfo(blue)
+        )
     )
 
 

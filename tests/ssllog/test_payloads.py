@@ -4,17 +4,17 @@ from __future__ import annotations
 
 import pytest
 
+from robostack.model.world import FieldGeometry
 from robostack.proto import ssl_vision_wrapper_tracked_pb2
 from robostack.referee.codec import encode_referee
-from robostack.referee.messages import Command, RefereeMessage, Stage
+from robostack.referee.messages import RefereeCommand, RefereeMessage, Stage
 from robostack.ssllog.format import MessageType
 from robostack.ssllog.payloads import guess_type, parse_payload
 from robostack.vision.codec import encode_detection, encode_geometry
 from robostack.vision.detections import DetectionFrame
-from robostack.world import FieldGeometry
 from tests.wire import nested, uint
 
-REFEREE = encode_referee(RefereeMessage(1.0, Stage.NORMAL_FIRST_HALF, Command.HALT, 0, 1.0))
+REFEREE = encode_referee(RefereeMessage(1.0, Stage.NORMAL_FIRST_HALF, RefereeCommand.HALT, 0, 1.0))
 TRACKED = ssl_vision_wrapper_tracked_pb2.TrackerWrapperPacket(uuid="abc").SerializeToString()
 LEGACY_FIELD = b"".join(uint(number, 100 * number) for number in range(1, 15))
 

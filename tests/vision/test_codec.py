@@ -11,6 +11,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
+from robostack.model.world import BallModels, FieldGeometry, TeamColor
 from robostack.proto import ssl_vision_wrapper_pb2
 from robostack.vision.codec import (
     VisionDecodeError,
@@ -20,8 +21,7 @@ from robostack.vision.codec import (
     encode_detection,
     encode_geometry,
 )
-from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection, TeamColor
-from robostack.world import BallModels, FieldGeometry
+from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection
 from tests.wire import f32, f64, nested, text, uint
 
 BALL = f32(1, 0.75) + uint(2, 120) + f32(3, 1500.0) + f32(4, -250.0) + f32(6, 10.0) + f32(7, 20.0)

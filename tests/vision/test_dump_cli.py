@@ -8,9 +8,9 @@ from dataclasses import replace
 import pytest
 
 from robostack.cli import main
+from robostack.model.world import FieldGeometry, TeamColor
 from robostack.vision.codec import encode_detection, encode_geometry
-from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection, TeamColor
-from robostack.world import FieldGeometry
+from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection
 from tests.loopback import free_udp_port, sending, streaming
 
 FRAME = DetectionFrame(

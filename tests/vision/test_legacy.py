@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import pytest
 
+from robostack.model.world import FieldGeometry
 from robostack.vision.codec import VisionDecodeError
 from robostack.vision.legacy import decode_vision_legacy
-from robostack.world import FieldGeometry
 from tests.vision.test_codec import FRAME
 from tests.wire import nested, uint
 

@@ -7,10 +7,10 @@ from dataclasses import replace
 
 import pytest
 
-from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection, TeamColor
+from robostack.model.world import BallModels, FieldGeometry, TeamColor
+from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection
 from robostack.vision.tracked import BallEventKind, TrackerConfig
 from robostack.vision.tracker import Tracker
-from robostack.world import BallModels, FieldGeometry
 
 LATENCY = 0.035
 BLUE_3 = (TeamColor.BLUE, 3)

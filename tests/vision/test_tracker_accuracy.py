@@ -12,10 +12,9 @@ import math
 
 import pytest
 
-from robostack.vision.detections import TeamColor
+from robostack.model.world import FieldGeometry, TeamColor
 from robostack.vision.tracked import BallEventKind, TrackerConfig
 from robostack.vision.tracker import Tracker
-from robostack.world import FieldGeometry
 from tools.tracker_accuracy import Accuracy, evaluate
 from tools.tracker_scenarios import (
     Camera,

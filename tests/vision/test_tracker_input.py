@@ -9,10 +9,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection, TeamColor
+from robostack.model.world import FieldGeometry, TeamColor
+from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection
 from robostack.vision.tracked import TrackerConfig
 from robostack.vision.tracker import Tracker
-from robostack.world import FieldGeometry
 
 GOOD = RobotDetection(TeamColor.YELLOW, 1, 1.0, 1.0, 0.0, 0.9)
 
@@ -169,3 +169,17 @@ def test_the_tracker_never_raises_and_reports_only_finite_numbers(
             )
         if snapshot.ball is not None:
             assert all(math.isfinite(v) for v in (snapshot.ball.x, snapshot.ball.y, snapshot.ball.vx))
+
+
+def test_absurd_times_are_refused_not_tracked() -> None:
+    # Found by hypothesis: a caller clock of 1e148 s, then a camera stamping 1e155 s, left a robot's filter
+    # predicting across a gap no double resolves (NaN in the snapshot).
+    tracker = _tracker()
+    robot = RobotDetection(TeamColor.YELLOW, 0, 0.0, 0.0, None, 1.0)
+    tracker.update(_frame(0.0), 0.0)
+    tracker.update(_frame(0.0), 7.8e148)
+    tracker.update(DetectionFrame(1, 0, 0.0, 0.0, (), (robot,)), 0.0)
+    tracker.update(DetectionFrame(0, 0, 1.07e155, 0.0, (), (robot,)), 0.0)
+    assert tracker.stats["absurd_time"] == 2
+    for tracked in tracker.snapshot(0.0).robots.values():
+        assert math.isfinite(tracked.x) and math.isfinite(tracked.vx)

@@ -9,8 +9,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
+from robostack.model.world import TeamColor
 from robostack.vision.codec import VisionDecodeError
-from robostack.vision.detections import TeamColor
 from robostack.vision.tracker_packet import (
     KickedBall,
     TrackedBall,

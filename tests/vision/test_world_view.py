@@ -8,10 +8,9 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from robostack.vision.detections import TeamColor
+from robostack.model.world import FieldGeometry, Side, TeamColor
 from robostack.vision.tracked import TrackedBall, TrackedRobot, TrackedState
 from robostack.vision.world_view import to_our_angle, to_our_point, to_world, we_attack_positive_x
-from robostack.world import FieldGeometry, Side
 
 GEOMETRY = FieldGeometry.division_a()
 

@@ -18,9 +18,9 @@ from collections.abc import Callable
 
 import numpy as np
 
-from robostack.vision.detections import TeamColor
-from robostack.world import FieldGeometry
-from sim import MotorConfig, RobotCommand, SimWorld
+from robostack.model import Command
+from robostack.model.world import FieldGeometry, TeamColor
+from sim import MotorConfig, SimWorld
 from tools.benchmarks.harness import Comparison
 
 PHYSICS_HZ = 500
@@ -28,14 +28,14 @@ COMMAND_PERIOD = 0.1  # s between new commands
 SIM_SECONDS = 1.0
 
 
-def _commands(per_side: int, seed: int = 3) -> list[list[RobotCommand]]:
-    """A repeating script: for each 0.1 s slot, one command per robot."""
+def _commands(per_side: int, seed: int = 3) -> list[list[Command]]:
+    """A repeating script: for each 0.1 s slot, one command per robot (yellow 0.., then blue 0..)."""
     rng = np.random.default_rng(seed)
     slots = int(SIM_SECONDS / COMMAND_PERIOD)
     return [
         [
-            RobotCommand(vx=rng.uniform(-2, 2), vy=rng.uniform(-2, 2), omega=rng.uniform(-4, 4))
-            for _ in range(2 * per_side)
+            Command(i % per_side, vx=rng.uniform(-2, 2), vy=rng.uniform(-2, 2), omega=rng.uniform(-4, 4))
+            for i in range(2 * per_side)
         ]
         for _ in range(slots)
     ]
@@ -51,11 +51,11 @@ def _world(per_side: int) -> SimWorld:
     return world
 
 
-def _drive(world: SimWorld, script: list[list[RobotCommand]], step_slot: Callable[[SimWorld], None]) -> None:
+def _drive(world: SimWorld, script: list[list[Command]], step_slot: Callable[[SimWorld], None]) -> None:
     keys = world.robot_keys
     for slot in script:
         for key, command in zip(keys, slot, strict=True):
-            world.command(key[0], key[1], command)
+            world.command(key[0], command)
         step_slot(world)
 
 

@@ -13,9 +13,9 @@ from __future__ import annotations
 import functools
 import math
 
+from robostack.model.world import FieldGeometry, TeamColor
 from robostack.vision.codec import encode_detection
-from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection, TeamColor
-from robostack.world import FieldGeometry
+from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection
 from sim import SimWorld
 from sim.camera import PROFILES, CameraSystem
 from sim.game_controller import GameController, MatchConfig

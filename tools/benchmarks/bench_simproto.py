@@ -8,10 +8,10 @@ then take one physics step (2 ms), which drains the command queues; the ratio is
 
 from __future__ import annotations
 
+from robostack.model import Command
+from robostack.model.world import FieldGeometry, TeamColor
 from robostack.proto.ssl_simulation_robot_control_pb2 import RobotControl
-from robostack.vision.detections import TeamColor
-from robostack.world import FieldGeometry
-from sim import RobotCommand, SimWorld
+from sim import SimWorld
 from sim.simproto import apply_robot_control
 from tools.benchmarks.harness import Comparison
 
@@ -42,9 +42,7 @@ def _datagram() -> bytes:
 def comparisons() -> list[Comparison]:
     protocol_world, direct_world = _world(), _world()
     datagram = _datagram()
-    commands = [
-        RobotCommand(vx=1.5 - 0.25 * i, vy=-0.8 + 0.13 * i, omega=3.0 - 0.5 * i) for i in range(ROBOTS)
-    ]
+    commands = [Command(i, vx=1.5 - 0.25 * i, vy=-0.8 + 0.13 * i, omega=3.0 - 0.5 * i) for i in range(ROBOTS)]
     step = 1.0 / protocol_world.physics_hz
 
     def by_protocol() -> None:
@@ -52,8 +50,8 @@ def comparisons() -> list[Comparison]:
         protocol_world.step(step)
 
     def direct() -> None:
-        for i, command in enumerate(commands):
-            direct_world.command(TeamColor.BLUE, i, command)
+        for command in commands:
+            direct_world.command(TeamColor.BLUE, command)
         direct_world.step(step)
 
     return [

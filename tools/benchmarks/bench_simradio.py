@@ -10,9 +10,8 @@ the real bytes costs the in-process runner.
 from __future__ import annotations
 
 from firmware_proto import RadioFrame, RobotCommand, frames
+from robostack.model.world import FieldGeometry, TeamColor
 from robostack.radio.pair import open_end
-from robostack.vision.detections import TeamColor
-from robostack.world import FieldGeometry
 from sim.firmware import FirmwareConfig, motor_command
 from sim.transceiver import Transceiver
 from sim.world import SimWorld
@@ -48,8 +47,8 @@ def comparisons() -> list[Comparison]:
     motor = [motor_command(c, FirmwareConfig())[0] for c in commands]
 
     def physics_only() -> None:
-        for i, command in enumerate(motor):
-            plain_world.command(TeamColor.BLUE, i, command)
+        for command in motor:
+            plain_world.command(TeamColor.BLUE, command)
         plain_world.step(TICK)
 
     return [

@@ -14,12 +14,13 @@ from pathlib import Path
 
 import numpy as np
 
+from robostack.model.world import TeamColor
 from robostack.proto import ssl_gc_referee_message_pb2, ssl_vision_wrapper_pb2
 from robostack.referee.codec import decode_referee, encode_referee
-from robostack.referee.messages import Command, RefereeMessage, Stage, TeamInfo
+from robostack.referee.messages import RefereeCommand, RefereeMessage, Stage, TeamInfo
 from robostack.ssllog import LogReader, LogWriter, MessageType
 from robostack.vision.codec import decode_vision, encode_detection
-from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection, TeamColor
+from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection
 from tools.benchmarks.harness import Comparison
 
 ROBOTS_PER_TEAM = 11
@@ -57,7 +58,7 @@ def referee_datagram() -> bytes:
     message = RefereeMessage(
         1_700_000_000.5,
         Stage.NORMAL_FIRST_HALF,
-        Command.STOP,
+        RefereeCommand.STOP,
         17,
         1_700_000_000.0,
         team,

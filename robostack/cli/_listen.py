@@ -9,7 +9,7 @@ import time
 from collections.abc import Callable
 from typing import Any, TypeVar
 
-from robostack.commands._common import print_json, stderr
+from robostack.cli._common import print_json, stderr
 from robostack.net.decoding import Datagram, DecodingReceiver
 from robostack.net.udp import ReceiverError, is_multicast
 

@@ -1,21 +1,44 @@
-"""What the policy sees: the tracked world in SI units, in *our* frame.
+"""What the policy sees: the tracked world in SI units, in *our* frame, and the angles and frames it uses.
 
 Inside the stack everything is metres, radians and seconds, and our team attacks +x; the adapters
-(``robostack.vision``, ``robostack.referee``) convert from SSL millimetres and team colours and flip the field
-when we defend the +x goal. Nothing here knows a wire format.
+(``robostack.vision``, ``robostack.referee``) convert from SSL millimetres and flip the field when we defend the
++x goal. Team colours exist in the model only to name a team (a configuration, the sim); the policy sees
+:class:`Side`. Nothing here knows a wire format.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from enum import Enum
+from enum import Enum, IntEnum
 
 
 def wrap_angle(angle: float) -> float:
     """The angle in (−π, π]: headings everywhere in the stack (and the sim) use this one convention."""
     wrapped = math.remainder(angle, math.tau)
     return math.pi if wrapped == -math.pi else wrapped
+
+
+def field_velocity_to_robot(vx: float, vy: float, theta: float) -> tuple[float, float]:
+    """A vector of the field frame (a velocity, or a point relative to the robot) as the robot at heading
+    ``theta`` sees it: (forward, left). The robot frame is the firmware's: forward towards the dribbler."""
+    cos, sin = math.cos(theta), math.sin(theta)
+    return (cos * vx + sin * vy, -sin * vx + cos * vy)
+
+
+def robot_velocity_to_field(forward: float, left: float, theta: float) -> tuple[float, float]:
+    """The inverse of :func:`field_velocity_to_robot`."""
+    cos, sin = math.cos(theta), math.sin(theta)
+    return (cos * forward - sin * left, sin * forward + cos * left)
+
+
+class TeamColor(IntEnum):
+    """Team colours, numbered as on the SSL wire (``TeamColor`` / game-controller ``Team``) so that the adapters
+    convert by value; the policy never sees a colour, only :class:`Side`."""
+
+    UNKNOWN = 0
+    YELLOW = 1
+    BLUE = 2
 
 
 class Side(Enum):

@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Any
 
 from firmware_proto import FrameError, TelemetryFrame, can_mapping, frames, jsonio
 from firmware_proto import __main__ as fwproto
-from robostack.commands._common import Parser, print_json
+from robostack.cli._common import Parser, print_json
 from robostack.errors import ConfigError
 
 if TYPE_CHECKING:

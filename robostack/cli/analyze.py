@@ -8,7 +8,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from robostack.commands._common import Parser, float_list, print_json, print_result, print_table
+from robostack.cli._common import Parser, float_list, print_json, print_result, print_table
 from robostack.core import analysis
 from robostack.errors import ConfigError
 

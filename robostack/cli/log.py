@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from collections.abc import Sequence
 
-from robostack.commands._common import Parser, print_json, print_table, stderr
+from robostack.cli._common import Parser, print_json, print_table, stderr
 
 
 def _info(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:

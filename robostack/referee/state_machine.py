@@ -7,7 +7,7 @@ controller (``packet_timestamp`` going backwards, a reordered or replayed datagr
 if that persists the controller was restarted and its packets are taken again.
 
 The machine adds what the packets do not say: a kickoff, penalty or free kick is *ready* until the ball has
-moved :data:`~robostack.referee.rules.BALL_IN_PLAY_DISTANCE` from where it lay when the command came (or the
+moved :data:`~robostack.model.rules.BALL_IN_PLAY_DISTANCE` from where it lay when the command came (or the
 rule's timeout passed), and *running* after (the caller reports the ball with :meth:`observe_ball`). Colours
 become us/them here, by our team's name or colour from the configuration.
 
@@ -24,12 +24,11 @@ from dataclasses import dataclass, replace
 
 from robostack.errors import ConfigError
 from robostack.input_stats import InputStats
-from robostack.referee import rules
-from robostack.referee.game_phase import READY_PHASES, GamePhase, GameState, safety_limits
-from robostack.referee.messages import Command, RefereeMessage, Stage, TeamInfo
-from robostack.vision.detections import TeamColor
+from robostack.model import rules
+from robostack.model.game import READY_PHASES, GamePhase, GameState, safety_limits
+from robostack.model.world import Side, TeamColor
+from robostack.referee.messages import RefereeCommand, RefereeMessage, TeamInfo
 from robostack.vision.world_view import to_our_point, we_attack_positive_x
-from robostack.world import Side
 
 logger = logging.getLogger(__name__)
 
@@ -39,36 +38,36 @@ COUNTER_MODULUS = 1 << 32
 _RESTART_AFTER = 10  # consecutive packets going back in time after which the game controller restarted
 
 _FOR_YELLOW = {
-    Command.PREPARE_KICKOFF_YELLOW,
-    Command.PREPARE_PENALTY_YELLOW,
-    Command.DIRECT_FREE_YELLOW,
-    Command.INDIRECT_FREE_YELLOW,
-    Command.TIMEOUT_YELLOW,
-    Command.GOAL_YELLOW,
-    Command.BALL_PLACEMENT_YELLOW,
+    RefereeCommand.PREPARE_KICKOFF_YELLOW,
+    RefereeCommand.PREPARE_PENALTY_YELLOW,
+    RefereeCommand.DIRECT_FREE_YELLOW,
+    RefereeCommand.INDIRECT_FREE_YELLOW,
+    RefereeCommand.TIMEOUT_YELLOW,
+    RefereeCommand.GOAL_YELLOW,
+    RefereeCommand.BALL_PLACEMENT_YELLOW,
 }
-_FOR_BLUE = {Command(int(c) + 1) for c in _FOR_YELLOW}
+_FOR_BLUE = {RefereeCommand(int(c) + 1) for c in _FOR_YELLOW}
 
-_KNOWN_COMMANDS = frozenset(int(c) for c in Command)
+_KNOWN_COMMANDS = frozenset(int(c) for c in RefereeCommand)
 
 _PHASE_OF = {
-    Command.HALT: GamePhase.HALT,
-    Command.STOP: GamePhase.STOP,
-    Command.GOAL_YELLOW: GamePhase.STOP,
-    Command.GOAL_BLUE: GamePhase.STOP,
-    Command.FORCE_START: GamePhase.RUNNING,
-    Command.PREPARE_KICKOFF_YELLOW: GamePhase.PREPARE_KICKOFF,
-    Command.PREPARE_KICKOFF_BLUE: GamePhase.PREPARE_KICKOFF,
-    Command.PREPARE_PENALTY_YELLOW: GamePhase.PREPARE_PENALTY,
-    Command.PREPARE_PENALTY_BLUE: GamePhase.PREPARE_PENALTY,
-    Command.DIRECT_FREE_YELLOW: GamePhase.FREE_KICK,
-    Command.DIRECT_FREE_BLUE: GamePhase.FREE_KICK,
-    Command.INDIRECT_FREE_YELLOW: GamePhase.FREE_KICK,
-    Command.INDIRECT_FREE_BLUE: GamePhase.FREE_KICK,
-    Command.TIMEOUT_YELLOW: GamePhase.TIMEOUT,
-    Command.TIMEOUT_BLUE: GamePhase.TIMEOUT,
-    Command.BALL_PLACEMENT_YELLOW: GamePhase.BALL_PLACEMENT,
-    Command.BALL_PLACEMENT_BLUE: GamePhase.BALL_PLACEMENT,
+    RefereeCommand.HALT: GamePhase.HALT,
+    RefereeCommand.STOP: GamePhase.STOP,
+    RefereeCommand.GOAL_YELLOW: GamePhase.STOP,
+    RefereeCommand.GOAL_BLUE: GamePhase.STOP,
+    RefereeCommand.FORCE_START: GamePhase.RUNNING,
+    RefereeCommand.PREPARE_KICKOFF_YELLOW: GamePhase.PREPARE_KICKOFF,
+    RefereeCommand.PREPARE_KICKOFF_BLUE: GamePhase.PREPARE_KICKOFF,
+    RefereeCommand.PREPARE_PENALTY_YELLOW: GamePhase.PREPARE_PENALTY,
+    RefereeCommand.PREPARE_PENALTY_BLUE: GamePhase.PREPARE_PENALTY,
+    RefereeCommand.DIRECT_FREE_YELLOW: GamePhase.FREE_KICK,
+    RefereeCommand.DIRECT_FREE_BLUE: GamePhase.FREE_KICK,
+    RefereeCommand.INDIRECT_FREE_YELLOW: GamePhase.FREE_KICK,
+    RefereeCommand.INDIRECT_FREE_BLUE: GamePhase.FREE_KICK,
+    RefereeCommand.TIMEOUT_YELLOW: GamePhase.TIMEOUT,
+    RefereeCommand.TIMEOUT_BLUE: GamePhase.TIMEOUT,
+    RefereeCommand.BALL_PLACEMENT_YELLOW: GamePhase.BALL_PLACEMENT,
+    RefereeCommand.BALL_PLACEMENT_BLUE: GamePhase.BALL_PLACEMENT,
 }
 
 
@@ -88,7 +87,7 @@ def _our_target(position: tuple[float, float] | None, positive: bool) -> tuple[f
     return to_our_point(position[0], position[1], positive)
 
 
-def command_color(command: Command) -> TeamColor | None:
+def command_color(command: RefereeCommand) -> TeamColor | None:
     """The team a command is for, or ``None`` (HALT, STOP, NORMAL_START, FORCE_START)."""
     if command in _FOR_YELLOW:
         return TeamColor.YELLOW
@@ -149,7 +148,7 @@ class GameStateMachine:
         restarted = self._message is not None and message.source_identifier != self._message.source_identifier
         if self._counter is None or counter != self._counter or restarted:
             self._counter = counter
-            self._enter(Command(message.command), now)
+            self._enter(RefereeCommand(message.command), now)
         self._message = message
         self._resolve_our_color(message, now)
 
@@ -189,8 +188,6 @@ class GameStateMachine:
         next_command = message.next_command
         state = replace(
             state,
-            stage=message.stage,
-            command=message.command,
             stage_time_left=_finite_or_none(message.stage_time_left),
             ball_placement_target=_our_target(message.designated_position, positive),
             next_phase=None if next_command is None else _PHASE_OF.get(next_command, GamePhase.RUNNING),
@@ -247,9 +244,9 @@ class GameStateMachine:
         self._counter = None
         return True
 
-    def _enter(self, command: Command, now: float) -> None:
+    def _enter(self, command: RefereeCommand, now: float) -> None:
         self._since = now
-        if command is Command.NORMAL_START:
+        if command is RefereeCommand.NORMAL_START:
             # NORMAL_START starts what was prepared, for the team it was prepared for; with nothing prepared
             # it starts the game like FORCE_START.
             prepared = self._prepared
@@ -259,7 +256,7 @@ class GameStateMachine:
             self._for = command_color(command)
         if self._phase in _STARTS:
             self._prepared = (_STARTS[self._phase], self._for)
-        elif command is not Command.HALT:  # a HALT in between does not cancel the preparation
+        elif command is not RefereeCommand.HALT:  # a HALT in between does not cancel the preparation
             self._prepared = None
         self._ball_reference = self._ball
         self._ball_moved = False
@@ -307,4 +304,4 @@ class GameStateMachine:
         return we_attack_positive_x(self._our_color, message.blue_team_on_positive_half)
 
 
-__all__ = ["COUNTER_MODULUS", "GamePhase", "GameState", "GameStateConfig", "GameStateMachine", "Stage"]
+__all__ = ["COUNTER_MODULUS", "GameStateConfig", "GameStateMachine"]

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from collections.abc import Sequence
 
-from robostack.commands._common import Parser, print_json
+from robostack.cli._common import Parser, print_json
 from robostack.core import analysis
 from robostack.core.planfile import load_ordering, load_p_hat, load_plans
 from robostack.core.plans import check, enumerate_merges

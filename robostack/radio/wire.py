@@ -13,7 +13,7 @@ from collections import Counter
 
 from firmware_proto import Kick, RobotCommand
 from firmware_proto.fields import COMMAND
-from robostack.command import Command, KickKind
+from robostack.model.command import Command, KickKind
 
 _FIELDS = COMMAND.by_name()
 _KICKS = {KickKind.NONE: Kick.NONE, KickKind.FLAT: Kick.FLAT, KickKind.CHIP: Kick.CHIP}

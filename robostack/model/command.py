@@ -1,9 +1,10 @@
 """``Command``: what the stack tells one robot for one tick, in the robot's own frame and SI units.
 
 This is what a control law returns and what the radio adapter serialises (``firmware_proto`` is its wire
-form; the decision layers never see that). The robot frame is the firmware's: ``vx`` forward (towards the
-dribbler), ``vy`` to the left, ``omega`` counter-clockwise. ``field_velocity_to_robot`` turns a velocity in
-our field frame into it.
+form; the decision layers never see that) and what the sim's motor and firmware models drive the robots
+with. The robot frame is the firmware's: ``vx`` forward (towards the dribbler), ``vy`` to the left, ``omega``
+counter-clockwise; :func:`robostack.model.world.field_velocity_to_robot` turns a velocity in our field frame
+into it.
 """
 
 from __future__ import annotations
@@ -14,6 +15,8 @@ from enum import Enum
 
 
 class KickKind(Enum):
+    """What the kicker does: nothing, a flat kick along the floor, or a chip over robots."""
+
     NONE = "none"
     FLAT = "flat"
     CHIP = "chip"
@@ -23,6 +26,8 @@ class KickKind(Enum):
 class Command:
     """One robot's command: velocities (m/s, rad/s, robot frame), kicker, dribbler 0..1, and the stop flag.
 
+    ``kick_speed`` is the ball speed asked for (m/s; the 3-D launch speed for a chip); a robot keeps its kicker
+    armed while this command is the active one and fires once when the ball touches the dribbler bar.
     ``stop`` means "brake to a standstill now" (HALT, stale vision, shutdown); a robot that hears it ignores
     the velocities.
     """
@@ -44,14 +49,6 @@ class Command:
     def speed(self) -> float:
         return math.hypot(self.vx, self.vy)
 
-
-def field_velocity_to_robot(vx: float, vy: float, theta: float) -> tuple[float, float]:
-    """A velocity in the field frame as the robot at heading ``theta`` sees it (forward, left)."""
-    cos, sin = math.cos(theta), math.sin(theta)
-    return (cos * vx + sin * vy, -sin * vx + cos * vy)
-
-
-def robot_velocity_to_field(forward: float, left: float, theta: float) -> tuple[float, float]:
-    """The inverse of ``field_velocity_to_robot``."""
-    cos, sin = math.cos(theta), math.sin(theta)
-    return (cos * forward - sin * left, sin * forward + cos * left)
+    def is_finite(self) -> bool:
+        """Every number is finite (a command with a NaN or an infinity is refused downstream)."""
+        return all(math.isfinite(v) for v in (self.vx, self.vy, self.omega, self.kick_speed, self.dribbler))

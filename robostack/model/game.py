@@ -1,8 +1,9 @@
 """The game state the policy and the safety layer read: phase, for whom, and the limits that apply now.
 
-Everything is in our terms (us/them, our frame: we attack +x). The limits follow the rules
-(:mod:`robostack.referee.rules`) and are *conservative where the side is unknown*: a set piece whose team we
-cannot tell apart from ours (our name not found in the referee packet) is treated as theirs.
+Everything is in our terms (us/them, our frame: we attack +x) and nothing here knows the Referee wire format:
+the referee adapter (:mod:`robostack.referee.state_machine`) turns packets into a :class:`GameState`. The limits
+follow the rules (:mod:`robostack.model.rules`) and are *conservative where the side is unknown*: a set piece
+whose team we cannot tell apart from ours (our name not found in the referee packet) is treated as theirs.
 """
 
 from __future__ import annotations
@@ -11,10 +12,8 @@ import math
 from dataclasses import dataclass
 from enum import Enum
 
-from robostack.referee import rules
-from robostack.referee.messages import Command, Stage
-from robostack.vision.detections import TeamColor
-from robostack.world import Side
+from robostack.model import rules
+from robostack.model.world import Side, TeamColor
 
 
 class GamePhase(Enum):
@@ -85,7 +84,6 @@ class GameState:
         phase: what the game is doing; ``side`` for whom (``None`` for HALT, STOP, RUNNING or when our team is
             unknown).
         since: caller time the current command arrived, s.
-        stage, command: the referee's stage and last command (wire terms, for logs).
         max_speed, ball_distance: the limits that apply now (:func:`safety_limits`).
         we_attack_positive_x: whether we attack +x in the vision frame.
         our_color: our colour, once known.
@@ -93,15 +91,13 @@ class GameState:
         stage_time_left: s left in the stage, when the stage has a clock.
         next_phase, next_side: what the game controller announced to follow the stoppage or placement
             (``next_command``): e.g. a free kick for us after our placement, so the placer knows how far to
-            back off (:data:`~robostack.referee.rules.PLACEMENT_MIN_ROBOT_DISTANCE` or
-            :data:`~robostack.referee.rules.PLACEMENT_FORCE_START_ROBOT_DISTANCE`).
+            back off (:data:`~robostack.model.rules.PLACEMENT_MIN_ROBOT_DISTANCE` or
+            :data:`~robostack.model.rules.PLACEMENT_FORCE_START_ROBOT_DISTANCE`).
     """
 
     phase: GamePhase
     side: Side | None = None
     since: float = -math.inf
-    stage: Stage | None = None
-    command: Command | None = None
     max_speed: float = 0.0
     ball_distance: float = 0.0
     we_attack_positive_x: bool = True

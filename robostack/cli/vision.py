@@ -5,19 +5,19 @@ from __future__ import annotations
 import argparse
 from collections.abc import Sequence
 
-from robostack.commands._common import Parser
-from robostack.commands._listen import add_listen_options, check_listen_options, emit, listen
+from robostack.cli._common import Parser
+from robostack.cli._listen import add_listen_options, check_listen_options, emit, listen
 
 
 def _dump(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     check_listen_options(args, parser)
+    from robostack.model.world import FieldGeometry
     from robostack.net.decoding import Datagram, DecodingReceiver
     from robostack.vision.codec import VisionPacket
     from robostack.vision.dump import FrameView, RawView, TrackedView, text_line
     from robostack.vision.receiver import open_vision
     from robostack.vision.tracked import TrackerConfig
     from robostack.vision.tracker import Tracker
-    from robostack.world import FieldGeometry
 
     # Until a geometry packet arrives the tracker assumes the larger Division A field: it only bounds
     # what counts as "far outside the field".

@@ -13,8 +13,8 @@ from collections.abc import Sequence
 from enum import Enum
 from typing import Any
 
-from robostack.commands._common import Parser
-from robostack.commands._listen import add_listen_options, check_listen_options, emit, listen
+from robostack.cli._common import Parser
+from robostack.cli._listen import add_listen_options, check_listen_options, emit, listen
 
 
 def _plain(value: Any) -> Any:
@@ -51,9 +51,9 @@ def _state_text(line: dict[str, Any]) -> str:
 
 
 def _game_state_config(args: argparse.Namespace, parser: argparse.ArgumentParser) -> Any:
-    from robostack.referee.game_state import GameStateConfig
-    from robostack.referee.rules import Division
-    from robostack.vision.detections import TeamColor
+    from robostack.model.rules import Division
+    from robostack.model.world import TeamColor
+    from robostack.referee.state_machine import GameStateConfig
 
     if (args.our_color is None) == (args.our_name is None):
         parser.error("--our-color or --our-name: expected exactly one (which team is ours), or --raw")
@@ -64,9 +64,9 @@ def _game_state_config(args: argparse.Namespace, parser: argparse.ArgumentParser
 def _dump(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     check_listen_options(args, parser)
     from robostack.net.decoding import Datagram, DecodingReceiver
-    from robostack.referee.game_state import GameStateMachine
     from robostack.referee.messages import RefereeMessage
     from robostack.referee.receiver import open_referee
+    from robostack.referee.state_machine import GameStateMachine
 
     machine = None if args.raw else GameStateMachine(_game_state_config(args, parser))
 
@@ -79,7 +79,9 @@ def _dump(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
             return True
         machine.update(message, datagram.receive_time)
         state = machine.state(datagram.receive_time)
-        line = {"t": datagram.receive_time, **_plain(state), "ready": state.ready}
+        # The game state is in our terms; the referee's own stage and command are added for the log reader.
+        wire = {"stage": message.stage.name, "command": message.command.name}
+        line = {"t": datagram.receive_time, **_plain(state), **wire, "ready": state.ready}
         emit({**line, "rejected": receiver.rejections.total}, args.json, _state_text)
         return True
 

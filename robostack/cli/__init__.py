@@ -1,6 +1,6 @@
 """``robostack GROUP ...``: the command line.
 
-Each group lives in ``robostack/commands/<group>.py`` and is imported only when it is used, so that
+Each group lives in ``robostack/cli/<group>.py`` and is imported only when it is used, so that
 ``robostack radio ...`` does not pay for numpy or protobuf it does not need. A group module exposes
 ``main(argv, prog) -> int``. User mistakes (``ConfigError``) become one line on stderr and exit code 2;
 anything else is a bug and keeps its traceback.
@@ -21,17 +21,17 @@ from robostack.errors import ConfigError
 # group name -> (module, one-line help). Add a group by adding a line here.
 GROUPS: dict[str, tuple[str, str]] = {
     "analyze": (
-        "robostack.commands.analyze",
+        "robostack.cli.analyze",
         "Theorem 1 bounds, coding complexity, Monte-Carlo of the chain",
     ),
-    "plan": ("robostack.commands.plan", "merge plans into orderings (Fig. 3) and check Theorem 1"),
-    "log": ("robostack.commands.log", "official SSL log files: info"),
-    "vision": ("robostack.commands.vision", "SSL-Vision input: dump what the cameras send"),
+    "plan": ("robostack.cli.plan", "merge plans into orderings (Fig. 3) and check Theorem 1"),
+    "log": ("robostack.cli.log", "official SSL log files: info"),
+    "vision": ("robostack.cli.vision", "SSL-Vision input: dump what the cameras send"),
     "referee": (
-        "robostack.commands.referee",
+        "robostack.cli.referee",
         "game-controller input: dump the game state (or --raw the Referee packets)",
     ),
-    "radio": ("robostack.commands.radio", "radio frames: encode, decode, golden vectors, ping a link"),
+    "radio": ("robostack.cli.radio", "radio frames: encode, decode, golden vectors, ping a link"),
     # The simulator is not part of the stack: its command group lives in sim/ and loads only when asked.
     "sim": ("sim.cli", "the simulated field: play an in-process match, or serve it to another process"),
 }
@@ -78,7 +78,3 @@ def _run_group(group: str, argv: list[str]) -> int:
         # The reader went away (`robostack ... | head`); nothing left to say.
         return 0
     return code
-
-
-if __name__ == "__main__":
-    sys.exit(main())

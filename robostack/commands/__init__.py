@@ -1,1 +1,0 @@
-"""Command-line groups of ``robostack``; one module a group, imported lazily by ``robostack.cli``."""
