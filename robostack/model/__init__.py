@@ -5,7 +5,7 @@ core's EAs, the soccer and the safety layer read only these; the simulator drive
 :class:`Command`. It imports nothing of the project but the error root.
 
 - :mod:`~robostack.model.world`: ``WorldState``, ``Robot``, ``Ball``, ``FieldGeometry``, ``Side``, ``TeamColor``,
-  angles and the field ↔ robot frame rotation;
+  angles, the field ↔ robot frame rotation and the vision ↔ our frame flip;
 - :mod:`~robostack.model.game`: ``GamePhase``, ``GameState`` and the limits that apply in each phase;
 - :mod:`~robostack.model.rules`: the rules' numbers and the divisions;
 - :mod:`~robostack.model.command`: ``Command`` and ``KickKind``, what a robot is told for one tick.
@@ -24,6 +24,9 @@ from robostack.model.world import (
     WorldState,
     field_velocity_to_robot,
     robot_velocity_to_field,
+    to_our_angle,
+    to_our_point,
+    we_attack_positive_x,
     wrap_angle,
 )
 
@@ -44,5 +47,8 @@ __all__ = [
     "field_velocity_to_robot",
     "robot_velocity_to_field",
     "safety_limits",
+    "to_our_angle",
+    "to_our_point",
+    "we_attack_positive_x",
     "wrap_angle",
 ]

@@ -1,9 +1,10 @@
 """What the policy sees: the tracked world in SI units, in *our* frame, and the angles and frames it uses.
 
 Inside the stack everything is metres, radians and seconds, and our team attacks +x; the adapters
-(``robostack.vision``, ``robostack.referee``) convert from SSL millimetres and flip the field when we defend the
-+x goal. Team colours exist in the model only to name a team (a configuration, the sim); the policy sees
-:class:`Side`. Nothing here knows a wire format.
+(``robostack.vision``, ``robostack.referee``) convert from SSL millimetres and turn the field when we attack
+−x, both with the one flip defined here (:func:`to_our_point`, :func:`to_our_angle`). Team colours exist in
+the model only to name a team (a configuration, the sim); the policy sees :class:`Side`. Nothing here knows a
+wire format.
 """
 
 from __future__ import annotations
@@ -46,6 +47,30 @@ class Side(Enum):
 
     US = "us"
     THEM = "them"
+
+
+def we_attack_positive_x(our_color: TeamColor, blue_team_on_positive_half: bool) -> bool:
+    """Whether our team attacks +x in the vision frame.
+
+    ``blue_team_on_positive_half`` (the Referee message's field 10) says blue's *goal* is at +x, so blue then
+    attacks −x and yellow +x.
+    """
+    blue_attacks_positive_x = not blue_team_on_positive_half
+    return blue_attacks_positive_x if our_color is TeamColor.BLUE else not blue_attacks_positive_x
+
+
+def to_our_point(x: float, y: float, we_attack_positive_x: bool) -> tuple[float, float]:
+    """A point (or a velocity) of the vision frame in our frame, and back: the map is an involution.
+
+    When we attack −x the field turns by 180° about the centre spot, so x and y (and velocities) negate.
+    """
+    return (x, y) if we_attack_positive_x else (-x, -y)
+
+
+def to_our_angle(theta: float, we_attack_positive_x: bool) -> float:
+    """A heading of the vision frame in our frame (and back), wrapped to (−π, π]; ω keeps its sign (a turn
+    by 180° does not mirror)."""
+    return wrap_angle(theta if we_attack_positive_x else theta + math.pi)
 
 
 @dataclass(frozen=True, slots=True)

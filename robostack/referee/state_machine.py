@@ -26,9 +26,8 @@ from robostack.errors import ConfigError
 from robostack.input_stats import InputStats
 from robostack.model import rules
 from robostack.model.game import READY_PHASES, GamePhase, GameState, safety_limits
-from robostack.model.world import Side, TeamColor
+from robostack.model.world import Side, TeamColor, to_our_point, we_attack_positive_x
 from robostack.referee.messages import RefereeCommand, RefereeMessage, TeamInfo
-from robostack.vision.world_view import to_our_point, we_attack_positive_x
 
 logger = logging.getLogger(__name__)
 

@@ -4,34 +4,24 @@ SSL-Vision's frame is fixed to the field; which goal a team attacks changes at h
 team always attacks +x (shared/DESIGN.md §4), so when we attack −x in the vision frame everything turns by 180°
 about the centre spot: (x, y, θ) → (−x, −y, θ + π) and every velocity changes sign (ω keeps its sign: a turn
 by 180° does not mirror). The same map turns our frame back into the vision frame: it is its own inverse.
+The flip itself (:func:`~robostack.model.world.to_our_point`, ``to_our_angle``, ``we_attack_positive_x``) is
+the model's, because the referee adapter turns the placement target with it too; this module applies it to
+the tracker's snapshot.
 """
 
 from __future__ import annotations
 
-import math
-
-from robostack.model.world import Ball, FieldGeometry, Robot, Side, TeamColor, WorldState, wrap_angle
+from robostack.model.world import (
+    Ball,
+    FieldGeometry,
+    Robot,
+    Side,
+    TeamColor,
+    WorldState,
+    to_our_angle,
+    to_our_point,
+)
 from robostack.vision.tracked import TrackedBall, TrackedRobot, TrackedState
-
-
-def we_attack_positive_x(our_color: TeamColor, blue_team_on_positive_half: bool) -> bool:
-    """Whether our team attacks +x in the vision frame.
-
-    ``blue_team_on_positive_half`` (the Referee message's field 10) says blue's *goal* is at +x, so blue then
-    attacks −x and yellow +x.
-    """
-    blue_attacks_positive_x = not blue_team_on_positive_half
-    return blue_attacks_positive_x if our_color is TeamColor.BLUE else not blue_attacks_positive_x
-
-
-def to_our_point(x: float, y: float, we_attack_positive_x: bool) -> tuple[float, float]:
-    """A point (or a velocity) of the vision frame in our frame, and back: the map is an involution."""
-    return (x, y) if we_attack_positive_x else (-x, -y)
-
-
-def to_our_angle(theta: float, we_attack_positive_x: bool) -> float:
-    """A heading of the vision frame in our frame (and back), wrapped to (−π, π]."""
-    return wrap_angle(theta if we_attack_positive_x else theta + math.pi)
 
 
 def _robot(robot: TrackedRobot, side: Side, positive: bool) -> Robot:

@@ -8,9 +8,16 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from robostack.model.world import FieldGeometry, Side, TeamColor
+from robostack.model.world import (
+    FieldGeometry,
+    Side,
+    TeamColor,
+    to_our_angle,
+    to_our_point,
+    we_attack_positive_x,
+)
 from robostack.vision.tracked import TrackedBall, TrackedRobot, TrackedState
-from robostack.vision.world_view import to_our_angle, to_our_point, to_world, we_attack_positive_x
+from robostack.vision.world_view import to_world
 
 GEOMETRY = FieldGeometry.division_a()
 
