@@ -1,9 +1,13 @@
 """The SSL wire schemas: ``.proto`` sources and the Python code protoc generated from them (committed).
 
-Only the adapters (``robostack.vision``, ``robostack.referee``, ``robostack.ssllog``) import this package; the
-rest of the stack sees dataclasses in SI units. The schemas are written from the field tables in
-shared/reference/ssl_protocols.md (proto2, no package except the 2014 legacy files). Regenerate with
-``python -m tools.gen_protos``; a test regenerates into a temporary folder and compares.
+Only the adapters (``robostack.vision``, ``robostack.referee``, ``robostack.ssllog``, and the sim's simulation
+protocol) import this package; the rest of the stack sees dataclasses in SI units. The schemas are written from
+the field tables in shared/reference/ssl_protocols.md (proto2, no package except the 2014 legacy files).
+Regenerate with ``python -m tools.gen_protos``; a test regenerates into a temporary folder and compares.
+
+Beside the generated code lives what every SSL decoder shares, written once: :func:`parse` (the rejections
+all of them make), :func:`unknown_varints`, the wire's units (:mod:`~robostack.proto.units`) and the
+legacy-geometry test (:mod:`~robostack.proto.legacy`).
 """
 
 from __future__ import annotations
@@ -11,12 +15,14 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import TypeVar
 
+from google.protobuf import unknown_fields
 from google.protobuf.message import DecodeError as ProtobufDecodeError
 from google.protobuf.message import Message
 
 from robostack.errors import DecodeError
 
 M = TypeVar("M", bound=Message)
+_VARINT = 0  # the protobuf wire type of integers and enums
 
 
 def missing_fields(message: Message) -> list[str]:
@@ -49,3 +55,18 @@ def parse(
     if not message.IsInitialized():
         raise error("missing_required", ", ".join(missing_fields(message)))
     return message
+
+
+def unknown_varints(message: Message) -> list[tuple[int, int]]:
+    """(field number, value) of every top-level varint ``message``'s schema did not know, in wire order.
+
+    proto2 enums are closed, so an enum number the schema lacks lands here and leaves its field unset; a
+    message of another schema read under this one leaves its integers here.
+    """
+    unknown = unknown_fields.UnknownFieldSet(message)
+    varints: list[tuple[int, int]] = []
+    for index in range(len(unknown)):
+        item = unknown[index]
+        if item.wire_type == _VARINT:
+            varints.append((item.field_number, item.data))
+    return varints

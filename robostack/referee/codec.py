@@ -16,13 +16,13 @@ from __future__ import annotations
 import math
 from typing import cast
 
-from google.protobuf import unknown_fields
 from google.protobuf.message import EncodeError as ProtobufEncodeError
 
 from robostack.errors import DecodeError
-from robostack.proto import parse
+from robostack.proto import parse, unknown_varints
 from robostack.proto import ssl_gc_game_event_pb2 as event_pb2
 from robostack.proto import ssl_gc_referee_message_pb2 as referee_pb2
+from robostack.proto.units import ABSURD_M, MM
 from robostack.referee.messages import (
     GameEvent,
     HullColor,
@@ -34,9 +34,6 @@ from robostack.referee.messages import (
 )
 
 US = 1_000_000.0
-MM = 1000.0
-ABSURD_M = 100.0
-_VARINT = 0
 _CLOSED_ENUM_FIELDS = {2: "stage", 4: "command", 12: "next_command"}
 _EVENT_TYPES = event_pb2.GameEvent.Type
 
@@ -50,12 +47,10 @@ class RefereeDecodeError(DecodeError):
 
 def _reject_unknown_enums(message: referee_pb2.Referee) -> None:
     """proto2 enums are closed: a number we do not know lands in the unknown fields and leaves the field unset."""
-    unknown = unknown_fields.UnknownFieldSet(message)
-    for index in range(len(unknown)):
-        item = unknown[index]
-        name = _CLOSED_ENUM_FIELDS.get(item.field_number)
-        if name is not None and item.wire_type == _VARINT:
-            raise RefereeDecodeError("unknown_enum", f"{name} = {item.data} is not in our schema")
+    for number, value in unknown_varints(message):
+        name = _CLOSED_ENUM_FIELDS.get(number)
+        if name is not None:
+            raise RefereeDecodeError("unknown_enum", f"{name} = {value} is not in our schema")
 
 
 def decode_referee(datagram: bytes) -> RefereeMessage:

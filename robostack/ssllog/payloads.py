@@ -15,8 +15,8 @@ from robostack.proto import (
     ssl_vision_wrapper_pb2,
     ssl_vision_wrapper_tracked_pb2,
 )
+from robostack.proto.legacy import looks_legacy
 from robostack.ssllog.format import MessageType
-from robostack.vision.geometry_codec import looks_legacy
 
 SCHEMAS: dict[MessageType, type[Message]] = {
     MessageType.SSL_VISION_2010: ssl_vision_wrapper_legacy_pb2.SSL_WrapperPacket,

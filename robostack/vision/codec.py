@@ -24,9 +24,11 @@ from robostack.model.world import FieldGeometry, TeamColor
 from robostack.proto import parse
 from robostack.proto import ssl_vision_detection_pb2 as detection_pb2
 from robostack.proto import ssl_vision_wrapper_pb2 as wrapper_pb2
+from robostack.proto.legacy import looks_legacy
+from robostack.proto.units import ABSURD_M, MM
 from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection
 from robostack.vision.errors import VisionDecodeError
-from robostack.vision.geometry_codec import geometry_from_proto, geometry_to_proto, looks_legacy
+from robostack.vision.geometry_codec import geometry_from_proto, geometry_to_proto
 
 __all__ = [
     "VisionDecodeError",
@@ -37,8 +39,6 @@ __all__ = [
     "encode_geometry",
 ]
 
-MM = 1000.0
-ABSURD_M = 100.0  # no SSL field is larger; a coordinate beyond ±100 m is garbage, not an outlier
 ABSURD_TIME_S = 1e11  # about the year 5100: a timestamp beyond it is not a clock reading
 MAX_PATTERN_ID = 15  # SSL-Vision knows 16 patterns
 MAX_ORIENTATION_RAD = 4 * math.pi  # SSL-Vision sends (-π, π]; a little slack for simulators

@@ -4,38 +4,19 @@ Only the field parameters cross the seam; the ``field_lines``/``field_arcs`` of 
 from them (ssl-vision generates them), so the decoder ignores them and the encoder regenerates the standard
 ones. Optional parameters that an old simulator leaves out take the rules' value for the division the field
 size suggests (≥ 10 m long: Division A).
-
-A 2014 legacy geometry (port 10005) has other field numbers; parsed as modern it leaves its fields 6 and 7
-(goal_width, goal_depth: varints) as unknown fields where the modern schema expects messages, which is how
-``looks_legacy`` tells them apart.
 """
 
 from __future__ import annotations
 
 import math
 
-from google.protobuf import unknown_fields
-
 from robostack.model.world import BallModels, FieldGeometry
 from robostack.proto import ssl_vision_geometry_pb2 as geometry_pb2
+from robostack.proto.units import ABSURD_M, MM
 from robostack.vision.errors import VisionDecodeError
 
-MM = 1000.0
-ABSURD_M = 100.0
-_VARINT = 0
-_LEGACY_VARINT_FIELDS = frozenset({6, 7})
 _DIVISION_A_MIN_LENGTH_M = 10.0
 Shape = geometry_pb2.SSL_FieldShapeType
-
-
-def looks_legacy(message: geometry_pb2.SSL_GeometryData) -> bool:
-    """True when the field size carries varints at the modern message fields 6/7: a legacy packet."""
-    unknown = unknown_fields.UnknownFieldSet(message.field)
-    for index in range(len(unknown)):
-        item = unknown[index]
-        if item.field_number in _LEGACY_VARINT_FIELDS and item.wire_type == _VARINT:
-            return True
-    return False
 
 
 def geometry_from_proto(message: geometry_pb2.SSL_GeometryData) -> FieldGeometry:

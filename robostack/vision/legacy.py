@@ -12,11 +12,11 @@ from robostack.model.world import FieldGeometry
 from robostack.proto import parse
 from robostack.proto import ssl_vision_geometry_legacy_pb2 as legacy_geometry_pb2
 from robostack.proto import ssl_vision_wrapper_legacy_pb2 as legacy_wrapper_pb2
+from robostack.proto.units import ABSURD_M, MM
 from robostack.vision.codec import VisionPacket, detection_from_proto
 from robostack.vision.errors import VisionDecodeError
 
-MM = 1000.0
-ABSURD_MM = 100_000
+ABSURD_MM = ABSURD_M * MM  # the legacy field sizes are integer millimetres
 
 
 def decode_vision_legacy(datagram: bytes) -> VisionPacket:

@@ -18,9 +18,9 @@ from robostack.proto import ssl_gc_common_pb2 as common_pb2
 from robostack.proto import ssl_gc_geometry_pb2 as vector_pb2
 from robostack.proto import ssl_vision_detection_tracked_pb2 as tracked_pb2
 from robostack.proto import ssl_vision_wrapper_tracked_pb2 as wrapper_pb2
+from robostack.proto.units import ABSURD_M
 from robostack.vision.errors import VisionDecodeError
 
-ABSURD_M = 100.0
 ABSURD_SPEED = 100.0  # m/s; the ball is limited to 6.5 m/s, robots are slower still
 Vector = tuple[float, float, float]
 
