@@ -32,14 +32,14 @@ import math
 from collections import Counter
 from dataclasses import dataclass
 
-from firmware_proto import Kick, RobotCommand, RobotFault, Telemetry
+from firmware_proto import RobotCommand, RobotFault, Telemetry
 from robostack.errors import ConfigError
 from robostack.model import Command, KickKind
 from robostack.model.world import TeamColor
+from robostack.radio.wire import kick_from_wire
 from sim.world import SimWorld
 
 WATCHDOG_EPSILON = 1e-9  # s: sim times are sums of tick periods; 0.1 must still count as 100 ms
-_KICKS = {Kick.NONE: KickKind.NONE, Kick.FLAT: KickKind.FLAT, Kick.CHIP: KickKind.CHIP}
 
 
 @dataclass(frozen=True, slots=True)
@@ -99,7 +99,7 @@ def motor_command(command: RobotCommand, config: FirmwareConfig) -> tuple[Comman
     if abs(omega) > config.max_omega:
         omega = math.copysign(config.max_omega, omega)
         clamps.append("omega")
-    kick = _KICKS[command.kick]
+    kick = kick_from_wire(command.kick)
     if kick is KickKind.NONE:
         kick_speed = 0.0
     elif kick_speed > config.max_kick_speed:

@@ -4,6 +4,9 @@ The codec refuses what it cannot encode and never clamps (clamping hides bugs in
 step before the radio, the safety side of that contract: every value is clamped into the range the wire
 declares (``firmware_proto.fields.COMMAND``), and a command with a non-finite number becomes a stop command
 — a robot is better stopped than sent garbage. Both are counted.
+
+The kick vocabulary maps here once, both ways (:func:`kick_to_wire`, :func:`kick_from_wire`): the stack
+sends with it and the sim's firmware model, which decodes the real radio bytes, reads with it.
 """
 
 from __future__ import annotations
@@ -16,7 +19,18 @@ from firmware_proto.fields import COMMAND
 from robostack.model.command import Command, KickKind
 
 _FIELDS = COMMAND.by_name()
-_KICKS = {KickKind.NONE: Kick.NONE, KickKind.FLAT: Kick.FLAT, KickKind.CHIP: Kick.CHIP}
+_TO_WIRE = {KickKind.NONE: Kick.NONE, KickKind.FLAT: Kick.FLAT, KickKind.CHIP: Kick.CHIP}
+_FROM_WIRE = {wire: kind for kind, wire in _TO_WIRE.items()}
+
+
+def kick_to_wire(kind: KickKind) -> Kick:
+    """The wire's kick code for the model's kick."""
+    return _TO_WIRE[kind]
+
+
+def kick_from_wire(kick: Kick) -> KickKind:
+    """The model's kick for a decoded wire kick code (the codec has checked it is one of ``Kick``)."""
+    return _FROM_WIRE[kick]
 
 
 class WireConverter:
@@ -32,7 +46,7 @@ class WireConverter:
             if not command.stop:
                 self.stopped += 1
             return RobotCommand.halt(command.robot_id)
-        kick = _KICKS[command.kick]
+        kick = kick_to_wire(command.kick)
         return RobotCommand(
             robot_id=command.robot_id,
             vx=self._clamp("vx", command.vx),
