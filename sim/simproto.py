@@ -29,8 +29,6 @@ import math
 from collections import Counter
 from dataclasses import dataclass, field, replace
 
-from google.protobuf.message import DecodeError
-
 from robostack.errors import ConfigError
 from robostack.model import Command, KickKind, field_velocity_to_robot
 from robostack.model.world import TeamColor
@@ -40,7 +38,7 @@ from robostack.proto.ssl_simulation_robot_control_pb2 import RobotCommand as Wir
 from robostack.proto.ssl_simulation_robot_control_pb2 import RobotControl
 from robostack.proto.ssl_simulation_robot_feedback_pb2 import RobotControlResponse
 from sim.simproto_control import ControlOutcome, apply_simulator_command
-from sim.simproto_errors import ErrorCode, Refused, finite, refuse
+from sim.simproto_errors import ErrorCode, Refused, decode, finite, refuse
 from sim.wheels import WheelGeometry
 from sim.world import SimWorld
 
@@ -88,12 +86,7 @@ def apply_robot_control(
     """Apply one ``RobotControl`` datagram for team ``color``; returns the serialized ``RobotControlResponse``."""
     response = RobotControlResponse()
     errors: list[SimulatorError] = []
-    control = RobotControl()
-    try:
-        control.ParseFromString(datagram)
-    except DecodeError as error:
-        refuse(errors, counts, ErrorCode.DECODE_FAILED, f"not a RobotControl: {error}")
-        control.Clear()
+    control = decode(RobotControl(), datagram, errors, counts)
     present = {robot_id for key_color, robot_id in world.robot_keys if key_color == color}
     headings = {robot.id: robot.theta for robot in world.truth().robots if robot.color == color}
     seen: set[int] = set()

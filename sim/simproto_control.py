@@ -10,8 +10,6 @@ import math
 from collections import Counter
 from typing import NamedTuple
 
-from google.protobuf.message import DecodeError
-
 from robostack.model.world import TeamColor
 from robostack.proto import missing_fields
 from robostack.proto.ssl_simulation_control_pb2 import (
@@ -21,7 +19,7 @@ from robostack.proto.ssl_simulation_control_pb2 import (
     TeleportRobot,
 )
 from robostack.proto.ssl_simulation_error_pb2 import SimulatorError
-from sim.simproto_errors import ErrorCode, Refused, finite, refuse
+from sim.simproto_errors import ErrorCode, Refused, decode, finite, refuse
 from sim.truth import BallTruth
 from sim.world import MAX_ROBOT_ID, SimWorld
 
@@ -46,12 +44,7 @@ def apply_simulator_command(
     fixed when it is built, and a config half applied would be worse than none.
     """
     errors: list[SimulatorError] = []
-    command = SimulatorCommand()
-    try:
-        command.ParseFromString(datagram)
-    except DecodeError as error:
-        refuse(errors, counts, ErrorCode.DECODE_FAILED, f"not a SimulatorCommand: {error}")
-        command.Clear()
+    command = decode(SimulatorCommand(), datagram, errors, counts)
     speed: float | None = None
     control = command.control
     if control.HasField("teleport_ball"):

@@ -1,13 +1,25 @@
 """The ``SimulatorError`` side of the SSL simulation protocol: the codes this simulator sends, and how a refused
-part of a datagram becomes one (counted by code)."""
+part of a datagram becomes one (counted by code).
+
+A datagram is parsed with ``robostack.proto.parse``, the one parse step of every SSL decoder in the project;
+what does not parse is refused as ``DECODE_FAILED`` and the datagram reads as an empty message, so the reply
+still goes out (:func:`decode`).
+"""
 
 from __future__ import annotations
 
 import math
 from collections import Counter
 from enum import StrEnum
+from typing import TypeVar
 
+from google.protobuf.message import Message
+
+from robostack.errors import DecodeError
+from robostack.proto import parse
 from robostack.proto.ssl_simulation_error_pb2 import SimulatorError
+
+M = TypeVar("M", bound=Message)
 
 
 class ErrorCode(StrEnum):
@@ -34,6 +46,24 @@ class Refused(Exception):  # noqa: N818  -- control flow inside sim.simproto*, n
         super().__init__(message)
         self.code = code
         self.message = message
+
+
+class SimulationDecodeError(DecodeError):
+    """A simulation-protocol datagram that does not parse (kind ``not_protobuf``); never escapes :func:`decode`."""
+
+
+def decode(message: M, datagram: bytes, errors: list[SimulatorError], counts: Counter[str] | None) -> M:
+    """``datagram`` parsed into ``message``; one that does not parse is refused and reads as the empty message.
+
+    Zero bytes are a valid empty message, and required fields are checked part by part by the caller, so that
+    one robot's incomplete command does not refuse the others' (``parse``'s two flags).
+    """
+    try:
+        return parse(message, datagram, SimulationDecodeError, allow_empty=True, check_required=False)
+    except SimulationDecodeError as error:
+        refuse(errors, counts, ErrorCode.DECODE_FAILED, f"not a {message.DESCRIPTOR.name}: {error.detail}")
+        message.Clear()
+        return message
 
 
 def refuse(errors: list[SimulatorError], counts: Counter[str] | None, code: ErrorCode, message: str) -> None:

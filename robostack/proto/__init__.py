@@ -37,14 +37,21 @@ def parse(
     datagram: bytes,
     error: type[DecodeError],
     before_completeness: Callable[[M], None] | None = None,
+    *,
+    allow_empty: bool = False,
+    check_required: bool = True,
 ) -> M:
     """Parse one datagram into ``message`` with the rejections every wire adapter shares.
 
     Raises ``error`` with kind ``empty`` (zero bytes), ``not_protobuf`` (the parser refused it) or
     ``missing_required`` (a proto2 required field is absent). ``before_completeness`` runs in between, for a
     check that must name a cause before the generic "missing" (the Referee's closed enums).
+
+    The SSL simulation protocol (the sim's side of it) reads differently, and says so with the two flags:
+    zero bytes are a valid empty command (``allow_empty``), and a missing required field refuses only the
+    part it is in, the rest of the datagram still applies (``check_required=False``).
     """
-    if not datagram:
+    if not datagram and not allow_empty:
         raise error("empty", "zero-length datagram")
     try:
         message.ParseFromString(datagram)
@@ -52,7 +59,7 @@ def parse(
         raise error("not_protobuf", f"{len(datagram)} bytes: {problem}") from problem
     if before_completeness is not None:
         before_completeness(message)
-    if not message.IsInitialized():
+    if check_required and not message.IsInitialized():
         raise error("missing_required", ", ".join(missing_fields(message)))
     return message
 

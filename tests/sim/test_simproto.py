@@ -210,6 +210,14 @@ def test_unknown_duplicate_and_idless_commands_are_refused_and_the_rest_applied(
     assert world.last_command(BLUE, 0).vx == 1.0 and world.last_command(BLUE, 1) == Command(1)
 
 
+def test_an_empty_datagram_is_an_empty_command_and_garbage_is_refused_naming_the_schema():
+    world = world_with((BLUE, 0, 0.0, 0.0, 0.0))
+    assert codes(respond(world, b"")) == []
+    response = respond(world, b"\xff\xff\xff")
+    assert codes(response) == ["DECODE_FAILED"]
+    assert response.errors[0].message.startswith("not a RobotControl:")
+
+
 @pytest.mark.parametrize(
     ("extra", "code"),
     [
