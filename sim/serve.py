@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import socket
 
+from robostack.resources import Resource
 from sim.runner import COLORS, MatchOptions, SimulatedField
 from sim.simproto_server import SimProtocolPorts
 
@@ -23,7 +24,7 @@ def _radio_spec(radio: str, color_name: str) -> str:
     return f"{radio}-{color_name}" if radio.startswith("can://") else radio
 
 
-class FieldServer:
+class FieldServer(Resource):
     """The simulated field served over loopback; see the module docstring. A context manager."""
 
     def __init__(
@@ -88,15 +89,9 @@ class FieldServer:
         self.simulation.poll()
         return self.simulation.take_speed_request()
 
-    def close(self) -> None:
-        """Release the sockets and the base stations. Safe twice."""
+    def _release(self) -> None:
+        """Release the sockets and the base stations."""
         self._sender.close()
         if self.simulation is not None:
             self.simulation.close()
         self.field.close()
-
-    def __enter__(self) -> FieldServer:
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.close()

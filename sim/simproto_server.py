@@ -18,10 +18,10 @@ import math
 import socket
 from collections import Counter
 from collections.abc import Callable
-from types import TracebackType
 
 from robostack.errors import ConfigError
 from robostack.model.world import TeamColor
+from robostack.resources import Resource
 from sim.simproto import DEFAULT_LIMITS, ControlLimits, apply_robot_control, apply_simulator_command
 from sim.world import SimWorld
 
@@ -35,7 +35,7 @@ LOG_EVERY = 1.0
 """Seconds between two log lines of the same kind."""
 
 
-class SimProtocolPorts:
+class SimProtocolPorts(Resource):
     """Simulator control and the two teams' robot control, answered on the socket each datagram came in on."""
 
     def __init__(
@@ -130,19 +130,11 @@ class SimProtocolPorts:
             self._logged_at[kind] = now
             _log.warning("simulation protocol: %s (%d so far): %s", kind, self.counts[kind], detail)
 
-    def close(self) -> None:
-        """Close the sockets; safe to call again."""
+    def _release(self) -> None:
+        """Close the sockets (a poll after it handles nothing)."""
         sockets, self._sockets = self._sockets, []
         for _, sock in sockets:
             sock.close()
-
-    def __enter__(self) -> SimProtocolPorts:
-        return self
-
-    def __exit__(
-        self, kind: type[BaseException] | None, value: BaseException | None, traceback: TracebackType | None
-    ) -> None:
-        self.close()
 
 
 def _bind(host: str, port: int) -> socket.socket:

@@ -24,8 +24,7 @@ import math
 from collections import Counter
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
-from types import TracebackType
-from typing import Self, cast
+from typing import cast
 
 import numpy as np
 
@@ -43,6 +42,7 @@ from firmware_proto.frames import MAX_WIRE
 from robostack.errors import ConfigError
 from robostack.model.world import TeamColor
 from robostack.radio.stats import RateLimitedLog
+from robostack.resources import Resource
 from sim.endpoints import CanEndpoint, Endpoint, SerialEndpoint, open_endpoint
 from sim.faults import FaultyChannel, LinkFaults
 from sim.firmware import FirmwareConfig, RobotFirmware
@@ -95,7 +95,7 @@ class _SerialSplitter:
         return units
 
 
-class Transceiver:
+class Transceiver(Resource):
     """The base station of team ``color`` on ``world``; ``endpoint`` is a spec (``open_endpoint``) or one.
 
     One thread uses a transceiver (the runner's). ``on_frame`` is called with every valid commands frame and
@@ -143,7 +143,6 @@ class Transceiver:
         self._last_seq: int | None = None
         self._counts: Counter[str] = Counter()
         self._log = RateLimitedLog(log, lambda: self.world.time)
-        self._closed = False
         self._sync_robots()
 
     @property
@@ -164,7 +163,7 @@ class Transceiver:
     # -- the tick ----------------------------------------------------------------------------------------
     def tick(self, t: float) -> None:
         """Everything the base station and the robots do at sim time ``t``; never blocks, never raises on input."""
-        if self._closed:
+        if self.closed:
             return
         self._sync_robots()
         for frame in self._receive(t):
@@ -256,24 +255,9 @@ class Transceiver:
             clamps=dict(clamps),
         )
 
-    def close(self) -> None:
-        """Close the endpoint; safe twice."""
-        if self._closed:
-            return
-        self._closed = True
+    def _release(self) -> None:
+        """Close the endpoint."""
         self.endpoint.close()
-
-    @property
-    def closed(self) -> bool:
-        return self._closed
-
-    def __enter__(self) -> Self:
-        return self
-
-    def __exit__(
-        self, kind: type[BaseException] | None, value: BaseException | None, tb: TracebackType | None
-    ) -> None:
-        self.close()
 
     def __repr__(self) -> str:
         return f"Transceiver({self.color.name}, {self.stack_url!r})"

@@ -13,12 +13,12 @@ from __future__ import annotations
 import logging
 from collections.abc import Callable
 from dataclasses import dataclass
-from types import TracebackType
 from typing import Generic, TypeVar
 
 from robostack.errors import DecodeError
 from robostack.input_stats import InputStats
 from robostack.net.udp import UdpReceiver
+from robostack.resources import Resource
 
 T = TypeVar("T")
 LOG_INTERVAL_S = 10.0
@@ -37,7 +37,7 @@ class Datagram(Generic[T]):
     rejection: str | None = None
 
 
-class DecodingReceiver(Generic[T]):
+class DecodingReceiver(Resource, Generic[T]):
     """``UdpReceiver`` + a pure decoder + ``InputStats``. A context manager; ``close`` is safe twice."""
 
     def __init__(self, receiver: UdpReceiver, decode: Callable[[bytes], T], logger: logging.Logger) -> None:
@@ -63,13 +63,5 @@ class DecodingReceiver(Generic[T]):
     def wait(self, timeout_s: float) -> bool:
         return self.receiver.wait(timeout_s)
 
-    def close(self) -> None:
+    def _release(self) -> None:
         self.receiver.close()
-
-    def __enter__(self) -> DecodingReceiver[T]:
-        return self
-
-    def __exit__(
-        self, kind: type[BaseException] | None, error: BaseException | None, trace: TracebackType | None
-    ) -> None:
-        self.close()

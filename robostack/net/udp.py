@@ -17,9 +17,9 @@ import socket
 import struct
 import sys
 from collections.abc import Callable
-from types import TracebackType
 
 from robostack.errors import RobostackError
+from robostack.resources import Resource
 
 MAX_DATAGRAM = 65_535
 RECEIVE_BUFFER = 1 << 20  # a burst of several cameras at 100 Hz must not overflow the kernel queue
@@ -59,7 +59,7 @@ def is_multicast(address: str) -> bool:
         raise ReceiverError(f"address {address!r}: expected an IPv4 address") from error
 
 
-class UdpReceiver:
+class UdpReceiver(Resource):
     """Receive datagrams sent to ``address:port``; join ``address`` as a group when it is multicast.
 
     Args:
@@ -113,10 +113,6 @@ class UdpReceiver:
         sock.bind(("" if sys.platform == "win32" else address, port))
         sock.setsockopt(socket.IPPROTO_IP, socket.IP_ADD_MEMBERSHIP, membership_request(address, interface))
 
-    @property
-    def closed(self) -> bool:
-        return self._socket is None
-
     def fileno(self) -> int:
         return -1 if self._socket is None else self._socket.fileno()
 
@@ -142,19 +138,11 @@ class UdpReceiver:
         readable, _, _ = select.select([sock], [], [], max(0.0, timeout_s))
         return bool(readable)
 
-    def close(self) -> None:
-        """Leave the group (the kernel does it with the socket) and release the port; safe twice."""
+    def _release(self) -> None:
+        """Leave the group (the kernel does it with the socket) and release the port."""
         sock, self._socket = self._socket, None
         if sock is not None:
             sock.close()
-
-    def __enter__(self) -> UdpReceiver:
-        return self
-
-    def __exit__(
-        self, kind: type[BaseException] | None, error: BaseException | None, trace: TracebackType | None
-    ) -> None:
-        self.close()
 
     def __repr__(self) -> str:
         where = f" on {self.interface}" if self.interface else ""

@@ -12,15 +12,15 @@ from __future__ import annotations
 import logging
 import threading
 import weakref
-from abc import ABC, abstractmethod
+from abc import abstractmethod
 from collections import Counter, deque
 from collections.abc import Iterable, Mapping
-from types import TracebackType
-from typing import Any, ClassVar, Self
+from typing import Any, ClassVar
 
 from firmware_proto import ErrorKind, Frame, FrameError, RadioFrame, RobotCommand, TelemetryFrame
 from robostack.radio.errors import LinkError, RadioFrameError
 from robostack.radio.stats import Clock, LinkStats, RateLimitedLog, RttTracker
+from robostack.resources import Resource
 
 log = logging.getLogger(__name__)
 
@@ -29,7 +29,7 @@ MAX_READS = 1000  # backend reads per recv() call
 LOOPBACK_RESPONDER = -1  # the RTT responder id of our own frames heard back (loop://)
 
 
-class RadioLink(ABC):
+class RadioLink(Resource):
     """Send ``RobotCommand`` frames, receive ``Telemetry``, report ``LinkStats``; close with stop commands.
 
     ``queue_size`` frames wait for the writer; when the link stalls the oldest is dropped and counted (a
@@ -84,8 +84,7 @@ class RadioLink(ABC):
         self._pending: deque[Frame] = deque()
         self._log = RateLimitedLog(log, clock)
         self._writing = False  # the writer holds a frame it took from the queue (guarded by _wakeup)
-        self._closing = False
-        self._closed = False
+        self._stops_queued = False  # close() has replaced the queue by its stop frames (guarded by _wakeup)
         # A transport whose writes cannot block (an in-process pipe) is written on the caller's thread: no
         # writer thread and no queue, so `send` still never blocks and `flush` has nothing to wait for.
         self._writer: threading.Thread | None = None
@@ -124,7 +123,7 @@ class RadioLink(ABC):
         Raises ``RadioFrameError`` naming the field when a command cannot be encoded (nothing is queued) and
         ``LinkError`` once the link is closing.
         """
-        if self._closing:
+        if self._closed:
             raise LinkError(f"{self.url}: the link is closed")
         with self._lock:
             seq = self._seq
@@ -151,7 +150,7 @@ class RadioLink(ABC):
     def _write_loop(self) -> None:
         while True:
             with self._wakeup:
-                while not self._queue and not self._closed:
+                while not self._queue and not self._stops_queued:
                     self._wakeup.wait()
                 if not self._queue:
                     return
@@ -201,7 +200,7 @@ class RadioLink(ABC):
         Waits at most ``timeout`` seconds. Malformed input is counted, logged at a bounded rate and dropped,
         never raised; a port that fails raises ``LinkError``. Also updates RTT and link-loss state.
         """
-        if self._closed:
+        if self._stops_queued:
             raise LinkError(f"{self.url}: the link is closed")
         if not timeout >= 0:
             raise ValueError(f"timeout: expected seconds >= 0, got {timeout!r}")
@@ -280,15 +279,12 @@ class RadioLink(ABC):
 
     # ---- shutdown ----
 
-    def close(self) -> None:
-        """Send stop commands to every robot, drain the queue, stop the writer, release the port. Idempotent."""
-        if self._closing:
-            return
-        self._closing = True
+    def _release(self) -> None:
+        """Send stop commands to every robot, drain the queue, stop the writer, release the port (``close()``)."""
         try:
             self._send_stops()
             with self._wakeup:
-                self._closed = True
+                self._stops_queued = True
                 self._wakeup.notify_all()
             if self._writer is not None:
                 self._writer.join(self._close_timeout)
@@ -299,13 +295,15 @@ class RadioLink(ABC):
                     self._close_timeout,
                 )
         finally:
-            self._closed = True
+            self._stops_queued = True
             self._close_transport()
             if self._writer is not None:
                 self._writer.join(self._close_timeout)
             RadioLink._open_links.discard(self)
 
-    shutdown = close
+    def shutdown(self) -> None:
+        """python-can's name for :meth:`close`."""
+        self.close()
 
     def _send_stops(self) -> None:
         stops = [RobotCommand.halt(robot) for robot in self._stop_robots]
@@ -325,15 +323,8 @@ class RadioLink(ABC):
 
     @property
     def closed(self) -> bool:
-        return self._closed
-
-    def __enter__(self) -> Self:
-        return self
-
-    def __exit__(
-        self, kind: type[BaseException] | None, value: BaseException | None, tb: TracebackType | None
-    ) -> None:
-        self.close()
+        """True once ``close()`` has replaced the queue by its stop frames: nothing else will go out."""
+        return self._stops_queued
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}({self.url!r})"

@@ -14,8 +14,8 @@ import os
 import zlib
 from collections.abc import Iterable, Iterator
 from pathlib import Path
-from types import TracebackType
 
+from robostack.resources import Resource
 from robostack.ssllog.format import (
     FILE_HEADER,
     INDEX_MARKER,
@@ -33,7 +33,7 @@ from robostack.ssllog.format import (
 _CHUNK = 1 << 20  # read big payloads in pieces: a corrupt size field must not allocate gigabytes at once
 
 
-class LogReader:
+class LogReader(Resource):
     """Iterate the records of the SSL log file at ``path`` (``.log`` or ``.log.gz``).
 
     After iteration, ``records_read`` counts the whole records and ``truncated`` says whether the file ended
@@ -191,15 +191,7 @@ class LogReader:
             raise ValueError(f"{self.path}: the log reader is closed")
         return self._file
 
-    def close(self) -> None:
+    def _release(self) -> None:
         file, self._file = self._file, None
         if file is not None:
             file.close()
-
-    def __enter__(self) -> LogReader:
-        return self
-
-    def __exit__(
-        self, kind: type[BaseException] | None, error: BaseException | None, trace: TracebackType | None
-    ) -> None:
-        self.close()

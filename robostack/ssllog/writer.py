@@ -5,9 +5,9 @@ from __future__ import annotations
 import gzip
 import io
 from pathlib import Path
-from types import TracebackType
 
 from robostack.errors import ConfigError
+from robostack.resources import Resource
 from robostack.ssllog.format import (
     FILE_HEADER,
     MAGIC,
@@ -22,7 +22,7 @@ from robostack.ssllog.format import (
 _INT32_MAX = 2**31 - 1
 
 
-class LogWriter:
+class LogWriter(Resource):
     """Append records to a new SSL log file at ``path``; ``index=True`` adds the ssl-go-tools index on close.
 
     A name ending in ``gz`` writes gzip. The index exists only for uncompressed files (a reader cannot seek in
@@ -56,8 +56,8 @@ class LogWriter:
         self._file.write(record.payload)
         self._position += RECORD_HEADER.size + len(record.payload)
 
-    def close(self) -> None:
-        """Finish the file (writing the index if asked); safe twice."""
+    def _release(self) -> None:
+        """Finish the file (writing the index if asked)."""
         file, self._file = self._file, None
         if file is None:
             return
@@ -67,11 +67,3 @@ class LogWriter:
                 file.write(LogRecord(0, MessageType.SSL_INDEX_2021, payload).pack_header() + payload)
         finally:
             file.close()
-
-    def __enter__(self) -> LogWriter:
-        return self
-
-    def __exit__(
-        self, kind: type[BaseException] | None, error: BaseException | None, trace: TracebackType | None
-    ) -> None:
-        self.close()
