@@ -1,56 +1,164 @@
-"""The layers show in the imports: wire schemas only in adapters, nothing in the core (shared/DESIGN.md §3)."""
+"""The layers as a test: one allow-list per folder, so that a file's path says what it may import.
+
+The table below *is* the architecture of shared/DESIGN.md §3. Read from the bottom up: the core is the paper
+and imports nothing else; the model imports nothing but the error root; the decision layers (``soccer``,
+``safety``) see only the core and the model; adapters turn wire formats into model types and never see a
+policy, the pipeline or the CLI; the composers (``pipeline``, ``config``, ``daemon``, ``replay``) may use any
+part of the stack but the CLI; the CLI may use everything. Nothing under ``robostack/`` names ``sim``.
+``firmware_proto`` is the robots' wire format and imports nothing of robostack; ``sim`` may use both.
+
+A module may always import its own folder. Only project imports are checked (robostack, firmware_proto, sim,
+tools, tests, and ``google.protobuf``, which counts as a wire schema); third-party libraries are not. A new
+folder or top-level module fails :func:`test_every_folder_has_a_row` until it gets a row here.
+"""
 
 from __future__ import annotations
 
 import ast
+from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parent.parent / "robostack"
-WIRE = ("robostack.proto", "google.protobuf")
-ADAPTERS = ("vision", "referee", "ssllog", "proto", "net", "recording", "radio")
+REPO = Path(__file__).resolve().parent.parent
+ROBOSTACK = REPO / "robostack"
+
+
+@dataclass(frozen=True)
+class Rule:
+    """What a layer may import: module prefixes allowed, and prefixes refused inside them."""
+
+    allow: tuple[str, ...]
+    refuse: tuple[str, ...] = ()
+
+    def permits(self, name: str) -> bool:
+        return _under(name, self.allow) and not _under(name, self.refuse)
+
+
+def _under(name: str, prefixes: tuple[str, ...]) -> bool:
+    return any(name == prefix or name.startswith(prefix + ".") for prefix in prefixes)
+
+
+ERROR_ROOT = ("robostack.errors", "robostack.core.errors")
+MODEL = ("robostack.model",)
+WIRE = ("robostack.proto", "google.protobuf")  # the SSL wire schemas
+SHARED = ("robostack.input_stats", "robostack.resources")  # small helpers that import nothing of the project
+ADAPTER = (*ERROR_ROOT, *MODEL, *SHARED)
+COMPOSER = Rule(("robostack", "firmware_proto"), refuse=("robostack.cli", *WIRE))
+
+LAYERS: dict[str, Rule] = {
+    # The bottom: the paper, the error root (re-exported from the core), our terms.
+    "core": Rule(()),
+    "errors": Rule(ERROR_ROOT),
+    "model": Rule(ERROR_ROOT),
+    # Decisions: the paper and the model only, no wire type and no adapter.
+    "soccer": Rule(("robostack.core", *MODEL, *ERROR_ROOT)),
+    "safety": Rule(("robostack.core", *MODEL, *ERROR_ROOT)),
+    # Leaves the adapters (and the sim) share.
+    "input_stats": Rule(()),
+    "resources": Rule(()),
+    # Adapters: a wire format in, model types out.
+    "proto": Rule(("google.protobuf", *ERROR_ROOT)),
+    "net": Rule(ADAPTER),
+    "vision": Rule((*ADAPTER, *WIRE, "robostack.net")),
+    "referee": Rule((*ADAPTER, *WIRE, "robostack.net")),
+    "ssllog": Rule((*ADAPTER, *WIRE)),
+    "radio": Rule((*ADAPTER, "firmware_proto")),
+    "recording": Rule((*ADAPTER, *WIRE, "firmware_proto")),
+    # Composers: any part of the stack but the CLI; the wire schemas stay behind the adapters.
+    "pipeline": COMPOSER,
+    "daemon": COMPOSER,
+    "replay": COMPOSER,
+    "config": COMPOSER,
+    "input_config": COMPOSER,
+    # The command line: everything of the stack (the simulator's group is loaded by name, never imported).
+    "cli": Rule(("robostack", "firmware_proto"), refuse=WIRE),
+    "__init__": Rule(()),
+}
+
+PACKAGES: dict[str, Rule] = {
+    "firmware_proto": Rule(()),
+    "sim": Rule(("robostack", "firmware_proto", "google.protobuf")),
+}
+
+ADAPTERS = ("proto", "net", "vision", "referee", "ssllog", "radio", "recording")
+PROJECT = ("robostack", "firmware_proto", "sim", "tools", "tests", "google.protobuf")
+
+
+def _module_name(path: Path) -> str:
+    parts = list(path.relative_to(REPO).with_suffix("").parts)
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+def _is_module(name: str) -> bool:
+    base = REPO.joinpath(*name.split("."))
+    return base.with_suffix(".py").is_file() or (base / "__init__.py").is_file()
 
 
 def _imports(path: Path) -> set[str]:
+    """Every module ``path`` imports (``from x import y`` counts as ``x.y`` when ``y`` is a module)."""
+    package = _module_name(path).split(".")
+    if path.name != "__init__.py":
+        package = package[:-1]
     names: set[str] = set()
     for node in ast.walk(ast.parse(path.read_text(), str(path))):
         if isinstance(node, ast.Import):
             names.update(alias.name for alias in node.names)
-        elif isinstance(node, ast.ImportFrom) and node.module:
-            names.add(node.module)
-    return names
+        elif isinstance(node, ast.ImportFrom):
+            base = node.module or ""
+            if node.level:
+                anchor = package[: len(package) - node.level + 1]
+                base = ".".join([*anchor, *([base] if base else [])])
+            for alias in node.names:
+                names.add(f"{base}.{alias.name}" if _is_module(f"{base}.{alias.name}") else base)
+    return {name for name in names if _under(name, PROJECT)}
 
 
-MODULES = sorted(path for path in ROOT.rglob("*.py") if not path.name.endswith("_pb2.py"))
+def _layer(path: Path) -> tuple[str, str, Rule]:
+    """The row that governs ``path``: (its name in the table, its own package, the rule)."""
+    top = path.relative_to(REPO).parts[0]
+    if top != "robostack":
+        return top, top, PACKAGES[top]
+    area = path.relative_to(ROBOSTACK).parts[0].removesuffix(".py")
+    own = "robostack" if area == "__init__" else f"robostack.{area}"
+    if area not in LAYERS:
+        pytest.fail(f"robostack/{area} has no row in tests/test_layers.py: add one to LAYERS")
+    return area, own, LAYERS[area]
 
 
-@pytest.mark.parametrize("path", MODULES, ids=lambda path: str(path.relative_to(ROOT)))
-def test_wire_schemas_are_imported_only_by_adapters(path: Path) -> None:
-    area = path.relative_to(ROOT).parts[0]
-    wire = {name for name in _imports(path) if name.startswith(WIRE)}
-    if area not in ADAPTERS:
-        assert not wire, f"{path.relative_to(ROOT)} imports wire formats {sorted(wire)}"
+MODULES = sorted(path for top in ("robostack", *PACKAGES) for path in (REPO / top).rglob("*.py"))
 
 
-def test_the_core_imports_nothing_else_of_the_project() -> None:
-    for path in (ROOT / "core").rglob("*.py"):
-        names = _imports(path)
-        others = {
-            name for name in names if name.startswith("robostack") and not name.startswith("robostack.core")
-        }
-        assert not others, f"{path.relative_to(ROOT)} imports {sorted(others)}"
+def test_every_folder_has_a_row() -> None:
+    areas = {path.name.removesuffix(".py") for path in ROBOSTACK.iterdir() if path.suffix == ".py"}
+    areas |= {path.name for path in ROBOSTACK.iterdir() if path.is_dir() and any(path.rglob("*.py"))}
+    missing = sorted(areas - LAYERS.keys())
+    assert not missing, (
+        f"robostack/{', robostack/'.join(missing)} has no row in tests/test_layers.py: add one to LAYERS "
+        "saying what it may import (shared/DESIGN.md §3)"
+    )
 
 
-@pytest.mark.parametrize("path", MODULES, ids=lambda path: str(path.relative_to(ROOT)))
-def test_robostack_never_imports_the_simulator(path: Path) -> None:
-    # robostack/cli.py names sim.cli in its table of groups as a string and imports it only when asked.
-    sim = {name for name in _imports(path) if name == "sim" or name.startswith("sim.")}
-    assert not sim, f"{path.relative_to(ROOT)} imports {sorted(sim)}"
+@pytest.mark.parametrize("path", MODULES, ids=lambda path: str(path.relative_to(REPO)))
+def test_each_module_imports_only_what_its_layer_allows(path: Path) -> None:
+    area, own, rule = _layer(path)
+    refused = sorted(name for name in _imports(path) if not (_under(name, (own,)) or rule.permits(name)))
+    assert not refused, f"{path.relative_to(REPO)} ({area}) may not import {refused}; see LAYERS/PACKAGES"
 
 
-def test_the_decision_layers_see_no_wire_types() -> None:
-    for area in ("core", "soccer"):
-        for path in (ROOT / area).rglob("*.py"):
-            wire = {name for name in _imports(path) if name.startswith(("firmware_proto", *WIRE))}
-            assert not wire, f"{path.relative_to(ROOT)} imports {sorted(wire)}"
+def test_the_table_keeps_the_design_rules() -> None:
+    """DESIGN.md §3 in the table's own terms, so that loosening a row is a visible decision."""
+    decision = ("robostack.core", "robostack.model", *ERROR_ROOT)
+    for area in ("soccer", "safety"):
+        assert set(LAYERS[area].allow) <= set(decision), area
+    assert set(LAYERS["model"].allow) <= set(ERROR_ROOT)
+    assert not LAYERS["core"].allow
+    for area in ADAPTERS:
+        rule = LAYERS[area]
+        for other in ("robostack.soccer", "robostack.safety", "robostack.pipeline", "robostack.cli"):
+            assert not rule.permits(other), f"{area} may import {other}"
+    for area, rule in LAYERS.items():
+        assert not rule.permits("sim"), f"robostack/{area} may import sim"
+        if area not in ADAPTERS:
+            assert not rule.permits("robostack.proto") and not rule.permits("google.protobuf"), area
+    assert not PACKAGES["firmware_proto"].permits("robostack")
