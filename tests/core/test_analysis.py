@@ -38,31 +38,43 @@ def _mp_rate(p: list[float]) -> mpmath.mpf:
         ).real
 
 
+# The 50-digit reference (mpmath's polyroots) costs seconds on the long chains, so those run under ``-m slow``;
+# the short ones keep the property in every ``make test``, and the float-resolution case right below stays too.
+SLOW = pytest.mark.slow
+
+
 @pytest.mark.parametrize(
     "p",
     [
-        [0.5],
-        [0.9, 0.8, 0.7],
-        [0.95, 0.7, 0.8, 0.7, 0.6, 0.7, 0.95, 0.7, 0.5],
-        [0.02] * 30,  # r very close to 1
-        [0.999999] * 30,  # r very small
-        [0.3, 0.999, 0.01, 1.0, 0.5] * 6,
-        [1.0] * 3 + [0.5] * 6 + [0.25] * 5 + [0.125] * 3 + [0.0625, 0.03125] + [0.015625] * 3,
-        # q_L ≈ 1e-22: 1 - q_L rounds to 1
-        [
-            1.0,
-            1.0,
-            *[0.5] * 6,
-            0.75,
-            0.25,
-            *[0.125] * 4,
-            0.0625,
-            0.01171875,
-            0.0625,
-            0.015625,
-            0.015625,
-            0.01,
-        ],
+        pytest.param([0.5], id="one"),
+        pytest.param([0.9, 0.8, 0.7], id="three"),
+        pytest.param([0.95, 0.7, 0.8, 0.7, 0.6, 0.7, 0.95, 0.7, 0.5], id="paper"),
+        pytest.param([0.02] * 30, id="r-near-one", marks=SLOW),
+        pytest.param([0.999999] * 30, id="r-tiny", marks=SLOW),
+        pytest.param([0.3, 0.999, 0.01, 1.0, 0.5] * 6, id="mixed", marks=SLOW),
+        pytest.param(
+            [1.0] * 3 + [0.5] * 6 + [0.25] * 5 + [0.125] * 3 + [0.0625, 0.03125] + [0.015625] * 3,
+            id="certain-head",
+            marks=SLOW,
+        ),
+        pytest.param(  # q_L ≈ 1e-22: 1 - q_L rounds to 1
+            [
+                1.0,
+                1.0,
+                *[0.5] * 6,
+                0.75,
+                0.25,
+                *[0.125] * 4,
+                0.0625,
+                0.01171875,
+                0.0625,
+                0.015625,
+                0.015625,
+                0.01,
+            ],
+            id="mission-unlikely",
+            marks=SLOW,
+        ),
     ],
 )
 def test_rate_matches_fifty_digit_reference_to_1e_9(p: list[float]) -> None:

@@ -10,6 +10,7 @@ from hypothesis import strategies as st
 
 from robostack.core import PlanSet, check, enumerate_merges, merge
 from robostack.core.planfile import load_plans
+from tests.budgets import budgets
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples" / "plans"
 
@@ -56,11 +57,15 @@ plan_sets = st.dictionaries(
 )
 
 
-@settings(max_examples=80)
-@given(plan_sets)
-def test_enumeration_equals_brute_force(plans: dict[str, tuple[str, ...]]) -> None:
-    brute = {merge(plans, order) for order in interleavings(plans)}
-    assert enumerate_merges(plans) == sorted(brute)
+@budgets(quick=15, long=400)
+def test_enumeration_equals_brute_force(budget: int) -> None:
+    @settings(max_examples=budget)
+    @given(plan_sets)
+    def enumeration(plans: dict[str, tuple[str, ...]]) -> None:
+        brute = {merge(plans, order) for order in interleavings(plans)}
+        assert enumerate_merges(plans) == sorted(brute)
+
+    enumeration()
 
 
 @settings(max_examples=80)

@@ -15,6 +15,7 @@ from robostack.model.rules import Division
 from robostack.model.world import Side, TeamColor
 from robostack.referee.messages import RefereeCommand, RefereeMessage, Stage, TeamInfo
 from robostack.referee.state_machine import GameStateConfig, GameStateMachine
+from tests.budgets import budgets
 
 
 class Referee:
@@ -300,19 +301,23 @@ messages = st.builds(
 )
 
 
-@settings(max_examples=200)
-@given(st.lists(st.tuples(messages, st.floats(0.0, 100.0), st.floats(-7.0, 7.0)), max_size=25))
-def test_the_machine_never_raises_and_halt_always_means_standstill(
-    stream: list[tuple[RefereeMessage, float, float]],
-) -> None:
-    machine = GameStateMachine(GameStateConfig(our_name="robostack"))
-    for message, now, ball_x in stream:
-        machine.update(message, now)
-        machine.observe_ball(ball_x, 0.0, now)
-        state = machine.state(now)
-        if state.phase is GamePhase.HALT:
-            assert state.max_speed == 0.0
-        assert state.max_speed >= 0.0 and state.ball_distance >= 0.0
-    final = RefereeMessage(1e12, Stage.NORMAL_FIRST_HALF, RefereeCommand.HALT, 7, 1e12, source_identifier="c")
-    machine.update(final, 200.0)
-    assert (machine.state(200.0).phase, machine.state(200.0).max_speed) == (GamePhase.HALT, 0.0)
+@budgets(quick=40, long=2000)
+def test_the_machine_never_raises_and_halt_always_means_standstill(budget: int) -> None:
+    @settings(max_examples=budget)
+    @given(st.lists(st.tuples(messages, st.floats(0.0, 100.0), st.floats(-7.0, 7.0)), max_size=25))
+    def hostile(stream: list[tuple[RefereeMessage, float, float]]) -> None:
+        machine = GameStateMachine(GameStateConfig(our_name="robostack"))
+        for message, now, ball_x in stream:
+            machine.update(message, now)
+            machine.observe_ball(ball_x, 0.0, now)
+            state = machine.state(now)
+            if state.phase is GamePhase.HALT:
+                assert state.max_speed == 0.0
+            assert state.max_speed >= 0.0 and state.ball_distance >= 0.0
+        final = RefereeMessage(
+            1e12, Stage.NORMAL_FIRST_HALF, RefereeCommand.HALT, 7, 1e12, source_identifier="c"
+        )
+        machine.update(final, 200.0)
+        assert (machine.state(200.0).phase, machine.state(200.0).max_speed) == (GamePhase.HALT, 0.0)
+
+    hostile()

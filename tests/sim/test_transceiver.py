@@ -25,6 +25,7 @@ from sim.endpoints import PairEndpoint, open_endpoint
 from sim.firmware import FirmwareConfig
 from sim.transceiver import LinkFaults, Transceiver, TransceiverStats
 from sim.world import SimWorld
+from tests.budgets import budgets
 from tests.firmware_proto.conftest import fwproto_binary
 
 __all__ = ["fwproto_binary"]
@@ -158,11 +159,12 @@ def test_radio_ping_against_a_transceiver_on_a_pty(capsys: pytest.CaptureFixture
     assert "3/3 answered" in out
 
 
-def test_the_transceiver_accepts_exactly_what_the_c_codec_accepts(fwproto_binary: Path) -> None:
-    """A few hundred damaged streams through the base station and through ``fwproto stream`` (C)."""
+@budgets(quick=40, long=2000)
+def test_the_transceiver_accepts_exactly_what_the_c_codec_accepts(fwproto_binary: Path, budget: int) -> None:
+    """Damaged streams through the base station and through ``fwproto stream`` (C): dozens, thousands slow."""
     rng = np.random.default_rng(5)
     world = field(*range(16))
-    for case in range(200):
+    for case in range(budget):
         sent = []
         for seq in range(int(rng.integers(1, 6))):
             ids = rng.choice(16, size=int(rng.integers(0, 5)), replace=False)

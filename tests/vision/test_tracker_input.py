@@ -13,6 +13,7 @@ from robostack.model.world import FieldGeometry, TeamColor
 from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection
 from robostack.vision.tracked import TrackerConfig
 from robostack.vision.tracker import Tracker
+from tests.budgets import budgets
 
 GOOD = RobotDetection(TeamColor.YELLOW, 1, 1.0, 1.0, 0.0, 0.9)
 
@@ -154,21 +155,23 @@ frames = st.builds(
 )
 
 
-@settings(max_examples=150)
-@given(st.lists(st.tuples(frames, st.one_of(st.floats(0.0, 5.0), anything)), max_size=30))
-def test_the_tracker_never_raises_and_reports_only_finite_numbers(
-    stream: list[tuple[DetectionFrame, float]],
-) -> None:
-    tracker = _tracker()
-    for frame, now in stream:
-        tracker.update(frame, now)
-        snapshot = tracker.snapshot(now if math.isfinite(now) else 0.0)
-        for tracked in snapshot.robots.values():
-            assert all(
-                math.isfinite(v) for v in (tracked.x, tracked.y, tracked.theta, tracked.vx, tracked.vy)
-            )
-        if snapshot.ball is not None:
-            assert all(math.isfinite(v) for v in (snapshot.ball.x, snapshot.ball.y, snapshot.ball.vx))
+@budgets(quick=25, long=1500)
+def test_the_tracker_never_raises_and_reports_only_finite_numbers(budget: int) -> None:
+    @settings(max_examples=budget)
+    @given(st.lists(st.tuples(frames, st.one_of(st.floats(0.0, 5.0), anything)), max_size=30))
+    def hostile(stream: list[tuple[DetectionFrame, float]]) -> None:
+        tracker = _tracker()
+        for frame, now in stream:
+            tracker.update(frame, now)
+            snapshot = tracker.snapshot(now if math.isfinite(now) else 0.0)
+            for tracked in snapshot.robots.values():
+                assert all(
+                    math.isfinite(v) for v in (tracked.x, tracked.y, tracked.theta, tracked.vx, tracked.vy)
+                )
+            if snapshot.ball is not None:
+                assert all(math.isfinite(v) for v in (snapshot.ball.x, snapshot.ball.y, snapshot.ball.vx))
+
+    hostile()
 
 
 def test_absurd_times_are_refused_not_tracked() -> None:
