@@ -12,7 +12,7 @@ import zlib
 from collections.abc import Iterable
 from dataclasses import dataclass
 from enum import IntEnum
-from typing import Self
+from typing import Self, TypeVar
 
 from firmware_proto import cobs
 from firmware_proto.errors import ErrorKind, FrameError
@@ -107,10 +107,7 @@ class RadioFrame:
 
     @classmethod
     def unpack(cls, payload: bytes) -> Self:
-        frame = unpack(payload)
-        if not isinstance(frame, cls):
-            raise FrameError(ErrorKind.FRAME_KIND, "a telemetry frame, not a commands frame", "kind")
-        return frame
+        return _unpack_as(cls, payload)
 
 
 @dataclass(frozen=True)
@@ -131,13 +128,20 @@ class TelemetryFrame:
 
     @classmethod
     def unpack(cls, payload: bytes) -> Self:
-        frame = unpack(payload)
-        if not isinstance(frame, cls):
-            raise FrameError(ErrorKind.FRAME_KIND, "a commands frame, not a telemetry frame", "kind")
-        return frame
+        return _unpack_as(cls, payload)
 
 
 Frame = RadioFrame | TelemetryFrame
+F = TypeVar("F", bound=Frame)
+_KIND_NAMES: dict[type[object], str] = {RadioFrame: "a commands frame", TelemetryFrame: "a telemetry frame"}
+
+
+def _unpack_as(kind: type[F], payload: bytes) -> F:
+    """``unpack`` for a caller that expects one kind: the other kind is a ``FRAME_KIND`` error."""
+    frame = unpack(payload)
+    if not isinstance(frame, kind):
+        raise FrameError(ErrorKind.FRAME_KIND, f"{_KIND_NAMES[type(frame)]}, not {_KIND_NAMES[kind]}", "kind")
+    return frame
 
 
 def unpack(payload: bytes) -> Frame:

@@ -135,6 +135,7 @@ class RobotCommand:
 
     @classmethod
     def unpack(cls, data: bytes, path: str = "command") -> Self:
+        codes: tuple[int, ...] | list[int] | None = None
         if len(data) == 8:  # the fast path: every code in range (robot id, flags and dribbler always are)
             word = int.from_bytes(data, "little")
             kick = (word >> _KICK_AT) & 3
@@ -150,19 +151,10 @@ class RobotCommand:
                 and kick_speed <= _KICK_SPEED.code_max
                 and dribbler <= _DRIBBLER.code_max
             ):
-                return cls(
-                    word & 15,
-                    vx / _VX_K,
-                    vy / _VY_K,
-                    omega / _OMEGA_K,
-                    _KICKS[kick],
-                    kick_speed / _KICK_SPEED_K,
-                    dribbler / _DRIBBLER_K,
-                    bool(word >> _STOP_AT & 1),
-                    bool(word >> _ESTOP_AT & 1),
-                )
+                stop, estop = word >> _STOP_AT & 1, word >> _ESTOP_AT & 1
+                codes = (word & 15, kick, stop, estop, vx, vy, omega, kick_speed, dribbler)
         # The general path: the same checks, and an error naming the field that fails.
-        robot_id, kick, stop, estop, vx, vy, omega, kick_speed, dribbler = COMMAND.unpack(data, path)
+        robot_id, kick, stop, estop, vx, vy, omega, kick_speed, dribbler = codes or COMMAND.unpack(data, path)
         return cls(
             robot_id,
             vx / _VX_K,

@@ -27,7 +27,7 @@ from robostack.proto import ssl_vision_wrapper_pb2 as wrapper_pb2
 from robostack.proto.legacy import looks_legacy
 from robostack.proto.units import ABSURD_M, MM
 from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection
-from robostack.vision.errors import VisionDecodeError
+from robostack.vision.errors import VisionDecodeError, finite, unit_interval
 from robostack.vision.geometry_codec import geometry_from_proto, geometry_to_proto
 
 __all__ = [
@@ -175,7 +175,7 @@ def _ball(message: detection_pb2.SSL_DetectionBall) -> BallDetection:
         and 0.0 <= confidence <= 1.0
         and (z is None or abs(z) <= _LIMIT_MM)
     ):
-        _metres(x, "ball.x"), _metres(y, "ball.y"), _confidence(confidence, "ball.confidence")
+        _metres(x, "ball.x"), _metres(y, "ball.y"), unit_interval(confidence, "ball.confidence")
         _metres(z or 0.0, "ball.z")
         raise RuntimeError("unreachable: the fast check and the explanation disagree")  # pragma: no cover
     return BallDetection(
@@ -225,35 +225,23 @@ def _explain_robot(message: detection_pb2.SSL_DetectionRobot, what: str) -> None
     if message.HasField("robot_id") and message.robot_id > MAX_PATTERN_ID:
         raise VisionDecodeError("absurd_value", f"{what}.robot_id = {message.robot_id} > {MAX_PATTERN_ID}")
     if message.HasField("orientation"):
-        orientation = _finite(message.orientation, f"{what}.orientation")
+        orientation = finite(message.orientation, f"{what}.orientation")
         if abs(orientation) > MAX_ORIENTATION_RAD:
             raise VisionDecodeError("absurd_value", f"{what}.orientation = {orientation} rad")
     _metres(message.x, f"{what}.x"), _metres(message.y, f"{what}.y")
-    _confidence(message.confidence, f"{what}.confidence")
+    unit_interval(message.confidence, f"{what}.confidence")
     _metres(message.height, f"{what}.height")
     raise RuntimeError("unreachable: the fast check and the explanation disagree")  # pragma: no cover
 
 
-def _finite(value: float, what: str) -> float:
-    if not math.isfinite(value):
-        raise VisionDecodeError("non_finite", f"{what} = {value}")
-    return value
-
-
 def _metres(millimetres: float, what: str) -> float:
-    metres = _finite(millimetres, what) / MM
+    metres = finite(millimetres, what) / MM
     if abs(metres) > ABSURD_M:
         raise VisionDecodeError("absurd_value", f"{what} = {metres:.6g} m")
     return metres
 
 
-def _confidence(value: float, what: str) -> float:
-    if not 0.0 <= _finite(value, what) <= 1.0:
-        raise VisionDecodeError("absurd_value", f"{what} = {value} outside [0, 1]")
-    return value
-
-
 def _time(value: float, what: str) -> float:
-    if abs(_finite(value, what)) > ABSURD_TIME_S:
+    if abs(finite(value, what)) > ABSURD_TIME_S:
         raise VisionDecodeError("absurd_value", f"{what} = {value} s")
     return value

@@ -7,6 +7,7 @@ the receive time (cameras merged, filtered, predicted to "now"). Both are a ``Fr
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from typing import Protocol
 
 from robostack.model.world import TeamColor
@@ -41,22 +42,12 @@ class RawView:
     def line(self) -> JsonLine:
         frame = self._frame
         if frame is None:
-            return {"t": None, "ball": None, "robots": []}
+            return _line(None, None, ())
         ball = max(frame.balls, key=lambda candidate: candidate.confidence, default=None)
-        return {
-            "t": frame.t_capture,
-            "ball": None if ball is None else {"x": _round(ball.x), "y": _round(ball.y)},
-            "robots": [
-                {
-                    "team": _team(robot.color),
-                    "id": robot.robot_id,
-                    "x": _round(robot.x),
-                    "y": _round(robot.y),
-                    "theta": _round(robot.orientation),
-                }
-                for robot in frame.robots
-            ],
-        }
+        robots = (
+            (robot.color, robot.robot_id, robot.x, robot.y, robot.orientation) for robot in frame.robots
+        )
+        return _line(frame.t_capture, None if ball is None else (ball.x, ball.y), robots)
 
 
 class TrackedView:
@@ -72,23 +63,27 @@ class TrackedView:
 
     def line(self) -> JsonLine:
         if self._now is None:
-            return {"t": None, "ball": None, "robots": []}
+            return _line(None, None, ())
         state = self.tracker.snapshot(self._now)
-        ball = state.ball
-        return {
-            "t": state.t,
-            "ball": None if ball is None else {"x": _round(ball.x), "y": _round(ball.y)},
-            "robots": [
-                {
-                    "team": _team(robot.color),
-                    "id": robot.id,
-                    "x": _round(robot.x),
-                    "y": _round(robot.y),
-                    "theta": _round(robot.theta),
-                }
-                for _, robot in sorted(state.robots.items())
-            ],
-        }
+        ball = None if state.ball is None else (state.ball.x, state.ball.y)
+        robots = ((r.color, r.id, r.x, r.y, r.theta) for _, r in sorted(state.robots.items()))
+        return _line(state.t, ball, robots)
+
+
+def _line(
+    t: float | None,
+    ball: tuple[float, float] | None,
+    robots: Iterable[tuple[TeamColor, int | None, float, float, float | None]],
+) -> JsonLine:
+    """The one shape of a dump line, whichever view fills it: (colour, id, x, y, heading) per robot."""
+    return {
+        "t": t,
+        "ball": None if ball is None else {"x": _round(ball[0]), "y": _round(ball[1])},
+        "robots": [
+            {"team": _team(color), "id": robot_id, "x": _round(x), "y": _round(y), "theta": _round(theta)}
+            for color, robot_id, x, y, theta in robots
+        ],
+    }
 
 
 def _team(color: TeamColor) -> str:

@@ -8,7 +8,6 @@ codec apply (``VisionDecodeError`` kinds), with |v| beyond ``ABSURD_SPEED`` coun
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import cast
 
@@ -19,7 +18,7 @@ from robostack.proto import ssl_gc_geometry_pb2 as vector_pb2
 from robostack.proto import ssl_vision_detection_tracked_pb2 as tracked_pb2
 from robostack.proto import ssl_vision_wrapper_tracked_pb2 as wrapper_pb2
 from robostack.proto.units import ABSURD_M
-from robostack.vision.errors import VisionDecodeError
+from robostack.vision.errors import VisionDecodeError, bounded, finite, unit_interval
 
 ABSURD_SPEED = 100.0  # m/s; the ball is limited to 6.5 m/s, robots are slower still
 Vector = tuple[float, float, float]
@@ -119,14 +118,16 @@ def _frame(message: tracked_pb2.TrackedFrame) -> TrackedFrame:
         TrackedBall(
             position=_vector3(ball.pos, "ball.pos", ABSURD_M),
             velocity=_vector3(ball.vel, "ball.vel", ABSURD_SPEED) if ball.HasField("vel") else None,
-            visibility=_unit(ball.visibility, "ball.visibility") if ball.HasField("visibility") else None,
+            visibility=unit_interval(ball.visibility, "ball.visibility")
+            if ball.HasField("visibility")
+            else None,
         )
         for ball in message.balls
     )
     robots = tuple(_robot(robot) for robot in message.robots)
     return TrackedFrame(
         frame_number=message.frame_number,
-        timestamp=_finite(message.timestamp, "timestamp"),
+        timestamp=finite(message.timestamp, "timestamp"),
         balls=balls,
         robots=robots,
         kicked_ball=_kicked(message.kicked_ball) if message.HasField("kicked_ball") else None,
@@ -143,12 +144,14 @@ def _robot(message: tracked_pb2.TrackedRobot) -> TrackedRobot:
         robot_id=message.robot_id.id,
         x=x,
         y=y,
-        orientation=_finite(message.orientation, "robot.orientation"),
+        orientation=finite(message.orientation, "robot.orientation"),
         velocity=_vector2(message.vel, "robot.vel", ABSURD_SPEED) if message.HasField("vel") else None,
-        angular_velocity=_finite(message.vel_angular, "robot.vel_angular")
+        angular_velocity=finite(message.vel_angular, "robot.vel_angular")
         if message.HasField("vel_angular")
         else None,
-        visibility=_unit(message.visibility, "robot.visibility") if message.HasField("visibility") else None,
+        visibility=unit_interval(message.visibility, "robot.visibility")
+        if message.HasField("visibility")
+        else None,
     )
 
 
@@ -160,8 +163,8 @@ def _kicked(message: tracked_pb2.KickedBall) -> KickedBall:
     return KickedBall(
         position=_vector2(message.pos, "kicked_ball.pos", ABSURD_M),
         velocity=_vector3(message.vel, "kicked_ball.vel", ABSURD_SPEED),
-        start_timestamp=_finite(message.start_timestamp, "kicked_ball.start_timestamp"),
-        stop_timestamp=_finite(message.stop_timestamp, "kicked_ball.stop_timestamp")
+        start_timestamp=finite(message.start_timestamp, "kicked_ball.start_timestamp"),
+        stop_timestamp=finite(message.stop_timestamp, "kicked_ball.stop_timestamp")
         if message.HasField("stop_timestamp")
         else None,
         stop_position=_vector2(message.stop_pos, "kicked_ball.stop_pos", ABSURD_M)
@@ -195,30 +198,12 @@ def _set3(out: vector_pb2.Vector3, vector: Vector) -> None:
 
 
 def _vector2(message: vector_pb2.Vector2, what: str, limit: float) -> tuple[float, float]:
-    return _bounded(message.x, f"{what}.x", limit), _bounded(message.y, f"{what}.y", limit)
+    return bounded(message.x, f"{what}.x", limit), bounded(message.y, f"{what}.y", limit)
 
 
 def _vector3(message: vector_pb2.Vector3, what: str, limit: float) -> Vector:
     return (
-        _bounded(message.x, f"{what}.x", limit),
-        _bounded(message.y, f"{what}.y", limit),
-        _bounded(message.z, f"{what}.z", limit),
+        bounded(message.x, f"{what}.x", limit),
+        bounded(message.y, f"{what}.y", limit),
+        bounded(message.z, f"{what}.z", limit),
     )
-
-
-def _finite(value: float, what: str) -> float:
-    if not math.isfinite(value):
-        raise VisionDecodeError("non_finite", f"{what} = {value}")
-    return value
-
-
-def _bounded(value: float, what: str, limit: float) -> float:
-    if abs(_finite(value, what)) > limit:
-        raise VisionDecodeError("absurd_value", f"{what} = {value}")
-    return value
-
-
-def _unit(value: float, what: str) -> float:
-    if not 0.0 <= _finite(value, what) <= 1.0:
-        raise VisionDecodeError("absurd_value", f"{what} = {value} outside [0, 1]")
-    return value
