@@ -20,9 +20,10 @@ import math
 from collections.abc import Iterable
 
 from robostack.model.command import KickKind
+from robostack.model.world import RobotKey
 from sim.ball import SimBall
 from sim.config import WorldConfig
-from sim.events import Event, Kick, RobotKey
+from sim.events import Event, Kick
 from sim.robot import SimRobot
 
 

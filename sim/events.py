@@ -10,10 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from enum import Enum
 
-from robostack.model.world import TeamColor
-
-RobotKey = tuple[TeamColor, int]
-"""A robot on the simulated field: its team colour and its id (0..15)."""
+from robostack.model.world import RobotKey, TeamColor
 
 
 class GoalSide(Enum):

@@ -35,10 +35,10 @@ from robostack.model.rules import (
     free_kick_timeout,
     max_robots,
 )
-from robostack.model.world import TeamColor
+from robostack.model.world import RobotKey, TeamColor
 from robostack.referee.codec import encode_referee
 from robostack.referee.messages import GameEvent, MatchType, RefereeCommand, RefereeMessage, Stage, TeamInfo
-from sim.events import BallOut, Event, Goal, GoalSide, OutLine, RobotKey
+from sim.events import BallOut, Event, Goal, GoalSide, OutLine
 from sim.match import MatchConfig, other, restart_point
 from sim.world import SimWorld
 

@@ -12,8 +12,8 @@ import math
 import pymunk
 
 from robostack.model import field_velocity_to_robot
+from robostack.model.world import RobotKey
 from sim.config import RobotConfig, WorldConfig
-from sim.events import RobotKey
 from sim.field import ALL_CATEGORIES, ROBOT_CATEGORY, ROBOT_TYPE
 from sim.motor import Drive
 

@@ -10,6 +10,7 @@ import math
 from collections import Counter
 from typing import NamedTuple
 
+from robostack.model.rules import MAX_ROBOT_ID
 from robostack.model.world import TeamColor
 from robostack.proto import missing_fields
 from robostack.proto.ssl_simulation_control_pb2 import (
@@ -21,7 +22,7 @@ from robostack.proto.ssl_simulation_control_pb2 import (
 from robostack.proto.ssl_simulation_error_pb2 import SimulatorError
 from sim.simproto_errors import ErrorCode, Refused, decode, finite, refuse
 from sim.truth import BallTruth
-from sim.world import MAX_ROBOT_ID, SimWorld
+from sim.world import SimWorld
 
 MAX_TELEPORTS = 32
 """Robot teleports one ``SimulatorControl`` may ask for (two full teams); more are refused with ``TOO_MANY``."""

@@ -17,17 +17,18 @@ import numpy as np
 import pymunk
 
 from robostack.model import Command, FieldGeometry, TeamColor, wrap_angle
+from robostack.model.rules import MAX_ROBOT_ID
+from robostack.model.world import RobotKey
 from sim.ball import SimBall
 from sim.config import WorldConfig
 from sim.dribbling import BallHandling
 from sim.errors import DuplicateRobotError, StateError, StepError, UnknownRobotError
-from sim.events import Collision, Event, RobotKey, Touch
+from sim.events import Collision, Event, Touch
 from sim.field import BALL_TYPE, ROBOT_TYPE, WALL_TYPE, LineJudge, add_walls
 from sim.robot import SimRobot
 from sim.truth import BallTruth, RobotTruth, Truth
 
 _log = logging.getLogger(__name__)
-MAX_ROBOT_ID = 15
 
 
 def _finite(what: str, *values: float) -> None:

@@ -35,6 +35,9 @@ own half (refereecommands: Kick-Off)."""
 PENALTY_BEHIND_BALL_DISTANCE: Final = 1.0
 """m: at a penalty kick, every robot but the kicker and the keeper stays this far behind the ball."""
 
+MAX_ROBOT_ID: Final = 15
+"""Robot ids run 0..15 per team: SSL-Vision's 16 standard patterns (robots.adoc), the radio's 4-bit id."""
+
 HALT_BRAKE_GRACE: Final = 2.0
 """s: after HALT robots have this long to brake to a standstill (refereecommands: Halt)."""
 

@@ -49,6 +49,10 @@ class Side(Enum):
     THEM = "them"
 
 
+RobotKey = tuple[TeamColor, int]
+"""A robot named by its team colour and its id (0..15), as the tracker and the simulated field key robots."""
+
+
 def we_attack_positive_x(our_color: TeamColor, blue_team_on_positive_half: bool) -> bool:
     """Whether our team attacks +x in the vision frame.
 

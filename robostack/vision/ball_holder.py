@@ -13,7 +13,7 @@ import math
 from collections.abc import Iterable
 from typing import NamedTuple, Protocol
 
-from robostack.vision.tracked import RobotKey
+from robostack.model.world import RobotKey
 
 
 class RobotPose(NamedTuple):

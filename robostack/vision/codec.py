@@ -20,13 +20,14 @@ from typing import cast
 
 from google.protobuf.message import EncodeError as ProtobufEncodeError
 
+from robostack.model.rules import MAX_ROBOT_ID
 from robostack.model.world import FieldGeometry, TeamColor
 from robostack.proto import parse
 from robostack.proto import ssl_vision_detection_pb2 as detection_pb2
 from robostack.proto import ssl_vision_wrapper_pb2 as wrapper_pb2
 from robostack.proto.legacy import looks_legacy
 from robostack.proto.units import ABSURD_M, MM
-from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection
+from robostack.vision.detections import ABSURD_TIME_S, BallDetection, DetectionFrame, RobotDetection
 from robostack.vision.errors import VisionDecodeError, finite, unit_interval
 from robostack.vision.geometry_codec import geometry_from_proto, geometry_to_proto
 
@@ -39,8 +40,6 @@ __all__ = [
     "encode_geometry",
 ]
 
-ABSURD_TIME_S = 1e11  # about the year 5100: a timestamp beyond it is not a clock reading
-MAX_PATTERN_ID = 15  # SSL-Vision knows 16 patterns
 MAX_ORIENTATION_RAD = 4 * math.pi  # SSL-Vision sends (-π, π]; a little slack for simulators
 
 
@@ -191,7 +190,7 @@ def _robots(
     messages: Iterable[detection_pb2.SSL_DetectionRobot], color: TeamColor, out: list[RobotDetection]
 ) -> None:
     """Convert one team's robots into ``out``: the hot loop of the decoder (22 robots × every camera frame)."""
-    limit, max_id, max_turn, make = _LIMIT_MM, MAX_PATTERN_ID, MAX_ORIENTATION_RAD, RobotDetection
+    limit, max_id, max_turn, make = _LIMIT_MM, MAX_ROBOT_ID, MAX_ORIENTATION_RAD, RobotDetection
     for message in messages:
         x, y, confidence = message.x, message.y, message.confidence
         robot_id = message.robot_id if message.HasField("robot_id") else None
@@ -222,8 +221,8 @@ def _robots(
 
 def _explain_robot(message: detection_pb2.SSL_DetectionRobot, what: str) -> None:
     """Raise the precise error for a robot the fast check refused."""
-    if message.HasField("robot_id") and message.robot_id > MAX_PATTERN_ID:
-        raise VisionDecodeError("absurd_value", f"{what}.robot_id = {message.robot_id} > {MAX_PATTERN_ID}")
+    if message.HasField("robot_id") and message.robot_id > MAX_ROBOT_ID:
+        raise VisionDecodeError("absurd_value", f"{what}.robot_id = {message.robot_id} > {MAX_ROBOT_ID}")
     if message.HasField("orientation"):
         orientation = finite(message.orientation, f"{what}.orientation")
         if abs(orientation) > MAX_ORIENTATION_RAD:

@@ -12,6 +12,11 @@ from dataclasses import dataclass
 
 from robostack.model.world import TeamColor
 
+ABSURD_TIME_S = 1e11
+"""s: a clock reading beyond ±this (3000 years; Unix time is 1.8e9) is absurd. Past it a double resolves no
+better than 10 µs, and filters predicting across such gaps lose every digit. The codec refuses a packet
+stamped beyond it; the tracker refuses such a frame, or such a caller clock."""
+
 
 @dataclass(frozen=True, slots=True)
 class BallDetection:

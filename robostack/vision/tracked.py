@@ -12,11 +12,8 @@ from dataclasses import dataclass, field
 from enum import Enum
 
 from robostack.errors import ConfigError
-from robostack.model.world import TeamColor
+from robostack.model.world import RobotKey, TeamColor
 from robostack.vision.filters import NoiseModel
-
-RobotKey = tuple[TeamColor, int]
-"""A robot is known by its team colour and pattern id 0..15."""
 
 
 class BallEventKind(Enum):

@@ -21,23 +21,18 @@ from collections.abc import Iterator
 from dataclasses import dataclass, field
 
 from robostack.input_stats import InputStats
-from robostack.model.world import FieldGeometry, TeamColor
+from robostack.model.rules import MAX_ROBOT_ID
+from robostack.model.world import FieldGeometry, RobotKey, TeamColor
 from robostack.vision.ball_holder import RobotPose
 from robostack.vision.ball_tracker import VISIBLE_WITHIN, BallSighting, BallTracker
 from robostack.vision.camera_clock import CameraClock
-from robostack.vision.detections import DetectionFrame, RobotDetection
+from robostack.vision.detections import ABSURD_TIME_S, DetectionFrame, RobotDetection
 from robostack.vision.filters import RobotFilter
-from robostack.vision.tracked import RobotKey, TrackedRobot, TrackedState, TrackerConfig
+from robostack.vision.tracked import TrackedRobot, TrackedState, TrackerConfig
 
 logger = logging.getLogger(__name__)
 
 _NEAR = 1.0  # m: robots_near's box half-size, far more than a robot moves between two frames
-
-MAX_ROBOT_ID = 15
-MAX_TIME = 1e11
-"""s: a clock reading beyond ±this (3000 years; Unix time is 1.8e9) is absurd. Past it a double resolves no
-better than 10 µs, and filters predicting across such gaps lose every digit."""
-"""SSL-Vision knows 16 patterns per colour: ids 0..15."""
 
 
 @dataclass(slots=True)
@@ -80,7 +75,7 @@ class Tracker:
         if not math.isfinite(now):
             self.stats.count("non_finite", now, "caller clock")
             return
-        if abs(now) > MAX_TIME:
+        if abs(now) > ABSURD_TIME_S:
             self.stats.count("absurd_time", now, f"caller clock {now:g} s")
             return
         if now < self._last_now:
@@ -90,7 +85,7 @@ class Tracker:
         if not math.isfinite(frame.t_capture):
             self.stats.count("non_finite", now, f"camera {frame.camera_id} t_capture")
             return
-        if abs(frame.t_capture) > MAX_TIME:
+        if abs(frame.t_capture) > ABSURD_TIME_S:
             self.stats.count("absurd_time", now, f"camera {frame.camera_id} t_capture {frame.t_capture:g} s")
             return
         t = self._capture_time(frame, now)
