@@ -1,8 +1,8 @@
 """One team's stack between its inputs and its radio: datagrams in, commands and radio frames out.
 
-This is the part the three uses share (shared/DESIGN.md §2): the field daemon feeds it multicast datagrams
-on the wall clock, the sim loopback feeds it the simulated camera's and game controller's datagrams on the
-sim clock, and log replay feeds it a recording. Per tick:
+This is the part the three uses of shared/DESIGN.md §2 are to share. Today the in-process match
+(``robostack sim``) feeds it the simulated camera's and game controller's datagrams on the sim clock; the field
+daemon (multicast datagrams on the wall clock) and log replay (a recording) do not exist yet. Per tick:
 
     vision datagrams ─ decode ─> Tracker ─ snapshot(now) ─> to_world ─> WorldState ─┐
     referee datagrams ─ decode ─> GameStateMachine (+ the tracked ball) ─> GameState ┼─> team ─> safety

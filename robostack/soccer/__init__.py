@@ -1,1 +1,2 @@
-"""F180 soccer on top of the core: control laws, teams, and (later) the paper's nine EAs and ordering."""
+"""F180 soccer on top of the model: control laws, the ``Team`` protocol the pipeline calls, and a scripted
+role-assignment team. The paper's nine EAs and their ordering are not here yet (issue 9)."""

@@ -1,4 +1,4 @@
-"""A scripted team: the plain, conventional baseline that drives the robots until the order-based team lands.
+"""A scripted team: a plain, conventional role-assignment team, what drives both sides of a simulated match today.
 
 Roles are assigned every tick, as most SSL teams' first AI does:
 

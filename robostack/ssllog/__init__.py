@@ -1,7 +1,7 @@
 """The official SSL log file format (ssl-go-tools / ssl-logtools): reader, writer, summary.
 
 A package of its own because it serves both inputs: its records carry raw SSL-Vision, tracker and Referee
-datagrams exactly as they were received, and the recording issue converts them to MCAP. Nothing here decodes
+datagrams exactly as they were received (MCAP recording and conversion do not exist yet). Nothing here decodes
 a payload except ``summary`` (team names for ``robostack log info``).
 """
 
