@@ -19,6 +19,7 @@ import math
 from dataclasses import dataclass, field
 
 from firmware_proto import RobotCommand
+from robostack.config import check, setting
 from robostack.errors import DecodeError
 from robostack.input_stats import InputStats
 from robostack.model.command import Command
@@ -50,7 +51,10 @@ class PipelineConfig:
     tracker: TrackerConfig = field(default_factory=TrackerConfig)
     safety: SafetyConfig = field(default_factory=SafetyConfig)
     geometry: FieldGeometry = field(default_factory=FieldGeometry.division_a)
-    robot_ids: tuple[int, ...] = ()
+    robot_ids: tuple[int, ...] = setting((), minimum=0, maximum=15)
+
+    def __post_init__(self) -> None:
+        check(self)
 
 
 @dataclass(frozen=True)

@@ -19,6 +19,7 @@ import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, replace
 
+from robostack.config import check, setting
 from robostack.model import Command, KickKind, field_velocity_to_robot, robot_velocity_to_field
 from robostack.model.game import GamePhase, GameState
 from robostack.model.world import Robot, WorldState
@@ -35,10 +36,13 @@ class SafetyConfig:
         retreat_speed: m/s at which a robot inside a ball distance at least backs away.
     """
 
-    speed_margin: float = 0.1
-    distance_margin: float = 0.1
-    stale_vision_s: float = 0.25
-    retreat_speed: float = 0.5
+    speed_margin: float = setting(0.1, minimum=0.0, below=1.0)
+    distance_margin: float = setting(0.1, minimum=0.0)
+    stale_vision_s: float = setting(0.25, above=0.0)
+    retreat_speed: float = setting(0.5, minimum=0.0)
+
+    def __post_init__(self) -> None:
+        check(self)
 
 
 def enforce(

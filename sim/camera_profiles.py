@@ -8,9 +8,9 @@ milliseconds only, for tests that must not see noise.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
+from robostack.config import check, setting
 from robostack.errors import ConfigError
 
 
@@ -34,33 +34,21 @@ class CameraProfile:
     """
 
     name: str
-    rate_hz: float
-    position_sigma: float
-    heading_sigma: float
-    latency_s: float
-    processing_s: float
-    drop_probability: float
-    false_ball_probability: float
-    rates_hz: tuple[float, ...] = ()
-    confidence: float = 0.9
-    false_ball_confidence: float = 0.3
-    overlap_m: float = 0.5
-    camera_height_m: float = 4.0
+    rate_hz: float = setting(above=0.0)
+    position_sigma: float = setting(minimum=0.0)
+    heading_sigma: float = setting(minimum=0.0)
+    latency_s: float = setting(minimum=0.0)
+    processing_s: float = setting(minimum=0.0)
+    drop_probability: float = setting(minimum=0.0, maximum=1.0)
+    false_ball_probability: float = setting(minimum=0.0, maximum=1.0)
+    rates_hz: tuple[float, ...] = setting((), above=0.0)
+    confidence: float = setting(0.9, minimum=0.0, maximum=1.0)
+    false_ball_confidence: float = setting(0.3, minimum=0.0, maximum=1.0)
+    overlap_m: float = setting(0.5, minimum=0.0)
+    camera_height_m: float = setting(4.0, above=0.0)
 
     def __post_init__(self) -> None:
-        positive = {"rate_hz": self.rate_hz, "camera_height_m": self.camera_height_m}
-        positive.update({f"rates_hz[{i}]": rate for i, rate in enumerate(self.rates_hz)})
-        for key, value in positive.items():
-            if not (math.isfinite(value) and value > 0.0):
-                raise ConfigError("CameraProfile", key, "a finite number > 0", value)
-        for key in ("position_sigma", "heading_sigma", "latency_s", "processing_s", "overlap_m"):
-            value = getattr(self, key)
-            if not (math.isfinite(value) and value >= 0.0):
-                raise ConfigError("CameraProfile", key, "a finite number >= 0", value)
-        for key in ("drop_probability", "false_ball_probability", "confidence", "false_ball_confidence"):
-            value = getattr(self, key)
-            if not 0.0 <= value <= 1.0:
-                raise ConfigError("CameraProfile", key, "a probability in [0, 1]", value)
+        check(self)
         if self.processing_s > self.latency_s:
             raise ConfigError(
                 "CameraProfile", "processing_s", f"at most latency_s {self.latency_s}", self.processing_s

@@ -1,8 +1,10 @@
 """The simulated field's physical parameters, one frozen dataclass per part, checked when built.
 
 Defaults are round numbers of the order current F180 robots reach, and the SSL rules' limits (0.18 m diameter,
-0.15 m height, 6.5 m/s ball speed); every value is in SI units. A wrong value raises
-:class:`~robostack.errors.ConfigError` naming the key, so a TOML loader added later can report it as one line.
+0.15 m height, 6.5 m/s ball speed); every value is in SI units. Types and ranges are declared with
+:func:`robostack.config.setting` and checked by :func:`robostack.config.check` when a config is built, in code
+or by :func:`robostack.config.load` from a TOML table; a wrong value is a :class:`~robostack.errors.ConfigError`
+naming the key.
 """
 
 from __future__ import annotations
@@ -10,35 +12,27 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+from robostack.config import check, setting
 from robostack.errors import ConfigError
 
 MAX_BALL_SPEED = 6.5
 """The rules' ball speed limit, m/s: kicks are capped here (a faster kick would be a foul the robot cannot make)."""
 
-
-def _check_positive(owner: object, *names: str, allow_zero: tuple[str, ...] = ()) -> None:
-    for name in names:
-        value = getattr(owner, name)
-        ok = isinstance(value, int | float) and math.isfinite(value)
-        ok = ok and (value >= 0 if name in allow_zero else value > 0)
-        if not ok:
-            expected = "a finite number >= 0" if name in allow_zero else "a finite number > 0"
-            raise ConfigError(type(owner).__name__, name, expected, value)
+_RIGHT_ANGLE = math.pi / 2
 
 
 @dataclass(frozen=True, slots=True)
 class RobotConfig:
     """The F180 body: a 0.18 m circle cut by the flat dribbler front ``front_distance`` ahead of the centre."""
 
-    radius: float = 0.09
-    front_distance: float = 0.075
-    height: float = 0.15
-    mass: float = 2.5
-    friction: float = 0.3
+    radius: float = setting(0.09, above=0.0)
+    front_distance: float = setting(0.075, above=0.0)
+    height: float = setting(0.15, above=0.0)
+    mass: float = setting(2.5, above=0.0)
+    friction: float = setting(0.3, minimum=0.0)
 
     def __post_init__(self) -> None:
-        _check_positive(self, "radius", "front_distance", "height", "mass")
-        _check_positive(self, "friction", allow_zero=("friction",))
+        check(self)
         if self.front_distance >= self.radius:
             raise ConfigError(
                 "RobotConfig", "front_distance", f"less than radius {self.radius}", self.front_distance
@@ -59,44 +53,30 @@ class MotorConfig:
     ``slip_noise`` the standard deviation of a per-update multiplicative noise on it (seeded by the world).
     """
 
-    max_speed: float = 3.5
-    max_acceleration: float = 4.0
-    max_angular_speed: float = 10.0
-    max_angular_acceleration: float = 60.0
-    latency_steps: int = 5
-    slip: float = 0.0
-    slip_noise: float = 0.0
+    max_speed: float = setting(3.5, above=0.0)
+    max_acceleration: float = setting(4.0, above=0.0)
+    max_angular_speed: float = setting(10.0, above=0.0)
+    max_angular_acceleration: float = setting(60.0, above=0.0)
+    latency_steps: int = setting(5, minimum=0)
+    slip: float = setting(0.0, minimum=0.0, below=1.0)
+    slip_noise: float = setting(0.0, minimum=0.0)
 
     def __post_init__(self) -> None:
-        _check_positive(
-            self, "max_speed", "max_acceleration", "max_angular_speed", "max_angular_acceleration"
-        )
-        _check_positive(self, "slip", "slip_noise", allow_zero=("slip", "slip_noise"))
-        if not isinstance(self.latency_steps, int) or self.latency_steps < 0:
-            raise ConfigError("MotorConfig", "latency_steps", "an integer >= 0", self.latency_steps)
-        if self.slip >= 1.0:
-            raise ConfigError("MotorConfig", "slip", "a fraction in [0, 1)", self.slip)
+        check(self)
 
 
 @dataclass(frozen=True, slots=True)
 class KickerConfig:
     """Flat and chip kicker. ``zone_tolerance`` is how far in front of the dribbler bar a ball still gets kicked."""
 
-    max_speed: float = MAX_BALL_SPEED
-    chip_angle: float = math.radians(45.0)
-    zone_tolerance: float = 0.01
-    recharge_time: float = 0.2
+    max_speed: float = setting(MAX_BALL_SPEED, above=0.0, maximum=MAX_BALL_SPEED)
+    chip_angle: float = setting(math.radians(45.0), above=0.0, below=_RIGHT_ANGLE)
+    """rad: the chip's elevation, below 90°."""
+    zone_tolerance: float = setting(0.01, above=0.0)
+    recharge_time: float = setting(0.2, above=0.0)
 
     def __post_init__(self) -> None:
-        _check_positive(self, "max_speed", "chip_angle", "zone_tolerance", "recharge_time")
-        if self.max_speed > MAX_BALL_SPEED:
-            raise ConfigError(
-                "KickerConfig", "max_speed", f"at most the rule limit {MAX_BALL_SPEED}", self.max_speed
-            )
-        if self.chip_angle >= math.pi / 2:
-            raise ConfigError(
-                "KickerConfig", "chip_angle", "an elevation below 90° (radians)", self.chip_angle
-            )
+        check(self)
 
 
 @dataclass(frozen=True, slots=True)
@@ -108,12 +88,12 @@ class DribblerConfig:
     than ``release_acceleration`` × the dribbler setting (0..1).
     """
 
-    capture_speed: float = 1.5
-    release_acceleration: float = 6.0
-    zone_tolerance: float = 0.01
+    capture_speed: float = setting(1.5, above=0.0)
+    release_acceleration: float = setting(6.0, above=0.0)
+    zone_tolerance: float = setting(0.01, above=0.0)
 
     def __post_init__(self) -> None:
-        _check_positive(self, "capture_speed", "release_acceleration", "zone_tolerance")
+        check(self)
 
 
 @dataclass(frozen=True, slots=True)
@@ -124,18 +104,14 @@ class BallConfig:
     ``wall_restitution`` and robots ``robot_restitution``, so robot against robot is ``robot_restitution²``.
     """
 
-    mass: float = 0.046
-    wall_restitution: float = 0.6
-    robot_restitution: float = 0.5
-    settle_speed: float = 0.1
-    gravity: float = 9.81
+    mass: float = setting(0.046, above=0.0)
+    wall_restitution: float = setting(0.6, minimum=0.0, maximum=1.0)
+    robot_restitution: float = setting(0.5, minimum=0.0, maximum=1.0)
+    settle_speed: float = setting(0.1, above=0.0)
+    gravity: float = setting(9.81, above=0.0)
 
     def __post_init__(self) -> None:
-        _check_positive(self, "mass", "settle_speed", "gravity")
-        for name in ("wall_restitution", "robot_restitution"):
-            value = getattr(self, name)
-            if not (isinstance(value, int | float) and 0.0 <= value <= 1.0):
-                raise ConfigError("BallConfig", name, "a restitution in [0, 1]", value)
+        check(self)
 
 
 @dataclass(frozen=True, slots=True)
@@ -148,10 +124,8 @@ class WorldConfig:
     kicker: KickerConfig = field(default_factory=KickerConfig)
     dribbler: DribblerConfig = field(default_factory=DribblerConfig)
     ball: BallConfig = field(default_factory=BallConfig)
-    control_hz: int = 100
-    wall_thickness: float = 0.02
+    control_hz: int = setting(100, above=0)
+    wall_thickness: float = setting(0.02, above=0.0)
 
     def __post_init__(self) -> None:
-        if not isinstance(self.control_hz, int) or self.control_hz <= 0:
-            raise ConfigError("WorldConfig", "control_hz", "an integer > 0", self.control_hz)
-        _check_positive(self, "wall_thickness")
+        check(self)

@@ -33,6 +33,7 @@ from collections import Counter
 from dataclasses import dataclass
 
 from firmware_proto import Kick, RobotCommand, RobotFault, Telemetry
+from robostack.config import check, setting
 from robostack.errors import ConfigError
 from robostack.model import Command, KickKind
 from robostack.model.world import TeamColor
@@ -46,36 +47,25 @@ _KICKS = {Kick.NONE: KickKind.NONE, Kick.FLAT: KickKind.FLAT, Kick.CHIP: KickKin
 class FirmwareConfig:
     """One robot's firmware parameters (SI units); the same for every robot of a transceiver."""
 
-    watchdog_s: float = 0.100
-    max_speed: float = 3.5
-    max_omega: float = 10.0
-    max_kick_speed: float = 6.5
-    chip_angle: float = math.radians(45.0)
-    charge_time_s: float = 0.2
-    battery_full_v: float = 16.8
-    battery_empty_v: float = 13.2
-    battery_low_v: float = 14.4
-    idle_drain_v_per_s: float = 0.0005
-    drive_drain_v_per_m: float = 0.002
+    watchdog_s: float = setting(0.100, above=0.0)
+    max_speed: float = setting(3.5, above=0.0)
+    max_omega: float = setting(10.0, above=0.0)
+    max_kick_speed: float = setting(6.5, above=0.0)
+    chip_angle: float = setting(math.radians(45.0), above=0.0, below=math.pi / 2)
+    charge_time_s: float = setting(0.2, minimum=0.0)
+    battery_full_v: float = setting(16.8, above=0.0, maximum=60.0)
+    battery_empty_v: float = setting(13.2, above=0.0, maximum=60.0)
+    battery_low_v: float = setting(14.4, above=0.0, maximum=60.0)
+    idle_drain_v_per_s: float = setting(0.0005, minimum=0.0)
+    drive_drain_v_per_m: float = setting(0.002, minimum=0.0)
 
     def __post_init__(self) -> None:
-        for name in ("watchdog_s", "max_speed", "max_omega", "max_kick_speed", "chip_angle"):
-            value = getattr(self, name)
-            if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
-                raise ConfigError("FirmwareConfig", name, "a finite number > 0", value)
-        for name in ("charge_time_s", "idle_drain_v_per_s", "drive_drain_v_per_m"):
-            value = getattr(self, name)
-            if not (isinstance(value, int | float) and math.isfinite(value) and value >= 0):
-                raise ConfigError("FirmwareConfig", name, "a finite number >= 0", value)
-        if not 0 < self.battery_empty_v <= self.battery_low_v <= self.battery_full_v <= 60:
+        check(self)
+        if not self.battery_empty_v <= self.battery_low_v <= self.battery_full_v:
             raise ConfigError(
                 "FirmwareConfig",
                 "battery_low_v",
                 "0 < battery_empty_v <= battery_low_v <= battery_full_v <= 60",
-            )
-        if self.chip_angle >= math.pi / 2:
-            raise ConfigError(
-                "FirmwareConfig", "chip_angle", "an elevation below 90° (radians)", self.chip_angle
             )
 
     def chip_distance(self, kick_speed: float, gravity: float = 9.81) -> float:

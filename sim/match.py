@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from robostack.errors import ConfigError
+from robostack.config import check, setting
 from robostack.model.rules import Division
 from robostack.model.world import FieldGeometry, TeamColor
 
@@ -45,34 +45,21 @@ class MatchConfig:
     division: Division = Division.B
     yellow_name: str = "Yellow"
     blue_name: str = "Blue"
-    yellow_goalkeeper: int = 0
-    blue_goalkeeper: int = 0
-    half_duration_s: float = 300.0
-    half_time_s: float = 300.0
+    yellow_goalkeeper: int = setting(0, minimum=0, maximum=15)
+    blue_goalkeeper: int = setting(0, minimum=0, maximum=15)
+    half_duration_s: float = setting(300.0, above=0.0)
+    half_time_s: float = setting(300.0, minimum=0.0)
     blue_team_on_positive_half: bool = False
-    first_kickoff: TeamColor = TeamColor.YELLOW
+    first_kickoff: TeamColor = setting(TeamColor.YELLOW, choices=(TeamColor.YELLOW, TeamColor.BLUE))
     auto_placement: bool = True
-    halt_time_s: float = 1.0
-    stop_time_s: float = 3.0
-    prepare_time_s: float = 2.0
-    placement_time_s: float = 30.0
-    packet_hz: float = 10.0
+    halt_time_s: float = setting(1.0, minimum=0.0)
+    stop_time_s: float = setting(3.0, minimum=0.0)
+    prepare_time_s: float = setting(2.0, minimum=0.0)
+    placement_time_s: float = setting(30.0, minimum=0.0)
+    packet_hz: float = setting(10.0, above=0.0)
 
     def __post_init__(self) -> None:
-        for key in ("half_duration_s", "packet_hz"):
-            value = getattr(self, key)
-            if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
-                raise ConfigError("MatchConfig", key, "a finite number > 0", value)
-        for key in ("half_time_s", "halt_time_s", "stop_time_s", "prepare_time_s", "placement_time_s"):
-            value = getattr(self, key)
-            if not (isinstance(value, int | float) and math.isfinite(value) and value >= 0):
-                raise ConfigError("MatchConfig", key, "a finite number >= 0", value)
-        if self.first_kickoff not in (TeamColor.YELLOW, TeamColor.BLUE):
-            raise ConfigError("MatchConfig", "first_kickoff", "YELLOW or BLUE", self.first_kickoff)
-        for key in ("yellow_goalkeeper", "blue_goalkeeper"):
-            value = getattr(self, key)
-            if not (isinstance(value, int) and 0 <= value <= 15):
-                raise ConfigError("MatchConfig", key, "a robot id 0..15", value)
+        check(self)
 
     def goal_team(self, positive_x: bool) -> TeamColor:
         """The team that defends the +x goal (``positive_x``) or the -x goal."""

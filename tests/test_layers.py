@@ -54,3 +54,10 @@ def test_the_decision_layers_see_no_wire_types() -> None:
         for path in (ROOT / area).rglob("*.py"):
             wire = {name for name in _imports(path) if name.startswith(("firmware_proto", *WIRE))}
             assert not wire, f"{path.relative_to(ROOT)} imports {sorted(wire)}"
+
+
+def test_the_config_mechanism_sits_with_the_error_root() -> None:
+    # Every layer declares its configuration with robostack.config, the decision layers included.
+    names = _imports(ROOT / "config.py")
+    project = {name for name in names if name.startswith("robostack")}
+    assert project <= {"robostack.core.errors"}, f"config.py imports {sorted(project)}"

@@ -23,7 +23,10 @@ from robostack.core.plans import PlanSet
 
 
 def read_toml(path: str | Path) -> dict[str, Any]:
-    """Parse a TOML file; a missing, unreadable or malformed file is a ``ConfigError`` naming it."""
+    """Parse a TOML file; a missing, unreadable, malformed or absurd file is a ``ConfigError`` naming it.
+
+    tomllib's own message names the line and column of a syntax error.
+    """
     source = str(path)
     try:
         with open(path, "rb") as stream:
@@ -36,6 +39,10 @@ def read_toml(path: str | Path) -> dict[str, Any]:
         raise ConfigError(source, "", f"valid TOML ({error})") from None
     except UnicodeDecodeError:
         raise ConfigError(source, "", "a UTF-8 TOML file") from None
+    except ValueError as error:  # tomllib's int() refuses integers of more than 4300 digits
+        raise ConfigError(source, "", f"a TOML file of sane numbers ({str(error).split(';')[0]})") from None
+    except RecursionError:  # tomllib parses nested arrays and inline tables recursively
+        raise ConfigError(source, "", "a TOML file nested less deeply") from None
 
 
 def load_plans(path: str | Path) -> PlanSet:

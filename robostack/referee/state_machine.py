@@ -22,6 +22,7 @@ import logging
 import math
 from dataclasses import dataclass, replace
 
+from robostack.config import check, setting
 from robostack.errors import ConfigError
 from robostack.input_stats import InputStats
 from robostack.model import rules
@@ -105,16 +106,15 @@ class GameStateConfig:
     ``we_attack_positive_x`` is used until the referee sends ``blue_team_on_positive_half``.
     """
 
-    our_color: TeamColor | None = None
+    our_color: TeamColor | None = setting(None, choices=(TeamColor.YELLOW, TeamColor.BLUE))
     our_name: str | None = None
     division: rules.Division = rules.Division.A
     we_attack_positive_x: bool = True
 
     def __post_init__(self) -> None:
+        check(self)
         if (self.our_color is None) == (self.our_name is None):
             raise ConfigError("GameStateConfig", "our_color/our_name", "exactly one of them", None)
-        if self.our_color is not None and self.our_color not in (TeamColor.YELLOW, TeamColor.BLUE):
-            raise ConfigError("GameStateConfig", "our_color", "YELLOW or BLUE", self.our_color)
         if self.our_name is not None and not self.our_name.strip():
             raise ConfigError("GameStateConfig", "our_name", "a non-empty team name", self.our_name)
 

@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from robostack.config import check, setting
 from robostack.model import Command, KickKind, field_velocity_to_robot
 from robostack.model.world import Robot, wrap_angle
 
@@ -18,11 +19,14 @@ from robostack.model.world import Robot, wrap_angle
 class MotionLimits:
     """What the drive asks of a robot: m/s, m/s², rad/s and the proportional gains (1/s)."""
 
-    max_speed: float = 2.5
-    max_brake: float = 3.0
-    max_omega: float = 6.0
-    position_gain: float = 4.0
-    heading_gain: float = 5.0
+    max_speed: float = setting(2.5, above=0.0)
+    max_brake: float = setting(3.0, above=0.0)
+    max_omega: float = setting(6.0, above=0.0)
+    position_gain: float = setting(4.0, above=0.0)
+    heading_gain: float = setting(5.0, above=0.0)
+
+    def __post_init__(self) -> None:
+        check(self)
 
 
 def heading_to(robot: Robot, x: float, y: float) -> float:

@@ -22,8 +22,10 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
+from robostack.config import check, setting
 from robostack.model.command import Command, KickKind
 from robostack.model.game import GamePhase, GameState
+from robostack.model.rules import MAX_BALL_SPEED
 from robostack.model.world import Ball, Robot, Side, WorldState, wrap_angle
 from robostack.soccer.motion import MotionLimits, heading_to, move_to
 from robostack.soccer.team import TeamDecision
@@ -35,12 +37,16 @@ _SPOTS = ((-0.35, 0.0), (-0.55, 0.45), (-0.55, -0.45), (-0.15, 0.6), (-0.15, -0.
 
 @dataclass(frozen=True, slots=True)
 class ScriptedTeamConfig:
-    kick_speed: float = 5.0
-    behind_ball: float = 0.22
+    kick_speed: float = setting(5.0, above=0.0, maximum=MAX_BALL_SPEED)
+    """m/s: the attacker's flat kicks (the rules cap the ball at 6.5 m/s)."""
+    behind_ball: float = setting(0.22, above=0.0)
     """m: where the attacker lines up behind the ball before driving through it."""
-    clearance: float = 0.8
+    clearance: float = setting(0.8, minimum=0.0)
     """m: how far from the ball robots wait when they may not touch it."""
     limits: MotionLimits = field(default_factory=MotionLimits)
+
+    def __post_init__(self) -> None:
+        check(self)
 
 
 class ScriptedTeam:

@@ -18,6 +18,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from robostack.config import check, setting
+from robostack.errors import ConfigError
 from robostack.model.world import wrap_angle
 
 
@@ -87,13 +89,20 @@ class NoiseModel:
             a robot standing still gets a quiet filter, one that manoeuvres a responsive one. 1, 1 turns it off.
     """
 
-    position_sigma: float
-    accel_density: float
-    heading_sigma: float = 0.02
-    angular_accel_density: float = 200.0
-    adapt_min: float = 1.0
-    adapt_max: float = 1.0
-    adapt_rate: float = 0.1
+    position_sigma: float = setting(above=0.0)
+    accel_density: float = setting(minimum=0.0)
+    heading_sigma: float = setting(0.02, above=0.0)
+    angular_accel_density: float = setting(200.0, minimum=0.0)
+    adapt_min: float = setting(1.0, above=0.0)
+    adapt_max: float = setting(1.0, above=0.0)
+    adapt_rate: float = setting(0.1, minimum=0.0, maximum=1.0)
+
+    def __post_init__(self) -> None:
+        check(self)
+        if self.adapt_min > self.adapt_max:
+            raise ConfigError(
+                "NoiseModel", "adapt_min", f"at most adapt_max {self.adapt_max}", self.adapt_min
+            )
 
 
 class RobotFilter:

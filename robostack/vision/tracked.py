@@ -11,7 +11,7 @@ import math
 from dataclasses import dataclass, field
 from enum import Enum
 
-from robostack.errors import ConfigError
+from robostack.config import check, setting
 from robostack.model.world import TeamColor
 from robostack.vision.filters import NoiseModel
 
@@ -129,7 +129,7 @@ class TrackerConfig:
         log_interval: seconds between two log lines of the same kind of rejected input.
     """
 
-    min_confidence: float = 0.1
+    min_confidence: float = setting(0.1, minimum=0.0, maximum=1.0)
     robot_noise: NoiseModel = field(
         default_factory=lambda: NoiseModel(
             position_sigma=0.003,
@@ -143,45 +143,28 @@ class TrackerConfig:
     ball_noise: NoiseModel = field(
         default_factory=lambda: NoiseModel(position_sigma=0.003, accel_density=1.0)
     )
-    robot_max_speed: float = 5.0
-    robot_gate: float = 0.5
-    reinit_detections: int = 3
-    robot_min_detections: int = 2
-    robot_lost_timeout: float = 0.5
-    robot_max_prediction: float = 0.15
-    ball_max_speed: float = 10.0
-    ball_kick_residual: float = 0.015
-    ball_gate_sigmas: float = 5.0
-    kick_reach: float = 0.2
-    dribbler_distance: float = 0.095
-    hold_radius: float = 0.04
-    ball_held_after: float = 0.05
-    ball_min_detections: int = 3
-    ball_switch_time: float = 0.15
-    ball_lost_timeout: float = 1.0
-    max_measurement_lag: float = 0.05
-    field_margin: float = 0.5
-    max_cameras: int = 16
-    camera_reset_frames: int = 10
-    clock_drift: float = 1e-3
-    log_interval: float = 5.0
+    robot_max_speed: float = setting(5.0, above=0.0)
+    robot_gate: float = setting(0.5, above=0.0)
+    reinit_detections: int = setting(3, minimum=1)
+    robot_min_detections: int = setting(2, minimum=1)
+    robot_lost_timeout: float = setting(0.5, above=0.0)
+    robot_max_prediction: float = setting(0.15, above=0.0)
+    ball_max_speed: float = setting(10.0, above=0.0)
+    ball_kick_residual: float = setting(0.015, above=0.0)
+    ball_gate_sigmas: float = setting(5.0, above=0.0)
+    kick_reach: float = setting(0.2, above=0.0)
+    dribbler_distance: float = setting(0.095, above=0.0)
+    hold_radius: float = setting(0.04, above=0.0)
+    ball_held_after: float = setting(0.05, minimum=0.0)
+    ball_min_detections: int = setting(3, minimum=1)
+    ball_switch_time: float = setting(0.15, above=0.0)
+    ball_lost_timeout: float = setting(1.0, above=0.0)
+    max_measurement_lag: float = setting(0.05, above=0.0)
+    field_margin: float = setting(0.5, minimum=0.0)
+    max_cameras: int = setting(16, minimum=1)
+    camera_reset_frames: int = setting(10, minimum=1)
+    clock_drift: float = setting(1e-3, minimum=0.0)
+    log_interval: float = setting(5.0, minimum=0.0)
 
     def __post_init__(self) -> None:
-        for name in (
-            "robot_max_speed",
-            "robot_gate",
-            "robot_lost_timeout",
-            "robot_max_prediction",
-            "ball_max_speed",
-            "ball_lost_timeout",
-            "ball_switch_time",
-            "max_measurement_lag",
-        ):
-            value = getattr(self, name)
-            if not (math.isfinite(value) and value > 0.0):
-                raise ConfigError("TrackerConfig", name, "a positive number of SI units", value)
-        for name in ("reinit_detections", "robot_min_detections", "ball_min_detections", "max_cameras"):
-            if getattr(self, name) < 1:
-                raise ConfigError("TrackerConfig", name, "an integer ≥ 1", getattr(self, name))
-        if not 0.0 <= self.min_confidence <= 1.0:
-            raise ConfigError("TrackerConfig", "min_confidence", "a number in 0..1", self.min_confidence)
+        check(self)
