@@ -12,7 +12,6 @@ holds.
 
 from __future__ import annotations
 
-import math
 from collections import Counter, deque
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -21,6 +20,7 @@ from typing import Generic, TypeVar
 import numpy as np
 
 from firmware_proto import CanFrame
+from robostack.config import check, setting
 from robostack.errors import ConfigError
 
 U = TypeVar("U", bytes, CanFrame)
@@ -31,23 +31,16 @@ TIME_EPSILON = 1e-9  # s: tick times are sums of periods
 class LinkFaults:
     """What goes wrong on the link. ``outages`` are (start_s, end_s) sim-time windows, end exclusive."""
 
-    loss_rate: float = 0.0
-    extra_latency_s: float = 0.0
-    bit_error_rate: float = 0.0
-    corrupt_probability: float = 0.0
-    outages: Sequence[tuple[float, float]] = ()
+    loss_rate: float = setting(0.0, minimum=0.0, maximum=1.0)
+    extra_latency_s: float = setting(0.0, minimum=0.0)
+    bit_error_rate: float = setting(0.0, minimum=0.0, maximum=1.0)
+    corrupt_probability: float = setting(0.0, minimum=0.0, maximum=1.0)
+    outages: tuple[tuple[float, float], ...] = ()
 
     def __post_init__(self) -> None:
-        for name in ("loss_rate", "bit_error_rate", "corrupt_probability"):
-            value = getattr(self, name)
-            if not (isinstance(value, int | float) and 0.0 <= value <= 1.0):
-                raise ConfigError("LinkFaults", name, "a probability in [0, 1]", value)
-        latency = self.extra_latency_s
-        if not (isinstance(latency, int | float) and math.isfinite(latency) and latency >= 0):
-            raise ConfigError("LinkFaults", "extra_latency_s", "seconds >= 0", latency)
-        object.__setattr__(self, "outages", tuple((float(a), float(b)) for a, b in self.outages))
+        check(self)
         for start, end in self.outages:
-            if not (math.isfinite(start) and math.isfinite(end) and start < end):
+            if not start < end:
                 raise ConfigError(
                     "LinkFaults", "outages", "(start_s, end_s) windows with start < end", self.outages
                 )

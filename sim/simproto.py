@@ -31,7 +31,7 @@ from dataclasses import dataclass, field, replace
 
 from google.protobuf.message import DecodeError
 
-from robostack.errors import ConfigError
+from robostack.config import check, setting
 from robostack.model import Command, KickKind, field_velocity_to_robot
 from robostack.model.world import TeamColor
 from robostack.proto import missing_fields
@@ -63,15 +63,11 @@ class ControlLimits:
     """
 
     wheels: WheelGeometry = field(default_factory=WheelGeometry)
-    dribbler_full_rpm: float = 1000.0
-    max_commands: int = 32
+    dribbler_full_rpm: float = setting(1000.0, above=0.0)
+    max_commands: int = setting(32, minimum=1)
 
     def __post_init__(self) -> None:
-        rpm = self.dribbler_full_rpm
-        if not (isinstance(rpm, int | float) and math.isfinite(rpm) and rpm > 0):
-            raise ConfigError("ControlLimits", "dribbler_full_rpm", "a finite number > 0 (rpm)", rpm)
-        if not isinstance(self.max_commands, int) or self.max_commands < 1:
-            raise ConfigError("ControlLimits", "max_commands", "an integer >= 1", self.max_commands)
+        check(self)
 
 
 DEFAULT_LIMITS = ControlLimits()

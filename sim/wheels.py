@@ -21,6 +21,7 @@ from functools import lru_cache
 import numpy as np
 import numpy.typing as npt
 
+from robostack.config import check, setting
 from robostack.errors import ConfigError
 
 FRONT_ANGLE = math.radians(60.0)
@@ -47,17 +48,10 @@ class WheelGeometry:
     back_right: float = BACK_ANGLE
     back_left: float = 2.0 * math.pi - BACK_ANGLE
     front_left: float = 2.0 * math.pi - FRONT_ANGLE
-    distance: float = 0.08
+    distance: float = setting(0.08, above=0.0)
 
     def __post_init__(self) -> None:
-        for name in ("front_right", "back_right", "back_left", "front_left"):
-            value = getattr(self, name)
-            if not (isinstance(value, int | float) and math.isfinite(value)):
-                raise ConfigError("WheelGeometry", name, "a finite angle in radians", value)
-        if not (
-            isinstance(self.distance, int | float) and math.isfinite(self.distance) and self.distance > 0
-        ):
-            raise ConfigError("WheelGeometry", "distance", "a finite number > 0 (m)", self.distance)
+        check(self)
         if np.linalg.matrix_rank(_matrices(self.angles, float(self.distance))[0]) < 3:
             raise ConfigError("WheelGeometry", "angles", "wheels that can drive every motion", self.angles)
 

@@ -28,8 +28,11 @@ from robostack.vision.filters import NoiseModel
 from robostack.vision.tracked import TrackerConfig
 from sim.camera_profiles import PROFILES, CameraProfile
 from sim.config import WorldConfig
+from sim.faults import LinkFaults
 from sim.firmware import FirmwareConfig
 from sim.match import MatchConfig
+from sim.simproto import ControlLimits
+from sim.wheels import WheelGeometry
 
 
 class Mode(Enum):
@@ -246,6 +249,9 @@ CONFIGS: list[type] = [
     MatchConfig,
     WorldConfig,
     CameraProfile,
+    LinkFaults,
+    WheelGeometry,
+    ControlLimits,
 ]
 
 
