@@ -173,7 +173,7 @@ def _value(kind: Any, value: Any, limits: Limits, place: _Place, base: object = 
         inner = [arg for arg in typing.get_args(kind) if arg is not type(None)]
         if len(inner) != 1:
             raise TypeError(f"{kind}: only X | None unions are configuration types")
-        return None if value is None else _value(inner[0], value, limits, place)
+        return None if value is None else _value(inner[0], value, limits, place, base)
     if origin is tuple:
         return _tuple(kind, value, limits, place)
     if kind is float:
@@ -234,7 +234,7 @@ def _build(cls: type[T], table: Any, place: _Place, base: object = None) -> T:
         return cls(**values)
     except ConfigError as error:  # a rule across fields, from __post_init__: name it in the file
         key = ".".join(part for part in (_dotted(place.path), error.key) if part)
-        raise ConfigError(place.source, key, error.expected, error.got) from None
+        raise ConfigError(place.source, key, error.expected, _shown(error.got)) from None
 
 
 def _default(field: dataclasses.Field[Any]) -> Any:

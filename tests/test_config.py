@@ -322,3 +322,10 @@ def test_every_config_declares_only_types_the_mechanism_knows(cls: type) -> None
 def test_a_resolved_config_written_as_toml_loads_to_an_equal_config(cls: type, data: st.DataObject) -> None:
     config = data.draw(configs(cls))
     assert load(cls, tomllib.loads(to_toml(to_table(config)))) == config
+
+
+def test_a_rule_across_fields_shows_a_long_value_cut_too() -> None:
+    with pytest.raises(ConfigError) as raised:
+        load(GameStateConfig, {"our_name": " " * 10_000}, "f.toml", prefix="game_state")
+    assert str(raised.value).startswith("f.toml: game_state.our_name: expected a non-empty team name, got '")
+    assert len(str(raised.value)) < 200

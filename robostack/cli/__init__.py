@@ -32,6 +32,7 @@ GROUPS: dict[str, tuple[str, str]] = {
         "game-controller input: dump the game state (or --raw the Referee packets)",
     ),
     "radio": ("robostack.cli.radio", "radio frames: encode, decode, golden vectors, ping a link"),
+    "config": ("robostack.cli.config", "team files: check one and print the resolved configuration"),
     # The simulator is not part of the stack: its command group lives in sim/ and loads only when asked.
     "sim": ("sim.cli", "the simulated field: play an in-process match, or serve it to another process"),
 }

@@ -43,15 +43,23 @@ DEFAULT_BAUD = 921_600
 SERIAL_WRITE_TIMEOUT = 0.1
 
 
-def open_link(url: str, *, clock: Clock, **options: Any) -> RadioLink:
-    """Open the link ``url`` names. ``options`` go to ``RadioLink`` (queue_size, loss_timeout, ...)."""
+def check_url(url: str) -> str:
+    """The scheme of ``url`` ("" for a device path), or a ``ConfigError`` if no backend takes it.
+
+    Only what can be known without opening: the rest of the URL is each backend's to parse when it opens.
+    """
     scheme = url.split("://", 1)[0].lower() if "://" in url else ""
     if scheme not in BACKENDS:
         schemes = ", ".join(f"{name}://" for name in BACKENDS if name)
         raise ConfigError(url, "scheme", f"a device path or one of {schemes}", scheme)
     if not url.strip():
         raise ConfigError("url", "", "a serial device path or URL, e.g. loop:// or can://virtual/ch0", url)
-    module, opener = BACKENDS[scheme]
+    return scheme
+
+
+def open_link(url: str, *, clock: Clock, **options: Any) -> RadioLink:
+    """Open the link ``url`` names. ``options`` go to ``RadioLink`` (queue_size, loss_timeout, ...)."""
+    module, opener = BACKENDS[check_url(url)]
     open_backend = getattr(importlib.import_module(module), opener)
     link: RadioLink = open_backend(url, clock=clock, **options)
     return link
