@@ -11,6 +11,7 @@ from dataclasses import dataclass
 from enum import Enum
 
 from robostack.model.world import TeamColor
+from robostack.referee.messages import RefereeCommand
 
 RobotKey = tuple[TeamColor, int]
 """A robot on the simulated field: its team colour and its id (0..15)."""
@@ -92,3 +93,14 @@ class Collision:
 
 
 Event = Goal | BallOut | Kick | Touch | Collision
+
+
+@dataclass(frozen=True, slots=True)
+class RefereeCall:
+    """The game controller gave ``command`` at sim time ``time``: ``counter`` is the new ``command_counter`` its
+    packets carry from then on. Not a physics event (no part of :data:`Event`): the game controller records its
+    calls for scenarios that judge the whole stack against what the referee said."""
+
+    time: float
+    command: RefereeCommand
+    counter: int

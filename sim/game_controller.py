@@ -17,6 +17,11 @@ auto-referee:
 
 Packets leave every 1/``packet_hz`` s of sim time; timestamps are ``packet_epoch`` + sim time, in seconds (the
 codec writes microseconds).
+
+A scenario plays the human operator through :meth:`GameController.inject`: a command given at a set sim time,
+mid-play, with a new command counter like any other (HALT, then FORCE_START to resume; STOP, then a restart). Each
+command given is also kept as a :class:`~sim.events.RefereeCall` for :meth:`GameController.pop_calls`. Nothing
+injected, nothing changes: the same seed plays the same match.
 """
 
 from __future__ import annotations
@@ -38,7 +43,8 @@ from robostack.model.rules import (
 from robostack.model.world import TeamColor
 from robostack.referee.codec import encode_referee
 from robostack.referee.messages import GameEvent, MatchType, RefereeCommand, RefereeMessage, Stage, TeamInfo
-from sim.events import BallOut, Event, Goal, GoalSide, OutLine, RobotKey
+from sim.errors import StepError
+from sim.events import BallOut, Event, Goal, GoalSide, OutLine, RefereeCall, RobotKey
 from sim.match import MatchConfig, other, restart_point
 from sim.world import SimWorld
 
@@ -88,6 +94,8 @@ class GameController:
         self._flagged: set[RobotKey] = set()  # robots already counted in this stoppage
         self._game_events: list[GameEvent] = []
         self._events: list[Event] = []
+        self._calls: list[RefereeCall] = []
+        self._injected: list[tuple[float, RefereeCommand]] = []  # the operator's commands to come, by time
         self._outbox: list[tuple[float, bytes]] = []
         self._next_packet = 0
         self._second_half_kickoff = other(config.first_kickoff)
@@ -111,6 +119,11 @@ class GameController:
         return self._counter
 
     @property
+    def command_time(self) -> float:
+        """Sim time the current command was given, s."""
+        return self._command_time
+
+    @property
     def rule_violations(self) -> dict[str, int]:
         return dict(self._violations)
 
@@ -122,6 +135,23 @@ class GameController:
         """The world's events the game controller drained since the last call, oldest first."""
         events, self._events = self._events, []
         return events
+
+    def pop_calls(self) -> list[RefereeCall]:
+        """The commands given since the last call, oldest first."""
+        calls, self._calls = self._calls, []
+        return calls
+
+    def inject(self, command: RefereeCommand, at: float) -> None:
+        """Give ``command`` at the first tick at or after sim time ``at``, as the operator would mid-play.
+
+        It overrides whatever the match flow would do at that tick. A HALT or STOP keeps the restart that was
+        pending (a STOP then ends with it as usual; with none pending, a STOP lasts until the next command is
+        injected, and so does a HALT during the halves); any other command cancels it. The ball stays where it is.
+        """
+        if not math.isfinite(at):
+            raise StepError(f"inject: expected a finite sim time, got {at!r}")
+        self._injected.append((at, RefereeCommand(command)))
+        self._injected.sort(key=lambda item: item[0])  # stable: two at one time keep their order
 
     def due(self, t: float) -> list[bytes]:
         """The Referee datagrams sent by sim time ``t`` (ticks put them out; this hands them over, once)."""
@@ -139,6 +169,8 @@ class GameController:
         self._events.extend(events)
         if self._stage_time_left is not None:  # only the halves and the half-time break have a clock
             self._stage_time_left -= elapsed
+        while self._injected and self._injected[0][0] <= now + 1e-9:
+            self._operator(world, self._injected.pop(0)[1])
         if not self.finished:
             if self._command in _RUNNING:
                 self._referee(world, events)
@@ -155,6 +187,16 @@ class GameController:
 
     def _issue(self, command: RefereeCommand) -> None:
         self._command, self._counter, self._command_time = command, self._counter + 1, self._now
+        self._calls.append(RefereeCall(self._now, command, self._counter))
+
+    def _operator(self, world: SimWorld, command: RefereeCommand) -> None:
+        """An injected command (see :meth:`inject`): a new stoppage, or the restart taken from where the ball is."""
+        self._issue(command)
+        self._flagged = set()
+        if command not in (RefereeCommand.HALT, RefereeCommand.STOP):
+            self._next = None
+        taken = command is RefereeCommand.NORMAL_START or command in _FREE.values()
+        self._restart_ball = self._ball(world) if taken else None
 
     def _since(self) -> float:
         return self._now - self._command_time
