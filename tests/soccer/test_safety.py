@@ -105,5 +105,5 @@ def test_in_stop_no_robot_is_ever_commanded_faster_than_the_limit_or_towards_a_n
     gap = math.hypot(x, y)
     if 0.0 < gap < 0.6:
         fx, fy = robot_velocity_to_field(out.vx, out.vy, theta)
-        towards_ball = (fx * -x + fy * -y) / gap
+        towards_ball = fx * (-x / gap) + fy * (-y / gap)  # the unit vector first: no underflow at 5e-324 m
         assert towards_ball <= -SafetyConfig().retreat_speed + 1e-9  # backing away, sideways motion gives way
