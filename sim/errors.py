@@ -23,3 +23,7 @@ class StateError(SimError, ValueError):
 
 class StepError(SimError, ValueError):
     """A step that is not a whole, non-negative number of physics steps (the sim clock is fixed-rate)."""
+
+
+class NotReachedError(SimError, TimeoutError):
+    """A scenario's setup played the match and it did not get where the setup asked within the time given."""

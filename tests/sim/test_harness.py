@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import pytest
+
 from robostack.model.world import FieldGeometry, TeamColor
 from sim import Command, GoalSide, SimWorld
 from sim.field import penalty_area_at
-from sim.scenario import Check, Scenario, robot_inside, robot_near, run
+from sim.scenario import Check, Scenario, Trigger, robot_inside, robot_near, run
 
 BLUE = TeamColor.BLUE
 
@@ -15,7 +17,7 @@ def world_b() -> SimWorld:
 
 
 def test_a_scenario_that_cannot_pass_stops_at_its_timeout_and_names_what_never_held():
-    scenario = Scenario(
+    scenario: Scenario[SimWorld] = Scenario(
         "stand still, expect to arrive",
         setup=lambda world: world.add_robot(BLUE, 0, 0.0, 0.0),
         eventually=[robot_near(BLUE, 0, 2.0, 0.0, 0.05)],
@@ -54,7 +56,7 @@ def test_hold_keeps_checking_always_after_every_eventually_held():
         seen_times.append(seen.time)
         return True
 
-    scenario = Scenario(
+    scenario: Scenario[SimWorld] = Scenario(
         "at once, then hold",
         setup=lambda world: None,
         eventually=[Check("true", lambda seen: True)],
@@ -69,7 +71,7 @@ def test_hold_keeps_checking_always_after_every_eventually_held():
 
 def test_the_controller_runs_once_per_observation():
     calls: list[float] = []
-    scenario = Scenario(
+    scenario: Scenario[SimWorld] = Scenario(
         "count", setup=lambda world: None, controller=lambda world: calls.append(world.time), timeout=0.1
     )
     run(scenario, world_b())
@@ -83,3 +85,35 @@ def test_penalty_areas_are_named_by_their_goal():
     assert penalty_area_at(geometry, 0.0, 0.0) is None
     assert penalty_area_at(geometry, 3.4, 0.0) is None
     assert penalty_area_at(geometry, 3.4, 0.0, margin=0.2) is GoalSide.POSITIVE_X
+
+
+def test_a_trigger_acts_once_right_after_its_check_first_holds() -> None:
+    seen_match: list[object] = []
+
+    def no_match(seen) -> bool:
+        seen_match.append(seen.match)
+        return True
+
+    past = Check("0.1 s passed", lambda seen: seen.time >= 0.1 - 1e-9)
+    scenario: Scenario[SimWorld] = Scenario(
+        "push once",
+        setup=lambda world: world.add_robot(BLUE, 0, 0.0, 0.0),
+        triggers=[Trigger(past, then=lambda world: world.command(BLUE, Command(0, vx=1.0)))],
+        eventually=[Check("moving", lambda seen: seen.truth.robots[0].speed > 0.5)],
+        always=[Check("a bare world has no match", no_match)],
+        timeout=1.0,
+    )
+    result = run(scenario, world_b())
+    assert result.passed and result.fired_at == {"0.1 s passed": pytest.approx(0.1)}
+    assert result.passed_at["moving"] > 0.1 and set(seen_match) == {None}
+
+
+def test_events_from_the_setup_are_not_the_scenarios() -> None:
+    def setup(world: SimWorld) -> None:
+        world.add_robot(BLUE, 0, 0.0, 0.0)
+        world.set_ball(0.2, 0.0, vx=-1.0)
+        world.step(0.5)  # the ball hits the robot during the setup
+
+    world = world_b()
+    result = run(Scenario("quiet", setup=setup, timeout=0.1), world)
+    assert world.last_touch == (BLUE, 0) and result.events == ()

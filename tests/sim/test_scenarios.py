@@ -129,7 +129,7 @@ def test_a_kick_faster_than_the_rules_allow_is_capped_at_6_5_m_s():
     assert 6.3 <= ball.speed <= 6.5
 
 
-def _chip_over_a_robot(kick: KickKind) -> Scenario:
+def _chip_over_a_robot(kick: KickKind) -> Scenario[SimWorld]:
     def setup(world: SimWorld) -> None:
         ball_at_front(world, BLUE, 0, 0.0, 0.0, 0.0)
         world.add_robot(YELLOW, 1, 0.5, 0.0, math.pi)
@@ -242,7 +242,7 @@ def test_a_rolling_ball_decelerates_like_the_two_phase_model_and_stops():
         ball = seen.truth.ball
         return ball is not None and abs(ball.x - start - model_x(seen.time)) < 0.01 and abs(ball.y) < 1e-9
 
-    scenario = Scenario(
+    scenario: Scenario[SimWorld] = Scenario(
         "roll at 3 m/s",
         setup=lambda world: world.set_ball(start, 0.0, vx=v0),
         eventually=[ball_slower_than(1e-9)],
@@ -266,7 +266,7 @@ def test_a_halted_robot_brakes_below_0_05_m_s_within_its_braking_time():
     world.command(BLUE, Command(1, vx=speed))  # still queued in the latency FIFO: halt drops it
     halted_at = world.time
     world.halt(BLUE, 1)
-    scenario = Scenario(
+    scenario: Scenario[SimWorld] = Scenario(
         "halt at 2 m/s",
         setup=lambda world: None,
         eventually=[robot_slower_than(BLUE, 1, 0.05)],
@@ -350,7 +350,7 @@ def test_both_goals_of_both_divisions_count_a_ball_rolled_in_and_stop_it(divisio
             )
         ),
     )
-    scenario = Scenario(
+    scenario: Scenario[SimWorld] = Scenario(
         f"roll into {side.value}",
         setup=lambda world: world.set_ball(sign * (geometry.half_length - 1.0), 0.2, vx=sign * 3.0),
         eventually=[
