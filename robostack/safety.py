@@ -7,7 +7,10 @@ It sits between the policy and the radio:
 * A speed limit (STOP: 1.5 m/s, less a margin for tracking error) scales the commanded velocity down.
 * A ball distance (STOP, the other team's set piece): a robot closer to the ball than the distance may not
   move towards it, backs away from it at least at ``retreat_speed``, and its kicker and dribbler are off;
-  robots exempt from it (our kicker at our set piece) are named by the caller.
+  outside it, a robot closes on the ball no faster than it can still halt at the distance, reacting after
+  :data:`REACTION_TIME` and braking at :data:`APPROACH_DECELERATION` — so it stops at the distance instead of
+  braking through it. A ball rolling at the robot counts towards the closing speed. Robots exempt from it
+  (our kicker at our set piece) are named by the caller.
 
 The safety layer adds motion only in that one case, away from the ball. Everything here is a pure function of
 its arguments; the caller passes the clock reading.
@@ -22,6 +25,14 @@ from dataclasses import dataclass, replace
 from robostack.model import Command, KickKind, field_velocity_to_robot, robot_velocity_to_field
 from robostack.model.game import GamePhase, GameState
 from robostack.model.world import Robot, WorldState
+
+APPROACH_DECELERATION = 3.0
+"""m/s²: the braking the approach to a ball distance counts on: the motion law's ``max_brake``, under what the
+robots can do (the sim's motor model: 4 m/s²)."""
+
+REACTION_TIME = 0.1
+"""s: from a camera frame to the wheels answering a new command: about 35 ms of vision, a control tick, the
+motor's latency and the drive's lag in following a command; the robot keeps closing in meanwhile."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -73,10 +84,11 @@ def enforce(
         robot = robots.get(robot_id)
         if not command.stop and robot is not None:
             if distance > 0.0 and robot_id not in exempt and world.ball is not None:
+                ball = world.ball
                 command = _keep_off_ball(
                     command,
                     robot,
-                    (world.ball.x, world.ball.y),
+                    (ball.x, ball.y, ball.vx, ball.vy),
                     distance=distance,
                     retreat=config.retreat_speed,
                     limit=speed_limit,
@@ -97,28 +109,31 @@ def _cap_speed(command: Command, limit: float) -> Command:
 def _keep_off_ball(
     command: Command,
     robot: Robot,
-    ball: tuple[float, float],
+    ball: tuple[float, float, float, float],
     *,
     distance: float,
     retreat: float,
     limit: float,
 ) -> Command:
-    """Inside ``distance`` of the ball: no motion towards it, backing away at ``retreat`` m/s or more (within the
-    speed ``limit``: the sideways part gives way first), no kicking and no dribbling."""
+    """Inside ``distance`` of the ball (x, y, vx, vy): no motion towards it, backing away at ``retreat`` m/s or
+    more (within the speed ``limit``: the sideways part gives way first), no kicking and no dribbling. Outside
+    it: closing on it no faster than :func:`_closing_limit` allows. Both count a ball rolling at the robot."""
     dx, dy = ball[0] - robot.x, ball[1] - robot.y
     gap = math.hypot(dx, dy)
-    if gap >= distance:
-        return command
-    command = replace(command, kick=KickKind.NONE, kick_speed=0.0, dribbler=0.0)
+    inside = gap < distance
+    if inside:
+        command = replace(command, kick=KickKind.NONE, kick_speed=0.0, dribbler=0.0)
     if gap == 0.0:
         return command
     ux, uy = dx / gap, dy / gap  # towards the ball
+    rolling_at_us = max(0.0, -(ball[2] * ux + ball[3] * uy))  # a ball rolling away gives no licence to follow
+    least_away = (retreat if inside else -_closing_limit(gap - distance)) + rolling_at_us
     vx, vy = robot_velocity_to_field(command.vx, command.vy, robot.theta)
     away = -(vx * ux + vy * uy)
-    if away >= retreat and math.hypot(vx, vy) <= limit:
-        return command  # already backing away fast enough
+    if away >= least_away and (not inside or math.hypot(vx, vy) <= limit):
+        return command  # backing away fast enough, or approaching slowly enough (the cap comes after)
     sideways_x, sideways_y = vx + away * ux, vy + away * uy
-    away = min(max(away, retreat), limit)
+    away = min(max(away, least_away), limit)
     sideways = math.hypot(sideways_x, sideways_y)
     room = math.sqrt(max(0.0, limit * limit - away * away)) if math.isfinite(limit) else math.inf
     if sideways > room:
@@ -126,3 +141,10 @@ def _keep_off_ball(
     vx, vy = sideways_x - away * ux, sideways_y - away * uy
     forward, left = field_velocity_to_robot(vx, vy, robot.theta)
     return replace(command, vx=forward, vy=left)
+
+
+def _closing_limit(room: float) -> float:
+    """m/s: the fastest closing speed from which a robot ``room`` m short of a ball distance still halts before
+    it: ``v·t + v²/(2·a)`` ≤ ``room``, with ``t`` :data:`REACTION_TIME` and ``a`` :data:`APPROACH_DECELERATION`."""
+    a, t = APPROACH_DECELERATION, REACTION_TIME
+    return a * (math.sqrt(t * t + 2.0 * room / a) - t)

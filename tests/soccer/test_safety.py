@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 from robostack.model import Command, KickKind, robot_velocity_to_field
 from robostack.model.game import GamePhase, GameState, safety_limits
 from robostack.model.world import Ball, FieldGeometry, Robot, Side, WorldState
-from robostack.safety import SafetyConfig, enforce
+from robostack.safety import APPROACH_DECELERATION, REACTION_TIME, SafetyConfig, enforce
 
 GEOMETRY = FieldGeometry.division_b()
 
@@ -103,7 +103,35 @@ def test_in_stop_no_robot_is_ever_commanded_faster_than_the_limit_or_towards_a_n
     (out,) = enforce([Command(1, vx=vx, vy=vy)], [1], world(robot), game(GamePhase.STOP), vision_age=0)
     assert out.speed <= 1.5 + 1e-9
     gap = math.hypot(x, y)
+    fx, fy = robot_velocity_to_field(out.vx, out.vy, theta)
+    towards_ball = fx * (-x / gap) + fy * (-y / gap) if gap > 0.0 else 0.0  # unit first: no underflow
     if 0.0 < gap < 0.6:
-        fx, fy = robot_velocity_to_field(out.vx, out.vy, theta)
-        towards_ball = fx * (-x / gap) + fy * (-y / gap)  # the unit vector first: no underflow at 5e-324 m
         assert towards_ball <= -SafetyConfig().retreat_speed + 1e-9  # backing away, sideways motion gives way
+    elif gap >= 0.6:  # it can still halt at the distance: v·t + v²/(2a) <= room
+        room = gap - 0.6
+        assert towards_ball * REACTION_TIME + max(0.0, towards_ball) ** 2 / (2 * APPROACH_DECELERATION) <= (
+            room + 1e-9
+        )
+
+
+def test_approaching_the_ball_in_stop_a_robot_slows_to_halt_at_the_distance() -> None:
+    command = Command(1, vx=1.35)  # straight at the ball
+    speeds = []
+    for x in (-2.0, -1.2, -0.9, -0.7, -0.65, -0.6):
+        (out,) = enforce(
+            [command], [1], world(Robot(Side.US, 1, x, 0.0, 0.0)), game(GamePhase.STOP), vision_age=0
+        )
+        speeds.append(out.vx)
+    assert speeds[:2] == [pytest.approx(1.35)] * 2  # far away: only the speed cap
+    assert speeds[2:] == sorted(speeds[2:], reverse=True) and speeds[-1] == pytest.approx(0.0)
+    assert speeds[2] < 1.1 and speeds[4] < 0.5
+
+
+def test_a_ball_rolling_at_a_robot_inside_the_distance_makes_it_back_away_faster() -> None:
+    robot = Robot(Side.US, 1, -0.3, 0.0, 0.0)
+    rolling = world(robot, ball=Ball(0.0, 0.0, vx=-0.4))
+    (out,) = enforce([Command(1)], [1], rolling, game(GamePhase.STOP), vision_age=0)
+    assert out.vx == pytest.approx(-(SafetyConfig().retreat_speed + 0.4))
+    away = world(robot, ball=Ball(0.0, 0.0, vx=0.4))  # rolling away: no licence to follow
+    (out,) = enforce([Command(1)], [1], away, game(GamePhase.STOP), vision_age=0)
+    assert out.vx == pytest.approx(-SafetyConfig().retreat_speed)
