@@ -81,12 +81,11 @@ class ScriptedTeam:
             return self._place(robot, ball, game.ball_placement_target)
         if not may_play:
             if game.phase is GamePhase.PREPARE_KICKOFF and game.side is Side.US:
-                return move_to(robot, ball.x - 0.3, ball.y, 0.0, limits=self.config.limits)
+                # Behind the ball, and round it if we come from their half: touching it now is a foul.
+                return self._behind(robot, ball, 0.0, 0.3)
             return self._wait_behind(robot, world, ball)
         aim = math.atan2(goal_y - ball.y, goal_x - ball.x)
         ux, uy = math.cos(aim), math.sin(aim)
-        behind_x, behind_y = ball.x - ux * self.config.behind_ball, ball.y - uy * self.config.behind_ball
-        # How far the robot stands off the ball's line to the goal, and whether it is behind the ball.
         along = (robot.x - ball.x) * ux + (robot.y - ball.y) * uy
         across = -(robot.x - ball.x) * uy + (robot.y - ball.y) * ux
         lined_up = along < -0.05 and abs(across) < 0.06 and abs(wrap_angle(robot.theta - aim)) < 0.2
@@ -95,12 +94,20 @@ class ScriptedTeam:
                 robot, ball.x + ux * 0.1, ball.y + uy * 0.1, aim, limits=self.config.limits, max_speed=1.5,
                 dribbler=0.3, kick=KickKind.FLAT, kick_speed=self.config.kick_speed,
             )  # fmt: skip
+        return self._behind(robot, ball, aim, self.config.behind_ball)
+
+    def _behind(self, robot: Robot, ball: Ball, aim: float, distance: float) -> Command:
+        """Go to ``distance`` m behind the ball on the line ``aim``, facing along it; from in front of or beside
+        the ball, round it first, not through it."""
+        ux, uy = math.cos(aim), math.sin(aim)
+        # How far the robot stands off the ball's line, and whether it is behind the ball.
+        along = (robot.x - ball.x) * ux + (robot.y - ball.y) * uy
+        across = -(robot.x - ball.x) * uy + (robot.y - ball.y) * ux
         if along > -0.1 and abs(across) < 0.3:
-            # In front of or beside the ball: go round it, not through it.
             side = 1.0 if across >= 0.0 else -1.0
             return move_to(robot, ball.x - ux * 0.35 - uy * 0.35 * side, ball.y - uy * 0.35 + ux * 0.35 * side, aim,
                            limits=self.config.limits)  # fmt: skip
-        return move_to(robot, behind_x, behind_y, aim, limits=self.config.limits)
+        return move_to(robot, ball.x - ux * distance, ball.y - uy * distance, aim, limits=self.config.limits)
 
     def _wait_behind(self, robot: Robot, world: WorldState, ball: Ball) -> Command:
         """Wait on our side of the ball, clear of it, facing it."""

@@ -46,6 +46,23 @@ def test_an_attacker_in_front_of_the_ball_goes_round_it_not_through_it() -> None
     assert abs(vy) > 0.1  # sideways first
 
 
+def test_our_kicker_coming_from_their_half_to_our_kickoff_goes_round_the_ball() -> None:
+    # Touching the ball before NORMAL_START is a foul; straight to its spot it would push the ball ahead.
+    scene = world((0.0, 0.0), (0, -4.3, 0.0, 0.0), (1, 0.75, 0.0, math.pi))
+    decision = ScriptedTeam().decide(scene, state(GamePhase.PREPARE_KICKOFF, Side.US))
+    kicker = next(c for c in decision.commands if c.robot_id == 1)
+    vx, vy = field_velocity(scene, kicker)
+    to_ball = (0.0 - 0.75, 0.0)
+    miss = abs(vx * to_ball[1] - vy * to_ball[0]) / math.hypot(
+        vx, vy
+    )  # how far its heading passes the ball, m
+    assert miss > 0.09 + 0.0215 + 0.05 and kicker.kick is KickKind.NONE  # clear of it, with room to spare
+    lined_up = world((0.0, 0.0), (0, -4.3, 0.0, 0.0), (1, -0.6, 0.0, 0.0))
+    command = next(c for c in ScriptedTeam().decide(lined_up, state(GamePhase.PREPARE_KICKOFF, Side.US)).commands
+                   if c.robot_id == 1)  # fmt: skip
+    assert field_velocity(lined_up, command)[0] > 0.0  # from behind: straight to 0.3 m behind the ball
+
+
 def test_the_keeper_stays_between_ball_and_goal() -> None:
     scene = world((-3.0, 0.8), (0, -4.3, -0.4, 0.0), (1, 0.0, 0.0, 0.0))
     keeper = next(
