@@ -36,11 +36,10 @@ def test_the_same_seed_plays_the_same_match() -> None:
         second.close()
 
 
-def test_halt_holds_every_robot_and_stop_is_kept_through_the_whole_loop() -> None:
+def test_stop_is_kept_and_the_kickoff_taken_through_the_whole_loop() -> None:
+    # HALT and STOP mid-play, with robots at speed: the scenarios in tests/sim/test_stack_scenarios.py.
     match, timeline = play(12.0, seed=2)
     try:
-        halted = [speeds for t, command, speeds in timeline if command is RefereeCommand.HALT and t > 0.5]
-        assert halted and all(speed < 0.05 for speeds in halted for speed in speeds)
         # The referee counts every robot closer than 0.5 m to the ball or faster than 1.5 m/s after STOP's
         # 2 s grace: the safety layer must keep that at zero, whatever the scripted team asks for.
         assert match.result().rule_violations == {"stop_distance": 0}
