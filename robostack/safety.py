@@ -8,7 +8,7 @@ It sits between the policy and the radio:
 * A ball distance (STOP, the other team's set piece): a robot closer to the ball than the distance may not
   move towards it, backs away from it at least at ``retreat_speed``, and its kicker and dribbler are off;
   outside it, a robot closes on the ball no faster than it can still halt at the distance, reacting after
-  :data:`REACTION_TIME` and braking at :data:`APPROACH_DECELERATION` — so it stops at the distance instead of
+  ``reaction_time`` and braking at ``approach_deceleration`` — so it stops at the distance instead of
   braking through it. A ball rolling at the robot counts towards the closing speed. Robots exempt from it
   (our kicker at our set piece) are named by the caller.
 
@@ -27,14 +27,6 @@ from robostack.model import Command, KickKind, field_velocity_to_robot, robot_ve
 from robostack.model.game import GamePhase, GameState
 from robostack.model.world import Robot, WorldState
 
-APPROACH_DECELERATION = 3.0
-"""m/s²: the braking the approach to a ball distance counts on: the motion law's ``max_brake``, under what the
-robots can do (the sim's motor model: 4 m/s²)."""
-
-REACTION_TIME = 0.1
-"""s: from a camera frame to the wheels answering a new command: about 35 ms of vision, a control tick, the
-motor's latency and the drive's lag in following a command; the robot keeps closing in meanwhile."""
-
 
 @dataclass(frozen=True, slots=True)
 class SafetyConfig:
@@ -45,12 +37,18 @@ class SafetyConfig:
         distance_margin: metres added to a ball distance.
         stale_vision_s: seconds without a camera frame after which every robot stops.
         retreat_speed: m/s at which a robot inside a ball distance at least backs away.
+        approach_deceleration: m/s², the braking the approach to a ball distance counts on: the motion law's
+            ``max_brake``, under what the robots can do (the sim's motor model: 4 m/s²).
+        reaction_time: s from a camera frame to the wheels answering a new command (about 35 ms of vision, a
+            control tick, the motor's latency and the drive's lag); the robot keeps closing in meanwhile.
     """
 
     speed_margin: float = setting(0.1, minimum=0.0, below=1.0)
     distance_margin: float = setting(0.1, minimum=0.0)
     stale_vision_s: float = setting(0.25, above=0.0)
     retreat_speed: float = setting(0.5, minimum=0.0)
+    approach_deceleration: float = setting(3.0, above=0.0)
+    reaction_time: float = setting(0.1, minimum=0.0)
 
     def __post_init__(self) -> None:
         check(self)
@@ -94,8 +92,8 @@ def enforce(
                     robot,
                     (ball.x, ball.y, ball.vx, ball.vy),
                     distance=distance,
-                    retreat=config.retreat_speed,
                     limit=speed_limit,
+                    config=config,
                 )
             command = _cap_speed(command, speed_limit)
         safe.append(command)
@@ -116,10 +114,10 @@ def _keep_off_ball(
     ball: tuple[float, float, float, float],
     *,
     distance: float,
-    retreat: float,
     limit: float,
+    config: SafetyConfig,
 ) -> Command:
-    """Inside ``distance`` of the ball (x, y, vx, vy): no motion towards it, backing away at ``retreat`` m/s or
+    """Inside ``distance`` of the ball (x, y, vx, vy): no motion towards it, backing away at ``retreat_speed`` or
     more (within the speed ``limit``: the sideways part gives way first), no kicking and no dribbling. Outside
     it: closing on it no faster than :func:`_closing_limit` allows. Both count a ball rolling at the robot."""
     dx, dy = ball[0] - robot.x, ball[1] - robot.y
@@ -131,7 +129,7 @@ def _keep_off_ball(
         return command
     ux, uy = dx / gap, dy / gap  # towards the ball
     rolling_at_us = max(0.0, -(ball[2] * ux + ball[3] * uy))  # a ball rolling away gives no licence to follow
-    least_away = (retreat if inside else -_closing_limit(gap - distance)) + rolling_at_us
+    least_away = (config.retreat_speed if inside else -_closing_limit(gap - distance, config)) + rolling_at_us
     vx, vy = robot_velocity_to_field(command.vx, command.vy, robot.theta)
     away = -(vx * ux + vy * uy)
     if away >= least_away and (not inside or math.hypot(vx, vy) <= limit):
@@ -147,8 +145,8 @@ def _keep_off_ball(
     return replace(command, vx=forward, vy=left)
 
 
-def _closing_limit(room: float) -> float:
+def _closing_limit(room: float, config: SafetyConfig) -> float:
     """m/s: the fastest closing speed from which a robot ``room`` m short of a ball distance still halts before
-    it: ``v·t + v²/(2·a)`` ≤ ``room``, with ``t`` :data:`REACTION_TIME` and ``a`` :data:`APPROACH_DECELERATION`."""
-    a, t = APPROACH_DECELERATION, REACTION_TIME
+    it: ``v·t + v²/(2·a)`` ≤ ``room``, with ``t`` the ``reaction_time`` and ``a`` the ``approach_deceleration``."""
+    a, t = config.approach_deceleration, config.reaction_time
     return a * (math.sqrt(t * t + 2.0 * room / a) - t)

@@ -54,7 +54,14 @@ def test_the_example_checks_and_prints_every_default_as_json(capsys: pytest.Capt
     assert result["ordering"] == str(EXAMPLE.parent / "plans" / "soccer_order.toml")
     assert result["vision"] == {"address": "udp://224.5.23.2:10006", "interface": None}
     assert result["tracker"]["robot_noise"]["position_sigma"] == 0.003
-    assert list(result["safety"]) == ["speed_margin", "distance_margin", "stale_vision_s", "retreat_speed"]
+    assert list(result["safety"]) == [
+        "speed_margin",
+        "distance_margin",
+        "stale_vision_s",
+        "retreat_speed",
+        "approach_deceleration",
+        "reaction_time",
+    ]
 
 
 def test_the_text_is_the_resolved_team_as_toml(capsys: pytest.CaptureFixture[str]) -> None:

@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 from robostack.model import Command, KickKind, robot_velocity_to_field
 from robostack.model.game import GamePhase, GameState, safety_limits
 from robostack.model.world import Ball, FieldGeometry, Robot, Side, WorldState
-from robostack.safety import APPROACH_DECELERATION, REACTION_TIME, SafetyConfig, enforce
+from robostack.safety import SafetyConfig, enforce
 
 GEOMETRY = FieldGeometry.division_b()
 
@@ -108,10 +108,9 @@ def test_in_stop_no_robot_is_ever_commanded_faster_than_the_limit_or_towards_a_n
     if 0.0 < gap < 0.6:
         assert towards_ball <= -SafetyConfig().retreat_speed + 1e-9  # backing away, sideways motion gives way
     elif gap >= 0.6:  # it can still halt at the distance: v·t + v²/(2a) <= room
-        room = gap - 0.6
-        assert towards_ball * REACTION_TIME + max(0.0, towards_ball) ** 2 / (2 * APPROACH_DECELERATION) <= (
-            room + 1e-9
-        )
+        room, config = gap - 0.6, SafetyConfig()
+        reaction, braking = config.reaction_time, config.approach_deceleration
+        assert towards_ball * reaction + max(0.0, towards_ball) ** 2 / (2 * braking) <= room + 1e-9
 
 
 def test_approaching_the_ball_in_stop_a_robot_slows_to_halt_at_the_distance() -> None:
