@@ -15,7 +15,7 @@ from collections.abc import Sequence
 
 from robostack.cli._common import Parser, print_json
 from sim.camera import PROFILES
-from sim.runner import MATCHES, InProcessMatch, MatchOptions
+from sim.runner import MATCHES, RADIOS, InProcessMatch, MatchOptions
 
 
 def _match(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
@@ -27,7 +27,7 @@ def _match(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     )
     options = MatchOptions(MATCHES[args.match], duration_s=args.duration, seed=args.seed, camera=args.camera)
     start = time.perf_counter()
-    with InProcessMatch(options) as match:
+    with InProcessMatch(options, radio=args.radio) as match:
         result = match.run()
     wall = time.perf_counter() - start
     report = {
@@ -45,7 +45,7 @@ def _match(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     violations = ", ".join(f"{kind} {count}" for kind, count in result.rule_violations.items()) or "none"
     print(
         f"{args.match}, {result.sim_time_s:g} s of sim time in {wall:.2f} s ({report['realtime_factor']}x real "
-        f"time), seed {args.seed}, camera {args.camera}"
+        f"time), seed {args.seed}, camera {args.camera}, radio {args.radio}"
     )
     print(f"score: yellow {score['yellow']} : {score['blue']} blue")
     print(
@@ -120,6 +120,13 @@ def main(argv: Sequence[str], prog: str) -> int:
     )
     parser.add_argument(
         "--camera", choices=sorted(PROFILES), default="realistic", help="camera profile (default realistic)"
+    )
+    parser.add_argument(
+        "--radio",
+        choices=list(RADIOS),
+        default="pair",
+        help="how each stack reaches its base station: pair (in-process cable, default), pty (a real pty "
+        "opened through pyserial), can (python-can virtual bus); the same seed plays the same match on each",
     )
     parser.add_argument("--json", action="store_true", help="print JSON instead of text")
     parser.add_argument("--verbose", action="store_true", help="show the adapters' rate-limited warnings")

@@ -10,21 +10,27 @@ spec                        what the base station opens                        t
 ``"pair://<name>"``         one end of that cable                              the same URL
 ``"pty"``                   a pty pair (raw, non-blocking master)              the slave path, ``/dev/pts/N``
 ``"can://virtual/<ch>"``    a python-can virtual bus on channel ``<ch>``        the same URL
+``"can"``                   a virtual bus on a fresh ``sim-<n>`` channel        ``can://virtual/sim-<n>``
 ==========================  =================================================  ===============================
 
 Use ``memory`` in-process (tests, tournaments: deterministic, no file descriptors, no threads), ``pty`` when
-the stack runs in another process and talks serial (it is what a USB base station looks like), and
-``can://virtual/<ch>`` to exercise the CAN mapping in one process. ``loop://`` is not an endpoint: it is a
-single port that echoes, so it has no second end for a base station; it stays the link for ``radio ping``
-tests without a transceiver.
+the stack runs in another process and talks serial (it is what a USB base station looks like), and ``can`` or
+``can://virtual/<ch>`` to exercise the CAN mapping in one process. ``memory`` and ``can`` make a name no other
+endpoint in the process has (pid and a counter), so two teams or two matches in one process never cross-talk.
+``loop://`` is not an endpoint: it is a single port that echoes, so it has no second end for a base station;
+it stays the link for ``radio ping`` tests without a transceiver.
 
-Endpoints never block: ``read`` returns what is there now.
+Endpoints never block: ``read`` returns what is there now. ``wait_readable(timeout)`` is the one wait: a pty
+hands the stack's bytes over through the kernel, so they may become readable a moment after the stack's write
+returned; on ``pair://`` and the virtual bus a write lands in the reader's buffer before it returns, so there
+is never anything to wait for and it returns at once.
 """
 
 from __future__ import annotations
 
 import itertools
 import os
+import select
 import tty
 from typing import Literal, Protocol
 
@@ -47,6 +53,7 @@ class SerialEndpoint(Protocol):
 
     def read(self) -> bytes: ...
     def write(self, data: bytes) -> int: ...
+    def wait_readable(self, timeout: float) -> bool: ...
     def close(self) -> None: ...
 
 
@@ -58,6 +65,7 @@ class CanEndpoint(Protocol):
 
     def read(self) -> list[CanFrame]: ...
     def write(self, frames: list[CanFrame]) -> int: ...
+    def wait_readable(self, timeout: float) -> bool: ...
     def close(self) -> None: ...
 
 
@@ -83,6 +91,10 @@ class PairEndpoint:
 
     def write(self, data: bytes) -> int:
         return self._port.write(data) if self._port.is_open else 0
+
+    def wait_readable(self, timeout: float) -> bool:
+        """Whether bytes are waiting; never waits (the stack's write is in our buffer when it returns)."""
+        return self._port.is_open and self._port.in_waiting > 0
 
     def close(self) -> None:
         self._port.close()
@@ -138,6 +150,16 @@ class PtyEndpoint:
         self.unwritten += len(data) - written
         return written
 
+    def wait_readable(self, timeout: float) -> bool:
+        """Block up to ``timeout`` s until the master has bytes to read (the kernel's hand-off is not instant)."""
+        if self._master < 0:
+            return False
+        try:
+            readable, _, _ = select.select([self._master], [], [], timeout)
+        except (InterruptedError, OSError, ValueError):
+            return False
+        return bool(readable)
+
     def close(self) -> None:
         for fd in (self._master, self._slave):
             if fd >= 0:
@@ -180,6 +202,11 @@ class VirtualCanEndpoint:
             )
         return len(frames)
 
+    def wait_readable(self, timeout: float) -> bool:
+        """Never waits: python-can's virtual ``send`` puts the frame in every other bus's queue before it returns,
+        so whatever the stack sent is read already (a peek would take the frame off the queue)."""
+        return False
+
     def close(self) -> None:
         bus, self._bus = self._bus, None
         if bus is not None:
@@ -194,6 +221,9 @@ def open_endpoint(spec: str) -> Endpoint:
         return PairEndpoint(spec)
     if spec == "pty":
         return PtyEndpoint()
+    if spec == "can":
+        channel = f"sim-{os.getpid()}-{next(_names)}"
+        return VirtualCanEndpoint(f"can://virtual/{channel}", channel)
     if spec.startswith("can://"):
         interface, _, channel = spec.removeprefix("can://").partition("/")
         if interface != "virtual" or not channel or "?" in channel:
@@ -201,7 +231,7 @@ def open_endpoint(spec: str) -> Endpoint:
                 "endpoint", "can", "can://virtual/<channel> (the sim has no real CAN bus)", spec
             )
         return VirtualCanEndpoint(spec, channel)
-    expected = "memory, pair://<name>, pty or can://virtual/<channel>"
+    expected = "memory, pair://<name>, pty, can or can://virtual/<channel>"
     if spec.startswith("loop://"):
         expected += " (loop:// echoes on one port, so it cannot reach a base station)"
     raise ConfigError("endpoint", "spec", expected, spec)

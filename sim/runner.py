@@ -2,17 +2,26 @@
 
 Per control tick (100 Hz by default), in this order:
 
-1. each team's ``TeamPipeline`` decides on what it has received and sends one radio frame over its link
-   (a ``pair://`` in-memory serial port by default, so the real bytes, COBS and CRC go through); the runner
-   flushes the link so that the base station sees the frame in this tick, deterministically;
+1. each team's ``TeamPipeline`` decides on what it has received and sends one radio frame over its link; the
+   runner flushes the link and lets the base station read until that frame has arrived whole, so that the
+   station sees it in this tick on every transport;
 2. each team's simulated base station (``Transceiver``) decodes the bytes and drives its robots' firmware;
 3. the world advances one control period of fixed physics steps;
 4. the cameras capture the new truth, the game controller judges it;
 5. every datagram due by now — SSL-Vision from the cameras, Referee from the game controller — is handed to
-   both pipelines with the sim time as their receive time, and telemetry is drained from the links.
+   both pipelines with the sim time as their receive time, and telemetry is drained from the links until
+   each has what its base station sent in this tick.
+
+The radio transport is configuration (``RADIOS``): ``pair`` (an in-process ``pair://`` serial cable, the
+default: no file descriptors, no threads), ``pty`` (a real pty per team, the stack opening the slave path
+through pyserial as the field daemon opens a USB base station) or ``can`` (python-can's virtual bus, one fresh
+channel per team). The same bytes go over each, and the hand-offs above make them equally exact, so one seed
+gives the same match on all three; a hand-off that does not complete within ``HANDOFF_TIMEOUT`` seconds is
+counted as a radio error (``late``) rather than waited for forever.
 
 The stack cannot tell this from the field: it only ever sees datagrams and a link. Nothing here reads the
-wall clock; ``robostack sim`` measures the real-time factor around ``run``.
+wall clock (the hand-offs wait on the transport, bounded); ``robostack sim`` measures the real-time factor
+around ``run``.
 """
 
 from __future__ import annotations
@@ -21,6 +30,8 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
+from firmware_proto import TelemetryFrame
+from robostack.errors import ConfigError
 from robostack.model.rules import Division
 from robostack.model.world import FieldGeometry, TeamColor
 from robostack.pipeline import PipelineConfig, TeamPipeline
@@ -38,6 +49,10 @@ from sim.world import SimWorld
 
 COLORS = (TeamColor.YELLOW, TeamColor.BLUE)
 TEAM_NAMES = {TeamColor.YELLOW: "robostack yellow", TeamColor.BLUE: "robostack blue"}
+# radio transport -> the base stations' endpoint (sim.endpoints); every one is fresh, so matches never meet
+RADIOS: dict[str, str] = {"pair": "memory", "pty": "pty", "can": "can"}
+HANDOFF_TIMEOUT = 1.0  # s a transport may stay silent while a frame or telemetry is due before it is late
+MAX_DRAIN = 10_000  # frames taken from a link per tick: bounded even if a station floods it
 
 
 @dataclass(frozen=True, slots=True)
@@ -179,28 +194,44 @@ class SimulatedField:
 
 
 class InProcessMatch:
-    """One match, stack and sim in one process; see the module docstring. A context manager."""
+    """One match, stack and sim in one process; see the module docstring. A context manager.
 
-    def __init__(self, options: MatchOptions, teams: dict[TeamColor, Team] | None = None) -> None:
+    ``radio`` is the transport between each stack and its base station, one of ``RADIOS``.
+    """
+
+    def __init__(
+        self, options: MatchOptions, teams: dict[TeamColor, Team] | None = None, *, radio: str = "pair"
+    ) -> None:
+        if radio not in RADIOS:
+            raise ConfigError("InProcessMatch", "radio", " or ".join(RADIOS), radio)
         self.options = options
-        self.field = SimulatedField(options, radio="memory")
+        self.radio = radio
+        self.field = SimulatedField(options, radio=RADIOS[radio])
         self.world = self.field.world
         self.game_controller = self.field.game_controller
         kind = options.kind
         self.links: dict[TeamColor, RadioLink] = {}
         self.pipelines: dict[TeamColor, TeamPipeline] = {}
+        self._telemetry_heard = dict.fromkeys(COLORS, 0)
+        self._late = 0
         teams = teams or {color: ScriptedTeam() for color in COLORS}
-        for color in COLORS:
-            link = open_link(
-                self.field.stations[color].stack_url, clock=self._clock, stop_robots=range(kind.robots)
-            )
-            self.links[color] = link
-            config = PipelineConfig(
-                GameStateConfig(our_color=color, division=kind.division),
-                geometry=kind.geometry,
-                robot_ids=tuple(range(kind.robots)),
-            )
-            self.pipelines[color] = TeamPipeline(config, teams[color], link)
+        try:
+            for color in COLORS:
+                link = open_link(
+                    self.field.stations[color].stack_url, clock=self._clock, stop_robots=range(kind.robots)
+                )
+                self.links[color] = link
+                config = PipelineConfig(
+                    GameStateConfig(our_color=color, division=kind.division),
+                    geometry=kind.geometry,
+                    robot_ids=tuple(range(kind.robots)),
+                )
+                self.pipelines[color] = TeamPipeline(config, teams[color], link)
+        except BaseException:
+            for link in self.links.values():
+                link.close()
+            self.field.close()
+            raise
 
     def _clock(self) -> float:
         return self.world.time
@@ -214,7 +245,7 @@ class InProcessMatch:
         now = self.world.time
         for color in COLORS:
             self.pipelines[color].tick(now)
-            self.links[color].flush(1.0)
+            self._hand_over(color)
         vision, referee = self.field.advance()
         now = self.world.time
         for pipeline in self.pipelines.values():
@@ -222,9 +253,30 @@ class InProcessMatch:
                 pipeline.vision(datagram, now)
             for datagram in referee:
                 pipeline.referee(datagram, now)
-        for link in self.links.values():
-            while link.recv(0.0) is not None:
-                pass
+        for color in COLORS:
+            self._drain(color)
+
+    def _hand_over(self, color: TeamColor) -> None:
+        """The frames the stack sent are at its base station: written by the link, read by the station."""
+        link, station = self.links[color], self.field.stations[color]
+        if not (link.flush(HANDOFF_TIMEOUT) and station.await_frames(link.frames_sent, HANDOFF_TIMEOUT)):
+            self._late += 1
+
+    def _drain(self, color: TeamColor) -> None:
+        """Take every frame the link holds, waiting (bounded) for the telemetry its station sent so far."""
+        link = self.links[color]
+        due = self.field.stations[color].telemetry_sent
+        for _ in range(MAX_DRAIN):
+            frame = link.recv(0.0)  # a pty hands over at once almost always; wait only when it did not
+            if frame is None and self._telemetry_heard[color] < due:
+                frame = link.recv(HANDOFF_TIMEOUT)
+            if frame is None:
+                if self._telemetry_heard[color] < due:  # lost or very late: count it once, stop waiting
+                    self._late += 1
+                    self._telemetry_heard[color] = due
+                return
+            if isinstance(frame, TelemetryFrame):
+                self._telemetry_heard[color] += 1
 
     def run(self) -> MatchResult:
         """Play until ``duration_s`` of sim time passed or the game controller ended the match."""
@@ -238,8 +290,10 @@ class InProcessMatch:
     def result(self) -> MatchResult:
         score = self.game_controller.score
         frames = sum(link.stats().frames_sent for link in self.links.values())
-        errors = self.field.radio_errors() + sum(
-            sum(link.stats().errors.values()) for link in self.links.values()
+        errors = (
+            self.field.radio_errors()
+            + sum(sum(link.stats().errors.values()) for link in self.links.values())
+            + self._late
         )
         rejected: dict[str, int] = {}
         for color, pipeline in self.pipelines.items():
@@ -254,9 +308,15 @@ class InProcessMatch:
         )
 
     def close(self) -> None:
-        """Stop every robot over its link (the links send stop frames), then release the base stations."""
-        for pipeline in self.pipelines.values():
+        """Stop every robot over its link (the links send stop frames), then release the base stations.
+
+        The stations read the stop frames first (bounded, as every tick), so they reach the robots on a pty too.
+        """
+        for color, pipeline in self.pipelines.items():
             pipeline.close()
+            station = self.field.stations[color]
+            if not station.closed:
+                station.await_frames(self.links[color].frames_sent, HANDOFF_TIMEOUT)
         self.field.close()
 
     def __enter__(self) -> InProcessMatch:

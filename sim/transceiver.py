@@ -15,6 +15,11 @@ time, and the transceiver
 
 A robot sends no telemetry before the base station heard its first valid frame: an echo of a seq the stack
 never sent could otherwise be paired with a later frame of the same number and fake a round-trip time.
+
+:meth:`Transceiver.await_frames` is for a runner that wants every transport to behave like the in-memory
+cable: after the stack flushed its frame, it reads (bounded) until that frame has arrived whole, so the tick
+that follows sees it whatever the kernel did with the bytes. Arrivals are counted before the faults, as the
+stack's frames: a serial unit that is more than a bare delimiter, a CAN header.
 """
 
 from __future__ import annotations
@@ -51,6 +56,7 @@ from sim.world import SimWorld
 __all__ = ["LinkFaults", "Transceiver", "TransceiverStats", "open_endpoint"]
 
 log = logging.getLogger(__name__)
+MAX_WAITS = 1000  # waits for input per await_frames: bounded even if bytes trickle in one at a time
 FrameTap = Callable[[RadioFrame, float], None]
 
 
@@ -134,6 +140,9 @@ class Transceiver:
         self._serial_channel: FaultyChannel[bytes] = FaultyChannel(faults, self._rng)
         self._can_channel: FaultyChannel[CanFrame] = FaultyChannel(faults, self._rng)
         self._splitter = _SerialSplitter()
+        self._inbox_serial: list[bytes] = []  # wire units read from the endpoint, not yet through the faults
+        self._inbox_can: list[CanFrame] = []
+        self._arrived = 0  # the stack's frames read from the endpoint since it opened (before faults)
         self._stream = StreamDecoder()
         self._assembler = CanAssembler()
         self._on_frame = on_frame
@@ -173,15 +182,56 @@ class Transceiver:
             firmware.tick(t)
         self._send_telemetry(t)
 
-    def _receive(self, t: float) -> list[Frame]:
+    def await_frames(self, count: int, timeout: float = 1.0) -> bool:
+        """Read the endpoint until ``count`` of the stack's frames (since it opened) have arrived whole.
+
+        True when they have; False when no input came for ``timeout`` seconds (or after ``MAX_WAITS`` waits),
+        and then the frames come in a later tick, as on a real port. What is read waits for the next
+        :meth:`tick`, which puts it through the faults and the decoder at that tick's time.
+        """
+        self._pump()
+        for _ in range(MAX_WAITS):
+            if self._arrived >= count:
+                return True
+            if not self.endpoint.wait_readable(timeout):
+                return False
+            self._pump()
+        return self._arrived >= count
+
+    @property
+    def frames_arrived(self) -> int:
+        """The stack's frames read from the endpoint since it opened, counted before the faults."""
+        return self._arrived
+
+    @property
+    def telemetry_sent(self) -> int:
+        """Telemetry frames written to the endpoint so far (``stats.telemetry_sent``, without the snapshot)."""
+        return self._counts["telemetry"]
+
+    def _pump(self) -> None:
+        """Move what the endpoint holds into the inbox, counting the stack's frames as they complete."""
         if self._is_can:
             can_frames = self._can.read()
             self._counts["bytes"] += sum(len(f.data) for f in can_frames)
+            self._arrived += sum(1 for f in can_frames if f.arbitration_id == can_mapping.HEADER_ID)
+            self._inbox_can += can_frames
+            return
+        data = self._serial.read()
+        if not data:
+            return
+        self._counts["bytes"] += len(data)
+        units = self._splitter.feed(data)
+        self._arrived += sum(1 for unit in units if len(unit) > 1)  # a bare 0x00 only ends a partial frame
+        self._inbox_serial += units
+
+    def _receive(self, t: float) -> list[Frame]:
+        self._pump()
+        if self._is_can:
+            can_frames, self._inbox_can = self._inbox_can, []
             self._can_channel.send(can_frames, t)
             return self._assembler.feed(self._can_channel.deliver(t))
-        data = self._serial.read()
-        self._counts["bytes"] += len(data)
-        self._serial_channel.send(self._splitter.feed(data), t)
+        units, self._inbox_serial = self._inbox_serial, []
+        self._serial_channel.send(units, t)
         delivered = self._serial_channel.deliver(t)
         return self._stream.feed(b"".join(delivered)) if delivered else []
 

@@ -260,6 +260,13 @@ class RadioLink(ABC):
 
     # ---- statistics ----
 
+    @property
+    def frames_sent(self) -> int:
+        """Frames handed to the transport so far: ``stats().frames_sent`` without building the snapshot (an
+        in-process simulator asks every tick how many frames its base station should have)."""
+        with self._lock:
+            return self._sent
+
     def stats(self) -> LinkStats:
         now = self._clock()
         self._check_loss(now)
