@@ -1,9 +1,10 @@
 """``robostack sim``: play a match in-process (``robostack sim --match 2v2``), or serve the simulated field to
 another process (``robostack sim serve``).
 
-This module lives in ``sim/`` because ``robostack`` never imports the simulator: ``robostack/cli.py`` only names
-it in its table of groups and imports it when ``robostack sim`` is run. It reads the wall clock, and only to
-report how much faster than real time the match ran.
+This module lives in ``sim/`` because ``robostack`` never imports or names the simulator: it registers itself as
+the ``sim`` entry point of ``robostack.commands`` (pyproject.toml), and ``robostack`` imports it when
+``robostack sim`` is run. It reads the wall clock, and only to report how much faster than real time the match
+ran.
 """
 
 from __future__ import annotations
@@ -16,6 +17,9 @@ from collections.abc import Sequence
 from robostack.cli._common import Parser, print_json
 from sim.camera import PROFILES
 from sim.runner import MATCHES, RADIOS, InProcessMatch, MatchOptions
+
+# The line `robostack --help` shows; read from this source without importing it (robostack/cli).
+SUMMARY = "the simulated field: play an in-process match, or serve it to another process"
 
 
 def _match(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:

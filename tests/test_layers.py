@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import ast
+import re
 from pathlib import Path
 
 import pytest
@@ -44,9 +45,25 @@ def test_the_core_imports_nothing_else_of_the_project() -> None:
 
 @pytest.mark.parametrize("path", MODULES, ids=lambda path: str(path.relative_to(ROOT)))
 def test_robostack_never_imports_the_simulator(path: Path) -> None:
-    # robostack/cli.py names sim.cli in its table of groups as a string and imports it only when asked.
     sim = {name for name in _imports(path) if name == "sim" or name.startswith("sim.")}
     assert not sim, f"{path.relative_to(ROOT)} imports {sorted(sim)}"
+
+
+SIM_MODULE = re.compile(r"\bsim\.[A-Za-z_]")  # sim.cli, sim.runner: not "the sim." ending a sentence
+
+
+@pytest.mark.parametrize("path", MODULES, ids=lambda path: str(path.relative_to(ROOT)))
+def test_robostack_does_not_even_name_the_simulator(path: Path) -> None:
+    # `robostack sim` is the sim package's own entry point (pyproject.toml); no table, string or
+    # comment under robostack/ names a sim module or the group, so the stack ships without the simulator.
+    source = path.read_text()
+    named = SIM_MODULE.findall(source)
+    literals = [
+        node.value
+        for node in ast.walk(ast.parse(source))
+        if isinstance(node, ast.Constant) and isinstance(node.value, str) and node.value.strip() == "sim"
+    ]
+    assert not named and not literals, f"{path.relative_to(ROOT)} names the simulator: {named + literals}"
 
 
 def test_the_decision_layers_see_no_wire_types() -> None:

@@ -12,6 +12,9 @@ from robostack.cli._common import Parser, float_list, print_json, print_result, 
 from robostack.core import analysis
 from robostack.errors import ConfigError
 
+# The line `robostack --help` shows; read from this source without importing it (robostack/cli).
+SUMMARY = "Theorem 1 bounds, coding complexity, Monte-Carlo of the chain"
+
 
 def _chain_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(

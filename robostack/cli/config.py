@@ -12,6 +12,9 @@ from collections.abc import Sequence
 from robostack.cli._common import Parser, print_json
 from robostack.config import to_table, to_toml
 
+# The line `robostack --help` shows; read from this source without importing it (robostack/cli).
+SUMMARY = "team files: check one and print the resolved configuration"
+
 
 def _check(args: argparse.Namespace) -> int:
     from robostack.team_config import load_team

@@ -7,6 +7,9 @@ from collections.abc import Sequence
 
 from robostack.cli._common import Parser, print_json, print_table, stderr
 
+# The line `robostack --help` shows; read from this source without importing it (robostack/cli).
+SUMMARY = "official SSL log files: info"
+
 
 def _info(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     from robostack.ssllog import LogReader

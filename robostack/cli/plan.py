@@ -10,6 +10,9 @@ from robostack.core import analysis
 from robostack.core.planfile import load_ordering, load_p_hat, load_plans
 from robostack.core.plans import check, enumerate_merges
 
+# The line `robostack --help` shows; read from this source without importing it (robostack/cli).
+SUMMARY = "merge plans into orderings (Fig. 3) and check Theorem 1"
+
 
 def _merge(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     if args.top is not None and args.top < 1:

@@ -21,6 +21,9 @@ from robostack.errors import ConfigError
 if TYPE_CHECKING:
     from robostack.radio import RadioLink
 
+# The line `robostack --help` shows; read from this source without importing it (robostack/cli).
+SUMMARY = "radio frames: encode, decode, golden vectors, ping a link"
+
 
 def _input_error(source: str, what: str, error: FrameError) -> ConfigError:
     """A codec rejection of something the user typed, as the one-line ``ConfigError`` the CLI prints."""

@@ -16,6 +16,9 @@ from typing import Any
 from robostack.cli._common import Parser
 from robostack.cli._listen import add_listen_options, check_listen_options, emit, listen
 
+# The line `robostack --help` shows; read from this source without importing it (robostack/cli).
+SUMMARY = "game-controller input: dump the game state (or --raw the Referee packets)"
+
 
 def _plain(value: Any) -> Any:
     """A decoded message as JSON-able data: enums by name, dataclasses as objects, tuples as lists."""

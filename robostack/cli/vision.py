@@ -8,6 +8,9 @@ from collections.abc import Sequence
 from robostack.cli._common import Parser
 from robostack.cli._listen import add_listen_options, check_listen_options, emit, listen
 
+# The line `robostack --help` shows; read from this source without importing it (robostack/cli).
+SUMMARY = "SSL-Vision input: dump what the cameras send"
+
 
 def _dump(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     check_listen_options(args, parser)
