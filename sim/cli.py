@@ -151,7 +151,8 @@ def _serve_main(argv: Sequence[str], prog: str) -> int:
     parser.add_argument(
         "--radio",
         default="pty",
-        help="base stations: pty (default) or can://virtual/<channel> (in-process only)",
+        help="base stations: pty (default), can (a fresh virtual channel per team) or can://virtual/<channel> "
+        "(both in-process only)",
     )
     parser.add_argument(
         "--simulation-port",
