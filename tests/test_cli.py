@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 import tomllib
@@ -116,3 +117,22 @@ def test_a_broken_plugin_is_one_line(
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and reason in err and f"the {group} group" in err
     assert "Traceback" not in err
+
+
+def test_a_reader_that_went_away_is_no_error() -> None:
+    """``robostack --help | head -1``: the pipe is closed before the listing is written."""
+    read_end, write_end = os.pipe()
+    os.close(read_end)
+    try:
+        done = subprocess.run(
+            [sys.executable, "-m", "robostack.cli", "--help"],
+            stdout=write_end,
+            stderr=subprocess.PIPE,
+            text=True,
+            timeout=60,
+            cwd=ROOT,
+            check=False,
+        )
+    finally:
+        os.close(write_end)
+    assert done.returncode == 0 and done.stderr == ""

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import ast
 import importlib.util
+import os
 import sys
 from collections.abc import Sequence
 from importlib.abc import InspectLoader
@@ -109,7 +110,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 0
     found = groups()
     if not args or args[0] in ("-h", "--help"):
-        print(_usage(found))
+        try:
+            print(_usage(found), flush=True)
+        except BrokenPipeError:
+            return _reader_gone()
         return 0
     group = args[0]
     if group not in found:
@@ -138,6 +142,17 @@ def _run_group(group: str, entry: EntryPoint, argv: list[str]) -> int:
     except KeyboardInterrupt:
         return 130
     except BrokenPipeError:
-        # The reader went away (`robostack ... | head`); nothing left to say.
-        return 0
+        return _reader_gone()
     return code
+
+
+def _reader_gone() -> int:
+    """The reader went away (``robostack ... | head``): nothing left to say, and nothing to flush at exit
+    (the interpreter would otherwise report the broken pipe again when it flushes stdout)."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+    except (OSError, ValueError):  # stdout is no file (captured in a test)
+        pass
+    return 0
