@@ -1,9 +1,10 @@
 """``robostack sim``: play a match in-process (``robostack sim --match 2v2``), or serve the simulated field to
 another process (``robostack sim serve``).
 
-This module lives in ``sim/`` because ``robostack`` never imports the simulator: ``robostack/cli.py`` only names
-it in its table of groups and imports it when ``robostack sim`` is run. It reads the wall clock, and only to
-report how much faster than real time the match ran.
+This module lives in ``sim/`` because ``robostack`` never imports or names the simulator: it registers itself as
+the ``sim`` entry point of ``robostack.commands`` (pyproject.toml), and ``robostack`` imports it when
+``robostack sim`` is run. It reads the wall clock, and only to report how much faster than real time the match
+ran.
 """
 
 from __future__ import annotations
@@ -15,7 +16,10 @@ from collections.abc import Sequence
 
 from robostack.cli._common import Parser, print_json
 from sim.camera import PROFILES
-from sim.runner import MATCHES, InProcessMatch, MatchOptions
+from sim.runner import MATCHES, RADIOS, InProcessMatch, MatchOptions
+
+# The line `robostack --help` shows; read from this source without importing it (robostack/cli).
+SUMMARY = "the simulated field: play an in-process match, or serve it to another process"
 
 
 def _match(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
@@ -27,7 +31,7 @@ def _match(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     )
     options = MatchOptions(MATCHES[args.match], duration_s=args.duration, seed=args.seed, camera=args.camera)
     start = time.perf_counter()
-    with InProcessMatch(options) as match:
+    with InProcessMatch(options, radio=args.radio) as match:
         result = match.run()
     wall = time.perf_counter() - start
     report = {
@@ -45,7 +49,7 @@ def _match(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     violations = ", ".join(f"{kind} {count}" for kind, count in result.rule_violations.items()) or "none"
     print(
         f"{args.match}, {result.sim_time_s:g} s of sim time in {wall:.2f} s ({report['realtime_factor']}x real "
-        f"time), seed {args.seed}, camera {args.camera}"
+        f"time), seed {args.seed}, camera {args.camera}, radio {args.radio}"
     )
     print(f"score: yellow {score['yellow']} : {score['blue']} blue")
     print(
@@ -121,6 +125,13 @@ def main(argv: Sequence[str], prog: str) -> int:
     parser.add_argument(
         "--camera", choices=sorted(PROFILES), default="realistic", help="camera profile (default realistic)"
     )
+    parser.add_argument(
+        "--radio",
+        choices=list(RADIOS),
+        default="pair",
+        help="how each stack reaches its base station: pair (in-process cable, default), pty (a real pty "
+        "opened through pyserial), can (python-can virtual bus); the same seed plays the same match on each",
+    )
     parser.add_argument("--json", action="store_true", help="print JSON instead of text")
     parser.add_argument("--verbose", action="store_true", help="show the adapters' rate-limited warnings")
     args = parser.parse_args(list(argv))
@@ -140,7 +151,8 @@ def _serve_main(argv: Sequence[str], prog: str) -> int:
     parser.add_argument(
         "--radio",
         default="pty",
-        help="base stations: pty (default) or can://virtual/<channel> (in-process only)",
+        help="base stations: pty (default), can (a fresh virtual channel per team) or can://virtual/<channel> "
+        "(both in-process only)",
     )
     parser.add_argument(
         "--simulation-port",
