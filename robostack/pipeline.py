@@ -1,8 +1,8 @@
 """One team's stack between its inputs and its radio: datagrams in, commands and radio frames out.
 
-This is the part the three uses share (shared/DESIGN.md §2): the field daemon feeds it multicast datagrams
-on the wall clock, the sim loopback feeds it the simulated camera's and game controller's datagrams on the
-sim clock, and log replay feeds it a recording. Per tick:
+This is the part the three uses of shared/DESIGN.md §2 are to share. Today the in-process match
+(``robostack sim``) feeds it the simulated camera's and game controller's datagrams on the sim clock; the field
+daemon (multicast datagrams on the wall clock) and log replay (a recording) do not exist yet. Per tick:
 
     vision datagrams ─ decode ─> Tracker ─ snapshot(now) ─> to_world ─> WorldState ─┐
     referee datagrams ─ decode ─> GameStateMachine (+ the tracked ball) ─> GameState ┼─> team ─> safety
@@ -19,6 +19,7 @@ import math
 from dataclasses import dataclass, field
 
 from firmware_proto import RobotCommand
+from robostack.config import check, setting
 from robostack.errors import DecodeError
 from robostack.input_stats import InputStats
 from robostack.model.command import Command
@@ -50,7 +51,10 @@ class PipelineConfig:
     tracker: TrackerConfig = field(default_factory=TrackerConfig)
     safety: SafetyConfig = field(default_factory=SafetyConfig)
     geometry: FieldGeometry = field(default_factory=FieldGeometry.division_a)
-    robot_ids: tuple[int, ...] = ()
+    robot_ids: tuple[int, ...] = setting((), minimum=0, maximum=15)
+
+    def __post_init__(self) -> None:
+        check(self)
 
 
 @dataclass(frozen=True)

@@ -1,11 +1,13 @@
 """The layers as a test: one allow-list per folder, so that a file's path says what it may import.
 
 The table below *is* the architecture of shared/DESIGN.md §3. Read from the bottom up: the core is the paper
-and imports nothing else; the model imports nothing but the error root; the decision layers (``soccer``,
-``safety``) see only the core and the model; adapters turn wire formats into model types and never see a
-policy, the pipeline or the CLI; the composers (``pipeline``, ``config``, ``daemon``, ``replay``) may use any
-part of the stack but the CLI; the CLI may use everything. Nothing under ``robostack/`` names ``sim``.
-``firmware_proto`` is the robots' wire format and imports nothing of robostack; ``sim`` may use both.
+and imports nothing else; the error root and the configuration mechanism (``robostack.config``, which itself
+imports only the error root) sit beneath every other layer; the model imports nothing but the error root; the
+decision layers (``soccer``, ``safety``) see only the core and the model; adapters turn wire formats into model
+types and never see a policy, the pipeline or the CLI; the composers (``pipeline``, ``team_config``,
+``daemon``, ``replay``) may use any part of the stack but the CLI; the CLI may use everything. Nothing under
+``robostack/`` names ``sim``, not even in a string. ``firmware_proto`` is the robots' wire format and imports
+nothing of robostack; ``sim`` may use both.
 
 A module may always import its own folder. Only project imports are checked (robostack, firmware_proto, sim,
 tools, tests, and ``google.protobuf``, which counts as a wire schema); third-party libraries are not. A new
@@ -15,6 +17,7 @@ folder or top-level module fails :func:`test_every_folder_has_a_row` until it ge
 from __future__ import annotations
 
 import ast
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -40,25 +43,27 @@ def _under(name: str, prefixes: tuple[str, ...]) -> bool:
 
 
 ERROR_ROOT = ("robostack.errors", "robostack.core.errors")
+BASE = (*ERROR_ROOT, "robostack.config")  # the error root and the one configuration mechanism
 MODEL = ("robostack.model",)
 WIRE = ("robostack.proto", "google.protobuf")  # the SSL wire schemas
 SHARED = ("robostack.input_stats", "robostack.resources")  # small helpers that import nothing of the project
-ADAPTER = (*ERROR_ROOT, *MODEL, *SHARED)
+ADAPTER = (*BASE, *MODEL, *SHARED)
 COMPOSER = Rule(("robostack", "firmware_proto"), refuse=("robostack.cli", *WIRE))
 
 LAYERS: dict[str, Rule] = {
-    # The bottom: the paper, the error root (re-exported from the core), our terms.
+    # The bottom: the paper, the error root (re-exported from the core), the configuration mechanism, our terms.
     "core": Rule(()),
     "errors": Rule(ERROR_ROOT),
+    "config": Rule(ERROR_ROOT),
     "model": Rule(ERROR_ROOT),
-    # Decisions: the paper and the model only, no wire type and no adapter.
-    "soccer": Rule(("robostack.core", *MODEL, *ERROR_ROOT)),
-    "safety": Rule(("robostack.core", *MODEL, *ERROR_ROOT)),
+    # Decisions: the paper and the model only (and how they are configured), no wire type and no adapter.
+    "soccer": Rule(("robostack.core", *MODEL, *BASE)),
+    "safety": Rule(("robostack.core", *MODEL, *BASE)),
     # Leaves the adapters (and the sim) share.
     "input_stats": Rule(()),
     "resources": Rule(()),
     # Adapters: a wire format in, model types out.
-    "proto": Rule(("google.protobuf", *ERROR_ROOT)),
+    "proto": Rule(("google.protobuf", *BASE)),
     "net": Rule(ADAPTER),
     "vision": Rule((*ADAPTER, *WIRE, "robostack.net")),
     "referee": Rule((*ADAPTER, *WIRE, "robostack.net")),
@@ -69,8 +74,7 @@ LAYERS: dict[str, Rule] = {
     "pipeline": COMPOSER,
     "daemon": COMPOSER,
     "replay": COMPOSER,
-    "config": COMPOSER,
-    "input_config": COMPOSER,
+    "team_config": COMPOSER,
     # The command line: everything of the stack (the simulator's group is loaded by name, never imported).
     "cli": Rule(("robostack", "firmware_proto"), refuse=WIRE),
     "__init__": Rule(()),
@@ -148,7 +152,7 @@ def test_each_module_imports_only_what_its_layer_allows(path: Path) -> None:
 
 def test_the_table_keeps_the_design_rules() -> None:
     """DESIGN.md §3 in the table's own terms, so that loosening a row is a visible decision."""
-    decision = ("robostack.core", "robostack.model", *ERROR_ROOT)
+    decision = ("robostack.core", "robostack.model", *BASE)
     for area in ("soccer", "safety"):
         assert set(LAYERS[area].allow) <= set(decision), area
     assert set(LAYERS["model"].allow) <= set(ERROR_ROOT)
@@ -162,3 +166,25 @@ def test_the_table_keeps_the_design_rules() -> None:
         if area not in ADAPTERS:
             assert not rule.permits("robostack.proto") and not rule.permits("google.protobuf"), area
     assert not PACKAGES["firmware_proto"].permits("robostack")
+    assert set(LAYERS["config"].allow) <= set(ERROR_ROOT)
+
+
+SIM_MODULE = re.compile(r"\bsim\.[A-Za-z_]")  # sim.cli, sim.runner: not "the sim." ending a sentence
+
+
+@pytest.mark.parametrize(
+    "path",
+    [path for path in MODULES if path.is_relative_to(ROBOSTACK)],
+    ids=lambda path: str(path.relative_to(REPO)),
+)
+def test_robostack_does_not_even_name_the_simulator(path: Path) -> None:
+    # `robostack sim` is the sim package's own entry point (pyproject.toml); no table, string or
+    # comment under robostack/ names a sim module or the group, so the stack ships without the simulator.
+    source = path.read_text()
+    named = SIM_MODULE.findall(source)
+    literals = [
+        node.value
+        for node in ast.walk(ast.parse(source))
+        if isinstance(node, ast.Constant) and isinstance(node.value, str) and node.value.strip() == "sim"
+    ]
+    assert not named and not literals, f"{path.relative_to(REPO)} names the simulator: {named + literals}"

@@ -1,4 +1,4 @@
-"""A scripted team: the plain, conventional baseline that drives the robots until the order-based team lands.
+"""A scripted team: a plain, conventional role-assignment team, what drives both sides of a simulated match today.
 
 Roles are assigned every tick, as most SSL teams' first AI does:
 
@@ -22,8 +22,10 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
+from robostack.config import check, setting
 from robostack.model.command import Command, KickKind
 from robostack.model.game import GamePhase, GameState
+from robostack.model.rules import MAX_BALL_SPEED
 from robostack.model.world import Ball, Robot, Side, WorldState, wrap_angle
 from robostack.soccer.motion import MotionLimits, heading_to, move_to
 from robostack.soccer.team import TeamDecision
@@ -35,12 +37,16 @@ _SPOTS = ((-0.35, 0.0), (-0.55, 0.45), (-0.55, -0.45), (-0.15, 0.6), (-0.15, -0.
 
 @dataclass(frozen=True, slots=True)
 class ScriptedTeamConfig:
-    kick_speed: float = 5.0
-    behind_ball: float = 0.22
+    kick_speed: float = setting(5.0, above=0.0, maximum=MAX_BALL_SPEED)
+    """m/s: the attacker's flat kicks (the rules cap the ball at 6.5 m/s)."""
+    behind_ball: float = setting(0.22, above=0.0)
     """m: where the attacker lines up behind the ball before driving through it."""
-    clearance: float = 0.8
+    clearance: float = setting(0.8, minimum=0.0)
     """m: how far from the ball robots wait when they may not touch it."""
     limits: MotionLimits = field(default_factory=MotionLimits)
+
+    def __post_init__(self) -> None:
+        check(self)
 
 
 class ScriptedTeam:
@@ -81,12 +87,11 @@ class ScriptedTeam:
             return self._place(robot, ball, game.ball_placement_target)
         if not may_play:
             if game.phase is GamePhase.PREPARE_KICKOFF and game.side is Side.US:
-                return move_to(robot, ball.x - 0.3, ball.y, 0.0, limits=self.config.limits)
+                # Behind the ball, and round it if we come from their half: touching it now is a foul.
+                return self._behind(robot, ball, 0.0, 0.3)
             return self._wait_behind(robot, world, ball)
         aim = math.atan2(goal_y - ball.y, goal_x - ball.x)
         ux, uy = math.cos(aim), math.sin(aim)
-        behind_x, behind_y = ball.x - ux * self.config.behind_ball, ball.y - uy * self.config.behind_ball
-        # How far the robot stands off the ball's line to the goal, and whether it is behind the ball.
         along = (robot.x - ball.x) * ux + (robot.y - ball.y) * uy
         across = -(robot.x - ball.x) * uy + (robot.y - ball.y) * ux
         lined_up = along < -0.05 and abs(across) < 0.06 and abs(wrap_angle(robot.theta - aim)) < 0.2
@@ -95,12 +100,20 @@ class ScriptedTeam:
                 robot, ball.x + ux * 0.1, ball.y + uy * 0.1, aim, limits=self.config.limits, max_speed=1.5,
                 dribbler=0.3, kick=KickKind.FLAT, kick_speed=self.config.kick_speed,
             )  # fmt: skip
+        return self._behind(robot, ball, aim, self.config.behind_ball)
+
+    def _behind(self, robot: Robot, ball: Ball, aim: float, distance: float) -> Command:
+        """Go to ``distance`` m behind the ball on the line ``aim``, facing along it; from in front of or beside
+        the ball, round it first, not through it."""
+        ux, uy = math.cos(aim), math.sin(aim)
+        # How far the robot stands off the ball's line, and whether it is behind the ball.
+        along = (robot.x - ball.x) * ux + (robot.y - ball.y) * uy
+        across = -(robot.x - ball.x) * uy + (robot.y - ball.y) * ux
         if along > -0.1 and abs(across) < 0.3:
-            # In front of or beside the ball: go round it, not through it.
             side = 1.0 if across >= 0.0 else -1.0
             return move_to(robot, ball.x - ux * 0.35 - uy * 0.35 * side, ball.y - uy * 0.35 + ux * 0.35 * side, aim,
                            limits=self.config.limits)  # fmt: skip
-        return move_to(robot, behind_x, behind_y, aim, limits=self.config.limits)
+        return move_to(robot, ball.x - ux * distance, ball.y - uy * distance, aim, limits=self.config.limits)
 
     def _wait_behind(self, robot: Robot, world: WorldState, ball: Ball) -> Command:
         """Wait on our side of the ball, clear of it, facing it."""
