@@ -10,11 +10,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from enum import Enum
 
-from robostack.model.world import TeamColor
+from robostack.model.world import RobotKey, TeamColor
 from robostack.referee.messages import RefereeCommand
-
-RobotKey = tuple[TeamColor, int]
-"""A robot on the simulated field: its team colour and its id (0..15)."""
 
 
 class GoalSide(Enum):

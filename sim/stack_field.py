@@ -15,6 +15,7 @@ from collections.abc import Callable, Mapping
 
 from robostack.model.world import TeamColor
 from robostack.referee.messages import RefereeCommand
+from robostack.resources import Resource
 from robostack.soccer.team import Team
 from sim.errors import NotReachedError
 from sim.runner import MATCHES, InProcessMatch, MatchOptions
@@ -23,7 +24,7 @@ from sim.truth import Truth
 from sim.world import SimWorld
 
 
-class StackField:
+class StackField(Resource):
     """An :class:`~sim.runner.InProcessMatch` seen as a :class:`~sim.scenario.Field`; a context manager.
 
     ``step_to`` runs whole control ticks (10 ms at the default 100 Hz), so a scenario's check rate should be the
@@ -80,11 +81,5 @@ class StackField:
                 raise NotReachedError(f"the match did not get there in {timeout} s (at {self.match_view()})")
             self.match.step()
 
-    def close(self) -> None:
+    def _release(self) -> None:
         self.match.close()
-
-    def __enter__(self) -> StackField:
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.close()

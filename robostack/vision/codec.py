@@ -20,13 +20,16 @@ from typing import cast
 
 from google.protobuf.message import EncodeError as ProtobufEncodeError
 
+from robostack.model.rules import MAX_ROBOT_ID
 from robostack.model.world import FieldGeometry, TeamColor
 from robostack.proto import parse
 from robostack.proto import ssl_vision_detection_pb2 as detection_pb2
 from robostack.proto import ssl_vision_wrapper_pb2 as wrapper_pb2
-from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection
-from robostack.vision.errors import VisionDecodeError
-from robostack.vision.geometry_codec import geometry_from_proto, geometry_to_proto, looks_legacy
+from robostack.proto.legacy import looks_legacy
+from robostack.proto.units import ABSURD_M, MM
+from robostack.vision.detections import ABSURD_TIME_S, BallDetection, DetectionFrame, RobotDetection
+from robostack.vision.errors import VisionDecodeError, finite, unit_interval
+from robostack.vision.geometry_codec import geometry_from_proto, geometry_to_proto
 
 __all__ = [
     "VisionDecodeError",
@@ -37,10 +40,6 @@ __all__ = [
     "encode_geometry",
 ]
 
-MM = 1000.0
-ABSURD_M = 100.0  # no SSL field is larger; a coordinate beyond ±100 m is garbage, not an outlier
-ABSURD_TIME_S = 1e11  # about the year 5100: a timestamp beyond it is not a clock reading
-MAX_PATTERN_ID = 15  # SSL-Vision knows 16 patterns
 MAX_ORIENTATION_RAD = 4 * math.pi  # SSL-Vision sends (-π, π]; a little slack for simulators
 
 
@@ -175,7 +174,7 @@ def _ball(message: detection_pb2.SSL_DetectionBall) -> BallDetection:
         and 0.0 <= confidence <= 1.0
         and (z is None or abs(z) <= _LIMIT_MM)
     ):
-        _metres(x, "ball.x"), _metres(y, "ball.y"), _confidence(confidence, "ball.confidence")
+        _metres(x, "ball.x"), _metres(y, "ball.y"), unit_interval(confidence, "ball.confidence")
         _metres(z or 0.0, "ball.z")
         raise RuntimeError("unreachable: the fast check and the explanation disagree")  # pragma: no cover
     return BallDetection(
@@ -191,7 +190,7 @@ def _robots(
     messages: Iterable[detection_pb2.SSL_DetectionRobot], color: TeamColor, out: list[RobotDetection]
 ) -> None:
     """Convert one team's robots into ``out``: the hot loop of the decoder (22 robots × every camera frame)."""
-    limit, max_id, max_turn, make = _LIMIT_MM, MAX_PATTERN_ID, MAX_ORIENTATION_RAD, RobotDetection
+    limit, max_id, max_turn, make = _LIMIT_MM, MAX_ROBOT_ID, MAX_ORIENTATION_RAD, RobotDetection
     for message in messages:
         x, y, confidence = message.x, message.y, message.confidence
         robot_id = message.robot_id if message.HasField("robot_id") else None
@@ -222,38 +221,26 @@ def _robots(
 
 def _explain_robot(message: detection_pb2.SSL_DetectionRobot, what: str) -> None:
     """Raise the precise error for a robot the fast check refused."""
-    if message.HasField("robot_id") and message.robot_id > MAX_PATTERN_ID:
-        raise VisionDecodeError("absurd_value", f"{what}.robot_id = {message.robot_id} > {MAX_PATTERN_ID}")
+    if message.HasField("robot_id") and message.robot_id > MAX_ROBOT_ID:
+        raise VisionDecodeError("absurd_value", f"{what}.robot_id = {message.robot_id} > {MAX_ROBOT_ID}")
     if message.HasField("orientation"):
-        orientation = _finite(message.orientation, f"{what}.orientation")
+        orientation = finite(message.orientation, f"{what}.orientation")
         if abs(orientation) > MAX_ORIENTATION_RAD:
             raise VisionDecodeError("absurd_value", f"{what}.orientation = {orientation} rad")
     _metres(message.x, f"{what}.x"), _metres(message.y, f"{what}.y")
-    _confidence(message.confidence, f"{what}.confidence")
+    unit_interval(message.confidence, f"{what}.confidence")
     _metres(message.height, f"{what}.height")
     raise RuntimeError("unreachable: the fast check and the explanation disagree")  # pragma: no cover
 
 
-def _finite(value: float, what: str) -> float:
-    if not math.isfinite(value):
-        raise VisionDecodeError("non_finite", f"{what} = {value}")
-    return value
-
-
 def _metres(millimetres: float, what: str) -> float:
-    metres = _finite(millimetres, what) / MM
+    metres = finite(millimetres, what) / MM
     if abs(metres) > ABSURD_M:
         raise VisionDecodeError("absurd_value", f"{what} = {metres:.6g} m")
     return metres
 
 
-def _confidence(value: float, what: str) -> float:
-    if not 0.0 <= _finite(value, what) <= 1.0:
-        raise VisionDecodeError("absurd_value", f"{what} = {value} outside [0, 1]")
-    return value
-
-
 def _time(value: float, what: str) -> float:
-    if abs(_finite(value, what)) > ABSURD_TIME_S:
+    if abs(finite(value, what)) > ABSURD_TIME_S:
         raise VisionDecodeError("absurd_value", f"{what} = {value} s")
     return value
