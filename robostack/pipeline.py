@@ -32,8 +32,8 @@ from robostack.referee.state_machine import GameStateConfig, GameStateMachine
 from robostack.safety import SafetyConfig, enforce
 from robostack.soccer.team import Team, TeamDecision
 from robostack.vision.codec import decode_vision
-from robostack.vision.tracked import TrackerConfig
 from robostack.vision.tracker import Tracker
+from robostack.vision.tracker_config import TrackerConfig
 from robostack.vision.world_view import to_world
 
 log = logging.getLogger(__name__)

@@ -29,7 +29,7 @@ from robostack.referee.state_machine import GameStateConfig
 from robostack.safety import SafetyConfig
 from robostack.soccer.motion import MotionLimits
 from robostack.vision.receiver import VISION_ADDRESS, VISION_PORT
-from robostack.vision.tracked import TrackerConfig
+from robostack.vision.tracker_config import TrackerConfig
 
 _ADDRESS = "udp://<IPv4 address>:<port 1..65535>"
 

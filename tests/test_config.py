@@ -25,7 +25,7 @@ from robostack.safety import SafetyConfig
 from robostack.soccer.motion import MotionLimits
 from robostack.soccer.scripted import ScriptedTeamConfig
 from robostack.vision.filters import NoiseModel
-from robostack.vision.tracked import TrackerConfig
+from robostack.vision.tracker_config import TrackerConfig
 from sim.camera_profiles import PROFILES, CameraProfile
 from sim.config import WorldConfig
 from sim.faults import LinkFaults

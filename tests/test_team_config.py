@@ -19,7 +19,7 @@ from robostack.safety import SafetyConfig
 from robostack.soccer.motion import MotionLimits
 from robostack.team_config import RadioConfig, TeamConfig, UdpInput, load_team
 from robostack.vision.filters import NoiseModel
-from robostack.vision.tracked import TrackerConfig
+from robostack.vision.tracker_config import TrackerConfig
 from tests.test_config import configs
 
 EXAMPLE = Path(__file__).resolve().parent.parent / "examples" / "team.toml"

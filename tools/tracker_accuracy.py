@@ -13,8 +13,8 @@ from dataclasses import dataclass
 
 from robostack.model.world import FieldGeometry, TeamColor
 from robostack.vision.detections import DetectionFrame
-from robostack.vision.tracked import TrackerConfig
 from robostack.vision.tracker import Tracker
+from robostack.vision.tracker_config import TrackerConfig
 from tools.tracker_scenarios import TWO_CAMERAS, Camera, CameraNoise, Delivery, Scenario, camera_frames
 
 

@@ -19,8 +19,8 @@ def _dump(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     from robostack.vision.codec import VisionPacket
     from robostack.vision.dump import FrameView, RawView, TrackedView, text_line
     from robostack.vision.receiver import open_vision
-    from robostack.vision.tracked import TrackerConfig
     from robostack.vision.tracker import Tracker
+    from robostack.vision.tracker_config import TrackerConfig
 
     # Until a geometry packet arrives the tracker assumes the larger Division A field: it only bounds
     # what counts as "far outside the field".

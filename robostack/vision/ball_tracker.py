@@ -22,7 +22,8 @@ from robostack.input_stats import InputStats
 from robostack.model.world import BallModels, FieldGeometry, RobotKey
 from robostack.vision.ball_filter import BallFilter
 from robostack.vision.ball_holder import RobotView, dribbler_point, find_holder
-from robostack.vision.tracked import BallEventKind, KickEvent, TrackedBall, TrackerConfig
+from robostack.vision.tracked import BallEventKind, KickEvent, TrackedBall
+from robostack.vision.tracker_config import TrackerConfig
 
 VISIBLE_WITHIN = 0.1
 """An object last seen less than this long ago (s) counts as visible."""

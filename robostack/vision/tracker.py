@@ -28,7 +28,8 @@ from robostack.vision.ball_tracker import VISIBLE_WITHIN, BallSighting, BallTrac
 from robostack.vision.camera_clock import CameraClock
 from robostack.vision.detections import ABSURD_TIME_S, DetectionFrame, RobotDetection
 from robostack.vision.filters import RobotFilter
-from robostack.vision.tracked import TrackedRobot, TrackedState, TrackerConfig
+from robostack.vision.tracked import TrackedRobot, TrackedState
+from robostack.vision.tracker_config import TrackerConfig
 
 logger = logging.getLogger(__name__)
 

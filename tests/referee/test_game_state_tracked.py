@@ -9,8 +9,8 @@ from robostack.model.game import GamePhase
 from robostack.model.world import FieldGeometry, Side, TeamColor
 from robostack.referee.messages import RefereeCommand, RefereeMessage, Stage
 from robostack.referee.state_machine import GameStateConfig, GameStateMachine
-from robostack.vision.tracked import TrackerConfig
 from robostack.vision.tracker import Tracker
+from robostack.vision.tracker_config import TrackerConfig
 from robostack.vision.world_view import to_world
 from tools.tracker_scenarios import camera_frames, rolling_then_kicked
 

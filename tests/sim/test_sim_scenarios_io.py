@@ -20,8 +20,8 @@ from robostack.referee.codec import decode_referee
 from robostack.referee.messages import RefereeCommand, RefereeMessage
 from robostack.referee.state_machine import GameStateConfig, GameStateMachine
 from robostack.vision.codec import decode_vision
-from robostack.vision.tracked import TrackerConfig
 from robostack.vision.tracker import Tracker
+from robostack.vision.tracker_config import TrackerConfig
 from sim import Command, KickKind, SimWorld
 from sim.camera import PROFILES, CameraProfile, CameraSystem
 from sim.game_controller import GameController, MatchConfig

@@ -9,8 +9,9 @@ import pytest
 
 from robostack.model.world import BallModels, FieldGeometry, TeamColor
 from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection
-from robostack.vision.tracked import BallEventKind, TrackerConfig
+from robostack.vision.tracked import BallEventKind
 from robostack.vision.tracker import Tracker
+from robostack.vision.tracker_config import TrackerConfig
 
 LATENCY = 0.035
 BLUE_3 = (TeamColor.BLUE, 3)

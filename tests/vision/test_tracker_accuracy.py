@@ -13,8 +13,9 @@ import math
 import pytest
 
 from robostack.model.world import FieldGeometry, TeamColor
-from robostack.vision.tracked import BallEventKind, TrackerConfig
+from robostack.vision.tracked import BallEventKind
 from robostack.vision.tracker import Tracker
+from robostack.vision.tracker_config import TrackerConfig
 from tools.tracker_accuracy import Accuracy, evaluate
 from tools.tracker_scenarios import (
     Camera,

@@ -11,8 +11,8 @@ from hypothesis import strategies as st
 
 from robostack.model.world import FieldGeometry, TeamColor
 from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection
-from robostack.vision.tracked import TrackerConfig
 from robostack.vision.tracker import Tracker
+from robostack.vision.tracker_config import TrackerConfig
 from tests.budgets import budgets
 
 GOOD = RobotDetection(TeamColor.YELLOW, 1, 1.0, 1.0, 0.0, 0.9)

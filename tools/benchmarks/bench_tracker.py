@@ -9,8 +9,8 @@ velocity errors at the caller's "now" of the tracker and of the naive merge on t
 from __future__ import annotations
 
 from robostack.model.world import FieldGeometry
-from robostack.vision.tracked import TrackerConfig
 from robostack.vision.tracker import Tracker
+from robostack.vision.tracker_config import TrackerConfig
 from tools.benchmarks.harness import Comparison
 from tools.tracker_accuracy import LastDetectionWins, evaluate
 from tools.tracker_scenarios import (
