@@ -47,6 +47,8 @@ import numpy.typing as npt
 
 from robostack.core.action import check_duration, check_probability
 
+_SMALLEST_NORMAL = 2.2250738585072014e-308  # sys.float_info.min
+
 FloatArray = npt.NDArray[np.float64]
 Thetas = float | Sequence[float]
 
@@ -197,7 +199,13 @@ def finite_bound(p: Sequence[float], theta: Thetas, t: float) -> float:
     constant = bound_constant(p)
     if math.isinf(constant):
         return 1.0
-    return min(1.0, constant * rate(p) ** symbols)
+    r = rate(p)
+    power = r**symbols
+    if power < _SMALLEST_NORMAL and r > 0.0 and constant > 0.0:
+        # r^k fell below the normal doubles (or to 0) while C r^k may not have: multiply in log space, so the
+        # bound does not round below the exact survival it bounds (hypothesis: p = 1, 0.99999, 0.99999, k = 195).
+        return min(1.0, math.exp(math.log(constant) + symbols * math.log(r)))
+    return min(1.0, constant * power)
 
 
 def expected_symbols(p: Sequence[float]) -> float:

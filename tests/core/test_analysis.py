@@ -7,7 +7,7 @@ import math
 import mpmath
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from robostack.core import analysis
@@ -123,6 +123,7 @@ def test_bound_constant_closed_form(p: list[float]) -> None:
 
 
 @given(chains, st.integers(0, 200))
+@example([1.0, 0.99999, 0.99999], 195)  # r^k below the normal doubles: the bound must not round to 0 under it
 def test_finite_bound_dominates_the_exact_worst_case(p: list[float], k: int) -> None:
     theta = 1.5
     exact = analysis.worst_case_survival(p, k)
