@@ -82,6 +82,10 @@ class GameController:
         self.source_identifier = source_identifier
         self._score = {TeamColor.YELLOW: 0, TeamColor.BLUE: 0}
         self._violations: dict[str, int] = {"stop_distance": 0}
+        # the same counts by the offending robot's team (tournaments report them per team)
+        self._team_violations: dict[TeamColor, dict[str, int]] = {
+            color: {"stop_distance": 0} for color in (TeamColor.YELLOW, TeamColor.BLUE)
+        }
         self._stage = Stage.NORMAL_FIRST_HALF_PRE
         self._command = RefereeCommand.HALT
         self._counter = 0
@@ -126,6 +130,11 @@ class GameController:
     @property
     def rule_violations(self) -> dict[str, int]:
         return dict(self._violations)
+
+    @property
+    def team_rule_violations(self) -> dict[TeamColor, dict[str, int]]:
+        """:attr:`rule_violations` split by the team of the robot that broke the rule."""
+        return {color: dict(counts) for color, counts in self._team_violations.items()}
 
     @property
     def finished(self) -> bool:
@@ -318,6 +327,7 @@ class GameController:
             if key not in self._flagged and (too_close or robot.speed > STOP_MAX_SPEED):
                 self._flagged.add(key)
                 self._violations["stop_distance"] += 1
+                self._team_violations[robot.color]["stop_distance"] += 1
 
     def _begin_half(self, stage: Stage) -> None:
         self._stage, self._stage_time_left = stage, self.config.half_duration_s

@@ -34,7 +34,7 @@ from firmware_proto import TelemetryFrame
 from robostack.errors import ConfigError
 from robostack.model.rules import Division
 from robostack.model.world import FieldGeometry, TeamColor
-from robostack.pipeline import PipelineConfig, TeamPipeline
+from robostack.pipeline import PipelineConfig, TeamPipeline, Tick
 from robostack.radio import RadioLink, open_link
 from robostack.referee.state_machine import GameStateConfig
 from robostack.soccer.scripted import ScriptedTeam
@@ -214,6 +214,9 @@ class InProcessMatch:
         self.pipelines: dict[TeamColor, TeamPipeline] = {}
         self._telemetry_heard = dict.fromkeys(COLORS, 0)
         self._late = 0
+        self.last_ticks: dict[
+            TeamColor, Tick
+        ] = {}  # what each stack decided in the latest step (tournaments)
         teams = teams or {color: ScriptedTeam() for color in COLORS}
         try:
             for color in COLORS:
@@ -244,7 +247,7 @@ class InProcessMatch:
         """One control tick (see the module docstring)."""
         now = self.world.time
         for color in COLORS:
-            self.pipelines[color].tick(now)
+            self.last_ticks[color] = self.pipelines[color].tick(now)
             self._hand_over(color)
         vision, referee = self.field.advance()
         now = self.world.time

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import subprocess
 import sys
 import tomllib
@@ -23,7 +24,9 @@ def test_help_lists_every_group(capsys: pytest.CaptureFixture[str]) -> None:
     out = capsys.readouterr().out
     for group in groups():
         assert group in out
-    assert "sim      the simulated field: play an in-process match" in out  # its SUMMARY, from its source
+    # its SUMMARY, from its source; the column is as wide as the longest group name
+    assert re.search(r"^  sim +the simulated field: play an in-process match", out, re.MULTILINE)
+    assert re.search(r"^  tournament +play N seeded games", out, re.MULTILINE)
 
 
 def test_version(capsys: pytest.CaptureFixture[str]) -> None:
@@ -101,9 +104,14 @@ def plugins(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> Path:
 def test_a_plugin_group_is_listed_and_run(plugins: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["--help"]) == 0
     out = capsys.readouterr().out
-    assert "  good     a plugin group\n" in out
-    assert "  broken   a group whose import fails\n" in out  # read from the source, never run
-    assert "  missing  (cannot be found" in out and out.count("\n") == len(groups()) + 3
+    assert re.search(r"^  good +a plugin group$", out, re.MULTILINE)
+    assert re.search(
+        r"^  broken +a group whose import fails$", out, re.MULTILINE
+    )  # from the source, never run
+    assert (
+        re.search(r"^  missing +\(cannot be found", out, re.MULTILINE)
+        and out.count("\n") == len(groups()) + 3
+    )
     assert "robostack_test_broken" not in sys.modules
     assert main(["good", "--flag"]) == 0
     assert capsys.readouterr().out == "robostack good --flag\n"
