@@ -135,11 +135,15 @@ def play(
     else:
         with ProcessPoolExecutor(max_workers=min(jobs, len(specs))) as pool:
             futures = [pool.submit(play_game, spec) for spec in specs]
-            for future in as_completed(futures):
-                record = future.result()
-                records[record.index] = record
-                if done is not None:
-                    done(record)
+            try:
+                for future in as_completed(futures):
+                    record = future.result()
+                    records[record.index] = record
+                    if done is not None:
+                        done(record)
+            except BaseException:  # a game failed or Ctrl-C: do not play the games still queued
+                pool.shutdown(wait=True, cancel_futures=True)
+                raise
     return [records[spec.index] for spec in specs]
 
 

@@ -257,3 +257,25 @@ def test_user_mistakes_are_one_line_and_exit_2(
     assert exited.value.code == 2
     err = capsys.readouterr().err
     assert says in err and err.count("\n") == 1
+
+
+def test_the_text_report_is_a_table(capsys: pytest.CaptureFixture[str]) -> None:
+    args = ["--home", "idle", "--away", "random", "--games", "1", "--duration", "1", "--jobs", "1"]
+    assert main(["tournament", *args]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("idle (home) vs random (away): 1 games of 2v2, 1 s each, seeds 0..0")
+    assert "home won 0, drew 1, lost 0" in out and "95% CI n/a (fewer than 2 games)" in out
+    for row in ("goals", "shots", "passes completed", "possession", "rule violations"):
+        assert f"\n{row} " in out
+
+
+@pytest.mark.slow
+def test_the_scripted_team_beats_a_random_one() -> None:
+    # 6 games of 30 s: the scripted team scores; random robots wander and rarely touch the ball.
+    specs = schedule(
+        parse_team("scripted"), parse_team("random"), match="2v2", games=6, duration_s=30.0, seed=0
+    )
+    summary = summarise(play(specs, jobs=2))
+    assert summary["wins"] >= 3 and summary["losses"] == 0
+    assert summary["goal_diff_ci95"][0] > 0.0
+    assert summary["possession"]["home"] > 0.5
