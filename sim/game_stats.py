@@ -20,7 +20,7 @@ call per control tick, so a test can feed it a hand-made event list.
 from __future__ import annotations
 
 from collections import Counter, defaultdict
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 
 from robostack.model.world import FieldGeometry, RobotKey, TeamColor
@@ -35,13 +35,17 @@ def active_actions(tick: object) -> Iterable[tuple[int, str | None]]:
     """(robot id, active EA name or ``None``) for every robot decision the tick exposes.
 
     The accessor the merge with the order-based team makes direct: today's ``Tick`` has no per-robot
-    decisions, so this yields nothing and a team's EA share stays empty; a ``Tick`` with ``decisions`` whose
-    items have ``robot_id`` and ``active`` (the EA, or its name) is counted without a change here.
+    decisions, so this yields nothing and a team's EA share stays empty. It takes ``tick.decisions`` as either
+    a mapping robot id → decision or a sequence of decisions (the robot id from a ``robot_id`` attribute, else
+    the position), each with ``active`` as :class:`robostack.core.policy.Decision` has it: the EA's name, or
+    ``None`` when no EA was applied (an object with a ``name`` is read by its name).
     """
-    for decision in getattr(tick, "decisions", ()):
+    decisions = getattr(tick, "decisions", ())
+    pairs = decisions.items() if isinstance(decisions, Mapping) else enumerate(decisions)
+    for position, decision in pairs:
         active = getattr(decision, "active", None)
         name = active if active is None or isinstance(active, str) else getattr(active, "name", str(active))
-        yield getattr(decision, "robot_id", -1), name
+        yield getattr(decision, "robot_id", position), name
 
 
 def is_shot(color: TeamColor, ball: BallTruth, geometry: FieldGeometry, blue_on_positive_half: bool) -> bool:

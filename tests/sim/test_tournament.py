@@ -137,6 +137,14 @@ def test_ea_time_comes_from_the_ticks_decisions_when_they_have_them() -> None:
     stats.feed([], None, None, {Y: DecidingTick("shoot", None)})
     assert stats.ea_time_s[Y] == pytest.approx({"shoot": 0.02, "defend": 0.01, "(none)": 0.01})
     assert not stats.ea_time_s[B]
+    # the core's Decision has no robot id: a mapping id -> decision, or the position in a sequence
+    from robostack.core.policy import Decision as CoreDecision
+
+    shoot = CoreDecision("shoot", 3, ("wander", "shoot"), False, False)
+    mapped = type("MappedTick", (), {"decisions": {4: shoot}})()
+    listed = type("ListedTick", (), {"decisions": (shoot, shoot)})()
+    assert list(active_actions(mapped)) == [(4, "shoot")]
+    assert list(active_actions(listed)) == [(0, "shoot"), (1, "shoot")]
 
 
 # -- statistics -----------------------------------------------------------------------------------------
