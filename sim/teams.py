@@ -107,6 +107,14 @@ def known() -> str:
     return ", ".join(f"{name}[:{entry.arg}]" if entry.arg else name for name, entry in TEAMS.items())
 
 
+def described() -> str:
+    """Every team with its one-line help, for ``--help``."""
+    return "; ".join(
+        f"{name}[:{entry.arg}] ({entry.help})" if entry.arg else f"{name} ({entry.help})"
+        for name, entry in TEAMS.items()
+    )
+
+
 def parse_team(text: str, option: str = "team") -> TeamSpec:
     """``name[:arg]`` → a :class:`TeamSpec`, or a one-line :class:`ConfigError` naming the teams there are."""
     name, colon, arg = text.partition(":")

@@ -18,7 +18,7 @@ from typing import Any
 
 from robostack.cli._common import Parser, print_json, print_table
 from sim.runner import MATCHES
-from sim.teams import known, parse_team
+from sim.teams import described, parse_team
 from sim.tournament import play, schedule, summarise
 
 # The line `robostack --help` shows; read from this source without importing it (robostack/cli).
@@ -33,7 +33,7 @@ def _parser(prog: str) -> Parser:
         "local process pool, and report goals, wins/draws/losses, the mean goal difference per game with a 95% "
         "confidence interval, shots, passes completed, possession, rule violations and each EA's share of "
         "robot-time. The same seeds give the same tournament for any --jobs.",
-        epilog=f"teams: {known()}",
+        epilog=f"teams: {described()}",
     )
     parser.add_argument("--home", required=True, help="the home team, NAME[:ARG] (see below)")
     parser.add_argument("--away", required=True, help="the away team, NAME[:ARG]")

@@ -15,7 +15,7 @@ from robostack.model.world import FieldGeometry, TeamColor, WorldState
 from robostack.soccer.team import TeamDecision
 from sim.events import BallOut, Event, Goal, GoalSide, Kick, OutLine, Touch
 from sim.game_stats import GameStats, active_actions, is_shot
-from sim.teams import TEAMS, IdleTeam, Registered, TeamSpec, parse_team
+from sim.teams import TEAMS, IdleTeam, Registered, TeamSpec, described, parse_team
 from sim.tournament import mean_ci95, play, schedule, summarise
 from sim.truth import BallTruth
 
@@ -38,6 +38,7 @@ def test_an_unknown_team_names_the_teams_there_are() -> None:
     message = str(error.value)
     assert "--home" in message and "nosuch" in message
     assert all(name in message for name in TEAMS)
+    assert all(f"{name} ({entry.help})" in described() for name, entry in TEAMS.items())
 
 
 def test_a_team_without_an_argument_refuses_one(monkeypatch: pytest.MonkeyPatch) -> None:
@@ -287,3 +288,20 @@ def test_the_scripted_team_beats_a_random_one() -> None:
     assert summary["wins"] >= 3 and summary["losses"] == 0
     assert summary["goal_diff_ci95"][0] > 0.0
     assert summary["possession"]["home"] > 0.5
+
+
+class Broken:
+    def decide(self, world: WorldState, game: GameState) -> TeamDecision:
+        raise RuntimeError("a team that fails")
+
+
+def test_a_game_that_fails_fails_the_tournament_without_playing_the_rest(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    # The workers are forked with the registry as it is here, so they know the broken team too.
+    monkeypatch.setitem(TEAMS, "broken", Registered(lambda arg, color, seed: Broken(), "test"))
+    specs = schedule(parse_team("broken"), parse_team("idle"), match="2v2", games=6, duration_s=30.0, seed=0)
+    finished: list[int] = []
+    with pytest.raises(RuntimeError, match="a team that fails"):
+        play(specs, jobs=2, done=lambda record: finished.append(record.index))
+    assert finished == []
