@@ -30,7 +30,7 @@ from robostack.radio.wire import WireConverter
 from robostack.referee.codec import decode_referee
 from robostack.referee.state_machine import GameStateConfig, GameStateMachine
 from robostack.safety import SafetyConfig, enforce
-from robostack.soccer.team import Team, TeamDecision
+from robostack.soccer.team import RobotDecision, Team, TeamDecision
 from robostack.vision.codec import decode_vision
 from robostack.vision.tracker import Tracker
 from robostack.vision.tracker_config import TrackerConfig
@@ -59,13 +59,15 @@ class PipelineConfig:
 
 @dataclass(frozen=True)
 class Tick:
-    """What one tick decided: the inputs as the policy saw them and what went to the radio."""
+    """What one tick decided: the inputs as the policy saw them, each robot's decision (an order-based team's
+    admissible and active EAs; empty for a team without EAs) and what went to the radio."""
 
     t: float
     world: WorldState | None
     game: GameState
     commands: tuple[Command, ...]
     wire: tuple[RobotCommand, ...]
+    decisions: tuple[RobotDecision, ...] = ()
 
 
 class TeamPipeline:
@@ -135,7 +137,7 @@ class TeamPipeline:
         wire = tuple(self.wire(command) for command in commands)
         if self.link is not None and wire:
             self.link.send(wire)
-        return Tick(now, world, game, tuple(commands), wire)
+        return Tick(now, world, game, tuple(commands), wire, decision.decisions)
 
     def close(self) -> None:
         """Stop every robot (the link sends its stop frames) and release the link. Safe twice."""

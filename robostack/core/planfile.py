@@ -68,12 +68,27 @@ def load_plans(path: str | Path) -> PlanSet:
 
 
 def load_ordering(path: str | Path) -> tuple[str, ...]:
+    """The file's ``order``; a ``[phases]`` table beside it (:func:`load_phase_orderings`) is allowed."""
+    return load_phase_orderings(path)[0]
+
+
+def load_phase_orderings(path: str | Path) -> tuple[tuple[str, ...], dict[str, tuple[str, ...]]]:
+    """The file's ``order`` and its optional ``[phases]`` table: more orderings by name (e.g. one per game phase).
+
+    Theorem 1 is checked on ``order`` (``robostack plan check``); what the names of ``[phases]`` mean is up to the
+    caller, which refuses names it does not know.
+    """
     source = str(path)
     data = read_toml(path)
-    _only_keys(data, {"order"}, source, "")
+    _only_keys(data, {"order", "phases"}, source, "")
     if "order" not in data:
         raise ConfigError(source, "order", "a list of EA names, lowest priority first")
-    return _names(data["order"], source, "order")
+    order = _names(data["order"], source, "order")
+    table = data.get("phases", {})
+    if not isinstance(table, dict):
+        raise ConfigError(source, "phases", "a table of name = [EA names]", table)
+    phases = {name: _names(steps, source, f"phases.{name}") for name, steps in table.items()}
+    return order, phases
 
 
 def load_p_hat(path: str | Path, actions: frozenset[str] | None = None) -> dict[str, float]:

@@ -11,11 +11,36 @@ from robostack.model.world import WorldState
 
 
 @dataclass(frozen=True, slots=True)
+class RobotDecision:
+    """What Algorithm 1 decided for one robot this tick (shared/DESIGN.md §4, "decisions are observable").
+
+    Attributes:
+        robot_id: whose decision.
+        admissible: names of the EAs whose φ held, lowest priority first.
+        active: the EA applied, ``None`` when the mission held.
+        active_for: s the active EA has been active without interruption (0.0 on the tick it took over).
+        postcondition: ψ of the active EA now; ``None`` when the mission held.
+        mission: whether φ* held (nothing is applied then).
+        ordering: name of the ordering that decided (e.g. ``running``, ``stop``, ``keeper``).
+    """
+
+    robot_id: int
+    admissible: tuple[str, ...]
+    active: str | None
+    active_for: float
+    postcondition: bool | None
+    mission: bool
+    ordering: str = ""
+
+
+@dataclass(frozen=True, slots=True)
 class TeamDecision:
-    """What the team asks for this tick: one command per robot, and who may approach the ball (set pieces)."""
+    """What the team asks for this tick: one command per robot, who may approach the ball (set pieces), and,
+    for an order-based team, each robot's decision (empty for a team without EAs)."""
 
     commands: tuple[Command, ...]
     exempt: frozenset[int] = frozenset()
+    decisions: tuple[RobotDecision, ...] = ()
 
 
 class Team(Protocol):

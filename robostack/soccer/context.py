@@ -1,0 +1,229 @@
+"""The shared per-tick context: what every precondition and control law of one tick reads, computed once.
+
+A team's robots agree without talking only if each derives the same facts from the same world, so everything
+here is a deterministic function of the ``WorldState`` and the ``GameState``: who holds the ball, which field
+robot of ours is *best placed* to get it (the paper's precondition of "acquire ball for shooting"; ties broken by
+id), how open the goal is from the ball, which teammates an open pass reaches. Distances are numpy arrays.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+import numpy.typing as npt
+
+from robostack.model.game import GameState
+from robostack.model.rules import ROBOT_RADIUS
+from robostack.model.world import Ball, FieldGeometry, Robot, WorldState
+
+HOLD_DISTANCE = 0.13
+"""m: the ball's centre this close to a robot's centre, in front of it, counts as held (0.09 robot + 0.02 ball
++ slack for tracking)."""
+HOLD_ANGLE = 0.6
+"""rad: ... and within this angle of the robot's heading (the dribbler is at the front)."""
+MIN_SHOT_WIDTH = 0.12
+"""m: an open part of the goal narrower than this does not count as an open shot (about three balls)."""
+BEHIND_PENALTY = 0.5
+"""s: added to a robot's time-to-ball when it stands in front of the ball (it must go round it)."""
+
+
+def holds(robot: Robot, ball: Ball) -> bool:
+    """Whether ``robot`` has the ball at its dribbler."""
+    dx, dy = ball.x - robot.x, ball.y - robot.y
+    if math.hypot(dx, dy) > HOLD_DISTANCE:
+        return False
+    return abs(math.remainder(math.atan2(dy, dx) - robot.theta, math.tau)) < HOLD_ANGLE
+
+
+def segment_clear(
+    start: tuple[float, float], end: tuple[float, float], points: npt.NDArray[np.float64], radius: float
+) -> bool:
+    """No point of ``points`` (n × 2) lies within ``radius`` of the segment start → end."""
+    if len(points) == 0:
+        return True
+    a = np.array(start)
+    d = np.array(end) - a
+    length2 = float(d @ d)
+    if length2 < 1e-12:
+        return bool(np.all(np.hypot(*(points - a).T) > radius))
+    s = np.clip(((points - a) @ d) / length2, 0.0, 1.0)
+    nearest = a + s[:, None] * d
+    return bool(np.all(np.hypot(*(points - nearest).T) > radius))
+
+
+def open_goal(
+    origin: tuple[float, float], blockers: npt.NDArray[np.float64], geometry: FieldGeometry
+) -> tuple[float, float]:
+    """The widest part of their goal mouth that no blocker shadows from ``origin``: (aim y, open width in m).
+
+    The goal line is sampled every 2 cm; a sample is blocked when a robot stands within a robot radius plus a
+    ball radius of the line from ``origin`` to it.
+    """
+    half = geometry.goal_width / 2.0 - geometry.ball_radius
+    samples = np.linspace(-half, half, max(3, int(2 * half / 0.02) + 1))
+    goal_x = geometry.half_length
+    ox, oy = origin
+    open_mask = np.ones(len(samples), dtype=np.bool_)
+    if len(blockers):
+        ends = np.stack([np.full(len(samples), goal_x), samples], axis=1)
+        d = ends - np.array(origin)  # samples × 2
+        rel = blockers - np.array(origin)  # blockers × 2
+        length2 = np.sum(d * d, axis=1)
+        s = np.clip((rel @ d.T) / length2, 0.0, 1.0)  # blockers × samples
+        px = ox + s * d[:, 0] - blockers[:, :1]
+        py = oy + s * d[:, 1] - blockers[:, 1:]
+        blocked = np.any(np.hypot(px, py) < ROBOT_RADIUS + geometry.ball_radius, axis=0)
+        open_mask = ~blocked
+    best_width, best_y, start = 0.0, 0.0, None
+    step = float(samples[1] - samples[0])
+    for index, is_open in enumerate([*open_mask.tolist(), False]):
+        if is_open and start is None:
+            start = index
+        elif not is_open and start is not None:
+            width = (index - start) * step
+            if width > best_width:
+                best_width, best_y = width, float(samples[start] + samples[index - 1]) / 2.0
+            start = None
+    return best_y, best_width
+
+
+@dataclass(frozen=True)
+class Context:
+    """One tick's world and game, and the facts derived from them that several EAs read.
+
+    Attributes:
+        world, game: as the pipeline gave them (our frame).
+        scored: we scored since the previous tick (the mission φ* holds).
+    """
+
+    world: WorldState
+    game: GameState
+    scored: bool = False
+
+    @property
+    def geometry(self) -> FieldGeometry:
+        return self.world.geometry
+
+    @property
+    def ball(self) -> Ball | None:
+        return self.world.ball
+
+    @cached_property
+    def ours(self) -> tuple[Robot, ...]:
+        return tuple(sorted(self.world.ours, key=lambda robot: robot.id))
+
+    @cached_property
+    def keeper_id(self) -> int | None:
+        ids = [robot.id for robot in self.ours]
+        if self.game.our_goalkeeper in ids:
+            return self.game.our_goalkeeper
+        return ids[0] if len(ids) > 1 else None
+
+    @cached_property
+    def field_players(self) -> tuple[Robot, ...]:
+        return tuple(robot for robot in self.ours if robot.id != self.keeper_id)
+
+    @cached_property
+    def their_points(self) -> npt.NDArray[np.float64]:
+        return np.array([(r.x, r.y) for r in self.world.theirs], dtype=np.float64).reshape(-1, 2)
+
+    @cached_property
+    def our_points(self) -> npt.NDArray[np.float64]:
+        return np.array([(r.x, r.y) for r in self.ours], dtype=np.float64).reshape(-1, 2)
+
+    @cached_property
+    def ball_in_field(self) -> bool:
+        ball = self.ball
+        return ball is not None and self.geometry.in_field(ball.x, ball.y)
+
+    @cached_property
+    def our_holder(self) -> int | None:
+        """Id of our robot holding the ball (the nearest, if two claim it)."""
+        return self._holder(self.ours)
+
+    @cached_property
+    def their_holder(self) -> int | None:
+        return self._holder(self.world.theirs)
+
+    def _holder(self, robots: tuple[Robot, ...]) -> int | None:
+        ball = self.ball
+        if ball is None:
+            return None
+        close = [r for r in robots if holds(r, ball)]
+        if not close:
+            return None
+        return min(close, key=lambda r: (r.distance_to(ball.x, ball.y), r.id)).id
+
+    def time_to_ball(self, robot: Robot) -> float:
+        """A rough time (s) for ``robot`` to reach a spot behind the ball: distance at 2 m/s, plus a penalty
+        when it stands between the ball and their goal."""
+        ball = self.ball
+        if ball is None:
+            return math.inf
+        gx, gy = self.geometry.their_goal
+        aim = math.atan2(gy - ball.y, gx - ball.x)
+        along = (robot.x - ball.x) * math.cos(aim) + (robot.y - ball.y) * math.sin(aim)
+        return robot.distance_to(ball.x, ball.y) / 2.0 + (BEHIND_PENALTY if along > 0.0 else 0.0)
+
+    @cached_property
+    def best_placed(self) -> int | None:
+        """The field robot of ours best placed to get the ball: least :meth:`time_to_ball`, ties to the lower
+        id. Every robot computes this from the same world, so exactly one robot believes it is the one."""
+        if self.ball is None or not self.field_players:
+            return None
+        return min(self.field_players, key=lambda r: (round(self.time_to_ball(r), 6), r.id)).id
+
+    @cached_property
+    def shot(self) -> tuple[float, float]:
+        """(aim y, open width) of the widest open part of their goal seen from the ball; width 0 without a ball.
+
+        Blockers are every robot but the one holding the ball or best placed to (it stands behind the ball)."""
+        ball = self.ball
+        if ball is None:
+            return (0.0, 0.0)
+        shooter = self.our_holder if self.our_holder is not None else self.best_placed
+        ours = np.array([(r.x, r.y) for r in self.ours if r.id != shooter], dtype=np.float64).reshape(-1, 2)
+        return open_goal((ball.x, ball.y), np.vstack([ours, self.their_points]), self.geometry)
+
+    @property
+    def shot_open(self) -> bool:
+        """Nobody blocks the shot from the ball (the paper's last clause of φ for acquire ball for shooting)."""
+        return self.shot[1] >= MIN_SHOT_WIDTH
+
+    @cached_property
+    def receiver(self) -> int | None:
+        """The teammate an open pass from the ball reaches that is farthest up the field; ``None`` if none."""
+        ball = self.ball
+        if ball is None:
+            return None
+        passer = self.our_holder if self.our_holder is not None else self.best_placed
+        candidates = [
+            r
+            for r in self.field_players
+            if r.id != passer
+            and r.distance_to(ball.x, ball.y) > 1.0
+            and r.x > ball.x - 0.5
+            and segment_clear((ball.x, ball.y), (r.x, r.y), self.their_points, ROBOT_RADIUS + 0.1)
+        ]
+        return max(candidates, key=lambda r: (r.x, -r.id)).id if candidates else None
+
+    def robot(self, robot_id: int) -> Robot:
+        for robot in self.ours:
+            if robot.id == robot_id:
+                return robot
+        raise KeyError(robot_id)
+
+
+@dataclass(frozen=True)
+class Me:
+    """The state an EA sees: the shared context and which robot "me" is (the paper's per-player view)."""
+
+    context: Context
+    robot: Robot
+
+    @property
+    def id(self) -> int:
+        return self.robot.id

@@ -1,0 +1,252 @@
+"""The paper's nine soccer EAs (its Section 6), each ``(f, φ, ψ, p̂, Θ)`` over one robot's view :class:`Me`.
+
+The p̂ and Θ are documented first guesses (docs/decisions.md, "The order-based team"); a later issue measures
+them from logs. "Best placed", "holds the ball" and "open shot" come from the shared :class:`Context`, so every
+robot of the team evaluates them alike.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from robostack.core.action import ElementaryAction
+from robostack.model.command import Command
+from robostack.soccer import skills
+from robostack.soccer.context import Me
+
+EA = ElementaryAction[Me, Command]
+
+MANEUVER_AREA = (0.45, 0.0, 0.6)
+"""(x as a fraction of the half length, y, radius m): where "maneuver" carries the ball, before their box."""
+COLLISION_DISTANCE = 0.3
+"""m between centres: a robot closer than this, closing in, is a collision to avoid."""
+
+
+def wander_spot(me: Me) -> tuple[float, float]:
+    """The designated point of a field player: a spot by its rank among the field players (by id)."""
+    geometry = me.context.geometry
+    ranks = [robot.id for robot in me.context.field_players]
+    rank = ranks.index(me.id) if me.id in ranks else 0
+    spots = ((0.2, 0.4), (-0.3, -0.4), (0.3, -0.5), (-0.4, 0.5), (0.1, 0.0))
+    fx, fy = spots[rank % len(spots)]
+    return fx * geometry.half_length, fy * geometry.half_width
+
+
+def _face_ball(me: Me) -> float:
+    ball = me.context.ball
+    return me.robot.theta if ball is None else math.atan2(ball.y - me.robot.y, ball.x - me.robot.x)
+
+
+def _free_ball(me: Me) -> bool:
+    """The shared clauses of every acquire: ball in bounds, no teammate and no opponent has it, I'm best placed."""
+    c = me.context
+    return c.ball_in_field and c.our_holder is None and c.their_holder is None and c.best_placed == me.id
+
+
+def _i_hold(me: Me) -> bool:
+    return me.context.our_holder == me.id
+
+
+def _maneuver_target(me: Me) -> tuple[float, float]:
+    fx, y, _ = MANEUVER_AREA
+    return fx * me.context.geometry.half_length, y
+
+
+def _in_maneuver_area(me: Me) -> bool:
+    ball = me.context.ball
+    x, y = _maneuver_target(me)
+    return ball is not None and math.hypot(ball.x - x, ball.y - y) < MANEUVER_AREA[2]
+
+
+def _shot_aim(me: Me) -> float:
+    ball = me.context.ball
+    gx = me.context.geometry.half_length
+    aim_y, _ = me.context.shot
+    return 0.0 if ball is None else math.atan2(aim_y - ball.y, gx - ball.x)
+
+
+def _ball_away_fast(me: Me, speed: float) -> bool:
+    ball = me.context.ball
+    return ball is not None and ball.speed > speed and me.robot.distance_to(ball.x, ball.y) > 0.15
+
+
+# -- f --------------------------------------------------------------------------------------------------------
+
+
+def _wander(me: Me) -> Command:
+    x, y = wander_spot(me)
+    return skills.drive(me, x, y, _face_ball(me))
+
+
+def _acquire_to_maneuver(me: Me) -> Command:
+    ball = me.context.ball
+    tx, ty = _maneuver_target(me)
+    aim = 0.0 if ball is None else math.atan2(ty - ball.y, tx - ball.x)
+    return skills.get_ball(me, aim)
+
+
+def _maneuver(me: Me) -> Command:
+    tx, ty = _maneuver_target(me)
+    robot = me.robot
+    aim = math.atan2(ty - robot.y, tx - robot.x)
+    if abs(math.remainder(aim - robot.theta, math.tau)) > 0.4:
+        return Command(
+            me.id, 0.1, 0.0, math.copysign(2.0, math.remainder(aim - robot.theta, math.tau)), dribbler=1.0
+        )
+    return skills.drive(me, tx, ty, aim, max_speed=1.0, dribbler=1.0)
+
+
+def _receiver_point(me: Me) -> tuple[float, float]:
+    c = me.context
+    receiver = c.receiver
+    if receiver is None or c.ball is None:
+        return c.geometry.their_goal
+    r = c.robot(receiver)
+    return skills.lead_point(c.ball, r.x, r.y, r.vx, r.vy)
+
+
+def _acquire_for_passing(me: Me) -> Command:
+    ball = me.context.ball
+    tx, ty = _receiver_point(me)
+    aim = 0.0 if ball is None else math.atan2(ty - ball.y, tx - ball.x)
+    return skills.get_ball(me, aim)
+
+
+def _pass(me: Me) -> Command:
+    tx, ty = _receiver_point(me)
+    return skills.aim_and_kick(me, tx, ty, skills.pass_speed(me.robot.distance_to(tx, ty)))
+
+
+def _defense_spot(me: Me) -> tuple[float, float]:
+    """On the line from the ball to our goal centre, 1.2 m out from the goal (outside our defence area)."""
+    c = me.context
+    gx, gy = c.geometry.our_goal
+    ball = c.ball
+    if ball is None:
+        return gx + 1.5, gy
+    dx, dy = ball.x - gx, ball.y - gy
+    length = max(math.hypot(dx, dy), 1e-6)
+    out = min(c.geometry.penalty_area_depth + 0.35, length * 0.6)
+    return gx + dx / length * out, gy + dy / length * out
+
+
+def _defense(me: Me) -> Command:
+    x, y = _defense_spot(me)
+    return skills.drive(me, x, y, _face_ball(me))
+
+
+def _nearest_threat(me: Me) -> tuple[float, float] | None:
+    """Position of the nearest other robot closer than :data:`COLLISION_DISTANCE` and closing in."""
+    robot, c = me.robot, me.context
+    best: tuple[float, float, float] | None = None
+    for other in (*c.world.theirs, *(r for r in c.ours if r.id != robot.id)):
+        dx, dy = other.x - robot.x, other.y - robot.y
+        gap = math.hypot(dx, dy)
+        closing = ((robot.vx - other.vx) * dx + (robot.vy - other.vy) * dy) / max(gap, 1e-6)
+        if gap < COLLISION_DISTANCE and closing > 0.3 and (best is None or gap < best[0]):
+            best = (gap, other.x, other.y)
+    return None if best is None else (best[1], best[2])
+
+
+def _avoid_collision(me: Me) -> Command:
+    threat = _nearest_threat(me)
+    robot = me.robot
+    if threat is None:
+        return Command(me.id)
+    away = math.atan2(robot.y - threat[1], robot.x - threat[0])
+    return skills.drive(
+        me,
+        robot.x + math.cos(away) * 0.4,
+        robot.y + math.sin(away) * 0.4,
+        robot.theta,
+        max_speed=1.5,
+        avoid=False,
+    )
+
+
+def _acquire_for_shooting(me: Me) -> Command:
+    return skills.get_ball(me, _shot_aim(me))
+
+
+def _shoot(me: Me) -> Command:
+    aim_y, _ = me.context.shot
+    return skills.aim_and_kick(me, me.context.geometry.half_length, aim_y, skills.KICK_SPEED)
+
+
+def _ball_to_their_goal(me: Me) -> bool:
+    """The ball rolls at 2 m/s or more towards their goal mouth (extrapolated to the goal line)."""
+    ball, geometry = me.context.ball, me.context.geometry
+    if ball is None or ball.vx < 1.0 or ball.speed < 2.0:
+        return False
+    y_at_goal = ball.y + ball.vy * (geometry.half_length - ball.x) / ball.vx
+    return abs(y_at_goal) < geometry.goal_width / 2.0
+
+
+def _defense_needed(me: Me) -> bool:
+    """φ of defense: an opponent has the ball, or is nearer to it than any of us, with the ball in our half;
+    and I am not the one best placed to get it (that one tries to acquire it)."""
+    c = me.context
+    if c.ball is None or not c.ball_in_field:
+        return False
+    if c.their_holder is not None:
+        return True
+    if c.ball.x > 0.0 or len(c.their_points) == 0:
+        return False
+    theirs = float(np.min(np.hypot(*(c.their_points - (c.ball.x, c.ball.y)).T)))
+    ours = min((r.distance_to(c.ball.x, c.ball.y) for r in c.field_players), default=math.inf)
+    return theirs < ours and c.best_placed != me.id
+
+
+def _on_defense_spot(me: Me) -> bool:
+    x, y = _defense_spot(me)
+    return me.robot.distance_to(x, y) < 0.15
+
+
+def actions() -> list[EA]:
+    """The nine EAs, in the paper's priority order (lowest first)."""
+
+    def wander_done(me: Me) -> bool:
+        x, y = wander_spot(me)
+        return me.robot.distance_to(x, y) < 0.1
+
+    return [
+        EA("wander", _wander, lambda me: True, wander_done, 0.95, 3.0),
+        EA("acquire_to_maneuver", _acquire_to_maneuver, _free_ball, _i_hold, 0.7, 4.0),
+        EA("maneuver", _maneuver, _i_hold, _in_maneuver_area, 0.6, 4.0),
+        EA(
+            "acquire_for_passing",
+            _acquire_for_passing,
+            lambda me: _free_ball(me) and me.context.receiver is not None,
+            _i_hold,
+            0.7,
+            4.0,
+        ),
+        EA(
+            "pass",
+            _pass,
+            lambda me: _i_hold(me) and me.context.receiver is not None,
+            lambda me: _ball_away_fast(me, 1.0),
+            0.7,
+            2.0,
+        ),
+        EA("defense", _defense, _defense_needed, _on_defense_spot, 0.8, 2.5),
+        EA(
+            "avoid_collision",
+            _avoid_collision,
+            lambda me: _nearest_threat(me) is not None,
+            lambda me: _nearest_threat(me) is None,
+            0.9,
+            0.5,
+        ),
+        EA(
+            "acquire_for_shooting",
+            _acquire_for_shooting,
+            lambda me: _free_ball(me) and me.context.shot_open,
+            _i_hold,
+            0.7,
+            4.0,
+        ),
+        EA("shoot", _shoot, lambda me: _i_hold(me) and me.context.shot_open, _ball_to_their_goal, 0.6, 2.0),
+    ]

@@ -1,0 +1,309 @@
+"""EAs the paper's 2007 game never had: HALT, STOP, the goalkeeper, kickoffs, free kicks, penalties and ball
+placement. They are EAs like the nine (``f``, φ, ψ, p̂, Θ) and are picked by the same Algorithm 1 from the
+phase's ordering in the ordering file; p̂ and Θ are first guesses (docs/decisions.md).
+
+The taker of a set piece of ours is the best placed field robot (:attr:`Context.best_placed`), so the team
+agrees on it without talking; the team exempts it from the safety layer's ball distance.
+"""
+
+from __future__ import annotations
+
+import math
+
+from robostack.core.action import ElementaryAction
+from robostack.model.command import Command, KickKind
+from robostack.model.game import GamePhase
+from robostack.model.rules import PENALTY_BEHIND_BALL_DISTANCE, STOP_BALL_DISTANCE
+from robostack.model.world import Side
+from robostack.soccer import skills
+from robostack.soccer.context import Me
+from robostack.soccer.plays import wander_spot
+
+EA = ElementaryAction[Me, Command]
+
+TAKERS = frozenset({"kickoff_kick", "free_kick", "penalty_kick", "place_ball"})
+"""EAs whose robot may approach the ball at a set piece of ours (exempt from the safety layer's distance)."""
+KEEP_DISTANCE = STOP_BALL_DISTANCE + 0.3
+"""m from the ball kept at STOP and their set pieces: the rules' 0.5 m, the safety layer's 0.1 m, and slack."""
+
+
+def _taker(me: Me, *phases: GamePhase) -> bool:
+    game = me.context.game
+    return game.phase in phases and game.side is Side.US and me.context.best_placed == me.id
+
+
+def _face_ball(me: Me) -> float:
+    ball = me.context.ball
+    return me.robot.theta if ball is None else math.atan2(ball.y - me.robot.y, ball.x - me.robot.x)
+
+
+def _ball_moving(me: Me) -> bool:
+    ball = me.context.ball
+    return ball is not None and ball.speed > 1.0
+
+
+def _rank(me: Me) -> int:
+    ids = [robot.id for robot in me.context.field_players]
+    return ids.index(me.id) if me.id in ids else 0
+
+
+def _near(me: Me, spot: tuple[float, float], tolerance: float = 0.15) -> bool:
+    return me.robot.distance_to(*spot) < tolerance
+
+
+# -- HALT and STOP --------------------------------------------------------------------------------------------
+
+
+def _halt(me: Me) -> Command:
+    return Command.halt(me.id)
+
+
+def _keep_distance_home(me: Me) -> tuple[float, float]:
+    """The wander spot, pushed off the ball and, at a placement, off the target and the line to it. The best
+    placed robot waits behind the ball instead, on the line from their goal, ready for a restart of ours."""
+    x, y = wander_spot(me)
+    c = me.context
+    ball = c.ball
+    if ball is not None and c.best_placed == me.id:
+        gx, gy = c.geometry.their_goal
+        aim = math.atan2(gy - ball.y, gx - ball.x)
+        x, y = ball.x - math.cos(aim) * KEEP_DISTANCE, ball.y - math.sin(aim) * KEEP_DISTANCE
+    target = c.game.ball_placement_target if c.game.phase is GamePhase.BALL_PLACEMENT else None
+    if ball is not None and target is not None:
+        bx, by, tx, ty = ball.x, ball.y, target[0], target[1]
+        dx, dy = tx - bx, ty - by
+        length2 = dx * dx + dy * dy
+        s = 0.0 if length2 < 1e-9 else max(0.0, min(1.0, ((x - bx) * dx + (y - by) * dy) / length2))
+        px, py = bx + s * dx, by + s * dy
+        gap = math.hypot(x - px, y - py)
+        if gap < KEEP_DISTANCE:
+            away = math.atan2(y - py, x - px) if gap > 1e-6 else math.atan2(dx, -dy)
+            x, y = px + math.cos(away) * KEEP_DISTANCE, py + math.sin(away) * KEEP_DISTANCE
+    return x, y
+
+
+def _keep_distance(me: Me) -> Command:
+    return skills.keep_away(me, KEEP_DISTANCE, _keep_distance_home(me), _face_ball(me))
+
+
+def _distance_kept(me: Me) -> bool:
+    ball = me.context.ball
+    slow = math.hypot(me.robot.vx, me.robot.vy) < 1.5
+    return slow and (ball is None or me.robot.distance_to(ball.x, ball.y) > STOP_BALL_DISTANCE + 0.1)
+
+
+# -- the goalkeeper -------------------------------------------------------------------------------------------
+
+
+def _keeper_spot(me: Me) -> tuple[float, float]:
+    """On our goal line (0.12 m out), where a ball rolling at the goal crosses it, else between ball and goal."""
+    c = me.context
+    geometry, ball = c.geometry, c.ball
+    x = -geometry.half_length + 0.12
+    reach = geometry.goal_width / 2.0 - 0.05
+    if ball is None:
+        return x, 0.0
+    if ball.vx < -0.5 and ball.x > x:
+        y = ball.y + ball.vy * (x - ball.x) / ball.vx
+        if abs(y) < geometry.goal_width / 2.0 + 0.2:
+            return x, max(-reach, min(reach, y))
+    return x, max(-reach, min(reach, ball.y * 0.6))
+
+
+def _clearing(me: Me) -> bool:
+    """Running play, a slow ball in our defence area: the keeper clears it."""
+    c = me.context
+    ball = c.ball
+    return (
+        c.game.phase is GamePhase.RUNNING
+        and ball is not None
+        and ball.speed < 0.5
+        and c.geometry.in_penalty_area(ball.x, ball.y, ours=True)
+    )
+
+
+def _goalkeeper(me: Me) -> Command:
+    ball = me.context.ball
+    if ball is not None and _clearing(me):
+        aim = math.atan2(math.copysign(me.context.geometry.half_width, ball.y) * 0.8, 3.0)
+        return skills.get_ball(me, aim, kick=KickKind.FLAT, kick_speed=4.0)
+    x, y = _keeper_spot(me)
+    return skills.drive(me, x, y, _face_ball(me), avoid=False)
+
+
+def _goalkeeper_admissible(me: Me) -> bool:
+    c = me.context
+    if me.id != c.keeper_id:
+        return False
+    if c.game.ball_distance <= 0.0 or c.ball is None:
+        return True
+    return math.hypot(*(a - b for a, b in zip(_keeper_spot(me), (c.ball.x, c.ball.y), strict=True))) > (
+        c.game.ball_distance + 0.3
+    )
+
+
+# -- kickoff --------------------------------------------------------------------------------------------------
+
+
+def _kickoff_spot(me: Me) -> tuple[float, float]:
+    geometry = me.context.geometry
+    rank = _rank(me)
+    row, col = divmod(rank, 3)
+    return -geometry.center_circle_radius - 0.4 - 0.8 * row, (col - 1) * geometry.half_width * 0.5 + 0.3
+
+
+def _kickoff_formation(me: Me) -> Command:
+    spot = _kickoff_spot(me)
+    return skills.drive(me, *spot, _face_ball(me), avoid_ball=True)
+
+
+def _kickoff_kick(me: Me) -> Command:
+    ball = me.context.ball
+    if ball is None:
+        return Command(me.id)
+    if me.context.game.phase is GamePhase.PREPARE_KICKOFF:
+        return skills.drive(me, ball.x - 0.25, ball.y, 0.0, max_speed=1.5, avoid_ball=True)
+    aim_y, _ = me.context.shot
+    aim = math.atan2(aim_y - ball.y, me.context.geometry.half_length - ball.x)
+    return skills.get_ball(me, aim, kick=KickKind.FLAT, kick_speed=skills.KICK_SPEED)
+
+
+# -- free kicks and penalties ---------------------------------------------------------------------------------
+
+
+def _free_kick(me: Me) -> Command:
+    c = me.context
+    ball = c.ball
+    if ball is None:
+        return Command(me.id)
+    if c.shot_open or c.receiver is None:
+        aim_y, _ = c.shot
+        tx, ty, speed = c.geometry.half_length, aim_y, skills.KICK_SPEED
+    else:
+        r = c.robot(c.receiver)
+        tx, ty = skills.lead_point(ball, r.x, r.y, r.vx, r.vy)
+        speed = skills.pass_speed(math.hypot(tx - ball.x, ty - ball.y))
+    return skills.get_ball(me, math.atan2(ty - ball.y, tx - ball.x), kick=KickKind.FLAT, kick_speed=speed)
+
+
+def _penalty_kick(me: Me) -> Command:
+    c = me.context
+    ball = c.ball
+    if ball is None:
+        return Command(me.id)
+    aim_y, _ = c.shot
+    aim = math.atan2(aim_y - ball.y, c.geometry.half_length - ball.x)
+    if c.game.phase is GamePhase.PREPARE_PENALTY:
+        return skills.drive(
+            me,
+            ball.x - 0.3 * math.cos(aim),
+            ball.y - 0.3 * math.sin(aim),
+            aim,
+            max_speed=1.5,
+            avoid_ball=True,
+        )
+    return skills.get_ball(me, aim, kick=KickKind.FLAT, kick_speed=skills.KICK_SPEED)
+
+
+def _penalty_spot(me: Me) -> tuple[float, float]:
+    """1 m (and slack) behind the ball as the kick goes: lower x at our penalty, higher x at theirs."""
+    c = me.context
+    ball = c.ball
+    bx, by = (0.0, 0.0) if ball is None else (ball.x, ball.y)
+    behind = -1.0 if c.game.side is Side.US else 1.0
+    x = bx + behind * (PENALTY_BEHIND_BALL_DISTANCE + 0.4)
+    return x, by + (_rank(me) - 1) * 0.5 + 0.25
+
+
+def _penalty_formation(me: Me) -> Command:
+    return skills.drive(me, *_penalty_spot(me), _face_ball(me), avoid_ball=True)
+
+
+# -- ball placement -------------------------------------------------------------------------------------------
+
+
+def _place_ball(me: Me) -> Command:
+    c = me.context
+    ball, target = c.ball, c.game.ball_placement_target
+    if ball is None or target is None:
+        return Command(me.id)
+    tx, ty = target
+    robot = me.robot
+    if (math.hypot(ball.x - tx, ball.y - ty) < 0.08 and c.our_holder != me.id) or _placed(me):
+        back = math.atan2(robot.y - ty, robot.x - tx)
+        return skills.drive(
+            me, tx + 0.6 * math.cos(back), ty + 0.6 * math.sin(back), robot.theta, max_speed=0.5, avoid=False
+        )
+    if c.our_holder != me.id:
+        return skills.get_ball(me, math.atan2(ty - ball.y, tx - ball.x))
+    offset = 0.09
+    return skills.drive(
+        me,
+        tx - offset * math.cos(robot.theta),
+        ty - offset * math.sin(robot.theta),
+        robot.theta,
+        max_speed=0.8,
+        dribbler=1.0,
+        avoid=False,
+    )
+
+
+def _placed(me: Me) -> bool:
+    c = me.context
+    ball, target = c.ball, c.game.ball_placement_target
+    return (
+        ball is not None
+        and target is not None
+        and math.hypot(ball.x - target[0], ball.y - target[1]) < 0.1
+        and c.our_holder is None
+    )
+
+
+def actions() -> list[EA]:
+    """The set-piece EAs; their order in a phase comes from the ordering file."""
+    return [
+        EA("halt", _halt, lambda me: True, lambda me: math.hypot(me.robot.vx, me.robot.vy) < 0.05, 0.99, 2.0),
+        EA("keep_distance", _keep_distance, lambda me: True, _distance_kept, 0.95, 2.0),
+        EA(
+            "goalkeeper",
+            _goalkeeper,
+            _goalkeeper_admissible,
+            lambda me: _near(me, _keeper_spot(me), 0.08),
+            0.9,
+            1.5,
+        ),
+        EA(
+            "kickoff_formation",
+            _kickoff_formation,
+            lambda me: True,
+            lambda me: _near(me, _kickoff_spot(me)),
+            0.95,
+            4.0,
+        ),
+        EA(
+            "kickoff_kick",
+            _kickoff_kick,
+            lambda me: _taker(me, GamePhase.PREPARE_KICKOFF, GamePhase.KICKOFF),
+            _ball_moving,
+            0.9,
+            5.0,
+        ),
+        EA("free_kick", _free_kick, lambda me: _taker(me, GamePhase.FREE_KICK), _ball_moving, 0.8, 4.0),
+        EA(
+            "penalty_kick",
+            _penalty_kick,
+            lambda me: _taker(me, GamePhase.PREPARE_PENALTY, GamePhase.PENALTY),
+            _ball_moving,
+            0.8,
+            5.0,
+        ),
+        EA(
+            "penalty_formation",
+            _penalty_formation,
+            lambda me: True,
+            lambda me: _near(me, _penalty_spot(me)),
+            0.95,
+            4.0,
+        ),
+        EA("place_ball", _place_ball, lambda me: _taker(me, GamePhase.BALL_PLACEMENT), _placed, 0.7, 15.0),
+    ]

@@ -1,0 +1,194 @@
+"""The order-based team's control laws (the ``f`` of its EAs): drive with avoidance, get behind the ball,
+capture it with the dribbler, turn with it, aim and kick, pass leading the receiver, keep a distance.
+
+Driving is time-optimal under the limits (bang-bang): full speed until the braking curve v = √(2·a·d), then full
+braking (:func:`~robostack.soccer.motion.move_to` with a stiff gain). Before that the target is made legal and
+the path safe: targets are clamped into the field and, for field players, out of both defence areas; when a
+robot (or, if asked, the ball) lies within 0.25 m of the straight path, the robot first heads for a waypoint
+beside it, on the side the obstacle is off the path. Everything is a pure function of the context.
+"""
+
+from __future__ import annotations
+
+import math
+
+from robostack.model.command import Command, KickKind
+from robostack.model.rules import MAX_BALL_SPEED, ROBOT_RADIUS
+from robostack.model.world import Ball
+from robostack.soccer.context import Me
+from robostack.soccer.motion import MotionLimits, move_to
+
+LIMITS = MotionLimits(max_speed=3.0, max_brake=3.0, max_omega=8.0, position_gain=8.0, heading_gain=6.0)
+CLEARANCE = 0.25
+"""m: a centre-to-path distance below this makes a robot steer round an obstacle."""
+KICK_SPEED = 6.0
+"""m/s: shots (under the rules' 6.5 m/s)."""
+
+
+def legal_target(me: Me, x: float, y: float) -> tuple[float, float]:
+    """``(x, y)`` clamped into the field (plus 0.1 m) and, for a field player, out of both defence areas."""
+    geometry = me.context.geometry
+    x = max(-geometry.half_length - 0.1, min(geometry.half_length + 0.1, x))
+    y = max(-geometry.half_width - 0.1, min(geometry.half_width + 0.1, y))
+    if me.id == me.context.keeper_id:
+        return x, y
+    margin = ROBOT_RADIUS + 0.05
+    for ours in (True, False):
+        if geometry.in_penalty_area(x, y, ours, margin):
+            edge_x = geometry.half_length - geometry.penalty_area_depth - margin
+            edge_y = geometry.penalty_area_width / 2.0 + margin
+            depth = abs(x) - edge_x
+            side = edge_y - abs(y)
+            if depth <= side:
+                x = math.copysign(edge_x, x)
+            else:
+                y = math.copysign(edge_y, y)
+    return x, y
+
+
+def waypoint(me: Me, x: float, y: float, avoid_ball: bool) -> tuple[float, float]:
+    """The point to head for now on the way to ``(x, y)``: the target, or a detour beside the nearest
+    obstacle on the straight path."""
+    robot = me.robot
+    dx, dy = x - robot.x, y - robot.y
+    length = math.hypot(dx, dy)
+    if length < 0.05:
+        return x, y
+    ux, uy = dx / length, dy / length
+    obstacles = [(r.x, r.y, CLEARANCE) for r in me.context.world.theirs]
+    obstacles += [(r.x, r.y, CLEARANCE) for r in me.context.ours if r.id != robot.id]
+    ball = me.context.ball
+    if avoid_ball and ball is not None:
+        obstacles.append((ball.x, ball.y, 0.2))
+    nearest: tuple[float, float, float, float] | None = None
+    for ox, oy, clearance in obstacles:
+        along = (ox - robot.x) * ux + (oy - robot.y) * uy
+        across = -(ox - robot.x) * uy + (oy - robot.y) * ux
+        if 0.0 < along < length and abs(across) < clearance and (nearest is None or along < nearest[0]):
+            nearest = (along, across, ox, oy)
+    if nearest is None:
+        return x, y
+    along, across, ox, oy = nearest
+    side = -1.0 if across >= 0.0 else 1.0  # pass on the side away from the obstacle
+    offset = CLEARANCE + 0.1
+    return ox - uy * offset * side, oy + ux * offset * side
+
+
+def drive(
+    me: Me,
+    x: float,
+    y: float,
+    theta: float,
+    *,
+    max_speed: float | None = None,
+    dribbler: float = 0.0,
+    kick: KickKind = KickKind.NONE,
+    kick_speed: float = 0.0,
+    avoid: bool = True,
+    avoid_ball: bool = False,
+) -> Command:
+    """Drive to a legal ``(x, y)`` round obstacles, turning to ``theta``; under the game's speed limit."""
+    x, y = legal_target(me, x, y)
+    if avoid:
+        x, y = waypoint(me, x, y, avoid_ball)
+    game_cap = me.context.game.max_speed * 0.8 if math.isfinite(me.context.game.max_speed) else None
+    caps = [cap for cap in (max_speed, game_cap) if cap is not None]
+    return move_to(
+        me.robot,
+        x,
+        y,
+        theta,
+        limits=LIMITS,
+        max_speed=min(caps) if caps else None,
+        dribbler=dribbler,
+        kick=kick,
+        kick_speed=min(kick_speed, MAX_BALL_SPEED - 0.3),
+    )
+
+
+def get_ball(me: Me, aim: float, *, kick: KickKind = KickKind.NONE, kick_speed: float = 0.0) -> Command:
+    """Get behind the ball on the line ``aim`` (going round it from in front), then drive onto it with the
+    dribbler on to capture it; with a ``kick``, the kicker armed fires as it touches."""
+    ball = me.context.ball
+    if ball is None:
+        return Command(me.id)
+    robot = me.robot
+    # A rolling ball is met where it will be in a moment (intercept, first order).
+    lead = min(0.5, robot.distance_to(ball.x, ball.y) / 2.5)
+    bx, by = ball.x + ball.vx * lead, ball.y + ball.vy * lead
+    ux, uy = math.cos(aim), math.sin(aim)
+    along = (robot.x - bx) * ux + (robot.y - by) * uy
+    across = -(robot.x - bx) * uy + (robot.y - by) * ux
+    facing = abs(math.remainder(robot.theta - aim, math.tau))
+    if along > -0.12 or (abs(across) > 0.08 and along > -0.3):
+        side = 1.0 if across >= 0.0 else -1.0
+        behind = 0.3
+        if along > -0.12 and abs(across) < 0.25:  # in front of the ball: round it
+            return drive(
+                me,
+                bx - ux * behind - uy * behind * side,
+                by - uy * behind + ux * behind * side,
+                aim,
+                avoid_ball=True,
+            )
+        return drive(me, bx - ux * behind, by - uy * behind, aim, avoid_ball=True)
+    if abs(across) > 0.06 or facing > 0.3:
+        return drive(me, bx - ux * 0.2, by - uy * 0.2, aim, avoid=False)
+    return drive(
+        me,
+        bx + ux * 0.05,
+        by + uy * 0.05,
+        aim,
+        max_speed=1.2,
+        dribbler=1.0,
+        kick=kick,
+        kick_speed=kick_speed,
+        avoid=False,
+    )
+
+
+def aim_and_kick(me: Me, tx: float, ty: float, speed: float) -> Command:
+    """Holding the ball: turn with it towards ``(tx, ty)`` (slowly, dribbler on) and kick once aligned."""
+    robot = me.robot
+    aim = math.atan2(ty - robot.y, tx - robot.x)
+    error = abs(math.remainder(aim - robot.theta, math.tau))
+    if error > 0.08:
+        # Turn about the ball, not the robot's centre, so the dribbler keeps it.
+        omega = max(-2.5, min(2.5, 4.0 * math.remainder(aim - robot.theta, math.tau)))
+        return Command(me.id, 0.15, 0.0, omega, dribbler=1.0)
+    return drive(
+        me,
+        robot.x + math.cos(aim) * 0.3,
+        robot.y + math.sin(aim) * 0.3,
+        aim,
+        max_speed=0.8,
+        dribbler=0.5,
+        kick=KickKind.FLAT,
+        kick_speed=speed,
+        avoid=False,
+    )
+
+
+def pass_speed(distance: float) -> float:
+    """m/s that brings a ball ``distance`` m away at about 1.5 m/s (sliding friction ~3 m/s², rolling after)."""
+    return max(2.0, min(5.0, math.sqrt(1.5**2 + 2.0 * 0.8 * distance)))
+
+
+def lead_point(ball: Ball, rx: float, ry: float, rvx: float, rvy: float) -> tuple[float, float]:
+    """Where to pass to a receiver moving at (rvx, rvy): its position in the ball's travel time (first order)."""
+    travel = math.hypot(rx - ball.x, ry - ball.y) / 3.0
+    return rx + rvx * travel, ry + rvy * travel
+
+
+def keep_away(me: Me, distance: float, home: tuple[float, float], theta: float) -> Command:
+    """Go to ``home`` but stay ``distance`` m off the ball, below 1.2 m/s (STOP's 1.5 m/s, less margin)."""
+    ball = me.context.ball
+    x, y = home
+    if ball is not None and math.hypot(x - ball.x, y - ball.y) < distance:
+        away = math.atan2(y - ball.y, x - ball.x) if math.hypot(x - ball.x, y - ball.y) > 1e-6 else math.pi
+        x, y = ball.x + math.cos(away) * distance, ball.y + math.sin(away) * distance
+    robot = me.robot
+    if ball is not None and robot.distance_to(ball.x, ball.y) < distance:
+        away = math.atan2(robot.y - ball.y, robot.x - ball.x)
+        x, y = ball.x + math.cos(away) * (distance + 0.1), ball.y + math.sin(away) * (distance + 0.1)
+    return drive(me, x, y, theta, max_speed=1.2, avoid_ball=True)
