@@ -22,6 +22,8 @@ MANEUVER_AREA = (0.45, 0.0, 0.6)
 """(x as a fraction of the half length, y, radius m): where "maneuver" carries the ball, before their box."""
 COLLISION_DISTANCE = 0.3
 """m between centres: a robot closer than this, closing in, is a collision to avoid."""
+TOUCHING = 0.22
+"""m between centres: a robot this close is a collision to avoid even at rest (bodies 0.18 m across)."""
 
 
 def wander_spot(me: Me) -> tuple[float, float]:
@@ -138,14 +140,16 @@ def _defense(me: Me) -> Command:
 
 
 def _nearest_threat(me: Me) -> tuple[float, float] | None:
-    """Position of the nearest other robot closer than :data:`COLLISION_DISTANCE` and closing in."""
+    """Position of the nearest other robot closer than :data:`COLLISION_DISTANCE` and closing in, or nearly
+    touching (closer than :data:`TOUCHING`)."""
     robot, c = me.robot, me.context
     best: tuple[float, float, float] | None = None
     for other in (*c.world.theirs, *(r for r in c.ours if r.id != robot.id)):
         dx, dy = other.x - robot.x, other.y - robot.y
         gap = math.hypot(dx, dy)
         closing = ((robot.vx - other.vx) * dx + (robot.vy - other.vy) * dy) / max(gap, 1e-6)
-        if gap < COLLISION_DISTANCE and closing > 0.3 and (best is None or gap < best[0]):
+        threat = gap < TOUCHING or (gap < COLLISION_DISTANCE and closing > 0.3)
+        if threat and (best is None or gap < best[0]):
             best = (gap, other.x, other.y)
     return None if best is None else (best[1], best[2])
 
@@ -185,8 +189,8 @@ def _ball_to_their_goal(me: Me) -> bool:
 
 
 def _defense_needed(me: Me) -> bool:
-    """φ of defense: an opponent has the ball, or is nearer to it than any of us, with the ball in our half;
-    and I am not the one best placed to get it (that one tries to acquire it)."""
+    """φ of defense: an opponent has the ball, or is nearer to it than any of us with the ball in our half. (The
+    robot best placed to get it acquires it instead when its shot is open: those EAs rank higher.)"""
     c = me.context
     if c.ball is None or not c.ball_in_field:
         return False
@@ -196,7 +200,7 @@ def _defense_needed(me: Me) -> bool:
         return False
     theirs = float(np.min(np.hypot(*(c.their_points - (c.ball.x, c.ball.y)).T)))
     ours = min((r.distance_to(c.ball.x, c.ball.y) for r in c.field_players), default=math.inf)
-    return theirs < ours and c.best_placed != me.id
+    return theirs < ours
 
 
 def _on_defense_spot(me: Me) -> bool:
@@ -231,7 +235,7 @@ def actions() -> list[EA]:
             0.7,
             2.0,
         ),
-        EA("defense", _defense, _defense_needed, _on_defense_spot, 0.8, 2.5),
+        EA("defense", _defense, _defense_needed, _on_defense_spot, 0.8, 3.0),
         EA(
             "avoid_collision",
             _avoid_collision,

@@ -14,9 +14,9 @@ import math
 
 from robostack.model.command import Command, KickKind
 from robostack.model.rules import MAX_BALL_SPEED, ROBOT_RADIUS
-from robostack.model.world import Ball
+from robostack.model.world import Ball, field_velocity_to_robot, wrap_angle
 from robostack.soccer.context import Me
-from robostack.soccer.motion import MotionLimits, move_to
+from robostack.soccer.motion import MotionLimits
 
 LIMITS = MotionLimits(max_speed=3.0, max_brake=3.0, max_omega=8.0, position_gain=8.0, heading_gain=6.0)
 CLEARANCE = 0.25
@@ -86,24 +86,56 @@ def drive(
     kick_speed: float = 0.0,
     avoid: bool = True,
     avoid_ball: bool = False,
+    feedforward: tuple[float, float] = (0.0, 0.0),
 ) -> Command:
     """Drive to a legal ``(x, y)`` round obstacles, turning to ``theta``; under the game's speed limit."""
     x, y = legal_target(me, x, y)
     if avoid:
         x, y = waypoint(me, x, y, avoid_ball)
-    game_cap = me.context.game.max_speed * 0.8 if math.isfinite(me.context.game.max_speed) else None
-    caps = [cap for cap in (max_speed, game_cap) if cap is not None]
-    return move_to(
-        me.robot,
-        x,
-        y,
-        theta,
-        limits=LIMITS,
-        max_speed=min(caps) if caps else None,
-        dribbler=dribbler,
-        kick=kick,
-        kick_speed=min(kick_speed, MAX_BALL_SPEED - 0.3),
+    game_cap = (
+        me.context.game.max_speed * 0.8 if math.isfinite(me.context.game.max_speed) else LIMITS.max_speed
     )
+    cap = min(game_cap, LIMITS.max_speed if max_speed is None else max_speed)
+    robot = me.robot
+    dx, dy = x - robot.x, y - robot.y
+    distance = math.hypot(dx, dy)
+    # Bang-bang: full speed until the braking curve, then full braking; a stiff gain only in the last centimetres.
+    speed = min(cap, LIMITS.position_gain * distance, math.sqrt(2.0 * LIMITS.max_brake * distance))
+    vx, vy = (dx / distance * speed, dy / distance * speed) if distance > 1e-9 else (0.0, 0.0)
+    vx, vy = vx + feedforward[0], vy + feedforward[1]  # a target moving with the ball
+    total = math.hypot(vx, vy)
+    if total > cap:
+        vx, vy = vx * cap / total, vy * cap / total
+    omega = max(
+        -LIMITS.max_omega, min(LIMITS.max_omega, LIMITS.heading_gain * wrap_angle(theta - robot.theta))
+    )
+    forward, left = field_velocity_to_robot(vx, vy, robot.theta)
+    kick_speed = min(kick_speed, MAX_BALL_SPEED - 0.3) if kick is not KickKind.NONE else 0.0
+    return Command(me.id, forward, left, omega, kick=kick, kick_speed=kick_speed, dribbler=dribbler)
+
+
+def intercept(me: Me) -> tuple[float, float, float, float]:
+    """Where and how fast the ball will be when this robot can first get there: (x, y, vx, vy).
+
+    The ball rolls on, decelerating at the rolling friction; the robot is assumed to cover 2.5 m/s on average.
+    """
+    ball = me.context.ball
+    if ball is None:
+        return (me.robot.x, me.robot.y, 0.0, 0.0)
+    speed = ball.speed
+    decel = abs(me.context.geometry.ball_models.acc_roll) + 0.1
+    ux, uy = (ball.vx / speed, ball.vy / speed) if speed > 1e-6 else (0.0, 0.0)
+    t = 0.0
+    while t < 3.0:
+        v = max(0.0, speed - decel * t)
+        travelled = (speed + v) / 2.0 * t
+        bx, by = ball.x + ux * travelled, ball.y + uy * travelled
+        if me.robot.distance_to(bx, by) / 2.5 <= t + 0.05:
+            return (bx, by, ux * v, uy * v)
+        t += 0.05
+    v = max(0.0, speed - decel * t)
+    travelled = (speed + v) / 2.0 * t
+    return (ball.x + ux * travelled, ball.y + uy * travelled, ux * v, uy * v)
 
 
 def get_ball(me: Me, aim: float, *, kick: KickKind = KickKind.NONE, kick_speed: float = 0.0) -> Command:
@@ -113,9 +145,8 @@ def get_ball(me: Me, aim: float, *, kick: KickKind = KickKind.NONE, kick_speed: 
     if ball is None:
         return Command(me.id)
     robot = me.robot
-    # A rolling ball is met where it will be in a moment (intercept, first order).
-    lead = min(0.5, robot.distance_to(ball.x, ball.y) / 2.5)
-    bx, by = ball.x + ball.vx * lead, ball.y + ball.vy * lead
+    bx, by, bvx, bvy = intercept(me)  # a rolling ball is met where it will be
+    ff = (bvx, bvy)
     ux, uy = math.cos(aim), math.sin(aim)
     along = (robot.x - bx) * ux + (robot.y - by) * uy
     across = -(robot.x - bx) * uy + (robot.y - by) * ux
@@ -130,16 +161,18 @@ def get_ball(me: Me, aim: float, *, kick: KickKind = KickKind.NONE, kick_speed: 
                 by - uy * behind + ux * behind * side,
                 aim,
                 avoid_ball=True,
+                feedforward=ff,
             )
-        return drive(me, bx - ux * behind, by - uy * behind, aim, avoid_ball=True)
+        return drive(me, bx - ux * behind, by - uy * behind, aim, avoid_ball=True, feedforward=ff)
     if abs(across) > 0.06 or facing > 0.3:
-        return drive(me, bx - ux * 0.2, by - uy * 0.2, aim, avoid=False)
+        return drive(me, bx - ux * 0.2, by - uy * 0.2, aim, avoid=False, feedforward=ff)
     return drive(
         me,
         bx + ux * 0.05,
         by + uy * 0.05,
         aim,
-        max_speed=1.2,
+        feedforward=ff,
+        max_speed=1.2 + math.hypot(*ff),
         dribbler=1.0,
         kick=kick,
         kick_speed=kick_speed,

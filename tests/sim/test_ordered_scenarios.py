@@ -1,0 +1,138 @@
+"""Scenarios per EA of the order-based team, over the whole stack (sim/stack_field.py): from a state where the
+EA's precondition φ holds, its postcondition ψ is reached within its nominal duration Θ in most seeds.
+
+Each scenario plays the EA alone on top of ``wander`` (an ordering file written for the test: changing the
+ordering needs no code), so that what is measured is the EA's own control law, as the paper evaluates an EA. φ
+and ψ are the team's own predicates, evaluated on the world the yellow stack tracked (a :class:`Recorder`
+keeps each tick's context); the physics' truth only sets the scene up. Yellow attacks +x, so its frame is the
+field's.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import pytest
+
+from robostack.model.game import GameState
+from robostack.model.world import TeamColor, WorldState
+from robostack.soccer.context import Context, Me
+from robostack.soccer.ordered import PAPER_ORDERING, OrderedTeam, available_actions
+from robostack.soccer.scripted import ScriptedTeam
+from robostack.soccer.team import TeamDecision
+from sim.scenario import Check, MatchView, Scenario, run
+from sim.stack_field import StackField
+
+YELLOW, BLUE = TeamColor.YELLOW, TeamColor.BLUE
+SEEDS = (1, 2, 3)
+
+
+class Recorder(OrderedTeam):
+    """The order-based team, keeping the last tick's context and decisions for the checks."""
+
+    def __init__(self, ordering: Path) -> None:
+        super().__init__(ordering)
+        self.last: tuple[WorldState, GameState] | None = None
+        self.decision: TeamDecision | None = None
+
+    def decide(self, world: WorldState, game: GameState) -> TeamDecision:
+        self.last = (world, game)
+        self.decision = super().decide(world, game)
+        return self.decision
+
+    def active(self, robot_id: int) -> str | None:
+        if self.decision is None:
+            return None
+        return next((d.active for d in self.decision.decisions if d.robot_id == robot_id), None)
+
+    def holds(self, predicate: Callable[[Me], bool], robot_id: int) -> bool:
+        if self.last is None:
+            return False
+        context = Context(*self.last)
+        robot = next((r for r in context.ours if r.id == robot_id), None)
+        return robot is not None and bool(predicate(Me(context, robot)))
+
+
+def ordering_with(tmp_path: Path, action: str) -> Path:
+    """paper.toml with running play reduced to ``wander`` and ``action`` on top of it."""
+    text = PAPER_ORDERING.read_text(encoding="utf-8")
+    start, end = text.index("order = ["), text.index("]", text.index("order = ["))
+    names = '"wander"' if action == "wander" else f'"wander", "{action}"'
+    path = tmp_path / f"{action}.toml"
+    path.write_text(text[:start] + f"order = [{names}" + text[end:], encoding="utf-8")
+    return path
+
+
+def running(view: MatchView) -> bool:
+    return all(phase.value == "running" for phase in view.phases.values())
+
+
+@dataclass(frozen=True)
+class Scene:
+    """Where robot 1 of yellow and the ball start (blue's field player parked at ``blue``); (x, y, θ)."""
+
+    robot: tuple[float, float, float]
+    ball: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)  # x, y, vx, vy
+    blue: tuple[float, float] = (3.5, 2.6)
+    ball_at_dribbler: bool = False
+
+    def set(self, field: StackField) -> None:
+        field.play_until(running, timeout=15.0)
+        x, y, theta = self.robot
+        field.world.set_robot(YELLOW, 1, x, y, theta)
+        field.world.set_robot(BLUE, 1, *self.blue, math.pi)
+        if self.ball_at_dribbler:
+            field.world.set_ball(x + 0.11 * math.cos(theta), y + 0.11 * math.sin(theta))
+        else:
+            bx, by, vx, vy = self.ball
+            field.world.set_ball(bx, by, vx=vx, vy=vy)
+
+
+CASES: dict[str, Scene] = {
+    "wander": Scene(robot=(-2.5, -2.0, 0.0), ball=(-3.5, 2.5, 0.0, 0.0)),
+    "acquire_to_maneuver": Scene(robot=(-1.0, -0.6, 0.0), ball=(0.0, 0.4, 0.0, 0.0)),
+    "maneuver": Scene(robot=(-0.5, 0.3, 0.0), ball_at_dribbler=True),
+    "defense": Scene(robot=(-1.5, 1.0, math.pi), ball=(-1.2, -0.5, 0.0, 0.0), blue=(-1.0, -0.5)),
+    "avoid_collision": Scene(robot=(0.0, 1.0, 0.0), ball=(-2.5, -1.5, 0.0, 0.0), blue=(0.2, 1.0)),
+    "acquire_for_shooting": Scene(robot=(-1.0, 0.8, 0.0), ball=(0.5, 0.0, 0.0, 0.0)),
+    "shoot": Scene(robot=(2.0, 0.5, 0.0), ball_at_dribbler=True),
+}
+
+
+def attempt(action: str, seed: int, ordering: Path) -> tuple[bool, str]:
+    """One seed: does φ hold at the start, is the EA applied, and does ψ follow within Θ?"""
+    ea = available_actions()[action]
+    team = Recorder(ordering)
+    started: list[float] = []
+
+    def setup(field: StackField) -> None:
+        CASES[action].set(field)
+        started.append(field.time)
+
+    phi = Check(f"φ of {action} holds for yellow 1", lambda _: team.holds(ea.precondition, 1))
+    scenario: Scenario[StackField] = Scenario(
+        f"{action} from its precondition (seed {seed})",
+        setup=setup,
+        eventually=[
+            phi,
+            Check(f"yellow 1 applies {action}", lambda _: team.active(1) == action),
+            Check(f"ψ of {action} holds for yellow 1", lambda _: team.holds(ea.postcondition, 1)),
+        ],
+        timeout=ea.nominal_duration + 0.2,  # 0.2 s: the camera's and the tracker's latency to see the scene
+    )
+    with StackField.two_v_two(seed, {YELLOW: team, BLUE: ScriptedTeam()}) as field:
+        result = run(scenario, field)
+    phi_at = result.passed_at.get(phi.name)
+    if phi_at is None or phi_at - started[0] > 0.3:
+        pytest.fail(f"the scene does not start where φ holds: {result.explain()}")
+    return result.passed, result.explain()
+
+
+@pytest.mark.parametrize("action", sorted(CASES))
+def test_from_phi_the_ea_reaches_psi_within_theta_in_most_seeds(action: str, tmp_path: Path) -> None:
+    ordering = ordering_with(tmp_path, action)
+    outcomes = [attempt(action, seed, ordering) for seed in SEEDS]
+    assert sum(passed for passed, _ in outcomes) >= 2, "\n".join(report for _, report in outcomes)
