@@ -110,10 +110,9 @@ def _receiver_point(me: Me) -> tuple[float, float]:
 
 
 def _acquire_for_passing(me: Me) -> Command:
-    ball = me.context.ball
-    tx, ty = _receiver_point(me)
-    aim = 0.0 if ball is None else math.atan2(ty - ball.y, tx - ball.x)
-    return skills.get_ball(me, aim)
+    # Approach along the same line as for shooting: the robot turns with the ball once it holds it, and one
+    # approach line keeps it from wavering when the open shot and the open pass flicker from tick to tick.
+    return skills.get_ball(me, _shot_aim(me))
 
 
 def _pass(me: Me) -> Command:
@@ -131,7 +130,11 @@ def _defense_spot(me: Me) -> tuple[float, float]:
     dx, dy = ball.x - gx, ball.y - gy
     length = max(math.hypot(dx, dy), 1e-6)
     out = min(c.geometry.penalty_area_depth + 0.35, length * 0.6)
-    return gx + dx / length * out, gy + dy / length * out
+    # Defenders side by side across the line, by rank, so that they do not all seek one spot.
+    defenders = [r.id for r in c.field_players]
+    rank = defenders.index(me.id) if me.id in defenders else 0
+    spread = (rank - (len(defenders) - 1) / 2.0) * 0.3
+    return gx + dx / length * out - dy / length * spread, gy + dy / length * out + dx / length * spread
 
 
 def _defense(me: Me) -> Command:

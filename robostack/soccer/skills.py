@@ -71,7 +71,9 @@ def waypoint(me: Me, x: float, y: float, avoid_ball: bool) -> tuple[float, float
     along, across, ox, oy = nearest
     side = -1.0 if across >= 0.0 else 1.0  # pass on the side away from the obstacle
     offset = CLEARANCE + 0.1
-    return ox - uy * offset * side, oy + ux * offset * side
+    # Beside the obstacle and a little past it, so that a robot already beside it keeps going.
+    past = min(0.2, max(0.0, length - along))
+    return ox - uy * offset * side + ux * past, oy + ux * offset * side + uy * past
 
 
 def drive(
@@ -151,6 +153,14 @@ def get_ball(me: Me, aim: float, *, kick: KickKind = KickKind.NONE, kick_speed: 
     along = (robot.x - bx) * ux + (robot.y - by) * uy
     across = -(robot.x - bx) * uy + (robot.y - by) * ux
     facing = abs(math.remainder(robot.theta - aim, math.tau))
+    gap = robot.distance_to(bx, by)
+    bearing = abs(math.remainder(math.atan2(by - robot.y, bx - robot.x) - robot.theta, math.tau))
+    if kick is KickKind.NONE and gap < 0.35 and bearing < 0.25 and facing < 1.2:
+        # The ball is just ahead of the dribbler and roughly on the way: take it now, turn with it afterwards.
+        heading = math.atan2(by - robot.y, bx - robot.x)
+        return drive(
+            me, bx, by, heading, max_speed=1.0 + math.hypot(*ff), dribbler=1.0, avoid=False, feedforward=ff
+        )
     if along > -0.12 or (abs(across) > 0.08 and along > -0.3):
         side = 1.0 if across >= 0.0 else -1.0
         behind = 0.3

@@ -37,10 +37,12 @@ class Recorder(OrderedTeam):
         super().__init__(ordering)
         self.last: tuple[WorldState, GameState] | None = None
         self.decision: TeamDecision | None = None
+        self.applied: set[tuple[int, str | None]] = set()
 
     def decide(self, world: WorldState, game: GameState) -> TeamDecision:
         self.last = (world, game)
         self.decision = super().decide(world, game)
+        self.applied.update((d.robot_id, d.active) for d in self.decision.decisions)
         return self.decision
 
     def active(self, robot_id: int) -> str | None:
@@ -80,7 +82,15 @@ class Scene:
     ball_at_dribbler: bool = False
 
     def set(self, field: StackField) -> None:
+        """Play until the game runs, then hold the scene for 0.2 s (re-placed every tick), so that the stack's
+        tracker has caught up with it when the scenario starts."""
         field.play_until(running, timeout=15.0)
+        for _ in range(20):
+            self.place(field)
+            field.match.step()
+        self.place(field)
+
+    def place(self, field: StackField) -> None:
         x, y, theta = self.robot
         field.world.set_robot(YELLOW, 1, x, y, theta)
         field.world.set_robot(BLUE, 1, *self.blue, math.pi)
@@ -91,14 +101,16 @@ class Scene:
             field.world.set_ball(bx, by, vx=vx, vy=vy)
 
 
+# Not here yet: defense (against the scripted attacker, which shoots at once, its φ — an opponent nearer the
+# ball — stops holding before the defender reaches the ball–goal line: the scene needs rethinking), and
+# acquire_for_passing and pass (a 2v2 has one field player, so nobody to pass to).
 CASES: dict[str, Scene] = {
     "wander": Scene(robot=(-2.5, -2.0, 0.0), ball=(-3.5, 2.5, 0.0, 0.0)),
     "acquire_to_maneuver": Scene(robot=(-1.0, -0.6, 0.0), ball=(0.0, 0.4, 0.0, 0.0)),
     "maneuver": Scene(robot=(-0.5, 0.3, 0.0), ball_at_dribbler=True),
-    "defense": Scene(robot=(-1.5, 1.0, math.pi), ball=(-1.2, -0.5, 0.0, 0.0), blue=(-1.0, -0.5)),
     "avoid_collision": Scene(robot=(0.0, 1.0, 0.0), ball=(-2.5, -1.5, 0.0, 0.0), blue=(0.2, 1.0)),
     "acquire_for_shooting": Scene(robot=(-1.0, 0.8, 0.0), ball=(0.5, 0.0, 0.0, 0.0)),
-    "shoot": Scene(robot=(2.0, 0.5, 0.0), ball_at_dribbler=True),
+    "shoot": Scene(robot=(2.0, 0.3, 0.0), ball_at_dribbler=True, blue=(-3.0, -2.6)),
 }
 
 
@@ -110,6 +122,7 @@ def attempt(action: str, seed: int, ordering: Path) -> tuple[bool, str]:
 
     def setup(field: StackField) -> None:
         CASES[action].set(field)
+        team.applied.clear()  # what it did before the scene was set counts for nothing
         started.append(field.time)
 
     phi = Check(f"φ of {action} holds for yellow 1", lambda _: team.holds(ea.precondition, 1))
@@ -119,14 +132,17 @@ def attempt(action: str, seed: int, ordering: Path) -> tuple[bool, str]:
         eventually=[
             phi,
             Check(f"yellow 1 applies {action}", lambda _: team.active(1) == action),
-            Check(f"ψ of {action} holds for yellow 1", lambda _: team.holds(ea.postcondition, 1)),
+            Check(
+                f"ψ of {action} holds for yellow 1 after it applied {action}",
+                lambda _: (1, action) in team.applied and team.holds(ea.postcondition, 1),
+            ),
         ],
-        timeout=ea.nominal_duration + 0.2,  # 0.2 s: the camera's and the tracker's latency to see the scene
+        timeout=ea.nominal_duration,
     )
     with StackField.two_v_two(seed, {YELLOW: team, BLUE: ScriptedTeam()}) as field:
         result = run(scenario, field)
     phi_at = result.passed_at.get(phi.name)
-    if phi_at is None or phi_at - started[0] > 0.3:
+    if phi_at is None or phi_at - started[0] > 0.05:
         pytest.fail(f"the scene does not start where φ holds: {result.explain()}")
     return result.passed, result.explain()
 
