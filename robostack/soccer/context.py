@@ -26,6 +26,9 @@ HOLD_ANGLE = 0.6
 """rad: ... and within this angle of the robot's heading (the dribbler is at the front)."""
 MIN_SHOT_WIDTH = 0.12
 """m: an open part of the goal narrower than this does not count as an open shot (about three balls)."""
+SHOT_RANGE = 0.8
+"""Fraction of the half length: a shot from farther from their goal than this does not count as open (beyond
+the paper, whose field was small: from our own half a long shot only gives the ball away)."""
 BEHIND_PENALTY = 0.5
 """s: added to a robot's time-to-ball when it stands in front of the ball (it must go round it)."""
 
@@ -190,8 +193,14 @@ class Context:
 
     @property
     def shot_open(self) -> bool:
-        """Nobody blocks the shot from the ball (the paper's last clause of φ for acquire ball for shooting)."""
-        return self.shot[1] >= MIN_SHOT_WIDTH
+        """Nobody blocks the shot from the ball (the paper's last clause of φ for acquire ball for shooting),
+        and the ball is within shooting range."""
+        ball = self.ball
+        if ball is None:
+            return False
+        gx, gy = self.geometry.their_goal
+        in_range = math.hypot(gx - ball.x, gy - ball.y) <= SHOT_RANGE * self.geometry.half_length
+        return in_range and self.shot[1] >= MIN_SHOT_WIDTH
 
     @cached_property
     def receiver(self) -> int | None:

@@ -109,7 +109,7 @@ CASES: dict[str, Scene] = {
     "acquire_to_maneuver": Scene(robot=(-1.0, -0.6, 0.0), ball=(0.0, 0.4, 0.0, 0.0)),
     "maneuver": Scene(robot=(-0.5, 0.3, 0.0), ball_at_dribbler=True),
     "avoid_collision": Scene(robot=(0.0, 1.0, 0.0), ball=(-2.5, -1.5, 0.0, 0.0), blue=(0.2, 1.0)),
-    "acquire_for_shooting": Scene(robot=(-1.0, 0.8, 0.0), ball=(0.5, 0.0, 0.0, 0.0)),
+    "acquire_for_shooting": Scene(robot=(0.2, 0.8, 0.0), ball=(1.5, 0.0, 0.0, 0.0)),
     "shoot": Scene(robot=(2.0, 0.3, 0.0), ball_at_dribbler=True, blue=(-3.0, -2.6)),
 }
 
