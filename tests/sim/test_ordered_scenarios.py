@@ -101,12 +101,13 @@ class Scene:
             field.world.set_ball(bx, by, vx=vx, vy=vy)
 
 
-# Not here yet: defense (against the scripted attacker, which shoots at once, its φ — an opponent nearer the
-# ball — stops holding before the defender reaches the ball–goal line: the scene needs rethinking), and
-# acquire_for_passing and pass (a 2v2 has one field player, so nobody to pass to).
+# Not here yet: acquire_for_passing and pass (a 2v2 has one field player, so nobody to pass to). The defense
+# scene gives the scripted attacker a ball it must first go round: lined up, it shoots at once, and defense's
+# φ (an opponent nearer the ball) stops holding before any defender could reach the ball–goal line.
 CASES: dict[str, Scene] = {
     "wander": Scene(robot=(-2.5, -2.0, 0.0), ball=(-3.5, 2.5, 0.0, 0.0)),
     "acquire_to_maneuver": Scene(robot=(-1.0, -0.6, 0.0), ball=(0.0, 0.4, 0.0, 0.0)),
+    "defense": Scene(robot=(-3.0, 1.2, 0.0), ball=(-1.0, 1.5, 0.0, 0.0), blue=(-1.0, 2.0)),
     "maneuver": Scene(robot=(-0.5, 0.3, 0.0), ball_at_dribbler=True),
     "avoid_collision": Scene(robot=(0.0, 1.0, 0.0), ball=(-2.5, -1.5, 0.0, 0.0), blue=(0.2, 1.0)),
     "acquire_for_shooting": Scene(robot=(0.2, 0.8, 0.0), ball=(1.5, 0.0, 0.0, 0.0)),
