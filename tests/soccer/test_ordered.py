@@ -185,3 +185,22 @@ def test_the_pipelines_tick_carries_each_robots_decision() -> None:
     assert [d.robot_id for d in tick.decisions] == [0, 1]
     assert tick.decisions[0].active == "goalkeeper" and tick.decisions[1].ordering == "running"
     assert all(d.active in d.admissible and not d.mission for d in tick.decisions)
+
+
+def test_the_same_inputs_give_the_same_decisions_and_commands() -> None:
+    # No wall clock, no unseeded randomness: two teams fed the same ticks decide alike, bit for bit.
+    first, second = OrderedTeam(), OrderedTeam()
+    rng = random.Random(11)
+    phases = [
+        game(),
+        game(GamePhase.STOP),
+        game(GamePhase.FREE_KICK, Side.US),
+        game(GamePhase.KICKOFF, Side.US),
+    ]
+    for tick in range(60):
+        ours = [(i, rng.uniform(-4.0, 4.0), rng.uniform(-2.8, 2.8), rng.uniform(-3.0, 3.0)) for i in range(4)]
+        theirs = [(i, rng.uniform(-4.0, 4.0), rng.uniform(-2.8, 2.8), 0.0) for i in range(4)]
+        scene = world((rng.uniform(-4.0, 4.0), rng.uniform(-2.8, 2.8)), ours, theirs)
+        scene = WorldState(tick * 0.01, GEOMETRY, scene.ours, scene.theirs, scene.ball)
+        state = phases[tick // 15]
+        assert first.decide(scene, state) == second.decide(scene, state)
