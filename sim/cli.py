@@ -112,7 +112,7 @@ def main(argv: Sequence[str], prog: str) -> int:
         return _serve_main(argv[1:], f"{prog} serve")
     parser = Parser(
         prog=prog,
-        description="Play a match in one process: both teams' stacks (scripted teams) against the simulated field "
+        description="Play a match in one process: both teams' stacks (baseline teams) against the simulated field "
         "on one sim clock, as fast as the CPU allows, with the real packets and radio bytes on every interface. "
         "The same seed plays the same match.",
         epilog="robostack sim serve --help: the simulated field for a stack in another process",

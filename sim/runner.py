@@ -37,7 +37,7 @@ from robostack.model.world import FieldGeometry, TeamColor
 from robostack.pipeline import PipelineConfig, TeamPipeline
 from robostack.radio import RadioLink, open_link
 from robostack.referee.state_machine import GameStateConfig
-from robostack.soccer.scripted import ScriptedTeam
+from robostack.soccer.baseline import BaselineTeam
 from robostack.soccer.team import Team
 from sim.camera import PROFILES, CameraSystem
 from sim.endpoints import open_endpoint
@@ -214,7 +214,7 @@ class InProcessMatch:
         self.pipelines: dict[TeamColor, TeamPipeline] = {}
         self._telemetry_heard = dict.fromkeys(COLORS, 0)
         self._late = 0
-        teams = teams or {color: ScriptedTeam() for color in COLORS}
+        teams = teams or {color: BaselineTeam() for color in COLORS}
         try:
             for color in COLORS:
                 link = open_link(

@@ -22,8 +22,8 @@ from robostack.model.world import TeamColor
 from robostack.pipeline import PipelineConfig
 from robostack.referee.state_machine import GameStateConfig
 from robostack.safety import SafetyConfig
+from robostack.soccer.baseline import BaselineConfig
 from robostack.soccer.motion import MotionLimits
-from robostack.soccer.scripted import ScriptedTeamConfig
 from robostack.vision.filters import NoiseModel
 from robostack.vision.tracker_config import TrackerConfig
 from sim.camera_profiles import PROFILES, CameraProfile
@@ -243,7 +243,7 @@ CONFIGS: list[type] = [
     GameStateConfig,
     SafetyConfig,
     MotionLimits,
-    ScriptedTeamConfig,
+    BaselineConfig,
     PipelineConfig,
     FirmwareConfig,
     MatchConfig,

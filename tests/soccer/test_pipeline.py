@@ -13,7 +13,7 @@ from robostack.pipeline import PipelineConfig, TeamPipeline
 from robostack.referee.codec import encode_referee
 from robostack.referee.messages import RefereeCommand, RefereeMessage, Stage, TeamInfo
 from robostack.referee.state_machine import GameStateConfig
-from robostack.soccer.scripted import ScriptedTeam
+from robostack.soccer.baseline import BaselineTeam
 from robostack.vision.codec import encode_detection
 from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection
 
@@ -46,7 +46,7 @@ def camera(k: int, ball: tuple[float, float] = (1.0, 0.5)) -> bytes:
 
 def pipeline(color: TeamColor = TeamColor.YELLOW) -> TeamPipeline:
     config = PipelineConfig(GameStateConfig(our_color=color), geometry=FieldGeometry.division_b())
-    return TeamPipeline(config, ScriptedTeam())
+    return TeamPipeline(config, BaselineTeam())
 
 
 def feed(stack: TeamPipeline, command: RefereeCommand, frames: int = 20, **kwargs: bool) -> float:

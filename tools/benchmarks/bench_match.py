@@ -1,7 +1,7 @@
 """A whole in-process match (shared/DESIGN.md §5): two stacks, their radios and the simulated field.
 
 Subject: one second of a 2v2 match with everything in the loop — cameras, game controller, both teams'
-decode, tracker, game state, scripted team, safety, radio codec, pair:// link, base station and firmware.
+decode, tracker, game state, baseline team, safety, radio codec, pair:// link, base station and firmware.
 Reference: the same second of the bare pymunk world with the same robots and no commands (physics only),
 so the ratio is what the stack and the sim's sensors cost on top of the physics. ``extra`` gives the real-time
 factor of the subject.

@@ -1,0 +1,136 @@
+"""Field geometry the baseline's plays and skills reason with: open parts of a goal, clear lanes, where a rolling
+ball will be and where a robot can meet it, points kept out of the defense areas.
+
+Pure functions of model types in our frame (metres, seconds, we attack +x), so each is tested on its own.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable
+
+from robostack.model.rules import ROBOT_RADIUS
+from robostack.model.world import Ball, FieldGeometry, Robot
+
+Point = tuple[float, float]
+
+ROLLING_DECELERATION = 0.5
+"""m/s²: the deceleration a prediction assumes for a loose ball (between the SSL model's rolling 0.26 and its
+sliding 3.0; a pass or shot slides only its first few tenths of a second)."""
+
+
+def segment_distance(p: Point, a: Point, b: Point) -> float:
+    """Distance from ``p`` to the segment ``a``–``b``."""
+    ax, ay = a
+    dx, dy = b[0] - ax, b[1] - ay
+    length2 = dx * dx + dy * dy
+    t = 0.0 if length2 == 0.0 else max(0.0, min(1.0, ((p[0] - ax) * dx + (p[1] - ay) * dy) / length2))
+    return math.hypot(p[0] - (ax + t * dx), p[1] - (ay + t * dy))
+
+
+def lane_clear(
+    a: Point, b: Point, obstacles: Iterable[Robot], clearance: float = ROBOT_RADIUS + 0.05
+) -> bool:
+    """No robot within ``clearance`` of the segment a–b (its ends excluded by a robot radius: the kicker and
+    the receiver stand on them)."""
+    length = math.hypot(b[0] - a[0], b[1] - a[1])
+    for robot in obstacles:
+        if math.hypot(robot.x - a[0], robot.y - a[1]) < ROBOT_RADIUS * 1.5:
+            continue
+        if math.hypot(robot.x - b[0], robot.y - b[1]) < ROBOT_RADIUS * 1.5 and length > 0.0:
+            continue
+        if segment_distance((robot.x, robot.y), a, b) < clearance:
+            return False
+    return True
+
+
+def open_goal_target(
+    source: Point, geometry: FieldGeometry, obstacles: Iterable[Robot], samples: int = 25
+) -> tuple[Point, float]:
+    """The middle of the widest unblocked part of their goal seen from ``source``, and that part's width (m).
+
+    The goal mouth, less a ball radius at each post, is sampled; a sample is open when no obstacle stands
+    within a robot radius plus a ball radius of the line to it. Width 0 means the goal is covered.
+    """
+    blockers = tuple(obstacles)
+    half = geometry.goal_width / 2.0 - geometry.ball_radius * 2.0
+    x = geometry.half_length
+    ys = [-half + 2.0 * half * i / (samples - 1) for i in range(samples)]
+    clearance = ROBOT_RADIUS + geometry.ball_radius
+    open_ = [lane_clear(source, (x, y), blockers, clearance) for y in ys]
+    best: tuple[int, int] = (0, -1)
+    start = None
+    for index, free in enumerate([*open_, False]):
+        if free and start is None:
+            start = index
+        elif not free and start is not None:
+            if index - start > best[1] - best[0] + 1:
+                best = (start, index - 1)
+            start = None
+    if best[1] < best[0]:
+        return (x, 0.0), 0.0
+    low, high = ys[best[0]], ys[best[1]]
+    return (x, (low + high) / 2.0), high - low + 2.0 * half / (samples - 1)
+
+
+def ball_at(ball: Ball, t: float, deceleration: float = ROLLING_DECELERATION) -> Point:
+    """Where the loose ball will be after ``t`` s, rolling straight and slowing at ``deceleration``."""
+    speed = ball.speed
+    if speed < 1e-6:
+        return (ball.x, ball.y)
+    t = min(t, speed / deceleration)
+    travelled = speed * t - 0.5 * deceleration * t * t
+    return (ball.x + ball.vx / speed * travelled, ball.y + ball.vy / speed * travelled)
+
+
+def intercept(
+    robot: Robot, ball: Ball, speed: float, horizon: float = 3.0, step: float = 0.05
+) -> tuple[Point, float]:
+    """The first point of the ball's path that ``robot`` reaches (at ``speed`` m/s, after a 0.1 s reaction)
+    no later than the ball, and when; the ball's resting point after ``horizon`` s if there is none."""
+    steps = round(horizon / step)
+    for index in range(steps + 1):
+        t = index * step
+        px, py = ball_at(ball, t)
+        reach = max(0.0, math.hypot(px - robot.x, py - robot.y) - ROBOT_RADIUS) / speed + 0.1
+        if reach <= t:
+            return (px, py), t
+    px, py = ball_at(ball, horizon)
+    return (px, py), horizon + math.hypot(px - robot.x, py - robot.y) / speed
+
+
+def outside_defense_areas(point: Point, geometry: FieldGeometry, margin: float = 0.15) -> Point:
+    """``point`` pushed out of both defense areas (grown by ``margin``), by the shortest way: field robots may
+    not enter them (only a keeper its own)."""
+    x, y = point
+    inner = geometry.half_length - geometry.penalty_area_depth - margin
+    half_width = geometry.penalty_area_width / 2.0 + margin
+    if abs(x) > inner and abs(y) < half_width:
+        to_front = abs(x) - inner
+        to_side = half_width - abs(y)
+        if to_front <= to_side:
+            x = math.copysign(inner, x)
+        else:
+            y = math.copysign(half_width, y if y != 0.0 else 1.0)
+    return (x, y)
+
+
+def inside_field(point: Point, geometry: FieldGeometry, margin: float = 0.1) -> Point:
+    """``point`` clamped into the field, ``margin`` m inside the lines."""
+    hx, hy = geometry.half_length - margin, geometry.half_width - margin
+    return (max(-hx, min(hx, point[0])), max(-hy, min(hy, point[1])))
+
+
+def shot_block_point(source: Point, geometry: FieldGeometry, margin: float = 0.2) -> Point:
+    """Where the line from ``source`` to the centre of our goal leaves our defense area grown by ``margin``:
+    the spot a defender covers a shot from there without entering the area."""
+    gx = -geometry.half_length
+    dx, dy = source[0] - gx, source[1]
+    length = math.hypot(dx, dy)
+    if length < 1e-6:
+        return (gx + geometry.penalty_area_depth + margin, 0.0)
+    ux, uy = dx / length, dy / length
+    depth = geometry.penalty_area_depth + margin
+    half_width = geometry.penalty_area_width / 2.0 + margin
+    reach = min(depth / ux if ux > 1e-6 else math.inf, half_width / abs(uy) if abs(uy) > 1e-6 else math.inf)
+    return (gx + ux * reach, uy * reach)

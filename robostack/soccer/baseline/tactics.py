@@ -1,0 +1,137 @@
+"""Tactics: the choices a role makes between skills — the ball handler's shoot, pass or clear; where a
+supporting receiver stands; whom a marker takes; when the keeper leaves its line to clear the ball.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+from robostack.model.command import Command, KickKind
+from robostack.model.world import Robot
+from robostack.soccer.baseline.geometry import Point, lane_clear, outside_defense_areas
+from robostack.soccer.baseline.situation import Situation
+from robostack.soccer.baseline.skills import (
+    face_ball,
+    go_to,
+    keep_goal,
+    kick_at,
+    pass_coming,
+    pass_to,
+    receive,
+    shot,
+)
+
+LOOSE_BALL_SPEED = 1.0  # m/s: slower than this the ball handler plays it, faster it meets it first
+
+
+def ball_handler(s: Situation, robot: Robot, teammates: Sequence[Robot]) -> Command:
+    """The attacker with the ball: meet a rolling ball; then shoot when the goal is open and in range, else pass
+    to the best-placed open teammate ahead, else shoot anyway (a shot on target is a chance and a clearance)."""
+    ball = s.ball
+    if ball is None:
+        return go_to(s, robot, (0.0, 0.0), robot.theta)
+    if ball.speed > LOOSE_BALL_SPEED:
+        return receive(s, robot)
+    geometry = s.geometry
+    source = (ball.x, ball.y)
+    target, width = shot(s, source)
+    distance = math.hypot(target[0] - ball.x, target[1] - ball.y)
+    if width >= s.config.min_shot_width and distance <= s.config.shot_range:
+        return kick_at(s, robot, target, s.config.shot_speed)
+    receiver = best_receiver(s, robot, teammates)
+    if receiver is not None:
+        return pass_to(s, robot, receiver)
+    if width > 0.0:
+        return kick_at(s, robot, target, s.config.shot_speed)
+    return kick_at(s, robot, geometry.their_goal, s.config.shot_speed, kind=KickKind.CHIP)
+
+
+def best_receiver(s: Situation, passer: Robot, teammates: Sequence[Robot]) -> Robot | None:
+    """The teammate to pass to: an open lane from the ball, at least 1 m away, and the best shot from where it
+    stands (the widest open goal, nearer their goal breaking ties); ``None`` if nobody is better placed."""
+    ball = s.ball
+    if ball is None:
+        return None
+    _, own_width = shot(s, (ball.x, ball.y))
+    best: tuple[float, Robot] | None = None
+    for mate in teammates:
+        if mate is passer or mate.distance_to(ball.x, ball.y) < 1.0:
+            continue
+        if not lane_clear((ball.x, ball.y), (mate.x, mate.y), s.opponents, clearance=0.2):
+            continue
+        _, width = shot(s, (mate.x, mate.y))
+        value = width - 0.1 * math.hypot(s.geometry.half_length - mate.x, mate.y)
+        if width > own_width and (best is None or value > best[0]):
+            best = (value, mate)
+    return best[1] if best is not None else None
+
+
+def support_spots(s: Situation, count: int) -> list[Point]:
+    """``count`` spots for receivers: in front of the ball, open to it, with a view of their goal, and apart
+    from each other (a coarse grid scored by open lane, goal view and room from the opponents)."""
+    geometry = s.geometry
+    ball = (s.ball.x, s.ball.y) if s.ball is not None else (0.0, 0.0)
+    hx, hy = geometry.half_length, geometry.half_width
+    low_x = max(-hx * 0.5, ball[0] - 1.0)
+    high_x = hx - geometry.penalty_area_depth - 0.4
+    low_x = min(low_x, high_x - 0.5)
+    candidates = [
+        outside_defense_areas((low_x + (high_x - low_x) * i / 4, -hy * 0.8 + hy * 1.6 * j / 4), geometry)
+        for i in range(5)
+        for j in range(5)
+    ]
+    scores = [(_spot_value(s, ball, point), point) for point in candidates]
+    chosen: list[Point] = []
+    for _, point in sorted(scores, key=lambda item: -item[0]):
+        if len(chosen) == count:
+            break
+        if all(math.hypot(point[0] - c[0], point[1] - c[1]) > 1.5 for c in chosen):
+            chosen.append(point)
+    while len(chosen) < count:
+        chosen.append((min(-0.5, ball[0] - 1.0), (-1.0) ** len(chosen) * hy * 0.5))
+    return chosen
+
+
+def _spot_value(s: Situation, ball: Point, point: Point) -> float:
+    distance = math.hypot(point[0] - ball[0], point[1] - ball[1])
+    if distance < 1.2 or distance > 4.0:
+        return -10.0 + (-abs(distance - 2.5))
+    room = min((math.hypot(r.x - point[0], r.y - point[1]) for r in s.opponents), default=2.0)
+    lane = 1.0 if lane_clear(ball, point, s.opponents, clearance=0.25) else 0.0
+    _, width = shot(s, point)
+    return lane + 2.0 * width + 0.3 * min(room, 1.5) + 0.1 * point[0] / s.geometry.half_length
+
+
+def support(s: Situation, robot: Robot, spot: Point) -> Command:
+    """A receiver: at its spot facing the ball, or meeting the ball when a pass comes its way."""
+    if pass_coming(s, robot):
+        return receive(s, robot)
+    return go_to(s, robot, spot, face_ball(s, robot))
+
+
+def dangerous_opponents(s: Situation, count: int) -> list[Robot]:
+    """Opponents to mark: the ones nearest our goal, leaving out the one nearest the ball (the defenders and the
+    ball handler take it) and their keeper."""
+    ball = s.ball
+    candidates = [r for r in s.opponents if r.id != s.game.their_goalkeeper]
+    if ball is not None and candidates:
+        on_ball = min(candidates, key=lambda r: r.distance_to(ball.x, ball.y))
+        candidates = [r for r in candidates if r is not on_ball]
+    gx, gy = s.geometry.our_goal
+    return sorted(candidates, key=lambda r: (r.distance_to(gx, gy), r.id))[:count]
+
+
+def keeper(s: Situation, robot: Robot, may_play: bool) -> Command:
+    """Keep goal; when the ball rests in our defense area and the game lets us play, clear it upfield."""
+    ball = s.ball
+    geometry = s.geometry
+    if (
+        may_play
+        and ball is not None
+        and ball.speed < 0.5
+        and geometry.in_penalty_area(ball.x, ball.y, ours=True, margin=-0.05)
+    ):
+        aim = (geometry.half_length, math.copysign(geometry.half_width * 0.6, ball.y if ball.y else 1.0))
+        return kick_at(s, robot, aim, s.config.pass_speed_max, kind=KickKind.CHIP, keeper=True)
+    return keep_goal(s, robot)
