@@ -55,8 +55,11 @@ def test_a_lined_up_attacker_shoots_at_the_open_goal_with_the_kicker_armed() -> 
 def test_the_shot_goes_to_the_widest_open_part_of_the_goal() -> None:
     # Their keeper covers the goal's upper half: the open part is below the centre.
     blocker = Robot(Side.THEM, 0, 4.3, 0.2, math.pi)
-    (x, y), width = open_goal_target((3.0, 0.0), GEOMETRY, [blocker])
-    assert x == GEOMETRY.half_length and y < -0.1 and 0.1 < width < GEOMETRY.goal_width
+    (x, y), angle = open_goal_target((3.0, 0.0), GEOMETRY, [blocker])
+    whole = 2.0 * math.atan2(GEOMETRY.goal_width / 2.0, 1.5)
+    assert x == GEOMETRY.half_length and y < -0.1 and whole / 3.0 < angle < whole * 0.75
+    # From the corner the same open goal spans a far smaller angle.
+    assert open_goal_target((4.3, 2.8), GEOMETRY, [])[1] < 0.1 < open_goal_target((3.0, 0.0), GEOMETRY, [])[1]
     wall = [Robot(Side.THEM, i, 4.0, -0.4 + 0.16 * i, math.pi) for i in range(6)]
     assert open_goal_target((3.0, 0.0), GEOMETRY, wall)[1] == 0.0
 
@@ -67,13 +70,13 @@ def test_with_the_shot_blocked_the_ball_handler_passes_to_the_open_receiver() ->
     scene = world((-1.0, -1.5), (0, -4.3, 0.0, 0.0), (1, -1.3, -1.5, 0.0), (2, 1.5, 1.8, 0.0), theirs=wall)
     s = Situation.of(scene, state(GamePhase.RUNNING), BaselineConfig())
     handler, mate = scene.ours[1], scene.ours[2]
-    assert shot(s, (-1.0, -1.5))[1] < s.config.min_shot_width < shot(s, (1.5, 1.8))[1]
+    assert shot(s, (-1.0, -1.5))[1] < s.config.min_shot_angle < shot(s, (1.5, 1.8))[1]
     assert best_receiver(s, handler, scene.ours[1:]) is mate
     assert command_of(scene, state(GamePhase.RUNNING), 1) == pass_to(s, handler, mate)
-    # With the wall gone the handler shoots instead.
-    open_scene = world((-1.0, -1.5), (0, -4.3, 0.0, 0.0), (1, -1.3, -1.5, 0.0), (2, 1.5, 1.8, 0.0))
-    s_open = Situation.of(open_scene, state(GamePhase.RUNNING), BaselineConfig())
-    assert best_receiver(s_open, open_scene.ours[1], open_scene.ours[1:]) is None
+    # A teammate with no view of the goal (behind the wall) is no receiver.
+    hidden = world((-1.0, -1.5), (0, -4.3, 0.0, 0.0), (1, -1.3, -1.5, 0.0), (2, 3.9, 0.0, 0.0), theirs=wall)
+    s_hidden = Situation.of(hidden, state(GamePhase.RUNNING), BaselineConfig())
+    assert best_receiver(s_hidden, hidden.ours[1], hidden.ours[1:]) is None
 
 
 def test_an_attacker_in_front_of_the_ball_goes_round_it_not_through_it() -> None:

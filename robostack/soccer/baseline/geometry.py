@@ -47,10 +47,12 @@ def lane_clear(
 def open_goal_target(
     source: Point, geometry: FieldGeometry, obstacles: Iterable[Robot], samples: int = 25
 ) -> tuple[Point, float]:
-    """The middle of the widest unblocked part of their goal seen from ``source``, and that part's width (m).
+    """The middle of the widest unblocked part of their goal seen from ``source``, and the angle (rad) that
+    part spans from there: what a kick's aiming error must stay within, so a far or a sideways view of an open
+    goal counts for little.
 
-    The goal mouth, less a ball radius at each post, is sampled; a sample is open when no obstacle stands
-    within a robot radius plus a ball radius of the line to it. Width 0 means the goal is covered.
+    The goal mouth, less two ball radii at each post, is sampled; a sample is open when no obstacle stands
+    within a robot radius plus a ball radius of the line to it. An angle of 0 means the goal is covered.
     """
     blockers = tuple(obstacles)
     half = geometry.goal_width / 2.0 - geometry.ball_radius * 2.0
@@ -69,8 +71,10 @@ def open_goal_target(
             start = None
     if best[1] < best[0]:
         return (x, 0.0), 0.0
-    low, high = ys[best[0]], ys[best[1]]
-    return (x, (low + high) / 2.0), high - low + 2.0 * half / (samples - 1)
+    step = half / (samples - 1)
+    low, high = ys[best[0]] - step, ys[best[1]] + step
+    span = abs(math.atan2(high - source[1], x - source[0]) - math.atan2(low - source[1], x - source[0]))
+    return (x, (ys[best[0]] + ys[best[1]]) / 2.0), span
 
 
 def ball_at(ball: Ball, t: float, deceleration: float = ROLLING_DECELERATION) -> Point:

@@ -27,8 +27,12 @@ class BaselineConfig:
     relative to its dribbler, so a pass must arrive slowly)."""
     shot_range: float = setting(4.5, above=0.0)
     """m: the longest distance to their goal from which the ball handler shoots rather than passes."""
-    min_shot_width: float = setting(0.12, minimum=0.0)
-    """m: an open part of the goal narrower than this does not count as a chance."""
+    min_shot_angle: float = setting(0.06, minimum=0.0)
+    """rad: an open part of the goal spanning less than this from the ball is no chance (the kick's aim is
+    good to about ±0.03 rad)."""
+    advance_speed: float = setting(2.5, above=0.0, maximum=MAX_BALL_SPEED)
+    """m/s: with neither a shot nor a pass, the ball handler plays the ball ahead to the front of their
+    defense area at this speed and follows it."""
     behind_ball: float = setting(0.2, above=0.0)
     """m: where a kicker lines up behind the ball before driving through it."""
     clearance: float = setting(0.75, minimum=0.0)

@@ -27,6 +27,8 @@ from robostack.soccer.baseline.situation import Situation
 from robostack.soccer.motion import move_to
 
 HOLD_DISTANCE = 0.13  # m, robot centre to ball centre: the ball is at the dribbler bar
+LINED_UP_ACROSS = 0.025  # m off the kick line: the ball meets the middle of the bar, not its corner
+LINED_UP_HEADING = 0.05  # rad: the kick leaves along the heading, so this is the aim's error
 _KICKOFF_PHASES = (GamePhase.PREPARE_KICKOFF, GamePhase.KICKOFF)
 
 
@@ -145,20 +147,20 @@ def kick_at(
     aim = math.atan2(target[1] - ball.y, target[0] - ball.x)
     error = abs(wrap_angle(robot.theta - aim))
     if holds_ball(robot, ball):
-        armed = KickKind.NONE if error > 0.08 else kind
+        armed = KickKind.NONE if error > LINED_UP_HEADING else kind
         return go_to(s, robot, (robot.x, robot.y), aim, keeper=keeper, exempt=True, dribbler=1.0,
                      kick=armed, kick_speed=speed)  # fmt: skip
     ux, uy = math.cos(aim), math.sin(aim)
     along = (robot.x - ball.x) * ux + (robot.y - ball.y) * uy
     across = -(robot.x - ball.x) * uy + (robot.y - ball.y) * ux
-    if along < -0.05 and abs(across) < 0.06 and error < 0.2:
+    if along < -0.05 and abs(across) < LINED_UP_ACROSS and error < LINED_UP_HEADING:
         return go_to(s, robot, (ball.x + ux * 0.1, ball.y + uy * 0.1), aim, keeper=keeper, exempt=True,
                      max_speed=1.5, dribbler=0.3, kick=kind, kick_speed=speed)  # fmt: skip
     return get_behind_ball(s, robot, aim, s.config.behind_ball, keeper=keeper)
 
 
 def shot(s: Situation, source: Point) -> tuple[Point, float]:
-    """The best point to shoot at from ``source`` (the widest open part of their goal) and its width."""
+    """The best point to shoot at from ``source`` (the widest open part of their goal) and the angle it spans."""
     return open_goal_target(source, s.geometry, s.opponents)
 
 

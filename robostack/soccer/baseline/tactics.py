@@ -14,6 +14,7 @@ from robostack.soccer.baseline.situation import Situation
 from robostack.soccer.baseline.skills import (
     face_ball,
     go_to,
+    holds_ball,
     keep_goal,
     kick_at,
     pass_coming,
@@ -26,25 +27,44 @@ LOOSE_BALL_SPEED = 1.0  # m/s: slower than this the ball handler plays it, faste
 
 
 def ball_handler(s: Situation, robot: Robot, teammates: Sequence[Robot]) -> Command:
-    """The attacker with the ball: meet a rolling ball; then shoot when the goal is open and in range, else pass
-    to the best-placed open teammate ahead, else shoot anyway (a shot on target is a chance and a clearance)."""
+    """The attacker with the ball: meet a rolling ball; then shoot when the goal is open enough and in range,
+    else pass to the best-placed open teammate, else play the ball ahead to the front of their defense area and
+    follow it; from there, shoot at whatever is open."""
     ball = s.ball
     if ball is None:
         return go_to(s, robot, (0.0, 0.0), robot.theta)
-    if ball.speed > LOOSE_BALL_SPEED:
+    if ball.speed > LOOSE_BALL_SPEED and not holds_ball(robot, ball):  # a held ball's speed is the robot's
         return receive(s, robot)
-    geometry = s.geometry
-    source = (ball.x, ball.y)
-    target, width = shot(s, source)
+    config = s.config
+    target, angle = shot(s, (ball.x, ball.y))
     distance = math.hypot(target[0] - ball.x, target[1] - ball.y)
-    if width >= s.config.min_shot_width and distance <= s.config.shot_range:
-        return kick_at(s, robot, target, s.config.shot_speed)
+    if angle >= config.min_shot_angle and distance <= config.shot_range:
+        return kick_at(s, robot, target, config.shot_speed)
     receiver = best_receiver(s, robot, teammates)
     if receiver is not None:
         return pass_to(s, robot, receiver)
-    if width > 0.0:
-        return kick_at(s, robot, target, s.config.shot_speed)
-    return kick_at(s, robot, geometry.their_goal, s.config.shot_speed, kind=KickKind.CHIP)
+    ahead = _advance_target(s, (ball.x, ball.y))
+    if ahead is not None:
+        return kick_at(s, robot, ahead, config.advance_speed)
+    return kick_at(s, robot, target, config.shot_speed)  # close in: at whatever is open, or a rebound
+
+
+def _advance_target(s: Situation, ball: Point) -> Point | None:
+    """Where to play the ball ahead when there is neither shot nor pass: the front of their defense area if the
+    way there is open for the next metre and a half, else the first open direction 45° or 90° off it (an
+    opponent standing on the ball's line would only send it back); ``None`` once the ball is there."""
+    geometry = s.geometry
+    front = (geometry.half_length - geometry.penalty_area_depth - 0.6, 0.3 * ball[1])
+    distance = math.hypot(front[0] - ball[0], front[1] - ball[1])
+    if distance < 1.0:
+        return None
+    heading = math.atan2(front[1] - ball[1], front[0] - ball[0])
+    for turn in (0.0, 0.8, -0.8, 1.5, -1.5):
+        reach = min(distance, 1.5) if turn == 0.0 else 1.0
+        point = (ball[0] + reach * math.cos(heading + turn), ball[1] + reach * math.sin(heading + turn))
+        if geometry.in_field(*point, margin=-0.3) and lane_clear(ball, point, s.opponents, clearance=0.2):
+            return front if turn == 0.0 else point
+    return front
 
 
 def best_receiver(s: Situation, passer: Robot, teammates: Sequence[Robot]) -> Robot | None:
@@ -53,16 +73,16 @@ def best_receiver(s: Situation, passer: Robot, teammates: Sequence[Robot]) -> Ro
     ball = s.ball
     if ball is None:
         return None
-    _, own_width = shot(s, (ball.x, ball.y))
+    _, own_angle = shot(s, (ball.x, ball.y))
     best: tuple[float, Robot] | None = None
     for mate in teammates:
         if mate is passer or mate.distance_to(ball.x, ball.y) < 1.0:
             continue
         if not lane_clear((ball.x, ball.y), (mate.x, mate.y), s.opponents, clearance=0.2):
             continue
-        _, width = shot(s, (mate.x, mate.y))
-        value = width - 0.1 * math.hypot(s.geometry.half_length - mate.x, mate.y)
-        if width > own_width and (best is None or value > best[0]):
+        _, angle = shot(s, (mate.x, mate.y))
+        value = angle - 0.02 * math.hypot(s.geometry.half_length - mate.x, mate.y)
+        if angle > max(own_angle, s.config.min_shot_angle) and (best is None or value > best[0]):
             best = (value, mate)
     return best[1] if best is not None else None
 
@@ -99,8 +119,8 @@ def _spot_value(s: Situation, ball: Point, point: Point) -> float:
         return -10.0 + (-abs(distance - 2.5))
     room = min((math.hypot(r.x - point[0], r.y - point[1]) for r in s.opponents), default=2.0)
     lane = 1.0 if lane_clear(ball, point, s.opponents, clearance=0.25) else 0.0
-    _, width = shot(s, point)
-    return lane + 2.0 * width + 0.3 * min(room, 1.5) + 0.1 * point[0] / s.geometry.half_length
+    _, angle = shot(s, point)
+    return lane + 5.0 * angle + 0.3 * min(room, 1.5) + 0.1 * point[0] / s.geometry.half_length
 
 
 def support(s: Situation, robot: Robot, spot: Point) -> Command:
