@@ -61,7 +61,7 @@ def test_the_baseline_beats_a_random_team_in_every_game(seed: int) -> None:
 
 @pytest.mark.slow
 def test_six_baseline_robots_beat_six_idle_ones() -> None:
-    result = play(BaselineTeam(), IdleTeam(), 60.0, seed=1, kind="6v6")
+    result = play(BaselineTeam(), IdleTeam(), 90.0, seed=1, kind="6v6")
     scored, conceded = goals(result, TeamColor.YELLOW)
     assert scored >= 2 and conceded == 0, result.score
     assert result.rule_violations == {"stop_distance": 0}

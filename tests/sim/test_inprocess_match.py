@@ -41,7 +41,7 @@ def test_stop_is_kept_and_the_kickoff_taken_through_the_whole_loop() -> None:
     match, timeline = play(12.0, seed=2)
     try:
         # The referee counts every robot closer than 0.5 m to the ball or faster than 1.5 m/s after STOP's
-        # 2 s grace: the safety layer must keep that at zero, whatever the scripted team asks for.
+        # 2 s grace: the safety layer must keep that at zero, whatever the team asks for.
         assert match.result().rule_violations == {"stop_distance": 0}
         commands = [command for _, command, _ in timeline]
         assert RefereeCommand.NORMAL_START in commands  # the match got going: kickoff given and taken

@@ -205,3 +205,24 @@ def test_the_same_inputs_give_the_same_commands() -> None:
     one, two = BaselineTeam(), BaselineTeam()
     for _ in range(3):
         assert one.decide(scene, game) == two.decide(scene, game)
+
+
+def test_at_their_penalty_the_field_robots_go_1_m_behind_the_ball_and_the_keeper_to_its_line() -> None:
+    # Their penalty on our goal: "behind the ball" is upfield of it, away from our goal.
+    scene = world((-2.0, 0.0), (0, -3.0, 0.0, 0.0), (1, -2.5, 0.5, 0.0), (2, -2.2, -0.5, 0.0))
+    decision = BaselineTeam().decide(scene, state(GamePhase.PREPARE_PENALTY, Side.THEM))
+    assert decision.exempt == frozenset()
+    for command in decision.commands:
+        vx, _ = field_velocity(scene, command)
+        assert vx < 0.0 if command.robot_id == 0 else vx > 0.0
+        assert command.kick is KickKind.NONE
+
+
+def test_our_placement_sends_the_placer_to_the_ball_with_the_dribbler_on() -> None:
+    scene = world((1.0, 1.0), (0, -4.3, 0.0, 0.0), (1, 0.0, 1.0, 0.0), (2, -2.0, -1.0, 0.0))
+    game = GameState(phase=GamePhase.BALL_PLACEMENT, side=Side.US, max_speed=math.inf, our_goalkeeper=0,
+                     ball_placement_target=(2.0, 0.0))  # fmt: skip
+    decision = BaselineTeam().decide(scene, game)
+    placer = next(c for c in decision.commands if c.robot_id == 1)
+    assert decision.exempt == frozenset({1}) and placer.dribbler == 1.0
+    assert field_velocity(scene, placer)[0] > 0.0

@@ -45,7 +45,11 @@ def lane_clear(
 
 
 def open_goal_target(
-    source: Point, geometry: FieldGeometry, obstacles: Iterable[Robot], samples: int = 25
+    source: Point,
+    geometry: FieldGeometry,
+    obstacles: Iterable[Robot],
+    samples: int = 25,
+    prefer: float | None = None,
 ) -> tuple[Point, float]:
     """The middle of the widest unblocked part of their goal seen from ``source``, and the angle (rad) that
     part spans from there: what a kick's aiming error must stay within, so a far or a sideways view of an open
@@ -53,6 +57,8 @@ def open_goal_target(
 
     The goal mouth, less two ball radii at each post, is sampled; a sample is open when no obstacle stands
     within a robot radius plus a ball radius of the line to it. An angle of 0 means the goal is covered.
+    ``prefer`` (a y on the goal line, last tick's aim) keeps its open part while that is nearly as wide as the
+    widest, so a kicker lining up is not sent between two equal halves of the goal by tracking noise.
     """
     blockers = tuple(obstacles)
     half = geometry.goal_width / 2.0 - geometry.ball_radius * 2.0
@@ -60,17 +66,21 @@ def open_goal_target(
     ys = [-half + 2.0 * half * i / (samples - 1) for i in range(samples)]
     clearance = ROBOT_RADIUS + geometry.ball_radius
     open_ = [lane_clear(source, (x, y), blockers, clearance) for y in ys]
-    best: tuple[int, int] = (0, -1)
+    runs: list[tuple[int, int]] = []
     start = None
     for index, free in enumerate([*open_, False]):
         if free and start is None:
             start = index
         elif not free and start is not None:
-            if index - start > best[1] - best[0] + 1:
-                best = (start, index - 1)
+            runs.append((start, index - 1))
             start = None
-    if best[1] < best[0]:
+    if not runs:
         return (x, 0.0), 0.0
+    best = max(runs, key=lambda run: (run[1] - run[0], -run[0]))
+    for run in runs:
+        held = prefer is not None and ys[run[0]] - 1e-9 <= prefer <= ys[run[1]] + 1e-9
+        if held and run[1] - run[0] >= best[1] - best[0] - 2:
+            best = run
     step = half / (samples - 1)
     low, high = ys[best[0]] - step, ys[best[1]] + step
     span = abs(math.atan2(high - source[1], x - source[0]) - math.atan2(low - source[1], x - source[0]))

@@ -47,6 +47,16 @@ class BaselineConfig:
         check(self)
 
 
+@dataclass(slots=True)
+class Intent:
+    """What the ball handler aimed at last tick, kept by the team so that the next tick's choice sticks to it
+    unless something clearly better turns up: lining up for a kick takes a few tenths of a second, and an aim
+    that flips between two equal options never gets there."""
+
+    receiver: int | None = None
+    shot_y: float | None = None
+
+
 _STOPPED = frozenset({GamePhase.STOP, GamePhase.TIMEOUT})
 
 
@@ -61,9 +71,12 @@ class Situation:
     ball: Ball | None
     speed_cap: float | None
     keep_off: float
+    intent: Intent = field(default_factory=Intent)
 
     @classmethod
-    def of(cls, world: WorldState, game: GameState, config: BaselineConfig) -> Situation:
+    def of(
+        cls, world: WorldState, game: GameState, config: BaselineConfig, intent: Intent | None = None
+    ) -> Situation:
         stopped = game.phase in _STOPPED or (
             game.phase is GamePhase.BALL_PLACEMENT and game.side is not Side.US
         )
@@ -71,7 +84,7 @@ class Situation:
         keep_off = max(config.clearance, game.ball_distance + 0.25) if game.ball_distance > 0.0 else 0.0
         if stopped:
             keep_off = max(keep_off, config.clearance)
-        return cls(world, game, config, world.ball, cap, keep_off)
+        return cls(world, game, config, world.ball, cap, keep_off, intent or Intent())
 
     @property
     def geometry(self) -> FieldGeometry:

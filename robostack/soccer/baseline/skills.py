@@ -159,9 +159,11 @@ def kick_at(
     return get_behind_ball(s, robot, aim, s.config.behind_ball, keeper=keeper)
 
 
-def shot(s: Situation, source: Point) -> tuple[Point, float]:
-    """The best point to shoot at from ``source`` (the widest open part of their goal) and the angle it spans."""
-    return open_goal_target(source, s.geometry, s.opponents)
+def shot(s: Situation, source: Point, *, aiming: bool = False) -> tuple[Point, float]:
+    """The best point to shoot at from ``source`` (the widest open part of their goal) and the angle it spans;
+    ``aiming``: the ball handler's own shot, which keeps last tick's aim while it stays nearly as good."""
+    prefer = s.intent.shot_y if aiming else None
+    return open_goal_target(source, s.geometry, s.opponents, prefer=prefer)
 
 
 def shoot(s: Situation, robot: Robot) -> Command:

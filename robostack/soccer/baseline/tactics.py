@@ -24,6 +24,9 @@ from robostack.soccer.baseline.skills import (
 )
 
 LOOSE_BALL_SPEED = 1.0  # m/s: slower than this the ball handler plays it, faster it meets it first
+RECEIVER_HYSTERESIS = (
+    0.1  # rad of goal view: last tick's receiver keeps the pass unless another is this much better
+)
 
 
 def ball_handler(s: Situation, robot: Robot, teammates: Sequence[Robot]) -> Command:
@@ -36,11 +39,14 @@ def ball_handler(s: Situation, robot: Robot, teammates: Sequence[Robot]) -> Comm
     if ball.speed > LOOSE_BALL_SPEED and not holds_ball(robot, ball):  # a held ball's speed is the robot's
         return receive(s, robot)
     config = s.config
-    target, angle = shot(s, (ball.x, ball.y))
+    target, angle = shot(s, (ball.x, ball.y), aiming=True)
+    s.intent.shot_y = target[1]
     distance = math.hypot(target[0] - ball.x, target[1] - ball.y)
     if angle >= config.min_shot_angle and distance <= config.shot_range:
+        s.intent.receiver = None
         return kick_at(s, robot, target, config.shot_speed)
     receiver = best_receiver(s, robot, teammates)
+    s.intent.receiver = receiver.id if receiver is not None else None
     if receiver is not None:
         return pass_to(s, robot, receiver)
     ahead = _advance_target(s, (ball.x, ball.y))
@@ -82,6 +88,8 @@ def best_receiver(s: Situation, passer: Robot, teammates: Sequence[Robot]) -> Ro
             continue
         _, angle = shot(s, (mate.x, mate.y))
         value = angle - 0.02 * math.hypot(s.geometry.half_length - mate.x, mate.y)
+        if mate.id == s.intent.receiver:
+            value += RECEIVER_HYSTERESIS
         if angle > max(own_angle, s.config.min_shot_angle) and (best is None or value > best[0]):
             best = (value, mate)
     return best[1] if best is not None else None

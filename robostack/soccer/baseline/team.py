@@ -4,8 +4,8 @@ Each tick: the game state and the race for the ball choose a :class:`~robostack.
 the play names its roles, highest priority first; the field robots are assigned to them by cost
 (:func:`~robostack.soccer.baseline.roles.assign`), the keeper being the referee's goalkeeper id; each role's
 tactic picks a skill, and every skill ends in the one motion law the order-based team uses too. The only state
-kept between ticks is last tick's play and roles (for the hysteresis) and the last ball seen; nothing reads a
-clock or a random generator, so the same inputs give the same commands.
+kept between ticks is last tick's play, roles and ball handler's aim (for the hysteresis) and the last ball
+seen; nothing reads a clock or a random generator, so the same inputs give the same commands.
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ from robostack.model.game import GamePhase, GameState
 from robostack.model.world import Ball, Robot, Side, WorldState
 from robostack.soccer.baseline.plays import Play, keeper_command, roles_for, select_play
 from robostack.soccer.baseline.roles import assign
-from robostack.soccer.baseline.situation import BaselineConfig, Situation
+from robostack.soccer.baseline.situation import BaselineConfig, Intent, Situation
 from robostack.soccer.team import TeamDecision
 
 
@@ -29,6 +29,7 @@ class BaselineTeam:
         self.play: Play | None = None
         self.roles: dict[int, str] = {}
         self._last_ball: Ball | None = None
+        self._intent = Intent()
 
     def decide(self, world: WorldState, game: GameState) -> TeamDecision:
         robots = sorted(world.ours, key=lambda robot: robot.id)
@@ -39,7 +40,7 @@ class BaselineTeam:
             # Vision loses the ball under a robot's dribbler: play on where it was last seen, at rest.
             world = replace(world, ball=replace(self._last_ball, vx=0.0, vy=0.0, vz=0.0))
         self._last_ball = world.ball
-        s = Situation.of(world, game, self.config)
+        s = Situation.of(world, game, self.config, self._intent)
         self.play = play = select_play(s, self.play)
         keeper = _keeper(robots, game)
         field = [robot for robot in robots if robot is not keeper]
