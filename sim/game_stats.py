@@ -11,7 +11,8 @@ The definitions (docs/decisions.md, "Tournaments (issue 9)"):
 - **possession**: of the control ticks in which some robot had touched the ball since it was last placed
   (``SimWorld.last_touch``), the share in which it was one of the team's.
 - **EA share**: per team, the control ticks × robots in which each elementary action was the active one, read
-  through :func:`active_actions` from the stack's :class:`~robostack.pipeline.Tick`.
+  from the stack's :class:`~robostack.pipeline.Tick` (``decisions``: one per robot, empty for a team without
+  EAs; a robot whose mission held counts as ``(none)``).
 
 Everything is per colour here; the tournament maps colours to home and away. :class:`GameStats` takes one
 call per control tick, so a test can feed it a hand-made event list.
@@ -20,32 +21,16 @@ call per control tick, so a test can feed it a hand-made event list.
 from __future__ import annotations
 
 from collections import Counter, defaultdict
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
 from robostack.model.world import FieldGeometry, RobotKey, TeamColor
+from robostack.pipeline import Tick
 from sim.events import BallOut, Event, Goal, Kick, Touch
 from sim.truth import BallTruth
 
 SHOT_MARGIN = 0.25  # m beyond each post that still counts as a shot (a near miss)
 KICK_CONTACT_S = 0.1  # s after a kick in which the kicker's own touch is the kick's contact
-
-
-def active_actions(tick: object) -> Iterable[tuple[int, str | None]]:
-    """(robot id, active EA name or ``None``) for every robot decision the tick exposes.
-
-    The accessor the merge with the order-based team makes direct: today's ``Tick`` has no per-robot
-    decisions, so this yields nothing and a team's EA share stays empty. It takes ``tick.decisions`` as either
-    a mapping robot id → decision or a sequence of decisions (the robot id from a ``robot_id`` attribute, else
-    the position), each with ``active`` as :class:`robostack.core.policy.Decision` has it: the EA's name, or
-    ``None`` when no EA was applied (an object with a ``name`` is read by its name).
-    """
-    decisions = getattr(tick, "decisions", ())
-    pairs = decisions.items() if isinstance(decisions, Mapping) else enumerate(decisions)
-    for position, decision in pairs:
-        active = getattr(decision, "active", None)
-        name = active if active is None or isinstance(active, str) else getattr(active, "name", str(active))
-        yield getattr(decision, "robot_id", position), name
 
 
 def is_shot(color: TeamColor, ball: BallTruth, geometry: FieldGeometry, blue_on_positive_half: bool) -> bool:
@@ -84,7 +69,7 @@ class GameStats:
         events: Sequence[Event],
         ball: BallTruth | None,
         last_touch: RobotKey | None,
-        ticks: dict[TeamColor, object] | None = None,
+        ticks: Mapping[TeamColor, Tick] | None = None,
     ) -> None:
         """One control tick: the field's events of it, the ball at its end, who touched it last, the ticks."""
         for event in events:
@@ -98,8 +83,8 @@ class GameStats:
             self.possession_s[last_touch[0]] += self.dt
         for color, tick in (ticks or {}).items():
             counts = self.ea_time_s.setdefault(color, defaultdict(float))
-            for _, name in active_actions(tick):
-                counts["(none)" if name is None else name] += self.dt
+            for decision in tick.decisions:
+                counts["(none)" if decision.active is None else decision.active] += self.dt
 
     def _kick(self, kick: Kick, ball: BallTruth | None) -> None:
         self._touch((kick.color, kick.robot_id), kick.time)  # a kick is a touch: it may complete a pass

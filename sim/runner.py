@@ -37,7 +37,7 @@ from robostack.model.world import FieldGeometry, TeamColor
 from robostack.pipeline import PipelineConfig, TeamPipeline, Tick
 from robostack.radio import RadioLink, open_link
 from robostack.referee.state_machine import GameStateConfig
-from robostack.soccer.scripted import ScriptedTeam
+from robostack.soccer.baseline import BaselineTeam
 from robostack.soccer.team import Team
 from sim.camera import PROFILES, CameraSystem
 from sim.endpoints import open_endpoint
@@ -217,7 +217,7 @@ class InProcessMatch:
         self.last_ticks: dict[
             TeamColor, Tick
         ] = {}  # what each stack decided in the latest step (tournaments)
-        teams = teams or {color: ScriptedTeam() for color in COLORS}
+        teams = teams or {color: BaselineTeam() for color in COLORS}
         try:
             for color in COLORS:
                 link = open_link(

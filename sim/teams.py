@@ -1,6 +1,6 @@
 """Teams by name, for tournaments: ``name[:arg]`` → a factory that makes a fresh :class:`Team` per game and colour.
 
-A tournament names its teams on the command line (``--home scripted --away idle``) and plays each game in a
+A tournament names its teams on the command line (``--home order --away baseline``) and plays each game in a
 worker process, so a team travels as its *spec string* and is made there, fresh for every game: no state (a
 random generator, a role memory) leaks from one game into the next, and nothing needs pickling.
 
@@ -8,9 +8,8 @@ Adding a team is one line in :data:`TEAMS`: its name, a one-line help, and a fun
 Team``. ``arg`` is whatever followed the colon (``None`` when there was none; the entry says whether it takes
 one), ``seed`` is the game's seed, so a team that draws random numbers plays the same game for the same seed.
 
-``idle`` and ``random`` are minimal teams written here for the tournament's own tests; the baseline team's
-module (``robostack.soccer.simple_teams``) brings the shared ``IdleTeam`` and ``RandomTeam``, and ``order``
-and ``baseline`` register here when those teams land (see docs/decisions.md, "Tournaments").
+The teams: ``order[:ORDER.toml]`` (the order-based team, the paper's ordering unless a file is named),
+``baseline`` (the conventional STP team), ``idle`` and ``random`` (the reference opponents).
 
 This module lives in ``sim/`` because the registry is a tool of the simulator's tournaments; the teams
 themselves stay in ``robostack.soccer``, which imports nothing of this.
@@ -18,49 +17,15 @@ themselves stay in ``robostack.soccer``, which imports nothing of this.
 
 from __future__ import annotations
 
-import random
 from collections.abc import Callable
 from dataclasses import dataclass
 
 from robostack.errors import ConfigError
-from robostack.model.command import Command
-from robostack.model.game import GameState
-from robostack.model.world import TeamColor, WorldState
-from robostack.soccer.scripted import ScriptedTeam
-from robostack.soccer.team import Team, TeamDecision
-
-
-class IdleTeam:
-    """Every robot stands still (a stop command each tick): the weakest possible opponent, for tests."""
-
-    def decide(self, world: WorldState, game: GameState) -> TeamDecision:
-        return TeamDecision(tuple(Command.halt(robot.id) for robot in world.ours))
-
-
-class RandomTeam:
-    """Every robot drives a random velocity, changed every ``hold`` ticks, seeded: noise with a seed."""
-
-    def __init__(self, seed: int, *, speed: float = 1.0, hold: int = 50) -> None:
-        self._random = random.Random(seed)  # noqa: S311 - a seeded sim opponent, not cryptography
-        self._speed = speed
-        self._hold = hold
-        self._ticks = 0
-        self._velocity: dict[int, tuple[float, float, float]] = {}
-
-    def decide(self, world: WorldState, game: GameState) -> TeamDecision:
-        if self._ticks % self._hold == 0:
-            uniform, speed = self._random.uniform, self._speed
-            self._velocity = {
-                robot.id: (uniform(-speed, speed), uniform(-speed, speed), uniform(-2.0, 2.0))
-                for robot in sorted(world.ours, key=lambda robot: robot.id)
-            }
-        self._ticks += 1
-        commands = []
-        for robot in world.ours:
-            vx, vy, omega = self._velocity.get(robot.id, (0.0, 0.0, 0.0))
-            commands.append(Command(robot.id, vx=vx, vy=vy, omega=omega))
-        return TeamDecision(tuple(commands))
-
+from robostack.model.world import TeamColor
+from robostack.soccer.baseline import BaselineTeam
+from robostack.soccer.ordered import OrderedTeam
+from robostack.soccer.simple_teams import IdleTeam, RandomTeam
+from robostack.soccer.team import Team
 
 TeamMaker = Callable[[str | None, TeamColor, int], Team]
 
@@ -80,10 +45,18 @@ def _seed_for(seed: int, color: TeamColor) -> int:
 
 
 TEAMS: dict[str, Registered] = {
-    "scripted": Registered(lambda arg, color, seed: ScriptedTeam(), "the scripted role-assignment team"),
+    "order": Registered(
+        lambda arg, color, seed: OrderedTeam() if arg is None else OrderedTeam(arg),
+        "the order-based team: Algorithm 1 over an ordering of EAs (the paper's, or ORDER.toml)",
+        arg="ORDER.toml",
+    ),
+    "baseline": Registered(
+        lambda arg, color, seed: BaselineTeam(), "the conventional STP team (plays, roles, skills)"
+    ),
     "idle": Registered(lambda arg, color, seed: IdleTeam(), "every robot stands still"),
     "random": Registered(
-        lambda arg, color, seed: RandomTeam(_seed_for(seed, color)), "random velocities, seeded by the game"
+        lambda arg, color, seed: RandomTeam(_seed_for(seed, color)),
+        "random velocities and kicks, seeded by the game",
     ),
 }
 
@@ -125,4 +98,6 @@ def parse_team(text: str, option: str = "team") -> TeamSpec:
         raise ConfigError(option, name, "no argument (the team takes none)", text)
     if colon and not arg:
         raise ConfigError(option, name, f"{name}:{entry.arg}", text)
-    return TeamSpec(name, arg if colon else None)
+    spec = TeamSpec(name, arg if colon else None)
+    spec.make(TeamColor.YELLOW, 0)  # made once here, so a bad argument (ORDER.toml) is refused at start
+    return spec

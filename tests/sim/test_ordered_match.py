@@ -1,4 +1,4 @@
-"""The order-based team plays real matches against the scripted team, with the whole stack in the loop."""
+"""The order-based team plays real matches against the baseline team, with the whole stack in the loop."""
 
 from __future__ import annotations
 
@@ -8,8 +8,8 @@ import pytest
 
 from robostack.model.game import GameState
 from robostack.model.world import TeamColor, WorldState
+from robostack.soccer.baseline import BaselineTeam
 from robostack.soccer.ordered import OrderedTeam
-from robostack.soccer.scripted import ScriptedTeam
 from robostack.soccer.team import TeamDecision
 from sim.rule_checks import after, before, during, seconds_into, within
 from sim.runner import MATCHES, InProcessMatch, MatchOptions, MatchResult
@@ -57,12 +57,12 @@ class Counting(OrderedTeam):
 def play(kind: str, seconds: float, seed: int) -> tuple[MatchResult, Counting]:
     team = Counting()
     options = MatchOptions(MATCHES[kind], duration_s=seconds, seed=seed)
-    with InProcessMatch(options, teams={YELLOW: team, BLUE: ScriptedTeam()}) as match:
+    with InProcessMatch(options, teams={YELLOW: team, BLUE: BaselineTeam()}) as match:
         result = match.run()
     return result, team
 
 
-def test_a_2v2_match_against_the_scripted_team_keeps_stop_and_plays_its_eas() -> None:
+def test_a_2v2_match_against_the_baseline_team_keeps_stop_and_plays_its_eas() -> None:
     result, team = play("2v2", 20.0, seed=1)
     assert result.rule_violations == {"stop_distance": 0}
     assert result.radio["errors"] == 0
@@ -98,7 +98,7 @@ def test_under_stop_the_ordered_team_keeps_below_1_5_m_s_and_0_5_m_from_the_ball
         always=[during(STOP, keeping_stop, from_s=2.0)],
         timeout=10.0,
     )
-    with StackField.two_v_two(seed, {YELLOW: OrderedTeam(), BLUE: ScriptedTeam()}) as field:
+    with StackField.two_v_two(seed, {YELLOW: OrderedTeam(), BLUE: BaselineTeam()}) as field:
         result = run(scenario, field)
         assert field.match.result().rule_violations == {"stop_distance": 0}  # the referee agrees
     assert result.passed, result.explain()

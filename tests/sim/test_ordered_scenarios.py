@@ -19,9 +19,9 @@ import pytest
 
 from robostack.model.game import GameState
 from robostack.model.world import TeamColor, WorldState
+from robostack.soccer.baseline import BaselineTeam
 from robostack.soccer.context import Context, Me
 from robostack.soccer.ordered import PAPER_ORDERING, OrderedTeam, available_actions
-from robostack.soccer.scripted import ScriptedTeam
 from robostack.soccer.team import TeamDecision
 from sim.scenario import Check, MatchView, Scenario, run
 from sim.stack_field import StackField
@@ -140,7 +140,7 @@ def attempt(action: str, seed: int, ordering: Path) -> tuple[bool, str]:
         ],
         timeout=ea.nominal_duration,
     )
-    with StackField.two_v_two(seed, {YELLOW: team, BLUE: ScriptedTeam()}) as field:
+    with StackField.two_v_two(seed, {YELLOW: team, BLUE: BaselineTeam()}) as field:
         result = run(scenario, field)
     phi_at = result.passed_at.get(phi.name)
     if phi_at is None or phi_at - started[0] > 0.05:

@@ -10,12 +10,14 @@ import pytest
 
 from robostack.cli import main
 from robostack.errors import ConfigError
-from robostack.model.game import GameState
+from robostack.model.game import GamePhase, GameState
 from robostack.model.world import FieldGeometry, TeamColor, WorldState
-from robostack.soccer.team import TeamDecision
+from robostack.pipeline import Tick
+from robostack.soccer.simple_teams import IdleTeam
+from robostack.soccer.team import RobotDecision, TeamDecision
 from sim.events import BallOut, Event, Goal, GoalSide, Kick, OutLine, Touch
-from sim.game_stats import GameStats, active_actions, is_shot
-from sim.teams import TEAMS, IdleTeam, Registered, TeamSpec, described, parse_team
+from sim.game_stats import GameStats, is_shot
+from sim.teams import TEAMS, Registered, TeamSpec, described, parse_team
 from sim.tournament import mean_ci95, play, schedule, summarise
 from sim.truth import BallTruth
 
@@ -38,7 +40,9 @@ def test_an_unknown_team_names_the_teams_there_are() -> None:
     message = str(error.value)
     assert "--home" in message and "nosuch" in message
     assert all(name in message for name in TEAMS)
-    assert all(f"{name} ({entry.help})" in described() for name, entry in TEAMS.items())
+    for name, entry in TEAMS.items():
+        shown = f"{name}[:{entry.arg}]" if entry.arg else name
+        assert f"{shown} ({entry.help})" in described()
 
 
 def test_a_team_without_an_argument_refuses_one(monkeypatch: pytest.MonkeyPatch) -> None:
@@ -54,12 +58,12 @@ def test_a_team_without_an_argument_refuses_one(monkeypatch: pytest.MonkeyPatch)
 def test_random_teams_are_seeded_per_game_and_colour() -> None:
     spec = parse_team("random")
     draws = {
-        (color, seed): spec.make(color, seed)._random.random()  # type: ignore[attr-defined]
+        (color, seed): spec.make(color, seed)._rng.random()  # type: ignore[attr-defined]
         for color in (Y, B)
         for seed in (0, 1)
     }
     assert len(set(draws.values())) == 4
-    assert spec.make(Y, 1)._random.random() == draws[(Y, 1)]  # type: ignore[attr-defined]
+    assert spec.make(Y, 1)._rng.random() == draws[(Y, 1)]  # type: ignore[attr-defined]
 
 
 # -- the counts of one game -----------------------------------------------------------------------------
@@ -121,31 +125,21 @@ def test_possession_is_the_share_of_ticks_with_a_known_last_touch() -> None:
     assert GameStats(GEOMETRY).possession(Y) == 0.0
 
 
-class Decision:
-    def __init__(self, robot_id: int, active: str | None) -> None:
-        self.robot_id, self.active = robot_id, active
+def deciding_tick(*active: str | None) -> Tick:
+    decisions = tuple(
+        RobotDecision(number, (), name, 0.0, None if name is None else False, name is None)
+        for number, name in enumerate(active)
+    )
+    return Tick(0.0, None, GameState(GamePhase.RUNNING), (), (), decisions)
 
 
-class DecidingTick:
-    def __init__(self, *active: str | None) -> None:
-        self.decisions = tuple(Decision(number, name) for number, name in enumerate(active))
-
-
-def test_ea_time_comes_from_the_ticks_decisions_when_they_have_them() -> None:
-    assert list(active_actions(object())) == []  # today's Tick: no decisions, no share
+def test_ea_time_comes_from_the_ticks_decisions() -> None:
     stats = GameStats(GEOMETRY, dt=0.01)
-    stats.feed([], None, None, {Y: DecidingTick("shoot", "defend"), B: object()})
-    stats.feed([], None, None, {Y: DecidingTick("shoot", None)})
-    assert stats.ea_time_s[Y] == pytest.approx({"shoot": 0.02, "defend": 0.01, "(none)": 0.01})
-    assert not stats.ea_time_s[B]
-    # the core's Decision has no robot id: a mapping id -> decision, or the position in a sequence
-    from robostack.core.policy import Decision as CoreDecision
-
-    shoot = CoreDecision("shoot", 3, ("wander", "shoot"), False, False)
-    mapped = type("MappedTick", (), {"decisions": {4: shoot}})()
-    listed = type("ListedTick", (), {"decisions": (shoot, shoot)})()
-    assert list(active_actions(mapped)) == [(4, "shoot")]
-    assert list(active_actions(listed)) == [(0, "shoot"), (1, "shoot")]
+    without_eas = Tick(0.0, None, GameState(GamePhase.RUNNING), (), ())
+    stats.feed([], None, None, {Y: deciding_tick("shoot", "defense"), B: without_eas})
+    stats.feed([], None, None, {Y: deciding_tick("shoot", None)})
+    assert stats.ea_time_s[Y] == pytest.approx({"shoot": 0.02, "defense": 0.01, "(none)": 0.01})
+    assert not stats.ea_time_s[B]  # a team without EAs has no share
 
 
 # -- statistics -----------------------------------------------------------------------------------------
@@ -180,9 +174,10 @@ class ColourProbe:
 
 
 def test_home_plays_yellow_then_blue(monkeypatch: pytest.MonkeyPatch) -> None:
-    ColourProbe.seen = []
     monkeypatch.setitem(TEAMS, "probe", Registered(lambda arg, color, seed: ColourProbe(), "test"))
-    specs = schedule(parse_team("probe"), parse_team("idle"), match="2v2", games=3, duration_s=1.0, seed=7)
+    home, away = parse_team("probe"), parse_team("idle")
+    ColourProbe.seen = []  # parse_team made one probe to check the spec; only the games' count
+    specs = schedule(home, away, match="2v2", games=3, duration_s=1.0, seed=7)
     assert [spec.seed for spec in specs] == [7, 8, 9]
     records = play(specs, jobs=1)
     assert [record.home_color for record in records] == ["yellow", "blue", "yellow"]
@@ -227,7 +222,7 @@ KEYS = {
     "ea_share",
     "violations",
 }
-ARGS = ["tournament", "--home", "scripted", "--away", "random", "--games", "2", "--duration", "8", "--json"]
+ARGS = ["tournament", "--home", "baseline", "--away", "random", "--games", "2", "--duration", "8", "--json"]
 
 
 def run_json(capsys: pytest.CaptureFixture[str], *extra: str) -> dict[str, Any]:
@@ -250,7 +245,7 @@ def test_the_same_seeds_give_the_same_tournament_for_any_jobs(capsys: pytest.Cap
 @pytest.mark.parametrize(
     ("args", "says"),
     [
-        (["--home", "nosuch", "--away", "idle"], "--home: expected one of the teams scripted"),
+        (["--home", "nosuch", "--away", "idle"], "--home: expected one of the teams order"),
         (["--home", "idle", "--away", "idle", "--games", "0"], "--games"),
         (["--home", "idle", "--away", "idle", "--duration", "-1"], "--duration"),
         (["--home", "idle", "--away", "idle", "--seed", "-3"], "--seed"),
@@ -279,10 +274,10 @@ def test_the_text_report_is_a_table(capsys: pytest.CaptureFixture[str]) -> None:
 
 
 @pytest.mark.slow
-def test_the_scripted_team_beats_a_random_one() -> None:
-    # 6 games of 30 s: the scripted team scores; random robots wander and rarely touch the ball.
+def test_the_baseline_team_beats_a_random_one() -> None:
+    # 6 games of 30 s: the baseline team scores; random robots wander and rarely touch the ball.
     specs = schedule(
-        parse_team("scripted"), parse_team("random"), match="2v2", games=6, duration_s=30.0, seed=0
+        parse_team("baseline"), parse_team("random"), match="2v2", games=6, duration_s=30.0, seed=0
     )
     summary = summarise(play(specs, jobs=2))
     assert summary["wins"] >= 3 and summary["losses"] == 0
