@@ -27,10 +27,11 @@ test: lint typecheck
 test-slow: venv
 	$(PY) -m pytest -m slow
 
-# A 2v2 match of 60 s of sim time: the whole stack (tracker, game state, the scripted team, safety, radio codec)
-# against the simulated field (pymunk world, cameras, game controller, base stations), in one process.
+# A 2v2 match of 2 minutes of sim time: the order-based team (yellow: Algorithm 1 over the paper's ordering) against
+# the conventional baseline (blue), the whole stack on both sides (tracker, game state, team, safety, radio codec)
+# against the simulated field, in one process; prints the score and each EA's share of the order-based robots' time.
 sim: venv
-	$(VENV)/bin/robostack sim --match 2v2 --duration 60 --seed 1
+	$(VENV)/bin/robostack sim --match 2v2 --duration 120 --seed 1 --yellow order --blue baseline
 
 # Theorem 1 on the paper's soccer chain: a Monte-Carlo of the worst-case chain against both bounds.
 theory: venv

@@ -15,8 +15,13 @@ import time
 from collections.abc import Sequence
 
 from robostack.cli._common import Parser, print_json
+from robostack.model.world import TeamColor
 from sim.camera import PROFILES
+from sim.game_stats import GameStats, shares
 from sim.runner import MATCHES, RADIOS, InProcessMatch, MatchOptions
+from sim.teams import described, parse_team
+
+YELLOW, BLUE = TeamColor.YELLOW, TeamColor.BLUE
 
 # The line `robostack --help` shows; read from this source without importing it (robostack/cli).
 SUMMARY = "the simulated field: play an in-process match, or serve it to another process"
@@ -30,10 +35,14 @@ def _match(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         level=logging.WARNING if args.verbose else logging.ERROR, format=f"{parser.prog}: %(message)s"
     )
     options = MatchOptions(MATCHES[args.match], duration_s=args.duration, seed=args.seed, camera=args.camera)
+    specs = {YELLOW: parse_team(args.yellow, "--yellow"), BLUE: parse_team(args.blue, "--blue")}
+    teams = {color: spec.make(color, args.seed) for color, spec in specs.items()}
     start = time.perf_counter()
-    with InProcessMatch(options, radio=args.radio) as match:
-        result = match.run()
+    with InProcessMatch(options, teams, radio=args.radio) as match:
+        stats = GameStats.of(match)
+        result = match.run(observe=stats.observe)
     wall = time.perf_counter() - start
+    ea_share = {color.name.lower(): shares(stats.ea_time_s.get(color, {})) for color in specs}
     report = {
         "score": result.score,
         "sim_time_s": round(result.sim_time_s, 6),
@@ -41,6 +50,8 @@ def _match(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         "realtime_factor": round(result.sim_time_s / wall, 2) if wall > 0 else None,
         "radio": result.radio,
         "rule_violations": result.rule_violations,
+        "teams": {color.name.lower(): str(spec) for color, spec in specs.items()},
+        "ea_share": ea_share,
     }
     if args.json:
         print_json(report)
@@ -51,10 +62,14 @@ def _match(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         f"{args.match}, {result.sim_time_s:g} s of sim time in {wall:.2f} s ({report['realtime_factor']}x real "
         f"time), seed {args.seed}, camera {args.camera}, radio {args.radio}"
     )
-    print(f"score: yellow {score['yellow']} : {score['blue']} blue")
+    print(f"score: yellow ({specs[YELLOW]}) {score['yellow']} : {score['blue']} blue ({specs[BLUE]})")
     print(
         f"radio: {result.radio['frames']} frames, {result.radio['errors']} errors; rule violations: {violations}"
     )
+    for color, share in ea_share.items():
+        if share:  # a team of EAs: what its robots did, largest share first
+            ranked = sorted(share.items(), key=lambda item: -item[1])
+            print(f"{color} EA share: " + ", ".join(f"{name} {fraction:.1%}" for name, fraction in ranked))
     if args.verbose:
         dropped = ", ".join(f"{kind} {count}" for kind, count in sorted(result.input_rejected.items()))
         print(f"input the stacks dropped or flagged: {dropped or 'none'}")
@@ -112,9 +127,9 @@ def main(argv: Sequence[str], prog: str) -> int:
         return _serve_main(argv[1:], f"{prog} serve")
     parser = Parser(
         prog=prog,
-        description="Play a match in one process: both teams' stacks (baseline teams) against the simulated field "
+        description="Play a match in one process: both teams' stacks against the simulated field "
         "on one sim clock, as fast as the CPU allows, with the real packets and radio bytes on every interface. "
-        "The same seed plays the same match.",
+        "The same seed plays the same match. Teams: " + described() + ".",
         epilog="robostack sim serve --help: the simulated field for a stack in another process",
     )
     parser.add_argument("--match", choices=sorted(MATCHES), default="2v2", help="match format (default 2v2)")
@@ -132,6 +147,8 @@ def main(argv: Sequence[str], prog: str) -> int:
         help="how each stack reaches its base station: pair (in-process cable, default), pty (a real pty "
         "opened through pyserial), can (python-can virtual bus); the same seed plays the same match on each",
     )
+    parser.add_argument("--yellow", default="baseline", help="the yellow team (default baseline); see above")
+    parser.add_argument("--blue", default="baseline", help="the blue team (default baseline)")
     parser.add_argument("--json", action="store_true", help="print JSON instead of text")
     parser.add_argument("--verbose", action="store_true", help="show the adapters' rate-limited warnings")
     args = parser.parse_args(list(argv))

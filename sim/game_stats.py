@@ -23,14 +23,24 @@ from __future__ import annotations
 from collections import Counter, defaultdict
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 from robostack.model.world import FieldGeometry, RobotKey, TeamColor
 from robostack.pipeline import Tick
 from sim.events import BallOut, Event, Goal, Kick, Touch
 from sim.truth import BallTruth
 
+if TYPE_CHECKING:
+    from sim.runner import InProcessMatch
+
 SHOT_MARGIN = 0.25  # m beyond each post that still counts as a shot (a near miss)
 KICK_CONTACT_S = 0.1  # s after a kick in which the kicker's own touch is the kick's contact
+
+
+def shares(time_s: Mapping[str, float]) -> dict[str, float]:
+    """Each name's share of the total time, by name, rounded to 6 digits ({} when nothing was counted)."""
+    total = sum(time_s.values())
+    return {name: round(time_s[name] / total, 6) for name in sorted(time_s)} if total > 0 else {}
 
 
 def is_shot(color: TeamColor, ball: BallTruth, geometry: FieldGeometry, blue_on_positive_half: bool) -> bool:
@@ -63,6 +73,23 @@ class GameStats:
     possession_s: defaultdict[TeamColor, float] = field(default_factory=lambda: defaultdict(float))
     ea_time_s: dict[TeamColor, defaultdict[str, float]] = field(default_factory=dict)
     _pass: _Pass | None = None
+
+    @classmethod
+    def of(cls, match: InProcessMatch) -> GameStats:
+        """Counts for ``match``: its field, which half blue defends, its control period."""
+        options = match.options
+        blue_positive = match.game_controller.config.blue_team_on_positive_half
+        return cls(options.kind.geometry, blue_positive, dt=1.0 / options.control_hz)
+
+    def observe(self, match: InProcessMatch) -> None:
+        """One control tick of ``match`` (``InProcessMatch.run(observe=...)``): its game controller's events, the
+        ball, the last touch and both stacks' ticks."""
+        self.feed(
+            match.game_controller.pop_events(),
+            match.world.truth().ball,
+            match.world.last_touch,
+            match.last_ticks,
+        )
 
     def feed(
         self,

@@ -281,13 +281,16 @@ class InProcessMatch:
             if isinstance(frame, TelemetryFrame):
                 self._telemetry_heard[color] += 1
 
-    def run(self) -> MatchResult:
-        """Play until ``duration_s`` of sim time passed or the game controller ended the match."""
+    def run(self, observe: Callable[[InProcessMatch], None] | None = None) -> MatchResult:
+        """Play until ``duration_s`` of sim time passed or the game controller ended the match; ``observe`` (a
+        tournament's counts, ``sim.game_stats.GameStats.observe``) sees the match after every control tick."""
         ticks = round(self.options.duration_s / self.field.dt)
         for _ in range(ticks):
             if self.game_controller.finished:
                 break
             self.step()
+            if observe is not None:
+                observe(self)
         return self.result()
 
     def result(self) -> MatchResult:

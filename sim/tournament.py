@@ -23,7 +23,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from robostack.model.world import TeamColor
-from sim.game_stats import GameStats
+from sim.game_stats import GameStats, shares
 from sim.match import other
 from sim.runner import MATCHES, InProcessMatch, MatchOptions
 from sim.teams import TeamSpec
@@ -78,20 +78,8 @@ def play_game(spec: GameSpec) -> GameRecord:
         away_color: spec.away.make(away_color, spec.seed),
     }
     with InProcessMatch(options, teams) as match:
-        config = match.game_controller.config
-        stats = GameStats(
-            options.kind.geometry, config.blue_team_on_positive_half, dt=1.0 / options.control_hz
-        )
-        for _ in range(round(options.duration_s * options.control_hz)):
-            if match.game_controller.finished:
-                break
-            match.step()
-            stats.feed(
-                match.game_controller.pop_events(),
-                match.world.truth().ball,
-                match.world.last_touch,
-                dict(match.last_ticks),
-            )
+        stats = GameStats.of(match)
+        match.run(observe=stats.observe)
         score = match.game_controller.score
         violations = match.game_controller.team_rule_violations
         sim_time = match.world.time
@@ -168,11 +156,6 @@ def mean_ci95(values: Sequence[float]) -> tuple[float, tuple[float | None, float
     return mean, (mean - half, mean + half)
 
 
-def _share(time_s: dict[str, float]) -> dict[str, float]:
-    total = sum(time_s.values())
-    return {name: round(time_s[name] / total, 6) for name in sorted(time_s)} if total > 0 else {}
-
-
 def summarise(records: Sequence[GameRecord]) -> dict[str, Any]:
     """The tournament from home's view, with the keys of ``robostack tournament --json`` (see the CLI)."""
     diffs = [float(record.goals[0] - record.goals[1]) for record in records]
@@ -193,7 +176,7 @@ def summarise(records: Sequence[GameRecord]) -> dict[str, Any]:
             "passes": sum(record.passes[number] for record in records),
             "possession": round(possession[number] / sum(possession), 6) if sum(possession) > 0 else 0.0,
             "violations": dict(sorted(violations.items())),
-            "ea_share": _share(ea_time),
+            "ea_share": shares(ea_time),
         }
     wins = sum(diff > 0 for diff in diffs)
     losses = sum(diff < 0 for diff in diffs)

@@ -72,10 +72,22 @@ def test_sim_cli_json_keys(capsys: pytest.CaptureFixture[str]) -> None:
         "realtime_factor",
         "radio",
         "rule_violations",
+        "teams",
+        "ea_share",
     ]
     assert set(result["score"]) == {"yellow", "blue"} and result["sim_time_s"] == 3.0
+    assert result["teams"] == {"yellow": "baseline", "blue": "baseline"}
+    assert result["ea_share"] == {"yellow": {}, "blue": {}}  # the baseline has no EAs
     assert result["radio"]["frames"] == 600 and result["radio"]["errors"] == 0
     assert result["realtime_factor"] > 0
+
+
+def test_sim_cli_reports_the_order_based_teams_ea_shares(capsys: pytest.CaptureFixture[str]) -> None:
+    args = ["sim", "--duration", "3", "--seed", "4", "--yellow", "order", "--blue", "idle", "--json"]
+    assert main(args) == 0
+    shares = json.loads(capsys.readouterr().out)["ea_share"]
+    assert shares["blue"] == {} and shares["yellow"]
+    assert abs(sum(shares["yellow"].values()) - 1.0) < 1e-5
 
 
 def test_sim_cli_mistakes_are_one_line(capsys: pytest.CaptureFixture[str]) -> None:
