@@ -11,19 +11,7 @@ from robostack.model.world import TeamColor, WorldState
 from robostack.soccer.baseline import BaselineTeam
 from robostack.soccer.ordered import OrderedTeam
 from robostack.soccer.team import TeamDecision
-from sim.rule_checks import after, before, during, seconds_into, within
 from sim.runner import MATCHES, InProcessMatch, MatchOptions, MatchResult
-from sim.scenario import Scenario, Trigger, run
-from sim.stack_field import StackField
-from tests.sim.test_stack_scenarios import (
-    FORCE_START,
-    STOP,
-    a_game_in_progress,
-    game_runs,
-    keeping_stop,
-    referee_calls,
-    robots_fast,
-)
 
 YELLOW, BLUE = TeamColor.YELLOW, TeamColor.BLUE
 NINE = frozenset(
@@ -81,24 +69,4 @@ def test_over_longer_matches_every_one_of_the_nine_eas_is_active_somewhere() -> 
     assert set(seen) >= NINE, sorted(NINE - set(seen))
 
 
-@pytest.mark.parametrize("seed", [1, 2])
-def test_under_stop_the_ordered_team_keeps_below_1_5_m_s_and_0_5_m_from_the_ball(seed: int) -> None:
-    scenario: Scenario[StackField] = Scenario(
-        "STOP mid-play against the order-based team, FORCE_START 4 s later",
-        setup=a_game_in_progress,
-        triggers=[
-            Trigger(robots_fast, then=referee_calls(STOP)),
-            Trigger(seconds_into(STOP, 4.0), then=referee_calls(FORCE_START)),
-        ],
-        eventually=[
-            before(STOP, robots_fast),
-            within(2.0, of=STOP, check=keeping_stop),
-            after(FORCE_START, game_runs),
-        ],
-        always=[during(STOP, keeping_stop, from_s=2.0)],
-        timeout=10.0,
-    )
-    with StackField.two_v_two(seed, {YELLOW: OrderedTeam(), BLUE: BaselineTeam()}) as field:
-        result = run(scenario, field)
-        assert field.match.result().rule_violations == {"stop_distance": 0}  # the referee agrees
-    assert result.passed, result.explain()
+# STOP against the order-based team: tests/sim/test_stack_scenarios.py plays its STOP scenario with each lineup.

@@ -15,6 +15,9 @@ import pytest
 from robostack.model.game import GamePhase
 from robostack.model.world import TeamColor
 from robostack.referee.messages import RefereeCommand
+from robostack.soccer.baseline import BaselineTeam
+from robostack.soccer.ordered import OrderedTeam
+from robostack.soccer.team import Team
 from sim.match import other
 from sim.rule_checks import (
     PREPARE_KICKOFF,
@@ -107,8 +110,16 @@ def test_within_2_s_of_halt_every_robot_is_below_0_05_m_s_and_stays_there_until_
     )  # brakes in < 1 s
 
 
+def lineup(name: str) -> dict[TeamColor, Team] | None:
+    """The teams of a scenario: the default (baseline against baseline), or the order-based team as yellow."""
+    return {YELLOW: OrderedTeam(), BLUE: BaselineTeam()} if name == "order" else None
+
+
+@pytest.mark.parametrize("teams", ["baseline", "order"])
 @pytest.mark.parametrize("seed", SEEDS)
-def test_from_2_s_after_stop_every_robot_keeps_below_1_5_m_s_and_0_5_m_from_the_ball(seed: int) -> None:
+def test_from_2_s_after_stop_every_robot_keeps_below_1_5_m_s_and_0_5_m_from_the_ball(
+    seed: int, teams: str
+) -> None:
     scenario: Scenario[StackField] = Scenario(
         "STOP mid-play, FORCE_START 4 s later",
         setup=a_game_in_progress,
@@ -124,7 +135,7 @@ def test_from_2_s_after_stop_every_robot_keeps_below_1_5_m_s_and_0_5_m_from_the_
         always=[during(STOP, keeping_stop, from_s=2.0)],
         timeout=10.0,
     )
-    with StackField.two_v_two(seed) as field:
+    with StackField.two_v_two(seed, lineup(teams)) as field:
         result = run(scenario, field)
         assert field.match.result().rule_violations == {"stop_distance": 0}  # the referee agrees
     assert result.passed, result.explain()
