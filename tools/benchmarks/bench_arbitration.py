@@ -3,7 +3,7 @@
 11 robots × 9 EAs with the conditions precomputed (the preconditions are what cost, and they are the same work
 in both designs): Algorithm 1 per robot (``OrderedPolicy.decide``), Algorithm 1 for all robots at once
 (``highest_admissible``), and the equivalent py_trees tree per robot: a Selector over Sequence(condition, action),
-highest priority first.
+highest priority first. Before timing, the trees' choices are checked against Algorithm 1's.
 """
 
 from __future__ import annotations
@@ -79,6 +79,13 @@ def comparisons() -> list[Comparison]:
     def tick_trees() -> None:
         for tree in trees:
             tree.tick_once()
+
+    # Same decisions, checked: the child each Selector runs is the EA Algorithm 1 picks for that robot.
+    tick_trees()
+    chosen = [int(tree.current_child.name.removeprefix("ea")) if tree.current_child else -1 for tree in trees]
+    picked = [int(index) for index in highest_admissible(matrix)]
+    if chosen != picked or chosen != [policy.decide(row).active_index for row in rows]:
+        raise RuntimeError(f"bench_arbitration: the trees chose {chosen}, Algorithm 1 {picked}")
 
     def decide_each() -> None:
         for row in rows:
