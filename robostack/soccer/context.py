@@ -29,6 +29,12 @@ MIN_SHOT_WIDTH = 0.12
 SHOT_RANGE = 0.8
 """Fraction of the half length: a shot from farther from their goal than this does not count as open (beyond
 the paper, whose field was small: from our own half a long shot only gives the ball away)."""
+COLLISION_DISTANCE = 0.3
+"""m between centres: a robot closer than this, closing in, is a collision to avoid."""
+TOUCHING = 0.22
+"""m between centres: a robot this close is a collision to avoid even at rest (bodies 0.18 m across)."""
+CLOSING_SPEED = 0.3
+"""m/s: closing in faster than this within :data:`COLLISION_DISTANCE` is a threat."""
 BEHIND_PENALTY = 0.5
 """s: added to a robot's time-to-ball when it stands in front of the ball (it must go round it)."""
 
@@ -136,6 +142,33 @@ class Context:
     @cached_property
     def our_points(self) -> npt.NDArray[np.float64]:
         return np.array([(r.x, r.y) for r in self.ours], dtype=np.float64).reshape(-1, 2)
+
+    @cached_property
+    def threats(self) -> dict[int, tuple[float, float] | None]:
+        """For each robot of ours, where the nearest other robot is that threatens a collision: closer than
+        :data:`TOUCHING`, or closer than :data:`COLLISION_DISTANCE` and closing in faster than
+        :data:`CLOSING_SPEED` (``None``: nobody). All pairs at once, with numpy; ties go to the first of theirs,
+        then ours by id, as a loop over them would."""
+        ours = self.ours
+        others = (*self.world.theirs, *ours)
+        if not ours or len(others) < 2:
+            return dict.fromkeys((robot.id for robot in ours), None)
+        me = np.array([(r.x, r.y, r.vx, r.vy) for r in ours], dtype=np.float64)
+        them = np.array([(r.x, r.y, r.vx, r.vy) for r in others], dtype=np.float64)
+        dx = them[None, :, 0] - me[:, None, 0]
+        dy = them[None, :, 1] - me[:, None, 1]
+        gap = np.hypot(dx, dy)
+        closing = (
+            (me[:, None, 2] - them[None, :, 2]) * dx + (me[:, None, 3] - them[None, :, 3]) * dy
+        ) / np.maximum(gap, 1e-6)
+        threat = (gap < TOUCHING) | ((gap < COLLISION_DISTANCE) & (closing > CLOSING_SPEED))
+        offset = len(self.world.theirs)
+        threat[np.arange(len(ours)), offset + np.arange(len(ours))] = False  # nobody threatens itself
+        nearest = np.argmin(np.where(threat, gap, np.inf), axis=1)
+        return {
+            robot.id: (others[j].x, others[j].y) if threat[i, j] else None
+            for i, (robot, j) in enumerate(zip(ours, nearest.tolist(), strict=True))
+        }
 
     @cached_property
     def ball_in_field(self) -> bool:

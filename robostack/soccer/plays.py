@@ -20,10 +20,6 @@ EA = ElementaryAction[Me, Command]
 
 MANEUVER_AREA = (0.45, 0.0, 0.6)
 """(x as a fraction of the half length, y, radius m): where "maneuver" carries the ball, before their box."""
-COLLISION_DISTANCE = 0.3
-"""m between centres: a robot closer than this, closing in, is a collision to avoid."""
-TOUCHING = 0.22
-"""m between centres: a robot this close is a collision to avoid even at rest (bodies 0.18 m across)."""
 
 
 def wander_spot(me: Me) -> tuple[float, float]:
@@ -143,18 +139,8 @@ def _defense(me: Me) -> Command:
 
 
 def _nearest_threat(me: Me) -> tuple[float, float] | None:
-    """Position of the nearest other robot closer than :data:`COLLISION_DISTANCE` and closing in, or nearly
-    touching (closer than :data:`TOUCHING`)."""
-    robot, c = me.robot, me.context
-    best: tuple[float, float, float] | None = None
-    for other in (*c.world.theirs, *(r for r in c.ours if r.id != robot.id)):
-        dx, dy = other.x - robot.x, other.y - robot.y
-        gap = math.hypot(dx, dy)
-        closing = ((robot.vx - other.vx) * dx + (robot.vy - other.vy) * dy) / max(gap, 1e-6)
-        threat = gap < TOUCHING or (gap < COLLISION_DISTANCE and closing > 0.3)
-        if threat and (best is None or gap < best[0]):
-            best = (gap, other.x, other.y)
-    return None if best is None else (best[1], best[2])
+    """Position of the nearest robot threatening a collision with me (:attr:`Context.threats`)."""
+    return me.context.threats[me.robot.id]
 
 
 def _avoid_collision(me: Me) -> Command:
