@@ -12,21 +12,10 @@ from robostack.soccer.baseline import BaselineTeam
 from robostack.soccer.ordered import OrderedTeam
 from robostack.soccer.team import TeamDecision
 from sim.runner import MATCHES, InProcessMatch, MatchOptions, MatchResult
+from tests.soccer.test_ordered import NINE as THE_NINE
 
 YELLOW, BLUE = TeamColor.YELLOW, TeamColor.BLUE
-NINE = frozenset(
-    {
-        "wander",
-        "acquire_to_maneuver",
-        "maneuver",
-        "acquire_for_passing",
-        "pass",
-        "defense",
-        "avoid_collision",
-        "acquire_for_shooting",
-        "shoot",
-    }
-)
+NINE = frozenset(THE_NINE)  # the paper's EAs, named as the issue names them (tests/soccer/test_ordered.py)
 
 
 class Counting(OrderedTeam):
