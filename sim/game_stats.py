@@ -83,10 +83,10 @@ class GameStats:
 
     def observe(self, match: InProcessMatch) -> None:
         """One control tick of ``match`` (``InProcessMatch.run(observe=...)``): its game controller's events, the
-        ball, the last touch and both stacks' ticks."""
+        ball as the cameras captured it this tick (no second ``truth()``), the last touch and both stacks' ticks."""
         self.feed(
             match.game_controller.pop_events(),
-            match.world.truth().ball,
+            match.field.truth.ball,
             match.world.last_touch,
             match.last_ticks,
         )

@@ -154,6 +154,7 @@ class SimulatedField:
             )
         )
         self.dt = 1.0 / options.control_hz
+        self.truth = self.world.truth()  # the field as the cameras last captured it (refreshed by advance)
         self.stations: dict[TeamColor, Transceiver] = {}
         for number, color in enumerate(COLORS):
             self.stations[color] = Transceiver(
@@ -178,7 +179,8 @@ class SimulatedField:
             station.tick(now)
         self.world.step(self.dt)
         now = self.world.time
-        self.cameras.tick(self.world.truth())
+        self.truth = self.world.truth()
+        self.cameras.tick(self.truth)
         self.game_controller.tick(self.world)
         return self.cameras.due(now), self.game_controller.due(now)
 
