@@ -213,6 +213,14 @@ class Context:
         return min(self.field_players, key=lambda r: (round(self.time_to_ball(r), 6), r.id)).id
 
     @cached_property
+    def presser(self) -> int | None:
+        """The field robot of ours nearest the ball (ties to the lower id): the one that presses in defence."""
+        ball = self.ball
+        if ball is None or not self.field_players:
+            return None
+        return min(self.field_players, key=lambda r: (round(r.distance_to(ball.x, ball.y), 6), r.id)).id
+
+    @cached_property
     def shot(self) -> tuple[float, float]:
         """(aim y, open width) of the widest open part of their goal seen from the ball; width 0 without a ball.
 

@@ -116,8 +116,16 @@ def _pass(me: Me) -> Command:
     return skills.aim_and_kick(me, tx, ty, skills.pass_speed(me.robot.distance_to(tx, ty)))
 
 
+PRESS_DISTANCE = 0.45
+"""m from the ball: the pressing defender stands this far in front of the ball on its line to our goal."""
+COVER_OUT = 0.35
+"""m: the covering defenders stand this far outside our defence area on the ball's line to our goal."""
+
+
 def _defense_spot(me: Me) -> tuple[float, float]:
-    """On the line from the ball to our goal centre, 1.2 m out from the goal (outside our defence area)."""
+    """On the line from the ball to our goal centre. The field player nearest the ball presses: it stands
+    :data:`PRESS_DISTANCE` in front of the ball, where it shadows the whole goal from the ball; the others cover
+    side by side just outside our defence area. (Everyone computes the same presser from the same world.)"""
     c = me.context
     gx, gy = c.geometry.our_goal
     ball = c.ball
@@ -125,12 +133,16 @@ def _defense_spot(me: Me) -> tuple[float, float]:
         return gx + 1.5, gy
     dx, dy = ball.x - gx, ball.y - gy
     length = max(math.hypot(dx, dy), 1e-6)
-    out = min(c.geometry.penalty_area_depth + 0.35, length * 0.6)
-    # Defenders side by side across the line, by rank, so that they do not all seek one spot.
-    defenders = [r.id for r in c.field_players]
+    ux, uy = dx / length, dy / length
+    if me.id == c.presser:
+        out = max(length - PRESS_DISTANCE, 0.0)
+        return gx + ux * out, gy + uy * out
+    # The covering defenders side by side across the line, by rank, so that they do not all seek one spot.
+    defenders = [r.id for r in c.field_players if r.id != c.presser]
     rank = defenders.index(me.id) if me.id in defenders else 0
     spread = (rank - (len(defenders) - 1) / 2.0) * 0.3
-    return gx + dx / length * out - dy / length * spread, gy + dy / length * out + dx / length * spread
+    out = min(c.geometry.penalty_area_depth + COVER_OUT, length * 0.6)
+    return gx + ux * out - uy * spread, gy + uy * out + ux * spread
 
 
 def _defense(me: Me) -> Command:

@@ -95,11 +95,20 @@ def _distance_kept(me: Me) -> bool:
 # -- the goalkeeper -------------------------------------------------------------------------------------------
 
 
+KEEPER_LINE = 0.12
+"""m in front of our goal line: where the keeper meets a ball rolling at the goal."""
+KEEPER_OUT = 0.45
+"""m: how far in front of the goal line the keeper comes out on the ball's bisector, at most."""
+
+
 def _keeper_spot(me: Me) -> tuple[float, float]:
-    """On our goal line (0.12 m out), where a ball rolling at the goal crosses it, else between ball and goal."""
+    """Where a ball rolling at our goal crosses the keeper's line; otherwise on the bisector of the angle the
+    goal posts make at the ball, come out up to :data:`KEEPER_OUT` (but never past half the ball's distance),
+    where the keeper's body shadows the most of the goal from the ball."""
     c = me.context
     geometry, ball = c.geometry, c.ball
-    x = -geometry.half_length + 0.12
+    goal_x = -geometry.half_length
+    x = goal_x + KEEPER_LINE
     reach = geometry.goal_width / 2.0 - 0.05
     if ball is None:
         return x, 0.0
@@ -107,17 +116,32 @@ def _keeper_spot(me: Me) -> tuple[float, float]:
         y = ball.y + ball.vy * (x - ball.x) / ball.vx
         if abs(y) < geometry.goal_width / 2.0 + 0.2:
             return x, max(-reach, min(reach, y))
-    return x, max(-reach, min(reach, ball.y * 0.6))
+    depth = ball.x - goal_x
+    if depth < 0.2:  # the ball is about on our goal line: guard the near post
+        return x, math.copysign(reach, ball.y)
+    half = geometry.goal_width / 2.0
+    left = math.atan2(half - ball.y, goal_x - ball.x)
+    right = math.atan2(-half - ball.y, goal_x - ball.x)
+    bisector = right + math.remainder(left - right, math.tau) / 2.0
+    out = min(KEEPER_OUT, depth / 2.0)
+    keeper_x = goal_x + max(KEEPER_LINE, out)
+    y = ball.y + math.tan(bisector) * (keeper_x - ball.x) if abs(math.cos(bisector)) > 1e-6 else ball.y
+    return keeper_x, max(-reach, min(reach, y))
+
+
+CLEAR_SPEED = 1.5
+"""m/s: a ball in our defence area slower than this, or rolling out of it, is the keeper's to clear."""
 
 
 def _clearing(me: Me) -> bool:
-    """Running play, a slow ball in our defence area: the keeper clears it."""
+    """Running play, and a ball in our defence area that is not shot at our goal: slow, or rolling out. Nobody
+    else of ours may play it there (field players stay out of the defence area)."""
     c = me.context
     ball = c.ball
     return (
         c.game.phase is GamePhase.RUNNING
         and ball is not None
-        and ball.speed < 0.5
+        and (ball.speed < CLEAR_SPEED or ball.vx > 0.0)
         and c.geometry.in_penalty_area(ball.x, ball.y, ours=True)
     )
 
