@@ -145,7 +145,30 @@ def _defense_spot(me: Me) -> tuple[float, float]:
     return gx + ux * out - uy * spread, gy + uy * out + ux * spread
 
 
+TACKLE_REACH = 1.0
+"""m: the pressing defender steps onto a loose ball this close to it (nobody holds it, slower than 2 m/s)."""
+
+
+def _tackle(me: Me) -> bool:
+    """The presser wins a loose ball back: near it, nobody holding it, not a fast pass or shot."""
+    c = me.context
+    ball = c.ball
+    return (
+        ball is not None
+        and me.id == c.presser
+        and c.their_holder is None
+        and ball.speed < 2.0
+        and me.robot.distance_to(ball.x, ball.y) < TACKLE_REACH
+        and not c.geometry.in_penalty_area(ball.x, ball.y, ours=True)
+    )
+
+
 def _defense(me: Me) -> Command:
+    if _tackle(me):
+        ball = me.context.ball
+        assert ball is not None
+        # Straight at the ball from where I stand, dribbler on: whichever side, take it before they do.
+        return skills.get_ball(me, math.atan2(ball.y - me.robot.y, ball.x - me.robot.x))
     x, y = _defense_spot(me)
     return skills.drive(me, x, y, _face_ball(me))
 
@@ -161,12 +184,14 @@ def _avoid_collision(me: Me) -> Command:
     if threat is None:
         return Command(me.id)
     away = math.atan2(robot.y - threat[1], robot.x - threat[0])
+    holding = _i_hold(me)  # keep the ball on the dribbler while stepping away: slower, dribbler on
     return skills.drive(
         me,
         robot.x + math.cos(away) * 0.4,
         robot.y + math.sin(away) * 0.4,
         robot.theta,
-        max_speed=1.5,
+        max_speed=1.0 if holding else 1.5,
+        dribbler=1.0 if holding else 0.0,
         avoid=False,
     )
 
