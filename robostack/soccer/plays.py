@@ -93,7 +93,7 @@ def _maneuver(me: Me) -> Command:
         return Command(
             me.id, 0.1, 0.0, math.copysign(2.0, math.remainder(aim - robot.theta, math.tau)), dribbler=1.0
         )
-    return skills.drive(me, tx, ty, aim, max_speed=1.0, dribbler=1.0)
+    return skills.drive(me, tx, ty, aim, max_speed=1.5, dribbler=1.0)
 
 
 def _receiver_point(me: Me) -> tuple[float, float]:
