@@ -54,6 +54,9 @@ def main(argv: list[str] | None = None) -> int:
                 if result.ratio
                 else ""
             )
+            if result.target_met is not None:
+                verdict = "met" if result.target_met else "NOT met"
+                against += f" (target >= {result.target_ratio:g}x: {verdict})"
             print(f"{result.name}: {result.subject} {_fmt(result.median_s)} per {result.unit}{against}")
             for key, value in (result.extra or {}).items():
                 print(f"    {key}: {value:.4g}")

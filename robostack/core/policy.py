@@ -14,6 +14,7 @@ Two paths compute the same choice:
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Generic, TypeVar
@@ -162,24 +163,39 @@ def highest_admissible(
         NoAdmissibleActionError: some row has neither its mission nor any admissible EA; names those rows.
         ValueError: the shapes do not fit.
     """
-    matrix = np.asarray(admissible, dtype=np.bool_)
+    matrix = np.asarray(admissible, dtype=np.bool_)  # no copy when it is a boolean array already
     if matrix.ndim != 2 or matrix.shape[1] == 0:
         raise ValueError(
             f"admissible: expected a (robots, actions) matrix with actions > 0, got {matrix.shape}"
         )
     rows, columns = matrix.shape
-    done = np.zeros(rows, dtype=np.bool_) if mission is None else np.asarray(mission, dtype=np.bool_)
-    if done.shape != (rows,):
-        raise ValueError(f"mission: expected a vector of {rows} entries, got shape {done.shape}")
-    # argmax finds the first True; on the reversed columns that is the highest-priority admissible EA.
-    active: npt.NDArray[np.intp] = (columns - 1 - np.argmax(matrix[:, ::-1], axis=1)).astype(np.intp)
-    stuck = ~done & ~matrix.any(axis=1)
-    if stuck.any():
+    # The per-call cost is numpy's overhead per operation (11 x 9 is tiny), so each step is the cheapest found
+    # (docs/decisions.md, "The arbitration's speed"): one reduction, a count instead of a second reduction.
+    answered = matrix.any(axis=1)
+    done: npt.NDArray[np.bool_] | None = None
+    if mission is not None:
+        done = np.asarray(mission, dtype=np.bool_)
+        if done.shape != (rows,):
+            raise ValueError(f"mission: expected a vector of {rows} entries, got shape {done.shape}")
+        answered |= done
+    if np.count_nonzero(answered) != rows:
         raise NoAdmissibleActionError(
-            f"rows {np.flatnonzero(stuck).tolist()}: the mission does not hold and no action is admissible"
+            f"rows {np.flatnonzero(~answered).tolist()}: the mission does not hold and no action is admissible"
         )
-    active[done] = MISSION
+    # argmax finds the first True; on the reversed columns that is the highest-priority admissible EA, whose
+    # index the descending column numbers give (a lookup, cheaper than columns - 1 - argmax).
+    active: npt.NDArray[np.intp] = _descending(columns)[matrix[:, ::-1].argmax(axis=1)]
+    if done is not None:
+        active[done] = MISSION
     return active
+
+
+@functools.lru_cache(maxsize=64)
+def _descending(columns: int) -> npt.NDArray[np.intp]:
+    """``columns - 1, ..., 1, 0``, read-only: shared between calls, indexing it makes a new array."""
+    numbers = np.arange(columns - 1, -1, -1, dtype=np.intp)
+    numbers.flags.writeable = False
+    return numbers
 
 
 def _highest_true(flags: Sequence[bool]) -> int | None:

@@ -3,7 +3,8 @@
 11 robots × 9 EAs with the conditions precomputed (the preconditions are what cost, and they are the same work
 in both designs): Algorithm 1 per robot (``OrderedPolicy.decide``), Algorithm 1 for all robots at once
 (``highest_admissible``), and the equivalent py_trees tree per robot: a Selector over Sequence(condition, action),
-highest priority first. Before timing, the trees' choices are checked against Algorithm 1's.
+highest priority first. Before timing, the trees' choices are checked against Algorithm 1's. The batch's
+target (:data:`TARGET_RATIO`) goes into ``build/bench.json`` with whether the run met it.
 """
 
 from __future__ import annotations
@@ -15,6 +16,8 @@ from robostack.core import ElementaryAction, OrderedPolicy, highest_admissible
 from tools.benchmarks.harness import Comparison
 
 ROBOTS, ACTIONS = 11, 9
+TARGET_RATIO = 50.0
+"""Issue 9: the batched arbitration at least 50x faster than the equivalent py_trees Selector per robot."""
 
 
 def _matrix(seed: int = 7) -> np.ndarray:
@@ -111,5 +114,6 @@ def comparisons() -> list[Comparison]:
             "py_trees Selector per robot",
             tick_trees,
             unit="frame",
+            target_ratio=TARGET_RATIO,
         ),
     ]

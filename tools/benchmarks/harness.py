@@ -26,6 +26,9 @@ class Comparison:
     unit: str = "call"
     extra: dict[str, float] | None = None
     """Measured numbers that are not times (e.g. a tracker's accuracy), copied into the result as they are."""
+    target_ratio: float | None = None
+    """The ratio reference / subject the design or an issue asks for (e.g. 50: at least 50x faster); the result
+    says whether this run met it. Reported, never asserted: speed is measured, not tested."""
 
 
 @dataclass(frozen=True)
@@ -39,6 +42,8 @@ class Result:
     unit: str
     samples: int
     extra: dict[str, float] | None = None
+    target_ratio: float | None = None
+    target_met: bool | None = None
 
 
 def _per_call(run: Callable[[], object], calls: int) -> float:
@@ -70,14 +75,18 @@ def measure(comparison: Comparison, samples: int = 15, sample_s: float = 0.02) -
             reference_times.append(_per_call(reference_run, reference_calls))
     subject_median = statistics.median(subject_times)
     reference_median = statistics.median(reference_times) if reference_times else None
+    ratio = reference_median / subject_median if reference_median else None
+    target = comparison.target_ratio
     return Result(
         name=comparison.name,
         subject=comparison.subject,
         median_s=subject_median,
         reference=comparison.reference,
         reference_median_s=reference_median,
-        ratio=reference_median / subject_median if reference_median else None,
+        ratio=ratio,
         unit=comparison.unit,
         samples=samples,
         extra=comparison.extra,
+        target_ratio=target,
+        target_met=None if target is None or ratio is None else ratio >= target,
     )
