@@ -2,8 +2,9 @@
 
 Who we are (the name the game controller knows us by, or a fixed colour), which robots we command, where the
 cameras' and the referee's datagrams arrive, which radio link reaches the robots, which ordering the policy
-plays, and overrides of the tracker, safety and motion defaults. :func:`load_team` reads it through the one
-configuration mechanism (:mod:`robostack.config`), so every mistake is one line naming the file and the key.
+plays (:meth:`TeamConfig.team` builds the order-based team from it), and overrides of the tracker, safety and
+motion defaults. :func:`load_team` reads it through the one configuration mechanism (:mod:`robostack.config`),
+so every mistake is one line naming the file and the key.
 
 It lives apart from :mod:`robostack.config` because it composes the layers' configurations (tracker, safety,
 motion) and those declare theirs with the mechanism: the mechanism stays at the bottom, the team file on top.
@@ -28,6 +29,7 @@ from robostack.referee.receiver import REFEREE_ADDRESS, REFEREE_PORT
 from robostack.referee.state_machine import GameStateConfig
 from robostack.safety import SafetyConfig
 from robostack.soccer.motion import MotionLimits
+from robostack.soccer.ordered import PAPER_ORDERING, OrderedTeam
 from robostack.vision.receiver import VISION_ADDRESS, VISION_PORT
 from robostack.vision.tracker_config import TrackerConfig
 
@@ -88,8 +90,9 @@ class TeamConfig:
     """One team: see the module docstring and ``examples/team.toml``, which shows every key.
 
     Give exactly one of ``name`` (the colour then follows the referee's ``TeamInfo.name``, even when the
-    teams swap colours) or ``color``. ``ordering`` is a path (the loader resolves it relative to the team
-    file); ``robots`` always get a command, a stop when nothing else applies.
+    teams swap colours) or ``color``. ``ordering`` is the order-based team's ordering file, a path (the loader
+    resolves it relative to the team file); ``None``: the shipped ``robostack/soccer/orderings/paper.toml``.
+    ``robots`` always get a command, a stop when nothing else applies.
     """
 
     name: str | None = None
@@ -122,6 +125,15 @@ class TeamConfig:
             we_attack_positive_x=self.we_attack_positive_x,
         )
 
+    def team(self) -> OrderedTeam:
+        """The order-based team that plays ``ordering``: a new one each call (it keeps per-match state).
+
+        Raises:
+            ConfigError: the ordering file names an EA the team does not know, or lacks a game phase's ordering
+                (the error names the ordering file, the key such as ``order[3]``, and the name).
+        """
+        return OrderedTeam(PAPER_ORDERING if self.ordering is None else self.ordering)
+
     def pipeline(self) -> PipelineConfig:
         """The pipeline's configuration; the field geometry is the division's until vision sends its own."""
         geometry = FieldGeometry.division_a() if self.division is Division.A else FieldGeometry.division_b()
@@ -136,7 +148,12 @@ class TeamConfig:
 
 def load_team(path: str | Path) -> TeamConfig:
     """Read a team file; any mistake (no such file, bad TOML, unknown key, value out of range, an ordering
-    file that is not there) is a ``ConfigError`` naming the file and the key."""
+    file that is not there) is a ``ConfigError`` naming the file and the key.
+
+    The ordering is read here too, as the team will play it (:meth:`TeamConfig.team`), so that an ordering the
+    team refuses (an EA name it does not know, a game phase without an ordering) is refused at start: then the
+    error names the ordering file, the key in it (``order[3]``, ``phases.stop[0]``) and the name.
+    """
     source = str(path)
     data = read_toml(path)
     ordering = data.get("ordering")
@@ -145,6 +162,7 @@ def load_team(path: str | Path) -> TeamConfig:
     team = load(TeamConfig, data, source)
     if team.ordering is not None and not Path(team.ordering).is_file():
         raise ConfigError(source, "ordering", "an existing ordering file", team.ordering)
+    team.team()
     return team
 
 

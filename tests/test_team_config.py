@@ -12,17 +12,20 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from robostack.config import load, to_table, to_toml
+from robostack.core.planfile import load_phase_orderings
 from robostack.errors import ConfigError
 from robostack.model.rules import Division
 from robostack.model.world import FieldGeometry, TeamColor
 from robostack.safety import SafetyConfig
 from robostack.soccer.motion import MotionLimits
+from robostack.soccer.ordered import PAPER_ORDERING, OrderedTeam
 from robostack.team_config import RadioConfig, TeamConfig, UdpInput, load_team
 from robostack.vision.filters import NoiseModel
 from robostack.vision.tracker_config import TrackerConfig
 from tests.test_config import configs
 
 EXAMPLE = Path(__file__).resolve().parent.parent / "examples" / "team.toml"
+EXAMPLE_ORDERING = EXAMPLE.parent / "order.toml"
 SETTING = re.compile(r"^# ([a-z_]+ = \S.*)$")  # a key shown commented out, with its default
 
 
@@ -40,12 +43,52 @@ def test_the_example_loads_with_its_ordering_resolved_next_to_it() -> None:
         Division.A,
         (0, 1, 2, 3, 4, 5),
     )
-    assert team.ordering == str(EXAMPLE.parent / "plans" / "soccer_order.toml")
+    assert team.ordering == str(EXAMPLE_ORDERING)
     assert team.vision.host_port == ("224.5.23.2", 10006) and team.referee.host_port == ("224.5.23.1", 10003)
     assert team.radio.url == "serial:///dev/ttyUSB0?baud=921600"
     pipeline = team.pipeline()
     assert pipeline.game.our_name == "robostack" and pipeline.robot_ids == team.robots
     assert pipeline.geometry == FieldGeometry.division_a() and pipeline.tracker == TrackerConfig()
+
+
+def test_the_example_builds_the_order_based_team_from_its_ordering_the_shipped_one() -> None:
+    team = load_team(EXAMPLE).team()
+    assert isinstance(team, OrderedTeam) and team.source == str(EXAMPLE_ORDERING)
+    # The example is a copy of the shipped ordering to edit: it plays the same orderings.
+    assert load_phase_orderings(EXAMPLE_ORDERING) == load_phase_orderings(PAPER_ORDERING)
+    assert [action.name for action in team.policies["running"].actions][-1] == "shoot"
+
+
+def test_without_an_ordering_the_team_plays_the_shipped_one(tmp_path: Path) -> None:
+    config = load_team(write(tmp_path, 'color = "blue"\nrobots = [1]\n[radio]\nurl = "loop://"\n'))
+    assert config.ordering is None and config.team().source == str(PAPER_ORDERING)
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "message", "got"),
+    [
+        (
+            '"acquire_for_passing",',
+            '"acquire_to_pass",',
+            "order[3]: expected an EA this team knows (",
+            "acquire_to_pass",
+        ),
+        ('stop = ["keep_distance"', 'stop = ["x"', "phases.stop[0]: expected an EA this team knows (", "x"),
+        ('halt = ["halt"]\n', "", "phases.halt: expected an ordering for this game phase (none given)", None),
+    ],
+)
+def test_an_ordering_the_team_refuses_is_refused_when_the_team_file_loads(
+    tmp_path: Path, old: str, new: str, message: str, got: str | None
+) -> None:
+    text = EXAMPLE_ORDERING.read_text(encoding="utf-8")
+    assert old in text
+    ordering = write(tmp_path, text.replace(old, new, 1), "mine.toml")
+    team = write(tmp_path, 'color = "blue"\nrobots = [1]\nordering = "mine.toml"\n[radio]\nurl = "loop://"\n')
+    with pytest.raises(ConfigError) as raised:
+        load_team(team)
+    error = str(raised.value)
+    assert "\n" not in error and error.startswith(f"{ordering}: {message}")
+    assert got is None or error.endswith(f", got {got!r}")
 
 
 def test_the_example_shows_every_key_and_the_true_defaults() -> None:
@@ -141,7 +184,7 @@ def test_every_mistake_in_a_team_file_is_one_line_naming_its_key(
 
 def test_overrides_merge_onto_the_defaults_and_paths_resolve_next_to_the_file(tmp_path: Path) -> None:
     (tmp_path / "plans").mkdir()
-    write(tmp_path / "plans", 'order = ["wander"]\n', "order.toml")
+    write(tmp_path / "plans", EXAMPLE_ORDERING.read_text(encoding="utf-8"), "order.toml")
     text = (
         'color = "Yellow"\ndivision = "b"\nrobots = [3, 1]\nordering = "plans/order.toml"\n'
         '[vision]\naddress = "udp://127.0.0.1:10006"\n[referee]\ninterface = "eth0"\n'

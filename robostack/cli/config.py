@@ -1,7 +1,9 @@
 """``robostack config``: check a team file and print the configuration it resolves to.
 
 ``check`` reads the file as the field daemon will (every default filled in, the ordering path resolved relative
-to the file) without opening a socket or a port. Any mistake in the file is one line on stderr and exit code 2.
+to the file, the order-based team built from that ordering) without opening a socket or a port. Any mistake in
+the file is one line on stderr and exit code 2; an EA name the ordering file gives that the team does not know
+is one line naming the ordering file, the key (``order[3]``, ``phases.stop[0]``) and the name.
 """
 
 from __future__ import annotations

@@ -15,6 +15,7 @@ from robostack.config import load
 from robostack.team_config import TeamConfig, load_team
 
 EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "team.toml"
+ORDERING = EXAMPLE.parent / "order.toml"
 KEYS = [
     "name",
     "color",
@@ -39,8 +40,7 @@ def variant(tmp_path: Path, old: str, new: str) -> Path:
     """The example with one line changed, next to a copy of its ordering so the relative path still holds."""
     text = EXAMPLE.read_text(encoding="utf-8")
     assert old in text
-    (tmp_path / "plans").mkdir(exist_ok=True)
-    (tmp_path / "plans" / "soccer_order.toml").write_text('order = ["wander"]\n', encoding="utf-8")
+    (tmp_path / ORDERING.name).write_text(ORDERING.read_text(encoding="utf-8"), encoding="utf-8")
     path = tmp_path / "team.toml"
     path.write_text(text.replace(old, new, 1), encoding="utf-8")
     return path
@@ -51,7 +51,7 @@ def test_the_example_checks_and_prints_every_default_as_json(capsys: pytest.Capt
     result = json.loads(out)
     assert code == 0 and not err and list(result) == KEYS
     assert result["name"] == "robostack" and result["color"] is None and result["division"] == "A"
-    assert result["ordering"] == str(EXAMPLE.parent / "plans" / "soccer_order.toml")
+    assert result["ordering"] == str(ORDERING)
     assert result["vision"] == {"address": "udp://224.5.23.2:10006", "interface": None}
     assert result["tracker"]["robot_noise"]["position_sigma"] == 0.003
     assert list(result["safety"]) == [
@@ -108,8 +108,8 @@ def test_the_text_is_the_resolved_team_as_toml(capsys: pytest.CaptureFixture[str
         ('# color = "blue"', 'color = "blue"', "name/color: expected exactly one of them"),
         ("[vision]", "[visoin]", "visoin: expected a known key (one of "),
         (
-            'ordering = "plans/soccer_order.toml"',
-            'ordering = "plans/none.toml"',
+            'ordering = "order.toml"',
+            'ordering = "none.toml"',
             "ordering: expected an existing",
         ),
         (
@@ -127,6 +127,28 @@ def test_a_mistake_exits_2_with_one_line_naming_the_key(
     code, out, err = run(capsys, "config", "check", str(path), "--json")
     assert code == 2 and not out
     assert err.count("\n") == 1 and err.startswith(f"robostack config: {path}: {key}")
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "key"),
+    [
+        ('"maneuver",', '"manoeuvre",', "order[2]"),
+        ('timeout = ["keep_distance"]', 'timeout = ["wait"]', "phases.timeout[0]"),
+    ],
+)
+def test_an_ea_the_team_does_not_know_exits_2_naming_the_ordering_file_the_key_and_the_name(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, old: str, new: str, key: str
+) -> None:
+    team = variant(tmp_path, "ordering", "ordering")  # the example as it is, beside a copy of its ordering
+    ordering = tmp_path / ORDERING.name
+    text = ordering.read_text(encoding="utf-8")
+    assert old in text
+    ordering.write_text(text.replace(old, new, 1), encoding="utf-8")
+    code, out, err = run(capsys, "config", "check", str(team))
+    name = new.split('"')[1]
+    assert (code, out, err.count("\n")) == (2, "", 1)
+    assert err.startswith(f"robostack config: {ordering}: {key}: expected an EA this team knows (")
+    assert err.endswith(f", got {name!r}\n")
 
 
 def test_a_missing_file_exits_2(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
