@@ -99,7 +99,8 @@ class GameController:
         self._game_events: list[GameEvent] = []
         self._events: list[Event] = []
         self._calls: list[RefereeCall] = []
-        self._injected: list[tuple[float, RefereeCommand]] = []  # the operator's commands to come, by time
+        # the operator's commands to come, by time, with a placement's target
+        self._injected: list[tuple[float, RefereeCommand, tuple[float, float] | None]] = []
         self._outbox: list[tuple[float, bytes]] = []
         self._next_packet = 0
         self._second_half_kickoff = other(config.first_kickoff)
@@ -150,16 +151,25 @@ class GameController:
         calls, self._calls = self._calls, []
         return calls
 
-    def inject(self, command: RefereeCommand, at: float) -> None:
+    def inject(
+        self, command: RefereeCommand, at: float, *, target: tuple[float, float] | None = None
+    ) -> None:
         """Give ``command`` at the first tick at or after sim time ``at``, as the operator would mid-play.
 
         It overrides whatever the match flow would do at that tick. A HALT or STOP keeps the restart that was
         pending (a STOP then ends with it as usual; with none pending, a STOP lasts until the next command is
         injected, and so does a HALT during the halves); any other command cancels it. The ball stays where it is.
+        A BALL_PLACEMENT needs its ``target`` (field frame, m), sent as the designated position; with no restart
+        pending, it too lasts until the next command is injected.
         """
         if not math.isfinite(at):
             raise StepError(f"inject: expected a finite sim time, got {at!r}")
-        self._injected.append((at, RefereeCommand(command)))
+        placing = command in _PLACE.values()
+        if placing != (target is not None):
+            raise StepError(f"inject: a target goes with a BALL_PLACEMENT and only with it, got {command!r}")
+        if target is not None and not all(math.isfinite(value) for value in target):
+            raise StepError(f"inject: expected a finite placement target, got {target!r}")
+        self._injected.append((at, RefereeCommand(command), target))
         self._injected.sort(key=lambda item: item[0])  # stable: two at one time keep their order
 
     def due(self, t: float) -> list[bytes]:
@@ -179,7 +189,7 @@ class GameController:
         if self._stage_time_left is not None:  # only the halves and the half-time break have a clock
             self._stage_time_left -= elapsed
         while self._injected and self._injected[0][0] <= now + 1e-9:
-            self._operator(world, self._injected.pop(0)[1])
+            self._operator(world, *self._injected.pop(0)[1:])
         if not self.finished:
             if self._command in _RUNNING:
                 self._referee(world, events)
@@ -198,8 +208,11 @@ class GameController:
         self._command, self._counter, self._command_time = command, self._counter + 1, self._now
         self._calls.append(RefereeCall(self._now, command, self._counter))
 
-    def _operator(self, world: SimWorld, command: RefereeCommand) -> None:
-        """An injected command (see :meth:`inject`): a new stoppage, or the restart taken from where the ball is."""
+    def _operator(self, world: SimWorld, command: RefereeCommand, target: tuple[float, float] | None) -> None:
+        """An injected command (see :meth:`inject`): a new stoppage, a placement, or the restart taken from where
+        the ball is."""
+        if target is not None:
+            self._restart_at = target
         self._issue(command)
         self._flagged = set()
         if command not in (RefereeCommand.HALT, RefereeCommand.STOP):

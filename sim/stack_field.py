@@ -13,12 +13,13 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping
 
+from robostack.model.rules import Division
 from robostack.model.world import TeamColor
 from robostack.referee.messages import RefereeCommand
 from robostack.resources import Resource
 from robostack.soccer.team import Team
 from sim.errors import NotReachedError
-from sim.runner import MATCHES, InProcessMatch, MatchOptions
+from sim.runner import InProcessMatch, MatchKind, MatchOptions
 from sim.scenario import Happening, MatchView
 from sim.truth import Truth
 from sim.world import SimWorld
@@ -37,7 +38,13 @@ class StackField(Resource):
     @classmethod
     def two_v_two(cls, seed: int, teams: Mapping[TeamColor, Team] | None = None) -> StackField:
         """The 2v2 Division B match the scenarios use: halves long enough that no scenario meets the clock."""
-        return cls(MatchOptions(MATCHES["2v2"], duration_s=120.0, seed=seed), teams)
+        return cls.division_b(2, seed, teams)
+
+    @classmethod
+    def division_b(cls, robots: int, seed: int, teams: Mapping[TeamColor, Team] | None = None) -> StackField:
+        """A Division B match of ``robots`` a side (a keeper and field players) with the 2v2's long halves: a
+        3v3 has two field players, for a pass."""
+        return cls(MatchOptions(MatchKind(Division.B, robots), duration_s=120.0, seed=seed), teams)
 
     @property
     def world(self) -> SimWorld:
@@ -68,9 +75,12 @@ class StackField(Resource):
         sides = gc.config.blue_team_on_positive_half
         return MatchView(gc.command, gc.command_time, gc.stage, gc.score, phases, sides)
 
-    def call(self, command: RefereeCommand, at: float | None = None) -> None:
-        """The operator gives ``command`` at sim time ``at`` (default: the next tick); see ``GameController.inject``."""
-        self.match.game_controller.inject(command, self.time if at is None else at)
+    def call(
+        self, command: RefereeCommand, at: float | None = None, *, target: tuple[float, float] | None = None
+    ) -> None:
+        """The operator gives ``command`` at sim time ``at`` (default: the next tick), a BALL_PLACEMENT with its
+        ``target``; see ``GameController.inject``."""
+        self.match.game_controller.inject(command, self.time if at is None else at, target=target)
 
     def play_until(self, done: Callable[[MatchView], bool], timeout: float) -> None:
         """Play (a scenario's setup) until ``done`` holds of the match, or raise

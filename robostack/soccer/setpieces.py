@@ -229,7 +229,8 @@ def _place_ball(me: Me) -> Command:
         return Command(me.id)
     tx, ty = target
     robot = me.robot
-    if (math.hypot(ball.x - tx, ball.y - ty) < 0.08 and c.our_holder != me.id) or _placed(me):
+    if (math.hypot(ball.x - tx, ball.y - ty) < 0.08 and ball.speed < 0.1) or _placed(me):
+        # The ball rests at the target: let go and back off, held or not (ψ: nobody holds it).
         back = math.atan2(robot.y - ty, robot.x - tx)
         return skills.drive(
             me, tx + 0.6 * math.cos(back), ty + 0.6 * math.sin(back), robot.theta, max_speed=0.5, avoid=False

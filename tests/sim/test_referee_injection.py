@@ -90,3 +90,27 @@ def test_every_command_given_is_a_call_with_its_counter() -> None:
 def test_an_injection_at_no_time_is_refused() -> None:
     with pytest.raises(StepError, match="finite"):
         GameController(FAST).inject(HALT, at=math.nan)
+
+
+def test_an_injected_ball_placement_sends_its_target_and_lasts_until_the_next_command() -> None:
+    world, gc = in_play()
+    gc.inject(RefereeCommand.BALL_PLACEMENT_YELLOW, at=world.time, target=(-0.5, 1.0))
+    packets = play(world, gc, 6.0)
+    placing = [packet for packet in packets if packet.command is RefereeCommand.BALL_PLACEMENT_YELLOW]
+    assert placing and all(packet.designated_position == (-0.5, 1.0) for packet in placing)
+    assert gc.command is RefereeCommand.BALL_PLACEMENT_YELLOW  # nobody placed it; no restart was pending
+
+
+@pytest.mark.parametrize(
+    ("command", "target"),
+    [
+        (RefereeCommand.BALL_PLACEMENT_BLUE, None),
+        (STOP, (0.0, 0.0)),
+        (RefereeCommand.BALL_PLACEMENT_BLUE, (0.0, math.inf)),
+    ],
+)
+def test_a_placement_without_its_target_or_a_target_without_a_placement_is_refused(
+    command: RefereeCommand, target: tuple[float, float] | None
+) -> None:
+    with pytest.raises(StepError, match="target"):
+        GameController(FAST).inject(command, at=0.0, target=target)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import random
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -158,6 +159,20 @@ def test_each_game_phase_has_its_ordering_and_a_set_piece_taker_is_exempt() -> N
     assert all(c.speed <= 1.5 for c in stop.commands)
     halt = OrderedTeam().decide(scene, game(GamePhase.HALT))
     assert all(c.stop for c in halt.commands) and {d.active for d in halt.decisions} == {"halt"}
+
+
+def test_the_placer_lets_go_of_the_ball_once_it_rests_on_the_target_and_backs_off() -> None:
+    # Robot 1 facing -x, the ball at its dribbler on the target: held, it used to keep dribbling there for good
+    # (placed's ψ wants nobody holding the ball).
+    target = (-0.5, -0.5)
+    placing = replace(game(GamePhase.BALL_PLACEMENT, Side.US), ball_placement_target=target)
+    ours = [(0, -4.3, 0.0, 0.0), (1, -0.4, -0.5, math.pi)]
+    assert Context(world((-0.49, -0.5), ours), placing).our_holder == 1
+    resting = {c.robot_id: c for c in OrderedTeam().decide(world((-0.49, -0.5), ours), placing).commands}[1]
+    assert resting.dribbler == 0.0 and resting.vx < 0.0  # backs away from the ball, off the dribbler
+    moving = replace(world((-0.49, -0.5), ours), ball=Ball(-0.49, -0.5, vx=-0.4))
+    rolling = {c.robot_id: c for c in OrderedTeam().decide(moving, placing).commands}[1]
+    assert rolling.dribbler == 1.0  # still rolling: it keeps the ball
 
 
 def test_seconds_active_count_from_when_the_ea_took_over() -> None:
