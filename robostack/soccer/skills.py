@@ -190,12 +190,23 @@ def get_ball(me: Me, aim: float, *, kick: KickKind = KickKind.NONE, kick_speed: 
     )
 
 
+AIM_TOLERANCE = 0.05
+"""rad: the heading error at which a robot holding the ball kicks."""
+AIM_LATENCY = 0.06
+"""s: from a command to the kick it asks for (vision, the tick, the radio, the firmware): the heading a kick leaves
+along is the tracked heading turned on for this long at the tracked turn rate."""
+SETTLED_OMEGA = 1.0
+"""rad/s: a robot turning faster than this does not kick (its heading at the kick is too uncertain)."""
+
+
 def aim_and_kick(me: Me, tx: float, ty: float, speed: float) -> Command:
-    """Holding the ball: turn with it towards ``(tx, ty)`` (slowly, dribbler on) and kick once aligned."""
+    """Holding the ball: turn with it towards ``(tx, ty)`` (slowly, dribbler on) and kick once aligned: the
+    heading it will have when the kick fires (:data:`AIM_LATENCY` on) within :data:`AIM_TOLERANCE`, and no
+    longer turning fast."""
     robot = me.robot
     aim = math.atan2(ty - robot.y, tx - robot.x)
-    error = abs(math.remainder(aim - robot.theta, math.tau))
-    if error > 0.08:
+    error = abs(math.remainder(aim - robot.theta - robot.omega * AIM_LATENCY, math.tau))
+    if error > AIM_TOLERANCE or abs(robot.omega) > SETTLED_OMEGA:
         # Turn about the ball, not the robot's centre, so the dribbler keeps it.
         omega = max(-2.5, min(2.5, 4.0 * math.remainder(aim - robot.theta, math.tau)))
         return Command(me.id, 0.15, 0.0, omega, dribbler=1.0)
