@@ -35,6 +35,8 @@ TOUCHING = 0.22
 """m between centres: a robot this close is a collision to avoid even at rest (bodies 0.18 m across)."""
 CLOSING_SPEED = 0.3
 """m/s: closing in faster than this within :data:`COLLISION_DISTANCE` is a threat."""
+COVERS = 2
+"""In defence, at most this many field robots besides the presser cover our goal; the rest mark opponents."""
 BEHIND_PENALTY = 0.5
 """s: added to a robot's time-to-ball when it stands in front of the ball (it must go round it)."""
 
@@ -219,6 +221,29 @@ class Context:
         if ball is None or not self.field_players:
             return None
         return min(self.field_players, key=lambda r: (round(r.distance_to(ball.x, ball.y), 6), r.id)).id
+
+    @cached_property
+    def marked(self) -> dict[int, Robot]:
+        """In defence, which opponent each field robot of ours marks: the opponents most dangerous first (nearest
+        our goal; not their goalkeeper nor the one nearest the ball, which the presser takes), each taken by the
+        nearest of ours still free, leaving the presser and :data:`COVERS` robots to cover the goal. Greedy and
+        deterministic (ties to the lower id), so every robot derives the same marking."""
+        ball = self.ball
+        free = [r for r in self.field_players if r.id != self.presser]
+        markers = len(free) - min(COVERS, len(free))
+        if ball is None or markers <= 0:
+            return {}
+        opponents = [r for r in self.world.theirs if r.id != self.game.their_goalkeeper]
+        if opponents:
+            on_ball = min(opponents, key=lambda r: (r.distance_to(ball.x, ball.y), r.id))
+            opponents = [r for r in opponents if r is not on_ball]
+        gx, gy = self.geometry.our_goal
+        marking: dict[int, Robot] = {}
+        for opponent in sorted(opponents, key=lambda r: (r.distance_to(gx, gy), r.id))[:markers]:
+            mine = min(free, key=lambda r: (round(r.distance_to(opponent.x, opponent.y), 6), r.id))
+            marking[mine.id] = opponent
+            free.remove(mine)
+        return marking
 
     @cached_property
     def shot(self) -> tuple[float, float]:

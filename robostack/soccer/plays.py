@@ -22,14 +22,23 @@ MANEUVER_AREA = (0.45, 0.0, 0.6)
 """(x as a fraction of the half length, y, radius m): where "maneuver" carries the ball, before their box."""
 
 
+SUPPORT_SPOTS = ((1.5, 1.3), (1.5, -1.3), (-1.2, 0.0), (2.8, 0.4), (0.3, 2.0), (0.3, -2.0))
+"""(m ahead of the ball, m across the field): the designated points of the field players, by rank, where a
+pass can find them; the third trails the ball as a safety."""
+
+
 def wander_spot(me: Me) -> tuple[float, float]:
-    """The designated point of a field player: a spot by its rank among the field players (by id)."""
-    geometry = me.context.geometry
-    ranks = [robot.id for robot in me.context.field_players]
+    """The designated point of a field player: a spot by its rank among the field players (by id), placed
+    relative to the ball (:data:`SUPPORT_SPOTS`), in the field, between the two defence areas."""
+    c = me.context
+    geometry = c.geometry
+    ranks = [robot.id for robot in c.field_players]
     rank = ranks.index(me.id) if me.id in ranks else 0
-    spots = ((0.2, 0.4), (-0.3, -0.4), (0.3, -0.5), (-0.4, 0.5), (0.1, 0.0))
-    fx, fy = spots[rank % len(spots)]
-    return fx * geometry.half_length, fy * geometry.half_width
+    ahead, across = SUPPORT_SPOTS[rank % len(SUPPORT_SPOTS)]
+    bx = 0.0 if c.ball is None else c.ball.x
+    reach = geometry.half_length - geometry.penalty_area_depth - 0.4
+    side = geometry.half_width - 0.4
+    return max(-reach, min(reach, bx + ahead)), max(-side, min(side, across))
 
 
 def _face_ball(me: Me) -> float:
@@ -120,12 +129,15 @@ PRESS_DISTANCE = 0.45
 """m from the ball: the pressing defender stands this far in front of the ball on its line to our goal."""
 COVER_OUT = 0.35
 """m: the covering defenders stand this far outside our defence area on the ball's line to our goal."""
+MARK_GAP = 0.4
+"""m: a marking defender stands this far from its opponent, towards the ball."""
 
 
 def _defense_spot(me: Me) -> tuple[float, float]:
     """On the line from the ball to our goal centre. The field player nearest the ball presses: it stands
     :data:`PRESS_DISTANCE` in front of the ball, where it shadows the whole goal from the ball; the others cover
-    side by side just outside our defence area. (Everyone computes the same presser from the same world.)"""
+    side by side just outside our defence area, and the rest mark (:attr:`Context.marked`). (Everyone computes the
+    same roles from the same world.)"""
     c = me.context
     gx, gy = c.geometry.our_goal
     ball = c.ball
@@ -137,8 +149,13 @@ def _defense_spot(me: Me) -> tuple[float, float]:
     if me.id == c.presser:
         out = max(length - PRESS_DISTANCE, 0.0)
         return gx + ux * out, gy + uy * out
+    marked = c.marked.get(me.id)
+    if marked is not None:  # between the opponent and the ball, where a pass to it would go
+        mx, my = ball.x - marked.x, ball.y - marked.y
+        gap = max(math.hypot(mx, my), 1e-6)
+        return marked.x + mx / gap * MARK_GAP, marked.y + my / gap * MARK_GAP
     # The covering defenders side by side across the line, by rank, so that they do not all seek one spot.
-    defenders = [r.id for r in c.field_players if r.id != c.presser]
+    defenders = [r.id for r in c.field_players if r.id != c.presser and r.id not in c.marked]
     rank = defenders.index(me.id) if me.id in defenders else 0
     spread = (rank - (len(defenders) - 1) / 2.0) * 0.3
     out = min(c.geometry.penalty_area_depth + COVER_OUT, length * 0.6)
