@@ -195,19 +195,30 @@ def _kickoff_kick(me: Me) -> Command:
 # -- free kicks and penalties ---------------------------------------------------------------------------------
 
 
+FREE_KICK_CHIP = 2.5
+"""m: how far up the field a free kick with neither a shot nor a pass is chipped (where it first lands)."""
+
+
 def _free_kick(me: Me) -> Command:
     c = me.context
     ball = c.ball
     if ball is None:
         return Command(me.id)
-    if c.shot_open or c.receiver is None:
+    kind = KickKind.FLAT
+    if c.shot_open:
         aim_y, _ = c.shot
         tx, ty, speed = c.geometry.half_length, aim_y, skills.KICK_SPEED
-    else:
+    elif c.receiver is not None:
         r = c.robot(c.receiver)
         tx, ty = skills.lead_point(ball, r.x, r.y, r.vx, r.vy)
         speed = skills.pass_speed(math.hypot(tx - ball.x, ty - ball.y))
-    return skills.get_ball(me, math.atan2(ty - ball.y, tx - ball.x), kick=KickKind.FLAT, kick_speed=speed)
+    else:  # neither a shot nor a pass: chip it up the field, over the robots keeping their distance
+        gx, gy = c.geometry.their_goal
+        to_goal = math.hypot(gx - ball.x, gy - ball.y)
+        reach = max(1.0, min(FREE_KICK_CHIP, to_goal - 1.5))
+        tx, ty = ball.x + (gx - ball.x) / to_goal * reach, ball.y + (gy - ball.y) / to_goal * reach
+        kind, speed = KickKind.CHIP, skills.chip_speed(reach)
+    return skills.get_ball(me, math.atan2(ty - ball.y, tx - ball.x), kick=kind, kick_speed=speed)
 
 
 def _penalty_kick(me: Me) -> Command:

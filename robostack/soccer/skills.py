@@ -228,6 +228,15 @@ def pass_speed(distance: float) -> float:
     return max(2.0, min(5.0, math.sqrt(1.5**2 + 2.0 * 0.8 * distance)))
 
 
+CHIP_ELEVATION = math.radians(45.0)
+"""rad: the chip kicker's elevation (the robots' mechanics; the sim's default)."""
+
+
+def chip_speed(distance: float) -> float:
+    """The launch speed (m/s, 3-D) that makes a chip first land ``distance`` m away: d = v²·sin(2α)/g."""
+    return min(MAX_BALL_SPEED - 0.3, math.sqrt(max(distance, 0.0) * 9.81 / math.sin(2.0 * CHIP_ELEVATION)))
+
+
 def lead_point(ball: Ball, rx: float, ry: float, rvx: float, rvy: float) -> tuple[float, float]:
     """Where to pass to a receiver moving at (rvx, rvy): its position in the ball's travel time (first order)."""
     travel = math.hypot(rx - ball.x, ry - ball.y) / 3.0
