@@ -14,7 +14,7 @@ from robostack.core.action import ElementaryAction
 from robostack.model.command import Command, KickKind
 from robostack.model.game import GamePhase
 from robostack.model.rules import PENALTY_BEHIND_BALL_DISTANCE, STOP_BALL_DISTANCE
-from robostack.model.world import Side
+from robostack.model.world import Ball, Side
 from robostack.soccer import skills
 from robostack.soccer.context import Me
 from robostack.soccer.plays import wander_spot
@@ -187,16 +187,18 @@ def _kickoff_kick(me: Me) -> Command:
         return Command(me.id)
     if me.context.game.phase is GamePhase.PREPARE_KICKOFF:
         return skills.drive(me, ball.x - 0.25, ball.y, 0.0, max_speed=1.5, avoid_ball=True)
-    aim_y, _ = me.context.shot
-    aim = math.atan2(aim_y - ball.y, me.context.geometry.half_length - ball.x)
-    return skills.get_ball(me, aim, kick=KickKind.FLAT, kick_speed=skills.KICK_SPEED)
+    if me.context.shot_open:
+        aim_y, _ = me.context.shot
+        aim = math.atan2(aim_y - ball.y, me.context.geometry.half_length - ball.x)
+        return skills.get_ball(me, aim, kick=KickKind.FLAT, kick_speed=skills.KICK_SPEED)
+    return _chip_up_field(me, ball)
 
 
 # -- free kicks and penalties ---------------------------------------------------------------------------------
 
 
-FREE_KICK_CHIP = 2.5
-"""m: how far up the field a free kick with neither a shot nor a pass is chipped (where it first lands)."""
+CHIP_REACH = 2.5
+"""m: how far up the field a restart with neither a shot nor a pass is chipped (where it first lands)."""
 
 
 def _free_kick(me: Me) -> Command:
@@ -204,7 +206,6 @@ def _free_kick(me: Me) -> Command:
     ball = c.ball
     if ball is None:
         return Command(me.id)
-    kind = KickKind.FLAT
     if c.shot_open:
         aim_y, _ = c.shot
         tx, ty, speed = c.geometry.half_length, aim_y, skills.KICK_SPEED
@@ -212,13 +213,18 @@ def _free_kick(me: Me) -> Command:
         r = c.robot(c.receiver)
         tx, ty = skills.lead_point(ball, r.x, r.y, r.vx, r.vy)
         speed = skills.pass_speed(math.hypot(tx - ball.x, ty - ball.y))
-    else:  # neither a shot nor a pass: chip it up the field, over the robots keeping their distance
-        gx, gy = c.geometry.their_goal
-        to_goal = math.hypot(gx - ball.x, gy - ball.y)
-        reach = max(1.0, min(FREE_KICK_CHIP, to_goal - 1.5))
-        tx, ty = ball.x + (gx - ball.x) / to_goal * reach, ball.y + (gy - ball.y) / to_goal * reach
-        kind, speed = KickKind.CHIP, skills.chip_speed(reach)
-    return skills.get_ball(me, math.atan2(ty - ball.y, tx - ball.x), kick=kind, kick_speed=speed)
+    else:  # neither a shot nor a pass: over the robots keeping their distance
+        return _chip_up_field(me, ball)
+    return skills.get_ball(me, math.atan2(ty - ball.y, tx - ball.x), kick=KickKind.FLAT, kick_speed=speed)
+
+
+def _chip_up_field(me: Me, ball: Ball) -> Command:
+    """Chip the ball towards their goal, to land :data:`CHIP_REACH` ahead (less near their goal)."""
+    gx, gy = me.context.geometry.their_goal
+    to_goal = max(math.hypot(gx - ball.x, gy - ball.y), 1e-6)
+    reach = max(1.0, min(CHIP_REACH, to_goal - 1.5))
+    speed = skills.chip_speed(reach)
+    return skills.get_ball(me, math.atan2(gy - ball.y, gx - ball.x), kick=KickKind.CHIP, kick_speed=speed)
 
 
 def _penalty_kick(me: Me) -> Command:
