@@ -22,9 +22,20 @@ MANEUVER_AREA = (0.45, 0.0, 0.6)
 """(x as a fraction of the half length, y, radius m): where "maneuver" carries the ball, before their box."""
 
 
-SUPPORT_SPOTS = ((1.5, 1.3), (1.5, -1.3), (-1.2, 0.0), (2.8, 0.4), (0.3, 2.0), (0.3, -2.0))
-"""(m ahead of the ball, m across the field): the designated points of the field players, by rank, where a
-pass can find them; the third trails the ball as a safety."""
+SUPPORT_SPOTS = (
+    (1.5, 1.3),
+    (1.5, -1.3),
+    (-1.2, 0.0),
+    (2.8, 0.4),
+    (0.3, 2.2),
+    (0.3, -2.2),
+    (-2.5, 1.5),
+    (-2.5, -1.5),
+    (2.6, -2.0),
+    (2.6, 2.4),
+)
+"""(m ahead of the ball, m across the field): the designated points of the field players, by rank (as many as
+Division A has field players), where a pass can find them; the third trails the ball as a safety."""
 
 
 def wander_spot(me: Me) -> tuple[float, float]:
