@@ -34,9 +34,15 @@ def every_robot_slower_than(speed: float) -> Check:
     )
 
 
-def no_robot_faster_than(speed: float) -> Check:
+def _of(team: TeamColor | None) -> str:
+    return "robot" if team is None else f"{team.name.lower()} robot"
+
+
+def no_robot_faster_than(speed: float, team: TeamColor | None = None) -> Check:
+    """No robot (of ``team``, if one is named) faster than ``speed``."""
     return Check(
-        f"no robot faster than {speed:g} m/s", lambda seen: all(r.speed <= speed for r in seen.truth.robots)
+        f"no {_of(team)} faster than {speed:g} m/s",
+        lambda seen: all(r.speed <= speed for r in seen.truth.robots if team is None or r.color is team),
     )
 
 
@@ -46,14 +52,19 @@ def some_robot_faster_than(speed: float) -> Check:
     )
 
 
-def every_robot_away_from_ball(distance: float) -> Check:
-    """Centre to centre, as the simulated game controller measures the STOP distance."""
+def every_robot_away_from_ball(distance: float, team: TeamColor | None = None) -> Check:
+    """Centre to centre, as the simulated game controller measures the STOP distance; every robot of ``team``, if
+    one is named."""
 
     def holds(seen: Observation) -> bool:
         ball = seen.truth.ball
-        return ball is not None and all(r.distance_to(ball.x, ball.y) >= distance for r in seen.truth.robots)
+        return ball is not None and all(
+            r.distance_to(ball.x, ball.y) >= distance
+            for r in seen.truth.robots
+            if team is None or r.color is team
+        )
 
-    return Check(f"every robot at least {distance:g} m from the ball", holds)
+    return Check(f"every {_of(team)} at least {distance:g} m from the ball", holds)
 
 
 def every_robot_away_from_centre(distance: float) -> Check:
