@@ -141,10 +141,8 @@ class OrderedPolicy(Generic[S, C]):
 
     def admissibility_matrix(self, states: Sequence[S]) -> npt.NDArray[np.bool_]:
         """φ_i(state_r) for every state (rows) and EA (columns, lowest priority first)."""
-        matrix = np.zeros((len(states), len(self.actions)), dtype=np.bool_)
-        for row, state in enumerate(states):
-            matrix[row] = self.admissibility(state)
-        return matrix
+        rows = [self.admissibility(state) for state in states]
+        return np.array(rows, dtype=np.bool_).reshape(len(states), len(self.actions))
 
 
 def highest_admissible(

@@ -9,6 +9,7 @@ id), how open the goal is from the ball, which teammates an open pass reaches. D
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -49,20 +50,27 @@ def holds(robot: Robot, ball: Ball) -> bool:
     return abs(math.remainder(math.atan2(dy, dx) - robot.theta, math.tau)) < HOLD_ANGLE
 
 
-def segment_clear(
-    start: tuple[float, float], end: tuple[float, float], points: npt.NDArray[np.float64], radius: float
-) -> bool:
-    """No point of ``points`` (n × 2) lies within ``radius`` of the segment start → end."""
-    if len(points) == 0:
-        return True
+def segments_clear(
+    start: tuple[float, float],
+    ends: Sequence[tuple[float, float]],
+    points: npt.NDArray[np.float64],
+    radius: float,
+) -> list[bool]:
+    """For each end: no point of ``points`` (n × 2) lies within ``radius`` of the segment start → end."""
+    if len(points) == 0 or not ends:
+        return [True] * len(ends)
     a = np.array(start)
-    d = np.array(end) - a
-    length2 = float(d @ d)
-    if length2 < 1e-12:
-        return bool(np.all(np.hypot(*(points - a).T) > radius))
-    s = np.clip(((points - a) @ d) / length2, 0.0, 1.0)
-    nearest = a + s[:, None] * d
-    return bool(np.all(np.hypot(*(points - nearest).T) > radius))
+    rel = points - a
+    d = np.array(ends, dtype=np.float64).reshape(-1, 2) - a  # segments × 2
+    # The dot products segment by segment: numpy's matrix products go to BLAS, whose rounding differs with the
+    # shape (a matrix product for all segments is not bit for bit these); everything else is elementwise.
+    length2 = np.array([float(row @ row) for row in d])
+    along = np.array([rel @ row for row in d])  # segments × points
+    long_enough = (length2 >= 1e-12)[:, None]  # shorter: the distance to the start
+    s = np.divide(along, length2[:, None], out=np.zeros_like(along), where=long_enough)
+    s = np.minimum(np.maximum(s, 0.0), 1.0)
+    gap = points - (a + s[:, :, None] * d[:, None, :])  # segments × points × 2
+    return (np.hypot(gap[..., 0], gap[..., 1]) > radius).all(axis=1).tolist()
 
 
 def open_goal(
@@ -146,31 +154,53 @@ class Context:
         return np.array([(r.x, r.y) for r in self.ours], dtype=np.float64).reshape(-1, 2)
 
     @cached_property
+    def robot_positions(self) -> tuple[tuple[float, float, int | None], ...]:
+        """Every robot on the field as (x, y, id if ours else ``None``): theirs first, then ours by id (the
+        obstacles a path avoids, in the order ties between them are broken)."""
+        return (
+            *((r.x, r.y, None) for r in self.world.theirs),
+            *((r.x, r.y, r.id) for r in self.ours),
+        )
+
+    @cached_property
     def threats(self) -> dict[int, tuple[float, float] | None]:
         """For each robot of ours, where the nearest other robot is that threatens a collision: closer than
         :data:`TOUCHING`, or closer than :data:`COLLISION_DISTANCE` and closing in faster than
-        :data:`CLOSING_SPEED` (``None``: nobody). All pairs at once, with numpy; ties go to the first of theirs,
-        then ours by id, as a loop over them would."""
+        :data:`CLOSING_SPEED` (``None``: nobody). The distances of all pairs at once, with numpy; the closing
+        speed then only for the few pairs within :data:`COLLISION_DISTANCE`, nearest first per robot of ours
+        with ties to the first of theirs, then ours by id, as a loop over them would."""
         ours = self.ours
         others = (*self.world.theirs, *ours)
+        found: dict[int, tuple[float, float] | None] = dict.fromkeys((robot.id for robot in ours), None)
         if not ours or len(others) < 2:
-            return dict.fromkeys((robot.id for robot in ours), None)
-        me = np.array([(r.x, r.y, r.vx, r.vy) for r in ours], dtype=np.float64)
-        them = np.array([(r.x, r.y, r.vx, r.vy) for r in others], dtype=np.float64)
-        dx = them[None, :, 0] - me[:, None, 0]
-        dy = them[None, :, 1] - me[:, None, 1]
+            return found
+        points = np.vstack([self.their_points, self.our_points])
+        dx = points[None, :, 0] - self.our_points[:, None, 0]
+        dy = points[None, :, 1] - self.our_points[:, None, 1]
         gap = np.hypot(dx, dy)
-        closing = (
-            (me[:, None, 2] - them[None, :, 2]) * dx + (me[:, None, 3] - them[None, :, 3]) * dy
-        ) / np.maximum(gap, 1e-6)
-        threat = (gap < TOUCHING) | ((gap < COLLISION_DISTANCE) & (closing > CLOSING_SPEED))
+        near = gap < COLLISION_DISTANCE
         offset = len(self.world.theirs)
-        threat[np.arange(len(ours)), offset + np.arange(len(ours))] = False  # nobody threatens itself
-        nearest = np.argmin(np.where(threat, gap, np.inf), axis=1)
-        return {
-            robot.id: (others[j].x, others[j].y) if threat[i, j] else None
-            for i, (robot, j) in enumerate(zip(ours, nearest.tolist(), strict=True))
-        }
+        near[np.arange(len(ours)), offset + np.arange(len(ours))] = False  # nobody threatens itself
+        rows, columns = np.nonzero(near)  # row by row, each row's columns in order
+        nearest: dict[int, float] = {}
+        pairs = zip(
+            rows.tolist(),
+            columns.tolist(),
+            gap[rows, columns].tolist(),
+            dx[rows, columns].tolist(),
+            dy[rows, columns].tolist(),
+            strict=True,
+        )
+        for i, j, distance, x_gap, y_gap in pairs:
+            robot, other = ours[i], others[j]
+            if distance >= TOUCHING:  # not touching: a threat only while closing in fast
+                approach = (robot.vx - other.vx) * x_gap + (robot.vy - other.vy) * y_gap
+                if not approach / max(distance, 1e-6) > CLOSING_SPEED:
+                    continue
+            if i not in nearest or distance < nearest[i]:
+                nearest[i] = distance
+                found[robot.id] = (other.x, other.y)
+        return found
 
     @cached_property
     def ball_in_field(self) -> bool:
@@ -201,10 +231,19 @@ class Context:
         ball = self.ball
         if ball is None:
             return math.inf
+        cos_aim, sin_aim = self._ball_to_their_goal
+        along = (robot.x - ball.x) * cos_aim + (robot.y - ball.y) * sin_aim
+        return robot.distance_to(ball.x, ball.y) / 2.0 + (BEHIND_PENALTY if along > 0.0 else 0.0)
+
+    @cached_property
+    def _ball_to_their_goal(self) -> tuple[float, float]:
+        """(cos, sin) of the direction from the ball to their goal centre (the ball is not ``None``)."""
+        ball = self.ball
+        if ball is None:
+            return 1.0, 0.0  # no direction; time_to_ball does not ask then
         gx, gy = self.geometry.their_goal
         aim = math.atan2(gy - ball.y, gx - ball.x)
-        along = (robot.x - ball.x) * math.cos(aim) + (robot.y - ball.y) * math.sin(aim)
-        return robot.distance_to(ball.x, ball.y) / 2.0 + (BEHIND_PENALTY if along > 0.0 else 0.0)
+        return math.cos(aim), math.sin(aim)
 
     @cached_property
     def best_placed(self) -> int | None:
@@ -275,14 +314,15 @@ class Context:
         if ball is None:
             return None
         passer = self.our_holder if self.our_holder is not None else self.best_placed
-        candidates = [
+        near = [
             r
             for r in self.field_players
-            if r.id != passer
-            and r.distance_to(ball.x, ball.y) > 1.0
-            and r.x > ball.x - 0.5
-            and segment_clear((ball.x, ball.y), (r.x, r.y), self.their_points, ROBOT_RADIUS + 0.1)
+            if r.id != passer and r.distance_to(ball.x, ball.y) > 1.0 and r.x > ball.x - 0.5
         ]
+        clear = segments_clear(
+            (ball.x, ball.y), [(r.x, r.y) for r in near], self.their_points, ROBOT_RADIUS + 0.1
+        )
+        candidates = [r for r, is_clear in zip(near, clear, strict=True) if is_clear]
         return max(candidates, key=lambda r: (r.x, -r.id)).id if candidates else None
 
     def robot(self, robot_id: int) -> Robot:
@@ -299,6 +339,7 @@ class Me:
     context: Context
     robot: Robot
 
-    @property
+    @cached_property
     def id(self) -> int:
+        """The robot's id (cached: every φ, ψ and f of a tick asks, often several times)."""
         return self.robot.id

@@ -146,26 +146,27 @@ class OrderedTeam:
         stuck = ~mission & ~matrix.any(axis=1)
         matrix[stuck, 0] = True  # a hole in the preconditions: the row is answered with a stop, below
         active = highest_admissible(matrix, mission)
+        names = policy.names
         out = []
-        for row, me in enumerate(states):
-            if active[row] == MISSION or stuck[row]:
+        # Plain Python lists for the per-robot loop: indexing numpy arrays element by element is slow.
+        rows = zip(states, active.tolist(), matrix.tolist(), stuck.tolist(), mission.tolist(), strict=True)
+        for me, column, admissible_row, is_stuck, in_mission in rows:
+            if column == MISSION or is_stuck:
                 name, command, psi = None, Command.halt(me.id), None
             else:
-                action = policy.actions[int(active[row])]
+                action = policy.actions[column]
                 name, command, psi = action.name, action.control_law(me), bool(action.postcondition(me))
             previous = self._since.get(me.id)
             since = previous[1] if previous is not None and previous[0] == name else now
             self._since[me.id] = (name, since)
-            admissible = tuple(
-                a.name for a, ok in zip(policy.actions, matrix[row].tolist(), strict=True) if ok
-            )
+            admissible = tuple(n for n, ok in zip(names, admissible_row, strict=True) if ok)
             decision = RobotDecision(
                 me.id,
-                () if stuck[row] or mission[row] else admissible,
+                () if is_stuck or in_mission else admissible,
                 name,
                 now - since,
                 psi,
-                bool(mission[row]),
+                in_mission,
                 group,
             )
             out.append((me, command, decision))

@@ -33,6 +33,8 @@ def legal_target(me: Me, x: float, y: float) -> tuple[float, float]:
     if me.id == me.context.keeper_id:
         return x, y
     margin = ROBOT_RADIUS + 0.05
+    if abs(x) < geometry.half_length - geometry.penalty_area_depth - margin:
+        return x, y  # short of both defence areas (the cheap test most targets pass)
     for ours in (True, False):
         if geometry.in_penalty_area(x, y, ours, margin):
             edge_x = geometry.half_length - geometry.penalty_area_depth - margin
@@ -55,17 +57,20 @@ def waypoint(me: Me, x: float, y: float, avoid_ball: bool) -> tuple[float, float
     if length < 0.05:
         return x, y
     ux, uy = dx / length, dy / length
-    obstacles = [(r.x, r.y, CLEARANCE) for r in me.context.world.theirs]
-    obstacles += [(r.x, r.y, CLEARANCE) for r in me.context.ours if r.id != robot.id]
+    obstacles = [(ox, oy, CLEARANCE) for ox, oy, owner in me.context.robot_positions if owner != robot.id]
     ball = me.context.ball
     if avoid_ball and ball is not None:
         obstacles.append((ball.x, ball.y, 0.2))
     nearest: tuple[float, float, float, float] | None = None
+    limit = length  # ahead of the robot, short of the target, and nearer than the nearest found so far
+    rx, ry = robot.x, robot.y
     for ox, oy, clearance in obstacles:
-        along = (ox - robot.x) * ux + (oy - robot.y) * uy
-        across = -(ox - robot.x) * uy + (oy - robot.y) * ux
-        if 0.0 < along < length and abs(across) < clearance and (nearest is None or along < nearest[0]):
-            nearest = (along, across, ox, oy)
+        ex, ey = ox - rx, oy - ry
+        along = ex * ux + ey * uy
+        if 0.0 < along < limit:
+            across = -ex * uy + ey * ux
+            if abs(across) < clearance:
+                nearest, limit = (along, across, ox, oy), along
     if nearest is None:
         return x, y
     along, across, ox, oy = nearest
