@@ -339,7 +339,6 @@ class Me:
     context: Context
     robot: Robot
 
-    @cached_property
+    @property
     def id(self) -> int:
-        """The robot's id (cached: every φ, ψ and f of a tick asks, often several times)."""
         return self.robot.id

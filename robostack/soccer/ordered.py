@@ -13,6 +13,7 @@ from the world's clock: the decisions are a function of the inputs.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from itertools import compress
 from pathlib import Path
 
 import numpy as np
@@ -128,7 +129,7 @@ class OrderedTeam:
             for me, command, decision in self._decide_group(self.policies[group], group, states, world.t):
                 commands.append(command)
                 decisions.append(decision)
-                if decision.active in setpieces.TAKERS and game.side is Side.US and key != RUNNING:
+                if key != RUNNING and decision.active in setpieces.TAKERS and game.side is Side.US:
                     exempt.add(me.id)
         order = sorted(range(len(commands)), key=lambda index: commands[index].robot_id)
         return TeamDecision(
@@ -159,7 +160,7 @@ class OrderedTeam:
             previous = self._since.get(me.id)
             since = previous[1] if previous is not None and previous[0] == name else now
             self._since[me.id] = (name, since)
-            admissible = tuple(n for n, ok in zip(names, admissible_row, strict=True) if ok)
+            admissible = tuple(compress(names, admissible_row))
             decision = RobotDecision(
                 me.id,
                 () if is_stuck or in_mission else admissible,

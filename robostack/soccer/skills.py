@@ -21,6 +21,10 @@ from robostack.soccer.motion import MotionLimits
 LIMITS = MotionLimits(max_speed=3.0, max_brake=3.0, max_omega=8.0, position_gain=8.0, heading_gain=6.0)
 CLEARANCE = 0.25
 """m: a centre-to-path distance below this makes a robot steer round an obstacle."""
+BALL_CLEARANCE = 0.2
+"""m: the same for the ball, when a path avoids it."""
+BALL = -1
+"""The id the ball goes by among a path's obstacles (robots' ids are 0 and up; theirs go by ``None``)."""
 KICK_SPEED = 6.0
 """m/s: shots (under the rules' 6.5 m/s)."""
 
@@ -57,19 +61,19 @@ def waypoint(me: Me, x: float, y: float, avoid_ball: bool) -> tuple[float, float
     if length < 0.05:
         return x, y
     ux, uy = dx / length, dy / length
-    obstacles = [(ox, oy, CLEARANCE) for ox, oy, owner in me.context.robot_positions if owner != robot.id]
+    obstacles = me.context.robot_positions  # (x, y, id): theirs, then ours, me among them
     ball = me.context.ball
     if avoid_ball and ball is not None:
-        obstacles.append((ball.x, ball.y, 0.2))
+        obstacles = (*obstacles, (ball.x, ball.y, BALL))
     nearest: tuple[float, float, float, float] | None = None
     limit = length  # ahead of the robot, short of the target, and nearer than the nearest found so far
     rx, ry = robot.x, robot.y
-    for ox, oy, clearance in obstacles:
+    for ox, oy, owner in obstacles:
         ex, ey = ox - rx, oy - ry
         along = ex * ux + ey * uy
-        if 0.0 < along < limit:
+        if 0.0 < along < limit and owner != robot.id:
             across = -ex * uy + ey * ux
-            if abs(across) < clearance:
+            if abs(across) < (BALL_CLEARANCE if owner == BALL else CLEARANCE):
                 nearest, limit = (along, across, ox, oy), along
     if nearest is None:
         return x, y
