@@ -12,6 +12,7 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
+from operator import attrgetter
 
 import numpy as np
 import numpy.typing as npt
@@ -132,7 +133,7 @@ class Context:
 
     @cached_property
     def ours(self) -> tuple[Robot, ...]:
-        return tuple(sorted(self.world.ours, key=lambda robot: robot.id))
+        return tuple(sorted(self.world.ours, key=attrgetter("id")))
 
     @cached_property
     def keeper_id(self) -> int | None:
@@ -144,6 +145,11 @@ class Context:
     @cached_property
     def field_players(self) -> tuple[Robot, ...]:
         return tuple(robot for robot in self.ours if robot.id != self.keeper_id)
+
+    @cached_property
+    def field_rank(self) -> dict[int, int]:
+        """Each field player's rank among the field players, by id (0 first): the designated spots go by it."""
+        return {robot.id: rank for rank, robot in enumerate(self.field_players)}
 
     @cached_property
     def their_points(self) -> npt.NDArray[np.float64]:
@@ -178,10 +184,8 @@ class Context:
         dx = points[None, :, 0] - self.our_points[:, None, 0]
         dy = points[None, :, 1] - self.our_points[:, None, 1]
         gap = np.hypot(dx, dy)
-        near = gap < COLLISION_DISTANCE
+        rows, columns = np.nonzero(gap < COLLISION_DISTANCE)  # row by row, each row's columns in order
         offset = len(self.world.theirs)
-        near[np.arange(len(ours)), offset + np.arange(len(ours))] = False  # nobody threatens itself
-        rows, columns = np.nonzero(near)  # row by row, each row's columns in order
         nearest: dict[int, float] = {}
         pairs = zip(
             rows.tolist(),
@@ -192,6 +196,8 @@ class Context:
             strict=True,
         )
         for i, j, distance, x_gap, y_gap in pairs:
+            if j == offset + i:
+                continue  # nobody threatens itself
             robot, other = ours[i], others[j]
             if distance >= TOUCHING:  # not touching: a threat only while closing in fast
                 approach = (robot.vx - other.vx) * x_gap + (robot.vy - other.vy) * y_gap

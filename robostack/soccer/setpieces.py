@@ -43,8 +43,7 @@ def _ball_moving(me: Me) -> bool:
 
 
 def _rank(me: Me) -> int:
-    ids = [robot.id for robot in me.context.field_players]
-    return ids.index(me.id) if me.id in ids else 0
+    return me.context.field_rank.get(me.id, 0)
 
 
 def _near(me: Me, spot: tuple[float, float], tolerance: float = 0.15) -> bool:
