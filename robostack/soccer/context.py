@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cached_property
 from operator import attrgetter
 
@@ -344,7 +344,8 @@ class Me:
 
     context: Context
     robot: Robot
+    id: int = field(init=False, repr=False, compare=False)
+    """The robot's id, kept as a field: every φ, ψ and f of a tick reads it, many times over."""
 
-    @property
-    def id(self) -> int:
-        return self.robot.id
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "id", self.robot.id)

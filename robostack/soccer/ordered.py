@@ -12,6 +12,7 @@ from the world's clock: the decisions are a function of the inputs.
 
 from __future__ import annotations
 
+from collections import defaultdict
 from collections.abc import Sequence
 from itertools import compress
 from pathlib import Path
@@ -118,10 +119,10 @@ class OrderedTeam:
         self._score = game.our_score
         context = Context(world, game, scored=scored and game.phase is GamePhase.RUNNING)
         key = phase_key(game)
-        groups: dict[str, list[Me]] = {}
+        keeper = context.keeper_id if key == RUNNING else None  # in running play our keeper has its own ordering
+        groups: dict[str, list[Me]] = defaultdict(list)
         for robot in context.ours:
-            group = KEEPER if key == RUNNING and robot.id == context.keeper_id else key
-            groups.setdefault(group, []).append(Me(context, robot))
+            groups[KEEPER if robot.id == keeper else key].append(Me(context, robot))
         commands: list[Command] = []
         decisions: list[RobotDecision] = []
         exempt: set[int] = set()
