@@ -141,7 +141,8 @@ class OrderedPolicy(Generic[S, C]):
 
     def admissibility_matrix(self, states: Sequence[S]) -> npt.NDArray[np.bool_]:
         """φ_i(state_r) for every state (rows) and EA (columns, lowest priority first)."""
-        rows = [[bool(action.precondition(state)) for action in self.actions] for state in states]
+        preconditions = [action.precondition for action in self.actions]
+        rows = [[bool(phi(state)) for phi in preconditions] for state in states]
         return np.array(rows, dtype=np.bool_).reshape(len(states), len(self.actions))
 
 

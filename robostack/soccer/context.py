@@ -66,7 +66,9 @@ def segments_clear(
     # The dot products segment by segment: numpy's matrix products go to BLAS, whose rounding differs with the
     # shape (a matrix product for all segments is not bit for bit these); everything else is elementwise.
     length2 = np.array([float(row @ row) for row in d])
-    along = np.array([rel @ row for row in d])  # segments × points
+    along = np.empty((len(d), len(points)))  # segments × points
+    for row, out in zip(d, along, strict=True):
+        np.matmul(rel, row, out=out)
     long_enough = (length2 >= 1e-12)[:, None]  # shorter: the distance to the start
     s = np.divide(along, length2[:, None], out=np.zeros_like(along), where=long_enough)
     s = np.minimum(np.maximum(s, 0.0), 1.0)
@@ -127,9 +129,9 @@ class Context:
     def geometry(self) -> FieldGeometry:
         return self.world.geometry
 
-    @property
+    @cached_property
     def ball(self) -> Ball | None:
-        return self.world.ball
+        return self.world.ball  # cached: read some sixty times a tick
 
     @cached_property
     def ours(self) -> tuple[Robot, ...]:
@@ -187,19 +189,13 @@ class Context:
         rows, columns = np.nonzero(gap < COLLISION_DISTANCE)  # row by row, each row's columns in order
         offset = len(self.world.theirs)
         nearest: dict[int, float] = {}
-        pairs = zip(
-            rows.tolist(),
-            columns.tolist(),
-            gap[rows, columns].tolist(),
-            dx[rows, columns].tolist(),
-            dy[rows, columns].tolist(),
-            strict=True,
-        )
-        for i, j, distance, x_gap, y_gap in pairs:
+        pairs = zip(rows.tolist(), columns.tolist(), gap[rows, columns].tolist(), strict=True)
+        for i, j, distance in pairs:
             if j == offset + i:
                 continue  # nobody threatens itself
             robot, other = ours[i], others[j]
             if distance >= TOUCHING:  # not touching: a threat only while closing in fast
+                x_gap, y_gap = other.x - robot.x, other.y - robot.y  # as dx and dy hold them
                 approach = (robot.vx - other.vx) * x_gap + (robot.vy - other.vy) * y_gap
                 if not approach / max(distance, 1e-6) > CLOSING_SPEED:
                     continue

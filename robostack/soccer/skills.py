@@ -67,11 +67,11 @@ def waypoint(me: Me, x: float, y: float, avoid_ball: bool) -> tuple[float, float
         obstacles = (*obstacles, (ball.x, ball.y, BALL))
     nearest: tuple[float, float, float, float] | None = None
     limit = length  # ahead of the robot, short of the target, and nearer than the nearest found so far
-    rx, ry = robot.x, robot.y
+    rx, ry, my_id = robot.x, robot.y, robot.id
     for ox, oy, owner in obstacles:
         ex, ey = ox - rx, oy - ry
         along = ex * ux + ey * uy
-        if 0.0 < along < limit and owner != robot.id:
+        if 0.0 < along < limit and owner != my_id:
             across = -ex * uy + ey * ux
             if abs(across) < (BALL_CLEARANCE if owner == BALL else CLEARANCE):
                 nearest, limit = (along, across, ox, oy), along
