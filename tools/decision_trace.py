@@ -16,6 +16,7 @@ import hashlib
 from robostack.model.world import TeamColor
 from robostack.soccer.baseline import BaselineTeam
 from robostack.soccer.ordered import OrderedTeam
+from robostack.soccer.team import Team
 from sim.runner import MATCHES, InProcessMatch, MatchOptions
 
 MATCHES_TRACED = (("5v5", 20.0, 1), ("11v11", 10.0, 2))
@@ -26,7 +27,7 @@ def trace(match_name: str, duration_s: float, seed: int) -> str:
     """The SHA-256 (hex) of every tick's ordered-team commands and decisions and the field's truth."""
     digest = hashlib.sha256()
     ordered = TeamColor.YELLOW
-    teams = {ordered: OrderedTeam(), TeamColor.BLUE: BaselineTeam()}
+    teams: dict[TeamColor, Team] = {ordered: OrderedTeam(), TeamColor.BLUE: BaselineTeam()}
     options = MatchOptions(MATCHES[match_name], duration_s=duration_s, seed=seed)
     with InProcessMatch(options, teams) as match:
 

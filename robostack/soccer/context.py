@@ -73,7 +73,8 @@ def segments_clear(
     s = np.divide(along, length2[:, None], out=np.zeros_like(along), where=long_enough)
     s = np.minimum(np.maximum(s, 0.0), 1.0)
     gap = points - (a + s[:, :, None] * d[:, None, :])  # segments × points × 2
-    return (np.hypot(gap[..., 0], gap[..., 1]) > radius).all(axis=1).tolist()
+    clear: list[bool] = (np.hypot(gap[..., 0], gap[..., 1]) > radius).all(axis=1).tolist()
+    return clear
 
 
 def open_goal(

@@ -17,8 +17,6 @@ from collections.abc import Sequence
 from itertools import compress
 from pathlib import Path
 
-import numpy as np
-
 from robostack.core.action import ElementaryAction
 from robostack.core.errors import ConfigError
 from robostack.core.planfile import load_phase_orderings
@@ -119,7 +117,9 @@ class OrderedTeam:
         self._score = game.our_score
         context = Context(world, game, scored=scored and game.phase is GamePhase.RUNNING)
         key = phase_key(game)
-        keeper = context.keeper_id if key == RUNNING else None  # in running play our keeper has its own ordering
+        keeper = (
+            context.keeper_id if key == RUNNING else None
+        )  # in running play our keeper has its own ordering
         groups: dict[str, list[Me]] = defaultdict(list)
         for robot in context.ours:
             groups[KEEPER if robot.id == keeper else key].append(Me(context, robot))
@@ -144,14 +144,18 @@ class OrderedTeam:
     ) -> list[tuple[Me, Command, RobotDecision]]:
         """Algorithm 1 for the robots that play one ordering: the matrix, then the highest admissible EA."""
         matrix = policy.admissibility_matrix(states)
-        mission = np.array([policy.mission(me) for me in states], dtype=np.bool_)
-        stuck = ~mission & ~matrix.any(axis=1)
-        matrix[stuck, 0] = True  # a hole in the preconditions: the row is answered with a stop, below
+        # Plain Python lists for the per-robot work: numpy's overhead per operation exceeds 11 robots' worth.
+        admissible_rows = matrix.tolist()
+        mission = [bool(policy.mission(me)) for me in states]
+        stuck = [
+            not in_mission and not any(row) for in_mission, row in zip(mission, admissible_rows, strict=True)
+        ]
+        if any(stuck):
+            matrix[stuck, 0] = True  # a hole in the preconditions: the row is answered with a stop, below
         active = highest_admissible(matrix, mission)
         names = policy.names
         out = []
-        # Plain Python lists for the per-robot loop: indexing numpy arrays element by element is slow.
-        rows = zip(states, active.tolist(), matrix.tolist(), stuck.tolist(), mission.tolist(), strict=True)
+        rows = zip(states, active.tolist(), admissible_rows, stuck, mission, strict=True)
         for me, column, admissible_row, is_stuck, in_mission in rows:
             if column == MISSION or is_stuck:
                 name, command, psi = None, Command.halt(me.id), None
