@@ -155,12 +155,18 @@ class Context:
         return {robot.id: rank for rank, robot in enumerate(self.field_players)}
 
     @cached_property
+    def robot_points(self) -> npt.NDArray[np.float64]:
+        """Every robot's (x, y), n × 2: theirs first, then ours by id (one array; the next two are its parts)."""
+        robots = (*self.world.theirs, *self.ours)
+        return np.array([(r.x, r.y) for r in robots], dtype=np.float64).reshape(-1, 2)
+
+    @cached_property
     def their_points(self) -> npt.NDArray[np.float64]:
-        return np.array([(r.x, r.y) for r in self.world.theirs], dtype=np.float64).reshape(-1, 2)
+        return self.robot_points[: len(self.world.theirs)]
 
     @cached_property
     def our_points(self) -> npt.NDArray[np.float64]:
-        return np.array([(r.x, r.y) for r in self.ours], dtype=np.float64).reshape(-1, 2)
+        return self.robot_points[len(self.world.theirs) :]
 
     @cached_property
     def robot_positions(self) -> tuple[tuple[float, float, int | None], ...]:
@@ -183,9 +189,9 @@ class Context:
         found: dict[int, tuple[float, float] | None] = dict.fromkeys((robot.id for robot in ours), None)
         if not ours or len(others) < 2:
             return found
-        points = np.vstack([self.their_points, self.our_points])
-        dx = points[None, :, 0] - self.our_points[:, None, 0]
-        dy = points[None, :, 1] - self.our_points[:, None, 1]
+        points, mine = self.robot_points, self.our_points
+        dx = points[None, :, 0] - mine[:, None, 0]
+        dy = points[None, :, 1] - mine[:, None, 1]
         gap = np.hypot(dx, dy)
         rows, columns = np.nonzero(gap < COLLISION_DISTANCE)  # row by row, each row's columns in order
         offset = len(self.world.theirs)
