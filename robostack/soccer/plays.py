@@ -32,8 +32,7 @@ def wander_spot(me: Me) -> tuple[float, float]:
     relative to the ball (:data:`SUPPORT_SPOTS`), in the field, between the two defence areas."""
     c = me.context
     geometry = c.geometry
-    ranks = [robot.id for robot in c.field_players]
-    rank = ranks.index(me.id) if me.id in ranks else 0
+    rank = c.field_rank.get(me.id, 0)
     ahead, across = SUPPORT_SPOTS[rank % len(SUPPORT_SPOTS)]
     bx = 0.0 if c.ball is None else c.ball.x
     reach = geometry.half_length - geometry.penalty_area_depth - 0.4
