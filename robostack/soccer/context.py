@@ -260,7 +260,7 @@ class Context:
         id. Every robot computes this from the same world, so exactly one robot believes it is the one."""
         if self.ball is None or not self.field_players:
             return None
-        return min(self.field_players, key=lambda r: (round(self.time_to_ball(r), 6), r.id)).id
+        return min((round(self.time_to_ball(r), 6), r.id) for r in self.field_players)[1]
 
     @cached_property
     def presser(self) -> int | None:
@@ -268,7 +268,7 @@ class Context:
         ball = self.ball
         if ball is None or not self.field_players:
             return None
-        return min(self.field_players, key=lambda r: (round(r.distance_to(ball.x, ball.y), 6), r.id)).id
+        return min((round(r.distance_to(ball.x, ball.y), 6), r.id) for r in self.field_players)[1]
 
     @cached_property
     def marked(self) -> dict[int, Robot]:

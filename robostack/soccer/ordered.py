@@ -152,7 +152,7 @@ class OrderedTeam:
         ]
         if any(stuck):
             matrix[stuck, 0] = True  # a hole in the preconditions: the row is answered with a stop, below
-        active = highest_admissible(matrix, mission)
+        active = highest_admissible(matrix, mission if any(mission) else None)  # None: no mission work
         names = policy.names
         out = []
         rows = zip(states, active.tolist(), admissible_rows, stuck, mission, strict=True)
