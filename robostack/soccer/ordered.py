@@ -117,9 +117,8 @@ class OrderedTeam:
         self._score = game.our_score
         context = Context(world, game, scored=scored and game.phase is GamePhase.RUNNING)
         key = phase_key(game)
-        keeper = (
-            context.keeper_id if key == RUNNING else None
-        )  # in running play our keeper has its own ordering
+        # In running play our goalkeeper plays an ordering of its own.
+        keeper = context.keeper_id if key == RUNNING else None
         groups: dict[str, list[Me]] = defaultdict(list)
         for robot in context.ours:
             groups[KEEPER if robot.id == keeper else key].append(Me(context, robot))
