@@ -21,6 +21,10 @@ from robostack.soccer.motion import MotionLimits
 LIMITS = MotionLimits(max_speed=3.0, max_brake=3.0, max_omega=8.0, position_gain=8.0, heading_gain=6.0)
 CLEARANCE = 0.25
 """m: a centre-to-path distance below this makes a robot steer round an obstacle."""
+BALL_CLEARANCE = 0.2
+"""m: the same for the ball, when a path avoids it."""
+BALL = -1
+"""The id the ball goes by among a path's obstacles (robots' ids are 0 and up; theirs go by ``None``)."""
 KICK_SPEED = 6.0
 """m/s: shots (under the rules' 6.5 m/s)."""
 
@@ -33,6 +37,8 @@ def legal_target(me: Me, x: float, y: float) -> tuple[float, float]:
     if me.id == me.context.keeper_id:
         return x, y
     margin = ROBOT_RADIUS + 0.05
+    if abs(x) < geometry.half_length - geometry.penalty_area_depth - margin:
+        return x, y  # short of both defence areas (the cheap test most targets pass)
     for ours in (True, False):
         if geometry.in_penalty_area(x, y, ours, margin):
             edge_x = geometry.half_length - geometry.penalty_area_depth - margin
@@ -55,17 +61,20 @@ def waypoint(me: Me, x: float, y: float, avoid_ball: bool) -> tuple[float, float
     if length < 0.05:
         return x, y
     ux, uy = dx / length, dy / length
-    obstacles = [(r.x, r.y, CLEARANCE) for r in me.context.world.theirs]
-    obstacles += [(r.x, r.y, CLEARANCE) for r in me.context.ours if r.id != robot.id]
+    obstacles = me.context.robot_positions  # (x, y, id): theirs, then ours, me among them
     ball = me.context.ball
     if avoid_ball and ball is not None:
-        obstacles.append((ball.x, ball.y, 0.2))
+        obstacles = (*obstacles, (ball.x, ball.y, BALL))
     nearest: tuple[float, float, float, float] | None = None
-    for ox, oy, clearance in obstacles:
-        along = (ox - robot.x) * ux + (oy - robot.y) * uy
-        across = -(ox - robot.x) * uy + (oy - robot.y) * ux
-        if 0.0 < along < length and abs(across) < clearance and (nearest is None or along < nearest[0]):
-            nearest = (along, across, ox, oy)
+    limit = length  # ahead of the robot, short of the target, and nearer than the nearest found so far
+    rx, ry, my_id = robot.x, robot.y, robot.id
+    for ox, oy, owner in obstacles:
+        ex, ey = ox - rx, oy - ry
+        along = ex * ux + ey * uy
+        if 0.0 < along < limit and owner != my_id:
+            across = -ex * uy + ey * ux
+            if abs(across) < (BALL_CLEARANCE if owner == BALL else CLEARANCE):
+                nearest, limit = (along, across, ox, oy), along
     if nearest is None:
         return x, y
     along, across, ox, oy = nearest
