@@ -151,6 +151,8 @@ def _goalkeeper(me: Me) -> Command:
         aim = math.atan2(math.copysign(me.context.geometry.half_width, ball.y) * 0.8, 3.0)
         return skills.get_ball(me, aim, kick=KickKind.FLAT, kick_speed=4.0)
     x, y = _keeper_spot(me)
+    if me.context.game.ball_distance > 0.0:  # STOP and their set pieces: to the spot, but round the ball
+        return skills.keep_away(me, KEEP_DISTANCE, (x, y), _face_ball(me))
     return skills.drive(me, x, y, _face_ball(me), avoid=False)
 
 

@@ -261,6 +261,13 @@ def keep_away(me: Me, distance: float, home: tuple[float, float], theta: float) 
         x, y = ball.x + math.cos(away) * distance, ball.y + math.sin(away) * distance
     robot = me.robot
     if ball is not None and robot.distance_to(ball.x, ball.y) < distance:
+        # Straight away from the ball, or, where that leaves the field (a ball between me and a goal's back
+        # wall or a touch line), the nearest direction off it that stays in.
         away = math.atan2(robot.y - ball.y, robot.x - ball.x)
-        x, y = ball.x + math.cos(away) * (distance + 0.1), ball.y + math.sin(away) * (distance + 0.1)
+        reach = distance + 0.1
+        geometry = me.context.geometry
+        for turn in (0.0, 0.5, -0.5, 1.0, -1.0, 1.6, -1.6):
+            x, y = ball.x + math.cos(away + turn) * reach, ball.y + math.sin(away + turn) * reach
+            if geometry.in_field(x, y):
+                break
     return drive(me, x, y, theta, max_speed=1.2, avoid_ball=True)
