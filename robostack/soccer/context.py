@@ -9,7 +9,7 @@ id), how open the goal is from the ball, which teammates an open pass reaches. D
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
 from operator import attrgetter
@@ -349,6 +349,16 @@ class Me:
     robot: Robot
     id: int = field(init=False, repr=False, compare=False)
     """The robot's id, kept as a field: every φ, ψ and f of a tick reads it, many times over."""
+    spots: dict[str, tuple[float, float]] = field(default_factory=dict, init=False, repr=False, compare=False)
+    """This tick's designated points of this robot by EA (its wander spot, ...), which φ, ψ and f of one tick
+    share: computed once by :meth:`spot`."""
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "id", self.robot.id)
+
+    def spot(self, name: str, compute: Callable[[Me], tuple[float, float]]) -> tuple[float, float]:
+        """``compute(self)``, once per tick and name."""
+        known = self.spots.get(name)
+        if known is None:
+            known = self.spots[name] = compute(self)
+        return known

@@ -41,6 +41,10 @@ Division A has field players), where a pass can find them; the third trails the 
 def wander_spot(me: Me) -> tuple[float, float]:
     """The designated point of a field player: a spot by its rank among the field players (by id), placed
     relative to the ball (:data:`SUPPORT_SPOTS`), in the field, between the two defence areas."""
+    return me.spot("wander", _wander_spot)
+
+
+def _wander_spot(me: Me) -> tuple[float, float]:
     c = me.context
     geometry = c.geometry
     rank = c.field_rank.get(me.id, 0)
@@ -144,6 +148,10 @@ MARK_GAP = 0.4
 
 
 def _defense_spot(me: Me) -> tuple[float, float]:
+    return me.spot("defense", _defense_spot_of)
+
+
+def _defense_spot_of(me: Me) -> tuple[float, float]:
     """On the line from the ball to our goal centre. The field player nearest the ball presses: it stands
     :data:`PRESS_DISTANCE` in front of the ball, where it shadows the whole goal from the ball; the others cover
     side by side just outside our defence area, and the rest mark (:attr:`Context.marked`). (Everyone computes the
