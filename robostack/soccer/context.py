@@ -9,8 +9,10 @@ id), how open the goal is from the ball, which teammates an open pass reaches. D
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
 from functools import cached_property
+from operator import attrgetter
 
 import numpy as np
 import numpy.typing as npt
@@ -35,6 +37,8 @@ TOUCHING = 0.22
 """m between centres: a robot this close is a collision to avoid even at rest (bodies 0.18 m across)."""
 CLOSING_SPEED = 0.3
 """m/s: closing in faster than this within :data:`COLLISION_DISTANCE` is a threat."""
+COVERS = 2
+"""In defence, at most this many field robots besides the presser cover our goal; the rest mark opponents."""
 BEHIND_PENALTY = 0.5
 """s: added to a robot's time-to-ball when it stands in front of the ball (it must go round it)."""
 
@@ -47,20 +51,30 @@ def holds(robot: Robot, ball: Ball) -> bool:
     return abs(math.remainder(math.atan2(dy, dx) - robot.theta, math.tau)) < HOLD_ANGLE
 
 
-def segment_clear(
-    start: tuple[float, float], end: tuple[float, float], points: npt.NDArray[np.float64], radius: float
-) -> bool:
-    """No point of ``points`` (n × 2) lies within ``radius`` of the segment start → end."""
-    if len(points) == 0:
-        return True
+def segments_clear(
+    start: tuple[float, float],
+    ends: Sequence[tuple[float, float]],
+    points: npt.NDArray[np.float64],
+    radius: float,
+) -> list[bool]:
+    """For each end: no point of ``points`` (n × 2) lies within ``radius`` of the segment start → end."""
+    if len(points) == 0 or not ends:
+        return [True] * len(ends)
     a = np.array(start)
-    d = np.array(end) - a
-    length2 = float(d @ d)
-    if length2 < 1e-12:
-        return bool(np.all(np.hypot(*(points - a).T) > radius))
-    s = np.clip(((points - a) @ d) / length2, 0.0, 1.0)
-    nearest = a + s[:, None] * d
-    return bool(np.all(np.hypot(*(points - nearest).T) > radius))
+    rel = points - a
+    d = np.array(ends, dtype=np.float64).reshape(-1, 2) - a  # segments × 2
+    # The dot products segment by segment: numpy's matrix products go to BLAS, whose rounding differs with the
+    # shape (a matrix product for all segments is not bit for bit these); everything else is elementwise.
+    length2 = np.array([float(row @ row) for row in d])
+    along = np.empty((len(d), len(points)))  # segments × points
+    for row, out in zip(d, along, strict=True):
+        np.matmul(rel, row, out=out)
+    long_enough = (length2 >= 1e-12)[:, None]  # shorter: the distance to the start
+    s = np.divide(along, length2[:, None], out=np.zeros_like(along), where=long_enough)
+    s = np.minimum(np.maximum(s, 0.0), 1.0)
+    gap = points - (a + s[:, :, None] * d[:, None, :])  # segments × points × 2
+    clear: list[bool] = (np.hypot(gap[..., 0], gap[..., 1]) > radius).all(axis=1).tolist()
+    return clear
 
 
 def open_goal(
@@ -116,13 +130,13 @@ class Context:
     def geometry(self) -> FieldGeometry:
         return self.world.geometry
 
-    @property
+    @cached_property
     def ball(self) -> Ball | None:
-        return self.world.ball
+        return self.world.ball  # cached: read some sixty times a tick
 
     @cached_property
     def ours(self) -> tuple[Robot, ...]:
-        return tuple(sorted(self.world.ours, key=lambda robot: robot.id))
+        return tuple(sorted(self.world.ours, key=attrgetter("id")))
 
     @cached_property
     def keeper_id(self) -> int | None:
@@ -136,39 +150,66 @@ class Context:
         return tuple(robot for robot in self.ours if robot.id != self.keeper_id)
 
     @cached_property
+    def field_rank(self) -> dict[int, int]:
+        """Each field player's rank among the field players, by id (0 first): the designated spots go by it."""
+        return {robot.id: rank for rank, robot in enumerate(self.field_players)}
+
+    @cached_property
+    def robot_points(self) -> npt.NDArray[np.float64]:
+        """Every robot's (x, y), n × 2: theirs first, then ours by id (one array; the next two are its parts)."""
+        robots = (*self.world.theirs, *self.ours)
+        return np.array([(r.x, r.y) for r in robots], dtype=np.float64).reshape(-1, 2)
+
+    @cached_property
     def their_points(self) -> npt.NDArray[np.float64]:
-        return np.array([(r.x, r.y) for r in self.world.theirs], dtype=np.float64).reshape(-1, 2)
+        return self.robot_points[: len(self.world.theirs)]
 
     @cached_property
     def our_points(self) -> npt.NDArray[np.float64]:
-        return np.array([(r.x, r.y) for r in self.ours], dtype=np.float64).reshape(-1, 2)
+        return self.robot_points[len(self.world.theirs) :]
+
+    @cached_property
+    def robot_positions(self) -> tuple[tuple[float, float, int | None], ...]:
+        """Every robot on the field as (x, y, id if ours else ``None``): theirs first, then ours by id (the
+        obstacles a path avoids, in the order ties between them are broken)."""
+        return (
+            *((r.x, r.y, None) for r in self.world.theirs),
+            *((r.x, r.y, r.id) for r in self.ours),
+        )
 
     @cached_property
     def threats(self) -> dict[int, tuple[float, float] | None]:
         """For each robot of ours, where the nearest other robot is that threatens a collision: closer than
         :data:`TOUCHING`, or closer than :data:`COLLISION_DISTANCE` and closing in faster than
-        :data:`CLOSING_SPEED` (``None``: nobody). All pairs at once, with numpy; ties go to the first of theirs,
-        then ours by id, as a loop over them would."""
+        :data:`CLOSING_SPEED` (``None``: nobody). The distances of all pairs at once, with numpy; the closing
+        speed then only for the few pairs within :data:`COLLISION_DISTANCE`, nearest first per robot of ours
+        with ties to the first of theirs, then ours by id, as a loop over them would."""
         ours = self.ours
         others = (*self.world.theirs, *ours)
+        found: dict[int, tuple[float, float] | None] = dict.fromkeys((robot.id for robot in ours), None)
         if not ours or len(others) < 2:
-            return dict.fromkeys((robot.id for robot in ours), None)
-        me = np.array([(r.x, r.y, r.vx, r.vy) for r in ours], dtype=np.float64)
-        them = np.array([(r.x, r.y, r.vx, r.vy) for r in others], dtype=np.float64)
-        dx = them[None, :, 0] - me[:, None, 0]
-        dy = them[None, :, 1] - me[:, None, 1]
+            return found
+        points, mine = self.robot_points, self.our_points
+        dx = points[None, :, 0] - mine[:, None, 0]
+        dy = points[None, :, 1] - mine[:, None, 1]
         gap = np.hypot(dx, dy)
-        closing = (
-            (me[:, None, 2] - them[None, :, 2]) * dx + (me[:, None, 3] - them[None, :, 3]) * dy
-        ) / np.maximum(gap, 1e-6)
-        threat = (gap < TOUCHING) | ((gap < COLLISION_DISTANCE) & (closing > CLOSING_SPEED))
+        rows, columns = np.nonzero(gap < COLLISION_DISTANCE)  # row by row, each row's columns in order
         offset = len(self.world.theirs)
-        threat[np.arange(len(ours)), offset + np.arange(len(ours))] = False  # nobody threatens itself
-        nearest = np.argmin(np.where(threat, gap, np.inf), axis=1)
-        return {
-            robot.id: (others[j].x, others[j].y) if threat[i, j] else None
-            for i, (robot, j) in enumerate(zip(ours, nearest.tolist(), strict=True))
-        }
+        nearest: dict[int, float] = {}
+        pairs = zip(rows.tolist(), columns.tolist(), gap[rows, columns].tolist(), strict=True)
+        for i, j, distance in pairs:
+            if j == offset + i:
+                continue  # nobody threatens itself
+            robot, other = ours[i], others[j]
+            if distance >= TOUCHING:  # not touching: a threat only while closing in fast
+                x_gap, y_gap = other.x - robot.x, other.y - robot.y  # as dx and dy hold them
+                approach = (robot.vx - other.vx) * x_gap + (robot.vy - other.vy) * y_gap
+                if not approach / max(distance, 1e-6) > CLOSING_SPEED:
+                    continue
+            if i not in nearest or distance < nearest[i]:
+                nearest[i] = distance
+                found[robot.id] = (other.x, other.y)
+        return found
 
     @cached_property
     def ball_in_field(self) -> bool:
@@ -199,10 +240,19 @@ class Context:
         ball = self.ball
         if ball is None:
             return math.inf
+        cos_aim, sin_aim = self._ball_to_their_goal
+        along = (robot.x - ball.x) * cos_aim + (robot.y - ball.y) * sin_aim
+        return robot.distance_to(ball.x, ball.y) / 2.0 + (BEHIND_PENALTY if along > 0.0 else 0.0)
+
+    @cached_property
+    def _ball_to_their_goal(self) -> tuple[float, float]:
+        """(cos, sin) of the direction from the ball to their goal centre (the ball is not ``None``)."""
+        ball = self.ball
+        if ball is None:
+            return 1.0, 0.0  # no direction; time_to_ball does not ask then
         gx, gy = self.geometry.their_goal
         aim = math.atan2(gy - ball.y, gx - ball.x)
-        along = (robot.x - ball.x) * math.cos(aim) + (robot.y - ball.y) * math.sin(aim)
-        return robot.distance_to(ball.x, ball.y) / 2.0 + (BEHIND_PENALTY if along > 0.0 else 0.0)
+        return math.cos(aim), math.sin(aim)
 
     @cached_property
     def best_placed(self) -> int | None:
@@ -210,7 +260,38 @@ class Context:
         id. Every robot computes this from the same world, so exactly one robot believes it is the one."""
         if self.ball is None or not self.field_players:
             return None
-        return min(self.field_players, key=lambda r: (round(self.time_to_ball(r), 6), r.id)).id
+        return min((round(self.time_to_ball(r), 6), r.id) for r in self.field_players)[1]
+
+    @cached_property
+    def presser(self) -> int | None:
+        """The field robot of ours nearest the ball (ties to the lower id): the one that presses in defence."""
+        ball = self.ball
+        if ball is None or not self.field_players:
+            return None
+        return min((round(r.distance_to(ball.x, ball.y), 6), r.id) for r in self.field_players)[1]
+
+    @cached_property
+    def marked(self) -> dict[int, Robot]:
+        """In defence, which opponent each field robot of ours marks: the opponents most dangerous first (nearest
+        our goal; not their goalkeeper nor the one nearest the ball, which the presser takes), each taken by the
+        nearest of ours still free, leaving the presser and :data:`COVERS` robots to cover the goal. Greedy and
+        deterministic (ties to the lower id), so every robot derives the same marking."""
+        ball = self.ball
+        free = [r for r in self.field_players if r.id != self.presser]
+        markers = len(free) - min(COVERS, len(free))
+        if ball is None or markers <= 0:
+            return {}
+        opponents = [r for r in self.world.theirs if r.id != self.game.their_goalkeeper]
+        if opponents:
+            on_ball = min(opponents, key=lambda r: (r.distance_to(ball.x, ball.y), r.id))
+            opponents = [r for r in opponents if r is not on_ball]
+        gx, gy = self.geometry.our_goal
+        marking: dict[int, Robot] = {}
+        for opponent in sorted(opponents, key=lambda r: (r.distance_to(gx, gy), r.id))[:markers]:
+            mine = min(free, key=lambda r: (round(r.distance_to(opponent.x, opponent.y), 6), r.id))
+            marking[mine.id] = opponent
+            free.remove(mine)
+        return marking
 
     @cached_property
     def shot(self) -> tuple[float, float]:
@@ -242,14 +323,15 @@ class Context:
         if ball is None:
             return None
         passer = self.our_holder if self.our_holder is not None else self.best_placed
-        candidates = [
+        near = [
             r
             for r in self.field_players
-            if r.id != passer
-            and r.distance_to(ball.x, ball.y) > 1.0
-            and r.x > ball.x - 0.5
-            and segment_clear((ball.x, ball.y), (r.x, r.y), self.their_points, ROBOT_RADIUS + 0.1)
+            if r.id != passer and r.distance_to(ball.x, ball.y) > 1.0 and r.x > ball.x - 0.5
         ]
+        clear = segments_clear(
+            (ball.x, ball.y), [(r.x, r.y) for r in near], self.their_points, ROBOT_RADIUS + 0.1
+        )
+        candidates = [r for r, is_clear in zip(near, clear, strict=True) if is_clear]
         return max(candidates, key=lambda r: (r.x, -r.id)).id if candidates else None
 
     def robot(self, robot_id: int) -> Robot:
@@ -265,7 +347,18 @@ class Me:
 
     context: Context
     robot: Robot
+    id: int = field(init=False, repr=False, compare=False)
+    """The robot's id, kept as a field: every φ, ψ and f of a tick reads it, many times over."""
+    spots: dict[str, tuple[float, float]] = field(default_factory=dict, init=False, repr=False, compare=False)
+    """This tick's designated points of this robot by EA (its wander spot, ...), which φ, ψ and f of one tick
+    share: computed once by :meth:`spot`."""
 
-    @property
-    def id(self) -> int:
-        return self.robot.id
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "id", self.robot.id)
+
+    def spot(self, name: str, compute: Callable[[Me], tuple[float, float]]) -> tuple[float, float]:
+        """``compute(self)``, once per tick and name."""
+        known = self.spots.get(name)
+        if known is None:
+            known = self.spots[name] = compute(self)
+        return known

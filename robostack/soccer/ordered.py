@@ -12,10 +12,10 @@ from the world's clock: the decisions are a function of the inputs.
 
 from __future__ import annotations
 
+from collections import defaultdict
 from collections.abc import Sequence
+from itertools import compress
 from pathlib import Path
-
-import numpy as np
 
 from robostack.core.action import ElementaryAction
 from robostack.core.errors import ConfigError
@@ -117,10 +117,11 @@ class OrderedTeam:
         self._score = game.our_score
         context = Context(world, game, scored=scored and game.phase is GamePhase.RUNNING)
         key = phase_key(game)
-        groups: dict[str, list[Me]] = {}
+        # In running play our goalkeeper plays an ordering of its own.
+        keeper = context.keeper_id if key == RUNNING else None
+        groups: dict[str, list[Me]] = defaultdict(list)
         for robot in context.ours:
-            group = KEEPER if key == RUNNING and robot.id == context.keeper_id else key
-            groups.setdefault(group, []).append(Me(context, robot))
+            groups[KEEPER if robot.id == keeper else key].append(Me(context, robot))
         commands: list[Command] = []
         decisions: list[RobotDecision] = []
         exempt: set[int] = set()
@@ -128,7 +129,7 @@ class OrderedTeam:
             for me, command, decision in self._decide_group(self.policies[group], group, states, world.t):
                 commands.append(command)
                 decisions.append(decision)
-                if decision.active in setpieces.TAKERS and game.side is Side.US and key != RUNNING:
+                if key != RUNNING and decision.active in setpieces.TAKERS and game.side is Side.US:
                     exempt.add(me.id)
         order = sorted(range(len(commands)), key=lambda index: commands[index].robot_id)
         return TeamDecision(
@@ -142,30 +143,35 @@ class OrderedTeam:
     ) -> list[tuple[Me, Command, RobotDecision]]:
         """Algorithm 1 for the robots that play one ordering: the matrix, then the highest admissible EA."""
         matrix = policy.admissibility_matrix(states)
-        mission = np.array([policy.mission(me) for me in states], dtype=np.bool_)
-        stuck = ~mission & ~matrix.any(axis=1)
-        matrix[stuck, 0] = True  # a hole in the preconditions: the row is answered with a stop, below
-        active = highest_admissible(matrix, mission)
+        # Plain Python lists for the per-robot work: numpy's overhead per operation exceeds 11 robots' worth.
+        admissible_rows = matrix.tolist()
+        mission = [bool(policy.mission(me)) for me in states]
+        stuck = [
+            not in_mission and not any(row) for in_mission, row in zip(mission, admissible_rows, strict=True)
+        ]
+        if any(stuck):
+            matrix[stuck, 0] = True  # a hole in the preconditions: the row is answered with a stop, below
+        active = highest_admissible(matrix, mission if any(mission) else None)  # None: no mission work
+        names = policy.names
         out = []
-        for row, me in enumerate(states):
-            if active[row] == MISSION or stuck[row]:
+        rows = zip(states, active.tolist(), admissible_rows, stuck, mission, strict=True)
+        for me, column, admissible_row, is_stuck, in_mission in rows:
+            if column == MISSION or is_stuck:
                 name, command, psi = None, Command.halt(me.id), None
             else:
-                action = policy.actions[int(active[row])]
+                action = policy.actions[column]
                 name, command, psi = action.name, action.control_law(me), bool(action.postcondition(me))
             previous = self._since.get(me.id)
             since = previous[1] if previous is not None and previous[0] == name else now
             self._since[me.id] = (name, since)
-            admissible = tuple(
-                a.name for a, ok in zip(policy.actions, matrix[row].tolist(), strict=True) if ok
-            )
+            admissible = tuple(compress(names, admissible_row))
             decision = RobotDecision(
                 me.id,
-                () if stuck[row] or mission[row] else admissible,
+                () if is_stuck or in_mission else admissible,
                 name,
                 now - since,
                 psi,
-                bool(mission[row]),
+                in_mission,
                 group,
             )
             out.append((me, command, decision))

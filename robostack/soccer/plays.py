@@ -22,14 +22,37 @@ MANEUVER_AREA = (0.45, 0.0, 0.6)
 """(x as a fraction of the half length, y, radius m): where "maneuver" carries the ball, before their box."""
 
 
+SUPPORT_SPOTS = (
+    (1.5, 1.3),
+    (1.5, -1.3),
+    (-1.2, 0.0),
+    (2.8, 0.4),
+    (0.3, 2.2),
+    (0.3, -2.2),
+    (-2.5, 1.5),
+    (-2.5, -1.5),
+    (2.6, -2.0),
+    (2.6, 2.4),
+)
+"""(m ahead of the ball, m across the field): the designated points of the field players, by rank (as many as
+Division A has field players), where a pass can find them; the third trails the ball as a safety."""
+
+
 def wander_spot(me: Me) -> tuple[float, float]:
-    """The designated point of a field player: a spot by its rank among the field players (by id)."""
-    geometry = me.context.geometry
-    ranks = [robot.id for robot in me.context.field_players]
-    rank = ranks.index(me.id) if me.id in ranks else 0
-    spots = ((0.2, 0.4), (-0.3, -0.4), (0.3, -0.5), (-0.4, 0.5), (0.1, 0.0))
-    fx, fy = spots[rank % len(spots)]
-    return fx * geometry.half_length, fy * geometry.half_width
+    """The designated point of a field player: a spot by its rank among the field players (by id), placed
+    relative to the ball (:data:`SUPPORT_SPOTS`), in the field, between the two defence areas."""
+    return me.spot("wander", _wander_spot)
+
+
+def _wander_spot(me: Me) -> tuple[float, float]:
+    c = me.context
+    geometry = c.geometry
+    rank = c.field_rank.get(me.id, 0)
+    ahead, across = SUPPORT_SPOTS[rank % len(SUPPORT_SPOTS)]
+    bx = 0.0 if c.ball is None else c.ball.x
+    reach = geometry.half_length - geometry.penalty_area_depth - 0.4
+    side = geometry.half_width - 0.4
+    return max(-reach, min(reach, bx + ahead)), max(-side, min(side, across))
 
 
 def _face_ball(me: Me) -> float:
@@ -93,7 +116,7 @@ def _maneuver(me: Me) -> Command:
         return Command(
             me.id, 0.1, 0.0, math.copysign(2.0, math.remainder(aim - robot.theta, math.tau)), dribbler=1.0
         )
-    return skills.drive(me, tx, ty, aim, max_speed=1.0, dribbler=1.0)
+    return skills.drive(me, tx, ty, aim, max_speed=1.5, dribbler=1.0)
 
 
 def _receiver_point(me: Me) -> tuple[float, float]:
@@ -116,8 +139,23 @@ def _pass(me: Me) -> Command:
     return skills.aim_and_kick(me, tx, ty, skills.pass_speed(me.robot.distance_to(tx, ty)))
 
 
+PRESS_DISTANCE = 0.45
+"""m from the ball: the pressing defender stands this far in front of the ball on its line to our goal."""
+COVER_OUT = 0.35
+"""m: the covering defenders stand this far outside our defence area on the ball's line to our goal."""
+MARK_GAP = 0.4
+"""m: a marking defender stands this far from its opponent, towards the ball."""
+
+
 def _defense_spot(me: Me) -> tuple[float, float]:
-    """On the line from the ball to our goal centre, 1.2 m out from the goal (outside our defence area)."""
+    return me.spot("defense", _defense_spot_of)
+
+
+def _defense_spot_of(me: Me) -> tuple[float, float]:
+    """On the line from the ball to our goal centre. The field player nearest the ball presses: it stands
+    :data:`PRESS_DISTANCE` in front of the ball, where it shadows the whole goal from the ball; the others cover
+    side by side just outside our defence area, and the rest mark (:attr:`Context.marked`). (Everyone computes the
+    same roles from the same world.)"""
     c = me.context
     gx, gy = c.geometry.our_goal
     ball = c.ball
@@ -125,15 +163,47 @@ def _defense_spot(me: Me) -> tuple[float, float]:
         return gx + 1.5, gy
     dx, dy = ball.x - gx, ball.y - gy
     length = max(math.hypot(dx, dy), 1e-6)
-    out = min(c.geometry.penalty_area_depth + 0.35, length * 0.6)
-    # Defenders side by side across the line, by rank, so that they do not all seek one spot.
-    defenders = [r.id for r in c.field_players]
+    ux, uy = dx / length, dy / length
+    if me.id == c.presser:
+        out = max(length - PRESS_DISTANCE, 0.0)
+        return gx + ux * out, gy + uy * out
+    marked = c.marked.get(me.id)
+    if marked is not None:  # between the opponent and the ball, where a pass to it would go
+        mx, my = ball.x - marked.x, ball.y - marked.y
+        gap = max(math.hypot(mx, my), 1e-6)
+        return marked.x + mx / gap * MARK_GAP, marked.y + my / gap * MARK_GAP
+    # The covering defenders side by side across the line, by rank, so that they do not all seek one spot.
+    defenders = [r.id for r in c.field_players if r.id != c.presser and r.id not in c.marked]
     rank = defenders.index(me.id) if me.id in defenders else 0
     spread = (rank - (len(defenders) - 1) / 2.0) * 0.3
-    return gx + dx / length * out - dy / length * spread, gy + dy / length * out + dx / length * spread
+    out = min(c.geometry.penalty_area_depth + COVER_OUT, length * 0.6)
+    return gx + ux * out - uy * spread, gy + uy * out + ux * spread
+
+
+TACKLE_REACH = 1.0
+"""m: the pressing defender steps onto a loose ball this close to it (nobody holds it, slower than 2 m/s)."""
+
+
+def _tackle(me: Me) -> bool:
+    """The presser wins a loose ball back: near it, nobody holding it, not a fast pass or shot."""
+    c = me.context
+    ball = c.ball
+    return (
+        ball is not None
+        and me.id == c.presser
+        and c.their_holder is None
+        and ball.speed < 2.0
+        and me.robot.distance_to(ball.x, ball.y) < TACKLE_REACH
+        and not c.geometry.in_penalty_area(ball.x, ball.y, ours=True)
+    )
 
 
 def _defense(me: Me) -> Command:
+    if _tackle(me):
+        ball = me.context.ball
+        assert ball is not None
+        # Straight at the ball from where I stand, dribbler on: whichever side, take it before they do.
+        return skills.get_ball(me, math.atan2(ball.y - me.robot.y, ball.x - me.robot.x))
     x, y = _defense_spot(me)
     return skills.drive(me, x, y, _face_ball(me))
 
@@ -149,12 +219,14 @@ def _avoid_collision(me: Me) -> Command:
     if threat is None:
         return Command(me.id)
     away = math.atan2(robot.y - threat[1], robot.x - threat[0])
+    holding = _i_hold(me)  # keep the ball on the dribbler while stepping away: slower, dribbler on
     return skills.drive(
         me,
         robot.x + math.cos(away) * 0.4,
         robot.y + math.sin(away) * 0.4,
         robot.theta,
-        max_speed=1.5,
+        max_speed=1.0 if holding else 1.5,
+        dribbler=1.0 if holding else 0.0,
         avoid=False,
     )
 

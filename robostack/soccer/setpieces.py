@@ -14,7 +14,7 @@ from robostack.core.action import ElementaryAction
 from robostack.model.command import Command, KickKind
 from robostack.model.game import GamePhase
 from robostack.model.rules import PENALTY_BEHIND_BALL_DISTANCE, STOP_BALL_DISTANCE
-from robostack.model.world import Side
+from robostack.model.world import Ball, Side
 from robostack.soccer import skills
 from robostack.soccer.context import Me
 from robostack.soccer.plays import wander_spot
@@ -43,8 +43,7 @@ def _ball_moving(me: Me) -> bool:
 
 
 def _rank(me: Me) -> int:
-    ids = [robot.id for robot in me.context.field_players]
-    return ids.index(me.id) if me.id in ids else 0
+    return me.context.field_rank.get(me.id, 0)
 
 
 def _near(me: Me, spot: tuple[float, float], tolerance: float = 0.15) -> bool:
@@ -95,11 +94,20 @@ def _distance_kept(me: Me) -> bool:
 # -- the goalkeeper -------------------------------------------------------------------------------------------
 
 
+KEEPER_LINE = 0.12
+"""m in front of our goal line: where the keeper meets a ball rolling at the goal."""
+KEEPER_OUT = 0.45
+"""m: how far in front of the goal line the keeper comes out on the ball's bisector, at most."""
+
+
 def _keeper_spot(me: Me) -> tuple[float, float]:
-    """On our goal line (0.12 m out), where a ball rolling at the goal crosses it, else between ball and goal."""
+    """Where a ball rolling at our goal crosses the keeper's line; otherwise on the bisector of the angle the
+    goal posts make at the ball, come out up to :data:`KEEPER_OUT` (but never past half the ball's distance),
+    where the keeper's body shadows the most of the goal from the ball."""
     c = me.context
     geometry, ball = c.geometry, c.ball
-    x = -geometry.half_length + 0.12
+    goal_x = -geometry.half_length
+    x = goal_x + KEEPER_LINE
     reach = geometry.goal_width / 2.0 - 0.05
     if ball is None:
         return x, 0.0
@@ -107,17 +115,32 @@ def _keeper_spot(me: Me) -> tuple[float, float]:
         y = ball.y + ball.vy * (x - ball.x) / ball.vx
         if abs(y) < geometry.goal_width / 2.0 + 0.2:
             return x, max(-reach, min(reach, y))
-    return x, max(-reach, min(reach, ball.y * 0.6))
+    depth = ball.x - goal_x
+    if depth < 0.2:  # the ball is about on our goal line: guard the near post
+        return x, math.copysign(reach, ball.y)
+    half = geometry.goal_width / 2.0
+    left = math.atan2(half - ball.y, goal_x - ball.x)
+    right = math.atan2(-half - ball.y, goal_x - ball.x)
+    bisector = right + math.remainder(left - right, math.tau) / 2.0
+    out = min(KEEPER_OUT, depth / 2.0)
+    keeper_x = goal_x + max(KEEPER_LINE, out)
+    y = ball.y + math.tan(bisector) * (keeper_x - ball.x) if abs(math.cos(bisector)) > 1e-6 else ball.y
+    return keeper_x, max(-reach, min(reach, y))
+
+
+CLEAR_SPEED = 1.5
+"""m/s: a ball in our defence area slower than this, or rolling out of it, is the keeper's to clear."""
 
 
 def _clearing(me: Me) -> bool:
-    """Running play, a slow ball in our defence area: the keeper clears it."""
+    """Running play, and a ball in our defence area that is not shot at our goal: slow, or rolling out. Nobody
+    else of ours may play it there (field players stay out of the defence area)."""
     c = me.context
     ball = c.ball
     return (
         c.game.phase is GamePhase.RUNNING
         and ball is not None
-        and ball.speed < 0.5
+        and (ball.speed < CLEAR_SPEED or ball.vx > 0.0)
         and c.geometry.in_penalty_area(ball.x, ball.y, ours=True)
     )
 
@@ -128,6 +151,8 @@ def _goalkeeper(me: Me) -> Command:
         aim = math.atan2(math.copysign(me.context.geometry.half_width, ball.y) * 0.8, 3.0)
         return skills.get_ball(me, aim, kick=KickKind.FLAT, kick_speed=4.0)
     x, y = _keeper_spot(me)
+    if me.context.game.ball_distance > 0.0:  # STOP and their set pieces: to the spot, but round the ball
+        return skills.keep_away(me, KEEP_DISTANCE, (x, y), _face_ball(me))
     return skills.drive(me, x, y, _face_ball(me), avoid=False)
 
 
@@ -163,12 +188,18 @@ def _kickoff_kick(me: Me) -> Command:
         return Command(me.id)
     if me.context.game.phase is GamePhase.PREPARE_KICKOFF:
         return skills.drive(me, ball.x - 0.25, ball.y, 0.0, max_speed=1.5, avoid_ball=True)
-    aim_y, _ = me.context.shot
-    aim = math.atan2(aim_y - ball.y, me.context.geometry.half_length - ball.x)
-    return skills.get_ball(me, aim, kick=KickKind.FLAT, kick_speed=skills.KICK_SPEED)
+    if me.context.shot_open:
+        aim_y, _ = me.context.shot
+        aim = math.atan2(aim_y - ball.y, me.context.geometry.half_length - ball.x)
+        return skills.get_ball(me, aim, kick=KickKind.FLAT, kick_speed=skills.KICK_SPEED)
+    return _chip_up_field(me, ball)
 
 
 # -- free kicks and penalties ---------------------------------------------------------------------------------
+
+
+CHIP_REACH = 2.5
+"""m: how far up the field a restart with neither a shot nor a pass is chipped (where it first lands)."""
 
 
 def _free_kick(me: Me) -> Command:
@@ -176,14 +207,25 @@ def _free_kick(me: Me) -> Command:
     ball = c.ball
     if ball is None:
         return Command(me.id)
-    if c.shot_open or c.receiver is None:
+    if c.shot_open:
         aim_y, _ = c.shot
         tx, ty, speed = c.geometry.half_length, aim_y, skills.KICK_SPEED
-    else:
+    elif c.receiver is not None:
         r = c.robot(c.receiver)
         tx, ty = skills.lead_point(ball, r.x, r.y, r.vx, r.vy)
         speed = skills.pass_speed(math.hypot(tx - ball.x, ty - ball.y))
+    else:  # neither a shot nor a pass: over the robots keeping their distance
+        return _chip_up_field(me, ball)
     return skills.get_ball(me, math.atan2(ty - ball.y, tx - ball.x), kick=KickKind.FLAT, kick_speed=speed)
+
+
+def _chip_up_field(me: Me, ball: Ball) -> Command:
+    """Chip the ball towards their goal, to land :data:`CHIP_REACH` ahead (less near their goal)."""
+    gx, gy = me.context.geometry.their_goal
+    to_goal = max(math.hypot(gx - ball.x, gy - ball.y), 1e-6)
+    reach = max(1.0, min(CHIP_REACH, to_goal - 1.5))
+    speed = skills.chip_speed(reach)
+    return skills.get_ball(me, math.atan2(gy - ball.y, gx - ball.x), kick=KickKind.CHIP, kick_speed=speed)
 
 
 def _penalty_kick(me: Me) -> Command:

@@ -21,6 +21,10 @@ from robostack.soccer.motion import MotionLimits
 LIMITS = MotionLimits(max_speed=3.0, max_brake=3.0, max_omega=8.0, position_gain=8.0, heading_gain=6.0)
 CLEARANCE = 0.25
 """m: a centre-to-path distance below this makes a robot steer round an obstacle."""
+BALL_CLEARANCE = 0.2
+"""m: the same for the ball, when a path avoids it."""
+BALL = -1
+"""The id the ball goes by among a path's obstacles (robots' ids are 0 and up; theirs go by ``None``)."""
 KICK_SPEED = 6.0
 """m/s: shots (under the rules' 6.5 m/s)."""
 
@@ -33,6 +37,8 @@ def legal_target(me: Me, x: float, y: float) -> tuple[float, float]:
     if me.id == me.context.keeper_id:
         return x, y
     margin = ROBOT_RADIUS + 0.05
+    if abs(x) < geometry.half_length - geometry.penalty_area_depth - margin:
+        return x, y  # short of both defence areas (the cheap test most targets pass)
     for ours in (True, False):
         if geometry.in_penalty_area(x, y, ours, margin):
             edge_x = geometry.half_length - geometry.penalty_area_depth - margin
@@ -55,17 +61,20 @@ def waypoint(me: Me, x: float, y: float, avoid_ball: bool) -> tuple[float, float
     if length < 0.05:
         return x, y
     ux, uy = dx / length, dy / length
-    obstacles = [(r.x, r.y, CLEARANCE) for r in me.context.world.theirs]
-    obstacles += [(r.x, r.y, CLEARANCE) for r in me.context.ours if r.id != robot.id]
+    obstacles = me.context.robot_positions  # (x, y, id): theirs, then ours, me among them
     ball = me.context.ball
     if avoid_ball and ball is not None:
-        obstacles.append((ball.x, ball.y, 0.2))
+        obstacles = (*obstacles, (ball.x, ball.y, BALL))
     nearest: tuple[float, float, float, float] | None = None
-    for ox, oy, clearance in obstacles:
-        along = (ox - robot.x) * ux + (oy - robot.y) * uy
-        across = -(ox - robot.x) * uy + (oy - robot.y) * ux
-        if 0.0 < along < length and abs(across) < clearance and (nearest is None or along < nearest[0]):
-            nearest = (along, across, ox, oy)
+    limit = length  # ahead of the robot, short of the target, and nearer than the nearest found so far
+    rx, ry, my_id = robot.x, robot.y, robot.id
+    for ox, oy, owner in obstacles:
+        ex, ey = ox - rx, oy - ry
+        along = ex * ux + ey * uy
+        if 0.0 < along < limit and owner != my_id:
+            across = -ex * uy + ey * ux
+            if abs(across) < (BALL_CLEARANCE if owner == BALL else CLEARANCE):
+                nearest, limit = (along, across, ox, oy), along
     if nearest is None:
         return x, y
     along, across, ox, oy = nearest
@@ -190,12 +199,23 @@ def get_ball(me: Me, aim: float, *, kick: KickKind = KickKind.NONE, kick_speed: 
     )
 
 
+AIM_TOLERANCE = 0.05
+"""rad: the heading error at which a robot holding the ball kicks."""
+AIM_LATENCY = 0.06
+"""s: from a command to the kick it asks for (vision, the tick, the radio, the firmware): the heading a kick leaves
+along is the tracked heading turned on for this long at the tracked turn rate."""
+SETTLED_OMEGA = 1.0
+"""rad/s: a robot turning faster than this does not kick (its heading at the kick is too uncertain)."""
+
+
 def aim_and_kick(me: Me, tx: float, ty: float, speed: float) -> Command:
-    """Holding the ball: turn with it towards ``(tx, ty)`` (slowly, dribbler on) and kick once aligned."""
+    """Holding the ball: turn with it towards ``(tx, ty)`` (slowly, dribbler on) and kick once aligned: the
+    heading it will have when the kick fires (:data:`AIM_LATENCY` on) within :data:`AIM_TOLERANCE`, and no
+    longer turning fast."""
     robot = me.robot
     aim = math.atan2(ty - robot.y, tx - robot.x)
-    error = abs(math.remainder(aim - robot.theta, math.tau))
-    if error > 0.08:
+    error = abs(math.remainder(aim - robot.theta - robot.omega * AIM_LATENCY, math.tau))
+    if error > AIM_TOLERANCE or abs(robot.omega) > SETTLED_OMEGA:
         # Turn about the ball, not the robot's centre, so the dribbler keeps it.
         omega = max(-2.5, min(2.5, 4.0 * math.remainder(aim - robot.theta, math.tau)))
         return Command(me.id, 0.15, 0.0, omega, dribbler=1.0)
@@ -217,6 +237,15 @@ def pass_speed(distance: float) -> float:
     return max(2.0, min(5.0, math.sqrt(1.5**2 + 2.0 * 0.8 * distance)))
 
 
+CHIP_ELEVATION = math.radians(45.0)
+"""rad: the chip kicker's elevation (the robots' mechanics; the sim's default)."""
+
+
+def chip_speed(distance: float) -> float:
+    """The launch speed (m/s, 3-D) that makes a chip first land ``distance`` m away: d = v²·sin(2α)/g."""
+    return min(MAX_BALL_SPEED - 0.3, math.sqrt(max(distance, 0.0) * 9.81 / math.sin(2.0 * CHIP_ELEVATION)))
+
+
 def lead_point(ball: Ball, rx: float, ry: float, rvx: float, rvy: float) -> tuple[float, float]:
     """Where to pass to a receiver moving at (rvx, rvy): its position in the ball's travel time (first order)."""
     travel = math.hypot(rx - ball.x, ry - ball.y) / 3.0
@@ -232,6 +261,13 @@ def keep_away(me: Me, distance: float, home: tuple[float, float], theta: float) 
         x, y = ball.x + math.cos(away) * distance, ball.y + math.sin(away) * distance
     robot = me.robot
     if ball is not None and robot.distance_to(ball.x, ball.y) < distance:
+        # Straight away from the ball, or, where that leaves the field (a ball between me and a goal's back
+        # wall or a touch line), the nearest direction off it that stays in.
         away = math.atan2(robot.y - ball.y, robot.x - ball.x)
-        x, y = ball.x + math.cos(away) * (distance + 0.1), ball.y + math.sin(away) * (distance + 0.1)
+        reach = distance + 0.1
+        geometry = me.context.geometry
+        for turn in (0.0, 0.5, -0.5, 1.0, -1.0, 1.6, -1.6):
+            x, y = ball.x + math.cos(away + turn) * reach, ball.y + math.sin(away + turn) * reach
+            if geometry.in_field(x, y):
+                break
     return drive(me, x, y, theta, max_speed=1.2, avoid_ball=True)
