@@ -7,9 +7,9 @@ game-controller, transceiver and firmware models plug into :class:`SimWorld` thr
 """
 
 from robostack.model import Command, KickKind
+from robostack.model.command import chip_speed_for_distance
 from robostack.model.world import RobotKey
 from sim.config import BallConfig, DribblerConfig, KickerConfig, MotorConfig, RobotConfig, WorldConfig
-from sim.dribbling import chip_speed_for_distance
 from sim.errors import DuplicateRobotError, SimError, StateError, StepError, UnknownRobotError
 from sim.events import BallOut, Collision, Event, Goal, GoalSide, Kick, OutLine, Touch
 from sim.truth import BallTruth, RobotTruth, Truth

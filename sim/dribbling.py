@@ -27,15 +27,6 @@ from sim.events import Event, Kick
 from sim.robot import SimRobot
 
 
-def chip_speed_for_distance(distance: float, chip_angle: float, gravity: float = 9.81) -> float:
-    """The 3-D kick speed that makes a chip at ``chip_angle`` first land ``distance`` metres away (no drag).
-
-    Radio protocols often command a chip by distance; the firmware model converts with this:
-    d = v²·sin(2α)/g.
-    """
-    return math.sqrt(max(distance, 0.0) * gravity / math.sin(2.0 * chip_angle))
-
-
 class BallHandling:
     """The kickers and dribblers of all robots, and who touched the ball last."""
 

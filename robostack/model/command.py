@@ -52,3 +52,12 @@ class Command:
     def is_finite(self) -> bool:
         """Every number is finite (a command with a NaN or an infinity is refused downstream)."""
         return all(math.isfinite(v) for v in (self.vx, self.vy, self.omega, self.kick_speed, self.dribbler))
+
+
+def chip_speed_for_distance(distance: float, chip_angle: float, gravity: float = 9.81) -> float:
+    """The 3-D kick speed that makes a chip at ``chip_angle`` first land ``distance`` metres away (no drag).
+
+    Radio protocols often command a chip by distance; the sim's firmware model converts with this, and a team
+    aims its chips with it: d = v²·sin(2α)/g.
+    """
+    return math.sqrt(max(distance, 0.0) * gravity / math.sin(2.0 * chip_angle))

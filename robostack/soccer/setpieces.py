@@ -101,6 +101,10 @@ KEEPER_OUT = 0.45
 
 
 def _keeper_spot(me: Me) -> tuple[float, float]:
+    return me.spot("keeper", _keeper_spot_of)
+
+
+def _keeper_spot_of(me: Me) -> tuple[float, float]:
     """Where a ball rolling at our goal crosses the keeper's line; otherwise on the bisector of the angle the
     goal posts make at the ball, come out up to :data:`KEEPER_OUT` (but never past half the ball's distance),
     where the keeper's body shadows the most of the goal from the ball."""

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import math
 
-from robostack.model.command import Command, KickKind
+from robostack.model.command import Command, KickKind, chip_speed_for_distance
 from robostack.model.rules import MAX_BALL_SPEED, ROBOT_RADIUS
 from robostack.model.world import Ball, field_velocity_to_robot, wrap_angle
 from robostack.soccer.context import Me
@@ -243,7 +243,7 @@ CHIP_ELEVATION = math.radians(45.0)
 
 def chip_speed(distance: float) -> float:
     """The launch speed (m/s, 3-D) that makes a chip first land ``distance`` m away: d = v²·sin(2α)/g."""
-    return min(MAX_BALL_SPEED - 0.3, math.sqrt(max(distance, 0.0) * 9.81 / math.sin(2.0 * CHIP_ELEVATION)))
+    return min(MAX_BALL_SPEED - 0.3, chip_speed_for_distance(distance, CHIP_ELEVATION))
 
 
 def lead_point(ball: Ball, rx: float, ry: float, rvx: float, rvy: float) -> tuple[float, float]:
