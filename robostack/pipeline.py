@@ -106,6 +106,8 @@ class TeamPipeline:
         except DecodeError as error:
             self.stats.count(f"referee_{error.kind}", now, str(error))
             return
+        if message.invalid_text:  # repaired, not dropped: the command still counts
+            self.stats.count("referee_invalid_utf8", now, f"not UTF-8: {', '.join(message.invalid_text)}")
         self.game.update(message, now)
 
     def tick(self, now: float) -> Tick:

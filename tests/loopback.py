@@ -37,6 +37,7 @@ def _sender(port: int, bursts: Sequence[Sequence[bytes]], period_s: float) -> It
 
     def run() -> None:
         with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as sender:
+            sender.bind(("127.0.0.1", 0))  # never the wildcard address, even for a sender
             for burst in bursts:
                 for datagram in burst:
                     sender.sendto(datagram, ("127.0.0.1", port))

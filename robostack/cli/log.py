@@ -23,6 +23,11 @@ def _info(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
             f"{args.file}: truncated at byte {summary.truncated_at}; "
             f"read the {summary.records} whole records before the cut"
         )
+    if summary.gaps:
+        stderr(
+            f"{args.file}: corrupt: skipped {summary.skipped_bytes} bytes in {summary.gaps} stretches "
+            "(resynchronised on the next record header)"
+        )
     if args.json:
         print_json(summary.as_json())
         return 0
@@ -33,6 +38,8 @@ def _info(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         [(name, count) for name, count in summary.messages.items() if count], header=("type", "count")
     )
     print(f"teams: {', '.join(summary.teams) if summary.teams else '(none seen)'}")
+    if summary.gaps:
+        print(f"corrupt: {summary.skipped_bytes} bytes skipped in {summary.gaps} stretches")
     if summary.undecodable_referee:
         print(f"{summary.undecodable_referee} Referee records could not be parsed")
     return 0
@@ -43,7 +50,11 @@ def main(argv: Sequence[str], prog: str) -> int:
     commands = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
     info = commands.add_parser("info", help="duration, message counts by type, team names seen")
     info.add_argument("file", metavar="FILE", help="an SSL log file (.log or .log.gz)")
-    info.add_argument("--json", action="store_true", help="print JSON: duration_s, messages, teams")
+    info.add_argument(
+        "--json",
+        action="store_true",
+        help="print JSON: duration_s, messages, teams (and skipped, if corrupt)",
+    )
     info.set_defaults(run=_info, parser=info)
     args = parser.parse_args(list(argv))
     code: int = args.run(args, args.parser)

@@ -7,7 +7,7 @@ Regenerate with ``python -m tools.gen_protos``; a test regenerates into a tempor
 
 Beside the generated code lives what every SSL decoder shares, written once: :func:`parse` (the rejections
 all of them make), :func:`unknown_varints`, the wire's units (:mod:`~robostack.proto.units`) and the
-legacy-geometry test (:mod:`~robostack.proto.legacy`).
+legacy-geometry test (:mod:`~robostack.proto.legacy`), and :func:`wire_text` for the strings on the wire.
 """
 
 from __future__ import annotations
@@ -77,3 +77,20 @@ def unknown_varints(message: Message) -> list[tuple[int, int]]:
         if item.wire_type == _VARINT:
             varints.append((item.field_number, item.data))
     return varints
+
+
+REPLACEMENT = "\ufffd"
+"""What stands for each byte of a wire string that is not valid UTF-8 (U+FFFD, the Unicode replacement)."""
+
+
+def wire_text(value: str | bytes) -> tuple[str, bool]:
+    """A proto2 ``string`` field as text, and whether it had to be repaired.
+
+    proto2 does not make a sender check UTF-8, and the upb runtime hands such a field back as ``bytes``
+    instead of ``str``. Every decoder passes its strings through here: invalid bytes become U+FFFD (the same
+    bytes always give the same text, so two packets from one sender still compare equal), and the caller
+    counts the repair rather than refusing the whole packet for a name.
+    """
+    if isinstance(value, str):
+        return value, False
+    return value.decode("utf-8", errors="replace"), True

@@ -7,6 +7,11 @@ rejected with kind ``unknown_enum`` and counted: a game controller newer than ou
 operator must hear about, not something to guess around. An unknown ``match_type`` or game-event type only
 drops that annotation.
 
+Strings: proto2 does not make a sender check UTF-8. A team name, source identifier, status message or game
+event id that is not valid UTF-8 is repaired (invalid bytes become U+FFFD) and its field named in
+``RefereeMessage.invalid_text``, which the pipeline counts as ``referee_invalid_utf8``: a HALT must not be
+lost because the team name beside it is garbled.
+
 Times: the wire's microsecond integers become float seconds; a float64 keeps every microsecond of a Unix
 timestamp until the year 2255, so ``encode_referee(decode_referee(b))`` gives the same numbers back.
 """
@@ -19,7 +24,7 @@ from typing import cast
 from google.protobuf.message import EncodeError as ProtobufEncodeError
 
 from robostack.errors import DecodeError
-from robostack.proto import parse, unknown_varints
+from robostack.proto import parse, unknown_varints, wire_text
 from robostack.proto import ssl_gc_game_event_pb2 as event_pb2
 from robostack.proto import ssl_gc_referee_message_pb2 as referee_pb2
 from robostack.proto.units import ABSURD_M, MM
@@ -56,14 +61,15 @@ def _reject_unknown_enums(message: referee_pb2.Referee) -> None:
 def decode_referee(datagram: bytes) -> RefereeMessage:
     """Decode one ``Referee`` datagram; raise ``RefereeDecodeError`` if it is not usable."""
     message = parse(referee_pb2.Referee(), datagram, RefereeDecodeError, _reject_unknown_enums)
+    text = _Text()
     return RefereeMessage(
         packet_timestamp=message.packet_timestamp / US,
         stage=Stage(message.stage),
         command=RefereeCommand(message.command),
         command_counter=message.command_counter,
         command_timestamp=message.command_timestamp / US,
-        yellow=_team_from_proto(message.yellow),
-        blue=_team_from_proto(message.blue),
+        yellow=_team_from_proto(message.yellow, text, "yellow"),
+        blue=_team_from_proto(message.blue, text, "blue"),
         stage_time_left=message.stage_time_left / US if message.HasField("stage_time_left") else None,
         designated_position=_point(message.designated_position)
         if message.HasField("designated_position")
@@ -75,11 +81,32 @@ def decode_referee(datagram: bytes) -> RefereeMessage:
         current_action_time_remaining=message.current_action_time_remaining / US
         if message.HasField("current_action_time_remaining")
         else None,
-        source_identifier=message.source_identifier if message.HasField("source_identifier") else None,
-        status_message=message.status_message if message.HasField("status_message") else None,
+        source_identifier=text(message.source_identifier, "source_identifier")
+        if message.HasField("source_identifier")
+        else None,
+        status_message=text(message.status_message, "status_message")
+        if message.HasField("status_message")
+        else None,
         match_type=MatchType(message.match_type) if message.HasField("match_type") else None,
-        game_events=tuple(_event_from_proto(event) for event in message.game_events),
+        game_events=tuple(
+            _event_from_proto(event, text, f"game_events[{index}]")
+            for index, event in enumerate(message.game_events)
+        ),
+        invalid_text=tuple(text.repaired),
     )
+
+
+class _Text:
+    """Turns the packet's wire strings into text, remembering which fields needed repair."""
+
+    def __init__(self) -> None:
+        self.repaired: list[str] = []
+
+    def __call__(self, value: str | bytes, field: str) -> str:
+        result, repaired = wire_text(value)
+        if repaired:
+            self.repaired.append(field)
+        return result
 
 
 def encode_referee(referee: RefereeMessage) -> bytes:
@@ -131,13 +158,13 @@ _TEAM_OPTIONAL_BOOLS = (
 )
 
 
-def _team_from_proto(team: referee_pb2.Referee.TeamInfo) -> TeamInfo:
+def _team_from_proto(team: referee_pb2.Referee.TeamInfo, text: _Text, side: str) -> TeamInfo:
     optional = {
         name: getattr(team, name) if team.HasField(name) else None
         for name in (*_TEAM_OPTIONAL_INTS, *_TEAM_OPTIONAL_BOOLS)
     }
     return TeamInfo(
-        name=team.name,
+        name=text(team.name, f"{side}.name"),
         score=team.score,
         red_cards=team.red_cards,
         yellow_card_times=tuple(time / US for time in team.yellow_card_times),
@@ -172,11 +199,11 @@ def _team_to_proto(team: TeamInfo, out: referee_pb2.Referee.TeamInfo) -> None:
         out.bot_substitution_time_left = _us(team.bot_substitution_time_left)
 
 
-def _event_from_proto(event: event_pb2.GameEvent) -> GameEvent:
+def _event_from_proto(event: event_pb2.GameEvent, text: _Text, where: str) -> GameEvent:
     return GameEvent(
         type=_EVENT_TYPES.Name(event.type) if event.HasField("type") else None,
-        id=event.id if event.HasField("id") else None,
-        origin=tuple(event.origin),
+        id=text(event.id, f"{where}.id") if event.HasField("id") else None,
+        origin=tuple(text(origin, f"{where}.origin") for origin in event.origin),
         created_timestamp=event.created_timestamp / US if event.HasField("created_timestamp") else None,
     )
 

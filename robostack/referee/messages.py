@@ -90,6 +90,8 @@ class RefereeMessage:
         next_command: the command that follows the stoppage or placement, if announced.
         current_action_time_remaining: seconds left for the current action, may be negative.
         match_type: what kind of match, when sent; game_events: events since the last RUNNING state.
+        invalid_text: the fields (``"yellow.name"``, ``"game_events[0].origin"``) whose bytes were not valid
+            UTF-8 and were repaired with U+FFFD; empty for a well-formed packet. Not sent by the encoder.
     """
 
     packet_timestamp: float
@@ -108,6 +110,7 @@ class RefereeMessage:
     status_message: str | None = None
     match_type: MatchType | None = None
     game_events: tuple[GameEvent, ...] = ()
+    invalid_text: tuple[str, ...] = ()
 
 
 class HullColor(IntEnum):

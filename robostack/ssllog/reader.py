@@ -4,6 +4,15 @@ A recorder killed at the end of a match leaves a file cut inside its last record
 their trailer. The reader yields every whole record before the cut and then reports ``truncated`` (with the
 byte offset of the cut) instead of failing, since those records are the match. A file that is not an SSL log
 at all fails at once with a ``LogFormatError`` naming the file and what was expected.
+
+One flipped bit in a size field would otherwise misframe everything after it. So a record is believed only
+when it *frames*: its type is 0..255, its size at most ``MAX_PAYLOAD`` (a UDP datagram; the index record is
+exempt), and the next header, where its size says it starts, is plausible too (or the data ends there). When a
+record does not frame, the reader scans forward for the next position where one does and whose time is within
+``MAX_TIME_JUMP_NS`` of the last good record (a regular expression finds candidates: the top bytes of the type
+and the size are zero), skips what lies in between, and counts it (``gaps``, ``skipped_bytes``); a record hit by
+the flip is lost, the rest of the file is not. A record that frames is believed: a wrong size that happens to
+land exactly on a later header (about one flip in 200 in a vision log) swallows the records in between.
 """
 
 from __future__ import annotations
@@ -11,8 +20,10 @@ from __future__ import annotations
 import gzip
 import io
 import os
+import re
+import sys
 import zlib
-from collections.abc import Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
 
 from robostack.resources import Resource
@@ -30,14 +41,64 @@ from robostack.ssllog.format import (
     message_type,
 )
 
-_CHUNK = 1 << 20  # read big payloads in pieces: a corrupt size field must not allocate gigabytes at once
+_CHUNK = 1 << 20  # read in pieces: a corrupt size field must not allocate gigabytes at once
+MAX_TYPE = 255
+"""The largest record type believed (6 are defined; a newer writer may add some)."""
+MAX_PAYLOAD = 65_535
+"""The largest payload believed, except the index record's: each record is one UDP datagram."""
+MAX_TIME_JUMP_NS = 24 * 3600 * 10**9
+"""The largest step between two records' times believed (a day: a recorder left running overnight)."""
+# A candidate header: type 0..255 and size 0..65535, i.e. zero bytes 8..10 and 12..13 of the header.
+_HEADER_PATTERN = re.compile(b"\\x00\\x00\\x00.\\x00\\x00", re.DOTALL)
+_PATTERN_OFFSET = 8
+
+
+class _Window:
+    """The part of the (uncompressed) stream being framed, read in chunks, addressed by stream offset."""
+
+    def __init__(self, read: Callable[[int], bytes], start: int) -> None:
+        self._read = read
+        self._data = bytearray()
+        self._base = start
+        self._ended = False
+
+    def fill(self, end: int) -> int:
+        """Read until the window reaches stream offset ``end`` or the data ends; the window's end."""
+        while self._base + len(self._data) < end and not self._ended:
+            part = self._read(_CHUNK)
+            self._data += part
+            self._ended = len(part) < _CHUNK
+        return self._base + len(self._data)
+
+    def take(self, start: int, size: int) -> bytes:
+        self.fill(start + size)
+        return bytes(self._data[start - self._base : start - self._base + size])
+
+    def search(self, pattern: re.Pattern[bytes], start: int) -> int | None:
+        """The stream offset of the first match at or after ``start``, reading on as needed."""
+        while True:
+            match = pattern.search(self._data, max(start - self._base, 0))
+            if match is not None:
+                return self._base + match.start()
+            if self._ended:
+                return None
+            self.release(max(start, self._base + len(self._data)) - 2 * RECORD_HEADER.size)
+            self.fill(self._base + len(self._data) + _CHUNK)
+
+    def release(self, before: int) -> None:
+        """Forget what lies before stream offset ``before`` (kept until a chunk has accumulated)."""
+        drop = before - self._base
+        if drop >= _CHUNK:
+            del self._data[:drop]
+            self._base = before
 
 
 class LogReader(Resource):
     """Iterate the records of the SSL log file at ``path`` (``.log`` or ``.log.gz``).
 
     After iteration, ``records_read`` counts the whole records and ``truncated`` says whether the file ended
-    inside one (at byte ``truncated_at`` of the uncompressed stream).
+    inside one (at byte ``truncated_at`` of the uncompressed stream); ``gaps`` counts the corrupt stretches
+    skipped and ``skipped_bytes`` their total length.
     """
 
     def __init__(self, path: Path | str) -> None:
@@ -46,6 +107,9 @@ class LogReader(Resource):
         self.records_read = 0
         self.truncated = False
         self.truncated_at: int | None = None
+        self.gaps = 0
+        self.skipped_bytes = 0
+        self._last_timestamp_ns: int | None = None
         self._offset = 0  # bytes of the (uncompressed) stream consumed so far
         self._stream_cut = False  # the gzip stream ended without its trailer
         try:
@@ -76,34 +140,104 @@ class LogReader(Resource):
         return self.records()
 
     def records(self, types: Iterable[MessageType | int] | None = None) -> Iterator[LogRecord]:
-        """Every whole record from the current position, optionally only those of ``types``."""
+        """Every whole record from the current position, optionally only those of ``types``.
+
+        Corrupt stretches are skipped and counted (``gaps``, ``skipped_bytes``; see the module docstring).
+        """
         wanted = None if types is None else {int(kind) for kind in types}
         self._require_open()
+        window = _Window(self._read, self._offset)
+        position = self._offset
         while True:
-            start = self._offset
-            header = self._read(RECORD_HEADER.size)
-            if not header:
+            end = window.fill(position + RECORD_HEADER.size)
+            if position == end:
                 if self._stream_cut:  # every record is whole, but the gzip trailer is missing
-                    self._cut(start)
+                    self._cut(position)
                 return
-            if len(header) < RECORD_HEADER.size:
-                self._cut(start)
+            if end - position < RECORD_HEADER.size:
+                self._cut(position)
                 return
+            header = window.take(position, RECORD_HEADER.size)
             timestamp_ns, number, size = RECORD_HEADER.unpack(header)
-            if size < 0:
-                raise LogFormatError(self.path, f"record {self.records_read}", "a payload size >= 0", size)
-            if wanted is not None and number not in wanted:
-                if not self._skip(size):
-                    self._cut(start)
+            whole = self._plausible(header) is not None and self._whole(window, position, size)
+            if not whole or not self._followed(window, position + RECORD_HEADER.size + size):
+                # This header is corrupt, or the next one is: a record that frames before the next header's
+                # place says it is this one's size; none, and this record stands.
+                reference = self._last_timestamp_ns if self._last_timestamp_ns is not None else timestamp_ns
+                limit = position + RECORD_HEADER.size + size if whole else None
+                resumed = self._resync(window, position, reference, limit)
+                if resumed is not None:
+                    self.gaps += 1
+                    self.skipped_bytes += resumed - position
+                    position = resumed
+                    continue
+                if not whole:
+                    self._end_corrupt(window, position, header)
                     return
-                self.records_read += 1
-                continue
-            payload = self._read(size)
-            if len(payload) < size:
-                self._cut(start)
-                return
+            payload = window.take(position + RECORD_HEADER.size, size)
+            position += RECORD_HEADER.size + size
+            window.release(position)
+            if number != MessageType.SSL_INDEX_2021:
+                self._last_timestamp_ns = timestamp_ns
             self.records_read += 1
-            yield LogRecord(timestamp_ns, message_type(number), payload)
+            if wanted is None or number in wanted:
+                yield LogRecord(timestamp_ns, message_type(number), payload)
+
+    @staticmethod
+    def _plausible(header: bytes) -> int | None:
+        """The payload size of a record header that could be real, else ``None``."""
+        _, number, size = RECORD_HEADER.unpack(header)
+        if not 0 <= number <= MAX_TYPE or size < 0:
+            return None
+        return size if size <= MAX_PAYLOAD or number == MessageType.SSL_INDEX_2021 else None
+
+    @staticmethod
+    def _whole(window: _Window, position: int, size: int) -> bool:
+        after = position + RECORD_HEADER.size + size
+        return window.fill(after) >= after
+
+    def _followed(self, window: _Window, after: int, strict: bool = False) -> bool:
+        """Whether a record ending at ``after`` is followed by a plausible next header, the end of the data,
+        or (unless ``strict``) a cut inside the next header."""
+        left = window.fill(after + RECORD_HEADER.size) - after
+        if left < RECORD_HEADER.size:
+            return left == 0 or not strict
+        return self._plausible(window.take(after, RECORD_HEADER.size)) is not None
+
+    def _frames(self, window: _Window, position: int, reference: int, strict: bool) -> bool:
+        """A record starts at ``position``: plausible, near ``reference`` in time, whole and followed."""
+        if window.fill(position + RECORD_HEADER.size) - position < RECORD_HEADER.size:
+            return False
+        header = window.take(position, RECORD_HEADER.size)
+        size = self._plausible(header)
+        if size is None:
+            return False
+        timestamp_ns, number, _ = RECORD_HEADER.unpack(header)
+        if number != MessageType.SSL_INDEX_2021 and abs(timestamp_ns - reference) > MAX_TIME_JUMP_NS:
+            return False
+        after = position + RECORD_HEADER.size + size
+        return self._whole(window, position, size) and self._followed(window, after, strict)
+
+    def _resync(self, window: _Window, position: int, reference: int, limit: int | None) -> int | None:
+        """The first position after ``position`` (and before ``limit``) where a record frames."""
+        candidate = position + 1
+        while (found := window.search(_HEADER_PATTERN, candidate + _PATTERN_OFFSET)) is not None:
+            candidate = found - _PATTERN_OFFSET
+            if limit is not None and candidate >= limit:
+                return None
+            if self._frames(window, candidate, reference, strict=limit is not None):
+                return candidate
+            candidate += 1
+        return None
+
+    def _end_corrupt(self, window: _Window, position: int, header: bytes) -> None:
+        """Nothing frames after ``position``: a cut inside a plausible record, or a corrupt tail."""
+        size = self._plausible(header)
+        if size is not None and not self._whole(window, position, size):
+            self._cut(position)
+            return
+        self.gaps += 1
+        self.skipped_bytes += window.fill(sys.maxsize) - position  # the search has read to the end already
 
     def index(self) -> list[int] | None:
         """The record offsets of an indexed uncompressed file, or ``None`` when it has no index."""
@@ -161,7 +295,7 @@ class LogReader(Resource):
         remaining = size
         while remaining > 0:
             try:
-                part = file.read(min(remaining, _CHUNK))
+                part = file.read1(min(remaining, _CHUNK))  # read1: a cut gzip keeps what it gave
             except (EOFError, zlib.error):  # a gzip stream cut short: its data ends here
                 self._stream_cut = True
                 break
@@ -173,18 +307,6 @@ class LogReader(Resource):
             remaining -= len(part)
             self._offset += len(part)
         return b"".join(parts)
-
-    def _skip(self, size: int) -> bool:
-        file = self._require_open()
-        if not self.compressed:
-            here = file.tell()
-            end = file.seek(0, os.SEEK_END)
-            if here + size > end:
-                return False
-            file.seek(here + size)
-            self._offset += size
-            return True
-        return len(self._read(size)) == size
 
     def _require_open(self) -> io.BufferedIOBase:
         if self._file is None:

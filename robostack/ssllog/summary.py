@@ -8,6 +8,7 @@ from dataclasses import dataclass
 from google.protobuf.message import DecodeError as ProtobufDecodeError
 
 from robostack.proto import ssl_gc_referee_message_pb2 as referee_pb2
+from robostack.proto import wire_text
 from robostack.ssllog.format import MessageType
 from robostack.ssllog.reader import LogReader
 
@@ -32,10 +33,20 @@ class LogSummary:
     first_timestamp_ns: int | None = None
     last_timestamp_ns: int | None = None
     undecodable_referee: int = 0
+    gaps: int = 0
+    skipped_bytes: int = 0
 
     def as_json(self) -> dict[str, object]:
-        """Exactly the keys the issue promises scripts: ``duration_s``, ``messages``, ``teams``."""
-        return {"duration_s": self.duration_s, "messages": dict(self.messages), "teams": list(self.teams)}
+        """The keys promised to scripts: ``duration_s``, ``messages``, ``teams``; and ``skipped`` (corrupt
+        stretches the reader resynchronised over: ``gaps`` and ``bytes``) only when there were any."""
+        result: dict[str, object] = {
+            "duration_s": self.duration_s,
+            "messages": dict(self.messages),
+            "teams": list(self.teams),
+        }
+        if self.gaps:
+            result["skipped"] = {"gaps": self.gaps, "bytes": self.skipped_bytes}
+        return result
 
 
 def summarize(reader: LogReader) -> LogSummary:
@@ -67,6 +78,8 @@ def summarize(reader: LogReader) -> LogSummary:
         first_timestamp_ns=first,
         last_timestamp_ns=last,
         undecodable_referee=undecodable,
+        gaps=reader.gaps,
+        skipped_bytes=reader.skipped_bytes,
     )
 
 
@@ -80,7 +93,7 @@ def _team_names(payload: bytes) -> tuple[str, ...] | None:
     names = []
     for side in ("yellow", "blue"):
         if message.HasField(side):
-            name = getattr(message, side).name
+            name, _ = wire_text(getattr(message, side).name)  # not UTF-8: shown with U+FFFD
             if name:
                 names.append(name)
     return tuple(names)

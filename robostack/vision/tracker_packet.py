@@ -12,7 +12,7 @@ from dataclasses import dataclass
 from typing import cast
 
 from robostack.model.world import TeamColor
-from robostack.proto import parse
+from robostack.proto import parse, wire_text
 from robostack.proto import ssl_gc_common_pb2 as common_pb2
 from robostack.proto import ssl_gc_geometry_pb2 as vector_pb2
 from robostack.proto import ssl_vision_detection_tracked_pb2 as tracked_pb2
@@ -76,8 +76,8 @@ def decode_tracked(datagram: bytes) -> TrackerPacket:
     """Decode one ``TrackerWrapperPacket``; raise ``VisionDecodeError`` if it is not usable."""
     packet = parse(wrapper_pb2.TrackerWrapperPacket(), datagram, VisionDecodeError)
     return TrackerPacket(
-        uuid=packet.uuid,
-        source_name=packet.source_name if packet.HasField("source_name") else None,
+        uuid=wire_text(packet.uuid)[0],  # not valid UTF-8: repaired with U+FFFD (robostack.proto.wire_text)
+        source_name=wire_text(packet.source_name)[0] if packet.HasField("source_name") else None,
         frame=_frame(packet.tracked_frame) if packet.HasField("tracked_frame") else None,
     )
 

@@ -170,11 +170,62 @@ def test_a_file_that_is_not_a_log_names_itself_and_the_expectation(
     assert isinstance(caught.value, ValueError)
 
 
-def test_a_negative_record_size_is_a_format_error(tmp_path: Path) -> None:
+def test_a_negative_record_size_is_a_corrupt_stretch_not_a_failure(tmp_path: Path) -> None:
     path = tmp_path / "bad.log"
-    path.write_bytes(HEADER + struct.pack(">qii", 1, 4, -3))
-    with LogReader(path) as reader, pytest.raises(LogFormatError, match="payload size"):
-        list(reader)
+    t = 1_700_000_000_000_000_000
+    path.write_bytes(
+        HEADER + _record(t, 4, b"x") + struct.pack(">qii", t + 1, 4, -3) + _record(t + 2, 4, b"z")
+    )
+    with LogReader(path) as reader:
+        assert [record.payload for record in reader] == [b"x", b"z"]
+        assert (reader.gaps, reader.skipped_bytes, reader.truncated) == (1, 16, False)
+
+
+def _flip_one_bit(data: bytes, rng: np.random.Generator, start: int) -> bytes:
+    flipped = bytearray(data)
+    bit = int(rng.integers(start * 8, len(data) * 8))
+    flipped[bit // 8] ^= 1 << (bit % 8)
+    return bytes(flipped)
+
+
+def _vision_like_log(path: Path, rng: np.random.Generator, records: int) -> list[bytes]:
+    payloads = [rng.bytes(int(rng.integers(20, 400))) for _ in range(records)]
+    with LogWriter(path) as writer:
+        for index, payload in enumerate(payloads):
+            writer.write(1_700_000_000_000_000_000 + index * 16_000_000, MessageType.SSL_VISION_2014, payload)
+    return payloads
+
+
+def test_one_flipped_size_bit_loses_one_record_not_the_rest(tmp_path: Path) -> None:
+    path = tmp_path / "flip.log"
+    payloads = _vision_like_log(path, np.random.default_rng(1), 200)
+    data = bytearray(path.read_bytes())
+    offset = 16 + sum(16 + len(payload) for payload in payloads[:50])  # the header of record 50
+    data[offset + 12] ^= 0x40  # a high bit of its size: 16 kB more than the truth
+    path.write_bytes(bytes(data))
+    with LogReader(path) as reader:
+        read = [record.payload for record in reader]
+    assert read == payloads[:50] + payloads[51:]
+    assert reader.gaps == 1 and reader.skipped_bytes == 16 + len(payloads[50]) and not reader.truncated
+
+
+@pytest.mark.parametrize("name", ["flips.log", "flips.log.gz"])
+def test_random_bit_flips_leave_most_records_readable(tmp_path: Path, name: str) -> None:
+    """Seeded flips anywhere in the records (size, type, time or payload): each costs at most a few records."""
+    rng = np.random.default_rng(7)
+    path = tmp_path / name
+    survived = []
+    for _ in range(20):
+        raw = tmp_path / "raw.log"
+        payloads = _vision_like_log(raw, rng, 100)
+        flipped = raw.read_bytes()
+        for _ in range(3):
+            flipped = _flip_one_bit(flipped, rng, start=16)
+        path.write_bytes(gzip.compress(flipped) if name.endswith("gz") else flipped)
+        with LogReader(path) as reader:
+            read = {record.payload for record in reader}
+        survived.append(sum(payload in read for payload in payloads) / len(payloads))
+    assert np.mean(survived) > 0.95 and min(survived) > 0.9, survived
 
 
 # --- robostack log info ---------------------------------------------------------------------------------------
@@ -242,3 +293,26 @@ def test_a_filtered_read_of_a_truncated_file_still_reports_the_cut(tmp_path: Pat
     with LogReader(path) as reader:
         assert [record.payload for record in reader.records(types=[MessageType.SSL_REFBOX_2013])] == [b"ref"]
         assert reader.truncated and reader.truncated_at == 16 + 19
+
+
+def test_log_info_reports_a_corrupt_stretch_and_a_non_utf8_team_name(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = tmp_path / "match.log"
+    t = 1_700_000_000_000_000_000
+    garbled = _referee("ABCD", "ER-Force").replace(b"ABCD", b"\xff\xfeAB")
+    with LogWriter(path) as writer:
+        writer.write(t, MessageType.SSL_REFBOX_2013, garbled)
+        for step in range(5):
+            writer.write(t + step, MessageType.SSL_VISION_2014, b"\x0a\x00")
+    data = bytearray(path.read_bytes())
+    data[16 + 16 + len(garbled) + 12] ^= 0x10  # the size of the first vision record
+    path.write_bytes(bytes(data))
+    assert main(["log", "info", str(path), "--json"]) == 0
+    captured = capsys.readouterr()
+    result = json.loads(captured.out)
+    assert result["skipped"] == {"gaps": 1, "bytes": 18} and result["messages"]["vision2014"] == 4
+    assert result["teams"] == ["\ufffd\ufffdAB", "ER-Force"] and "corrupt" in captured.err
+    assert main(["log", "info", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "18 bytes skipped in 1 stretches" in out and "\ufffd\ufffdAB" in out
