@@ -92,6 +92,8 @@ class TeamPipeline:
         except DecodeError as error:
             self.stats.count(f"vision_{error.kind}", now, str(error))
             return
+        for kind, detail in packet.dropped:  # one detection left out, the rest of the frame kept
+            self.stats.count(f"vision_{kind}", now, detail)
         if packet.geometry is not None:
             self.geometry = packet.geometry
             self.tracker.set_geometry(packet.geometry)

@@ -8,7 +8,8 @@ from collections.abc import Sequence
 from robostack.cli._common import Parser, print_json
 from robostack.core import analysis
 from robostack.core.planfile import load_ordering, load_p_hat, load_plans
-from robostack.core.plans import check, enumerate_merges
+from robostack.core.errors import ConfigError
+from robostack.core.plans import MAX_ORDERINGS, TooManyOrderings, check, enumerate_merges
 
 # The line `robostack --help` shows; read from this source without importing it (robostack/cli).
 SUMMARY = "merge plans into orderings (Fig. 3) and check Theorem 1"
@@ -17,8 +18,15 @@ SUMMARY = "merge plans into orderings (Fig. 3) and check Theorem 1"
 def _merge(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     if args.top is not None and args.top < 1:
         parser.error(f"--top: expected a number of orderings >= 1, got {args.top}")
+    if args.max < 1:
+        raise ConfigError("--max", "", "a number of orderings >= 1", args.max)
     plans = load_plans(args.plans)
-    orderings = enumerate_merges(plans.plans)
+    try:
+        orderings = enumerate_merges(plans.plans, limit=args.max)
+    except TooManyOrderings as error:
+        raise ConfigError(
+            args.plans, "", f"plans whose merge stays within --max {args.max} ({error}; raise --max to go on)"
+        ) from None
     result: dict[str, object] = {"count": len(orderings)}
     rates: list[float] | None = None
     if args.p_file:
@@ -75,6 +83,12 @@ def main(argv: Sequence[str], prog: str) -> int:
     merge.add_argument("plans", metavar="PLANS.toml", help="mission, [plans] and optional [implies]")
     merge.add_argument("--p-file", metavar="PHAT.toml", help="p̂ per EA: rank the orderings by r, best first")
     merge.add_argument("--top", type=int, help="list only the first K orderings")
+    merge.add_argument(
+        "--max",
+        type=int,
+        default=MAX_ORDERINGS,
+        help=f"refuse plans that merge into more distinct orderings than this (default {MAX_ORDERINGS})",
+    )
     merge.add_argument("--json", action="store_true", help="print JSON instead of text")
     merge.set_defaults(run=_merge, parser=merge)
 

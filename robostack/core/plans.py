@@ -13,12 +13,14 @@ hypothesis for any ordering, merged or written by hand, from what the plans say.
 
 from __future__ import annotations
 
+import math
 from collections import Counter
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import cache
 
 from robostack.core.action import unique_names
+from robostack.core.errors import RobostackError
 
 Plans = Mapping[str, Sequence[str]]
 
@@ -91,17 +93,38 @@ def merge(plans: Plans, interleaving: Sequence[str]) -> tuple[str, ...]:
     return tuple(action for position, action in enumerate(sequence) if last[action] == position)
 
 
-def enumerate_merges(plans: Plans) -> list[tuple[str, ...]]:
+MAX_ORDERINGS = 100_000
+"""The default limit of :func:`enumerate_merges`: how many distinct orderings it may produce."""
+WORK_PER_ORDERING = 16
+"""The enumeration may build at most this many partial orderings per allowed ordering before it gives up."""
+
+
+class TooManyOrderings(RobostackError, ValueError):
+    """The plans merge into more distinct orderings (or take more work) than the limit allows."""
+
+    def __init__(self, limit: int, reason: str) -> None:
+        self.limit = limit
+        super().__init__(reason)
+
+
+def enumerate_merges(plans: Plans, limit: int | None = MAX_ORDERINGS) -> list[tuple[str, ...]]:
     """Every distinct ordering that some interleaving of ``plans`` yields, sorted.
 
-    Counting interleavings is hopeless (the paper's four plans have hundreds of thousands); distinct results
-    are few. So the interleaving is built from its end: read backwards, an EA's first appearance is its kept
+    Counting interleavings is hopeless (the paper's four plans have 12.6 million); distinct results are few
+    (420). So the interleaving is built from its end: read backwards, an EA's first appearance is its kept
     (highest) one and is emitted, later ones are dropped. The result depends only on how much of each plan is
     still unread, so the sets of orderings are memoized on that tuple of prefix lengths — ∏(len_i + 1) states.
+
+    The count can still be factorial (n one-EA plans give n! orderings), so ``limit`` bounds it: a
+    ``TooManyOrderings`` as soon as one memoized set holds more than ``limit`` orderings (each such set maps
+    one-to-one into the final result, so the result would be larger too), or once ``WORK_PER_ORDERING ×
+    limit`` partial orderings were built (many plans sharing EAs: few results, many states). ``None``: no limit.
     """
     sequences = [tuple(steps) for steps in plans.values()]
     if not sequences or any(not steps for steps in sequences):
         raise ValueError("plans: expected at least one plan, each with at least one elementary action")
+    budget = [math.inf if limit is None else WORK_PER_ORDERING * limit]
+    most = math.inf if limit is None else limit
 
     @cache
     def orderings(prefix: tuple[int, ...]) -> frozenset[tuple[str, ...]]:
@@ -119,10 +142,21 @@ def enumerate_merges(plans: Plans) -> list[tuple[str, ...]]:
                 result.update(rest)  # a later appearance is kept; this one is dropped
             else:
                 result.update((*order, action) for order in rest)
+            budget[0] -= len(rest) + len(prefix)  # the tuples built, and the bookkeeping per state
+            if len(result) > most:
+                raise TooManyOrderings(
+                    limit or 0, f"the plans merge into more than {limit} distinct orderings"
+                )
+            if budget[0] < 0:
+                raise TooManyOrderings(
+                    limit or 0, f"enumerating the merges takes more than {WORK_PER_ORDERING} x {limit} steps"
+                )
         return frozenset(result)
 
-    found = orderings(tuple(len(steps) for steps in sequences))
-    orderings.cache_clear()
+    try:
+        found = orderings(tuple(len(steps) for steps in sequences))
+    finally:
+        orderings.cache_clear()
     return sorted(found)
 
 

@@ -3,8 +3,11 @@
 Pure: no socket, no clock. ``decode_vision`` takes one UDP datagram of 224.5.23.2:10006 (or one log record of
 type 4) and either returns the detection frame and/or geometry in SI units, or raises a ``VisionDecodeError``
 whose ``kind`` the receiver counts. What is *physically* wrong but well-formed — duplicates, robots outside
-the field, time going backwards — is the tracker's business; here we reject only what no camera can send:
-missing required fields, NaN/±inf, magnitudes beyond ``ABSURD_M``, confidences outside [0, 1].
+the field, time going backwards — is the tracker's business; here we refuse only what no camera can send:
+missing required fields, NaN/±inf, magnitudes beyond ``ABSURD_M``, confidences outside [0, 1], robot ids
+above 15. A frame-level field (the times) refuses the whole packet; one bad ball or robot drops only that
+detection, and the packet carries what was dropped (``VisionPacket.dropped``, kinds ``detection_non_finite``
+and ``detection_absurd_value``) for the pipeline to count: the other robots of that camera stay seen.
 
 The wire carries float32 millimetres, so a round trip through the wire keeps about 7 significant digits
 (≈ 0.5 µm at 6 m); the encoder is for the simulated camera, which must emit real packets.
@@ -56,11 +59,15 @@ class VisionSource(IntEnum):
 
 @dataclass(frozen=True, slots=True)
 class VisionPacket:
-    """One decoded ``SSL_WrapperPacket``: a camera frame, a geometry announcement, or (rarely) both."""
+    """One decoded ``SSL_WrapperPacket``: a camera frame, a geometry announcement, or (rarely) both.
+
+    ``dropped`` lists the detections the decoder left out of ``detection``, as (kind, detail).
+    """
 
     detection: DetectionFrame | None = None
     geometry: FieldGeometry | None = None
     source: VisionSource = VisionSource.UNKNOWN
+    dropped: tuple[tuple[str, str], ...] = ()
 
 
 def decode_vision(datagram: bytes) -> VisionPacket:
@@ -72,10 +79,12 @@ def decode_vision(datagram: bytes) -> VisionPacket:
     if has_geometry and looks_legacy(packet.geometry):
         raise VisionDecodeError("legacy_geometry", "2014 legacy geometry on the modern port (use port 10005)")
     source = VisionSource(packet.source) if packet.source in VisionSource._value2member_map_ else None
+    dropped: list[tuple[str, str]] = []
     return VisionPacket(
-        detection=detection_from_proto(packet.detection) if has_detection else None,
+        detection=detection_from_proto(packet.detection, dropped) if has_detection else None,
         geometry=geometry_from_proto(packet.geometry) if has_geometry else None,
         source=source or VisionSource.UNKNOWN,
+        dropped=tuple(dropped),
     )
 
 
@@ -108,23 +117,33 @@ def _serialize(packet: wrapper_pb2.SSL_WrapperPacket) -> bytes:
         raise RuntimeError(f"incomplete SSL_WrapperPacket: {error}") from error
 
 
-def detection_from_proto(message: detection_pb2.SSL_DetectionFrame) -> DetectionFrame:
-    """Convert and check a parsed ``SSL_DetectionFrame`` (used for modern and legacy wrappers alike)."""
+def detection_from_proto(
+    message: detection_pb2.SSL_DetectionFrame, dropped: list[tuple[str, str]]
+) -> DetectionFrame:
+    """Convert and check a parsed ``SSL_DetectionFrame`` (used for modern and legacy wrappers alike).
+
+    A bad ball or robot is left out and appended to ``dropped`` as (kind, detail); bad times raise.
+    """
     t_capture = _time(message.t_capture, "t_capture")
     t_sent = _time(message.t_sent, "t_sent")
     t_camera = (
         _time(message.t_capture_camera, "t_capture_camera") if message.HasField("t_capture_camera") else None
     )
-    balls = tuple(_ball(ball) for ball in message.balls)
+    balls: list[BallDetection] = []
+    for ball in message.balls:
+        try:
+            balls.append(_ball(ball))
+        except VisionDecodeError as error:
+            dropped.append((f"detection_{error.kind}", error.detail))
     robots: list[RobotDetection] = []
-    _robots(message.robots_yellow, TeamColor.YELLOW, robots)
-    _robots(message.robots_blue, TeamColor.BLUE, robots)
+    _robots(message.robots_yellow, TeamColor.YELLOW, robots, dropped)
+    _robots(message.robots_blue, TeamColor.BLUE, robots, dropped)
     return DetectionFrame(
         camera_id=message.camera_id,
         frame_number=message.frame_number,
         t_capture=t_capture,
         t_sent=t_sent,
-        balls=balls,
+        balls=tuple(balls),
         robots=tuple(robots),
         t_capture_camera=t_camera,
     )
@@ -187,9 +206,14 @@ def _ball(message: detection_pb2.SSL_DetectionBall) -> BallDetection:
 
 
 def _robots(
-    messages: Iterable[detection_pb2.SSL_DetectionRobot], color: TeamColor, out: list[RobotDetection]
+    messages: Iterable[detection_pb2.SSL_DetectionRobot],
+    color: TeamColor,
+    out: list[RobotDetection],
+    dropped: list[tuple[str, str]],
 ) -> None:
-    """Convert one team's robots into ``out``: the hot loop of the decoder (22 robots × every camera frame)."""
+    """Convert one team's robots into ``out``: the hot loop of the decoder (22 robots × every camera frame).
+
+    A robot the checks refuse goes to ``dropped`` instead."""
     limit, max_id, max_turn, make = _LIMIT_MM, MAX_ROBOT_ID, MAX_ORIENTATION_RAD, RobotDetection
     for message in messages:
         x, y, confidence = message.x, message.y, message.confidence
@@ -205,7 +229,11 @@ def _robots(
             and (orientation is None or abs(orientation) <= max_turn)
             and (height is None or abs(height) <= limit)
         ):
-            _explain_robot(message, _COLOR_NAMES.get(color, "robot"))
+            try:
+                _explain_robot(message, _COLOR_NAMES.get(color, "robot"))
+            except VisionDecodeError as error:
+                dropped.append((f"detection_{error.kind}", error.detail))
+                continue
         out.append(
             make(
                 color,

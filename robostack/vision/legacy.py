@@ -25,9 +25,11 @@ def decode_vision_legacy(datagram: bytes) -> VisionPacket:
     has_detection, has_geometry = packet.HasField("detection"), packet.HasField("geometry")
     if not (has_detection or has_geometry):
         raise VisionDecodeError("empty", "wrapper without detection or geometry")
+    dropped: list[tuple[str, str]] = []
     return VisionPacket(
-        detection=detection_from_proto(packet.detection) if has_detection else None,
+        detection=detection_from_proto(packet.detection, dropped) if has_detection else None,
         geometry=legacy_geometry(packet.geometry.field) if has_geometry else None,
+        dropped=tuple(dropped),
     )
 
 

@@ -98,3 +98,38 @@ def test_p_file_mistakes_exit_2(capsys: pytest.CaptureFixture[str], tmp_path: Pa
     p_file.write_text("wander = 0.5\n")
     code, _, err = run(capsys, "plan", "merge", PLANS, "--p-file", str(p_file))
     assert code == 2 and "expected a p̂ for every EA the plans mention" in err
+
+
+def _one_ea_plans(tmp_path: Path, count: int) -> str:
+    path = tmp_path / "many.toml"
+    lines = ['mission = "done"', "[plans]", *(f'P{index} = ["a{index}"]' for index in range(count))]
+    path.write_text("\n".join(lines) + "\n")
+    return str(path)
+
+
+@pytest.mark.parametrize("count", [10, 14])
+def test_merge_refuses_factorially_many_orderings_naming_max(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, count: int
+) -> None:
+    """10 one-EA plans merge into 10! orderings (23 s and 1.8 GB before the limit); 14 never ended."""
+    code, out, err = run(capsys, "plan", "merge", _one_ea_plans(tmp_path, count))
+    assert code == 2 and out == "" and err.count("\n") == 1
+    assert "more than 100000 distinct orderings" in err and "--max" in err
+
+
+def test_merge_with_max_raised_lists_them_all(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    path = _one_ea_plans(tmp_path, 6)
+    code, _, err = run(capsys, "plan", "merge", path, "--max", "100", "--json")
+    assert code == 2 and "more than 100 distinct" in err
+    code, out, _ = run(capsys, "plan", "merge", path, "--max", "720", "--json")
+    assert code == 0 and json.loads(out)["count"] == 720
+    code, _, err = run(capsys, "plan", "merge", path, "--max", "-1")
+    assert code == 2 and "--max" in err
+
+
+def test_merge_refuses_many_plans_of_shared_eas_for_the_work() -> None:
+    from robostack.core.plans import TooManyOrderings, enumerate_merges
+
+    with pytest.raises(TooManyOrderings, match="steps"):
+        enumerate_merges({f"P{index}": ("a", "b", "c") for index in range(14)})
+    assert enumerate_merges({f"P{index}": ("a", "b", "c") for index in range(5)}) == [("a", "b", "c")]

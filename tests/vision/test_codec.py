@@ -132,11 +132,7 @@ def test_a_legacy_geometry_on_the_modern_port_is_recognised() -> None:
         (nested(1, FRAME)[:-3], "not_protobuf"),  # truncated inside a fixed32
         (nested(1, uint(1, 42)), "missing_required"),
         (nested(1, FRAME.replace(f64(2, 1700000000.25), f64(2, math.nan))), "non_finite"),
-        (nested(1, FRAME.replace(f32(3, 1500.0), f32(3, math.inf))), "non_finite"),
-        (nested(1, FRAME.replace(f32(3, 1500.0), f32(3, 1.0e6))), "absurd_value"),
-        (nested(1, FRAME.replace(f32(1, 0.75), f32(1, 1.5))), "absurd_value"),
-        (nested(1, FRAME.replace(uint(2, 3), uint(2, 16))), "absurd_value"),
-        (nested(1, FRAME.replace(f32(5, 1.5), f32(5, 100.0))), "absurd_value"),
+        (nested(1, FRAME.replace(f64(3, 1700000000.5), f64(3, 1e300))), "absurd_value"),
         (
             nested(2, nested(1, uint(1, 0) + uint(2, 6000) + uint(3, 1000) + uint(4, 180) + uint(5, 300))),
             "absurd_value",
@@ -148,6 +144,37 @@ def test_unusable_datagrams_are_rejected_by_kind(datagram: bytes, kind: str) -> 
         decode_vision(datagram)
     assert caught.value.kind == kind
     assert isinstance(caught.value, ValueError)
+
+
+@pytest.mark.parametrize(
+    ("frame", "kind", "balls", "robots"),
+    [
+        (FRAME.replace(f32(3, 1500.0), f32(3, math.inf)), "detection_non_finite", 0, 2),
+        (FRAME.replace(f32(3, 1500.0), f32(3, math.nan)), "detection_non_finite", 0, 2),
+        (FRAME.replace(f32(3, 1500.0), f32(3, 1.0e6)), "detection_absurd_value", 0, 2),
+        (FRAME.replace(f32(1, 0.75), f32(1, 1.5)), "detection_absurd_value", 0, 2),  # ball confidence
+        (FRAME.replace(uint(2, 3), uint(2, 16)), "detection_absurd_value", 1, 1),  # robot id 16
+        (FRAME.replace(f32(5, 1.5), f32(5, 100.0)), "detection_absurd_value", 1, 1),  # orientation
+        (FRAME.replace(f32(1, 1.0), f32(1, math.nan)), "detection_non_finite", 1, 1),  # robot confidence
+    ],
+)
+def test_one_bad_detection_is_dropped_and_the_rest_of_the_frame_kept(
+    frame: bytes, kind: str, balls: int, robots: int
+) -> None:
+    packet = decode_vision(nested(1, frame))
+    assert packet.detection is not None
+    assert (len(packet.detection.balls), len(packet.detection.robots)) == (balls, robots)
+    assert [dropped_kind for dropped_kind, _ in packet.dropped] == [kind]
+
+
+def test_the_pipeline_counts_dropped_detections_by_kind() -> None:
+    from robostack.pipeline import PipelineConfig, TeamPipeline
+    from robostack.referee.state_machine import GameStateConfig
+    from robostack.soccer.simple_teams import IdleTeam
+
+    stack = TeamPipeline(PipelineConfig(GameStateConfig(our_color=TeamColor.BLUE)), IdleTeam())
+    stack.vision(nested(1, FRAME.replace(uint(2, 3), uint(2, 16))), 0.0)
+    assert stack.stats.as_dict() == {"vision_detection_absurd_value": 1}
 
 
 def test_an_unknown_source_number_reads_as_unknown() -> None:
