@@ -7,9 +7,9 @@ from collections.abc import Sequence
 
 from robostack.cli._common import Parser, print_json
 from robostack.core import analysis
-from robostack.core.planfile import load_ordering, load_p_hat, load_plans
 from robostack.core.errors import ConfigError
-from robostack.core.plans import MAX_ORDERINGS, TooManyOrderings, check, enumerate_merges
+from robostack.core.planfile import load_ordering, load_p_hat, load_plans
+from robostack.core.plans import MAX_ORDERINGS, MergeLimitError, check, enumerate_merges
 
 # The line `robostack --help` shows; read from this source without importing it (robostack/cli).
 SUMMARY = "merge plans into orderings (Fig. 3) and check Theorem 1"
@@ -23,7 +23,7 @@ def _merge(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     plans = load_plans(args.plans)
     try:
         orderings = enumerate_merges(plans.plans, limit=args.max)
-    except TooManyOrderings as error:
+    except MergeLimitError as error:
         raise ConfigError(
             args.plans, "", f"plans whose merge stays within --max {args.max} ({error}; raise --max to go on)"
         ) from None

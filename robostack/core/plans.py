@@ -99,7 +99,7 @@ WORK_PER_ORDERING = 16
 """The enumeration may build at most this many partial orderings per allowed ordering before it gives up."""
 
 
-class TooManyOrderings(RobostackError, ValueError):
+class MergeLimitError(RobostackError, ValueError):
     """The plans merge into more distinct orderings (or take more work) than the limit allows."""
 
     def __init__(self, limit: int, reason: str) -> None:
@@ -116,7 +116,7 @@ def enumerate_merges(plans: Plans, limit: int | None = MAX_ORDERINGS) -> list[tu
     still unread, so the sets of orderings are memoized on that tuple of prefix lengths — ∏(len_i + 1) states.
 
     The count can still be factorial (n one-EA plans give n! orderings), so ``limit`` bounds it: a
-    ``TooManyOrderings`` as soon as one memoized set holds more than ``limit`` orderings (each such set maps
+    ``MergeLimitError`` as soon as one memoized set holds more than ``limit`` orderings (each such set maps
     one-to-one into the final result, so the result would be larger too), or once ``WORK_PER_ORDERING ×
     limit`` partial orderings were built (many plans sharing EAs: few results, many states). ``None``: no limit.
     """
@@ -144,11 +144,11 @@ def enumerate_merges(plans: Plans, limit: int | None = MAX_ORDERINGS) -> list[tu
                 result.update((*order, action) for order in rest)
             budget[0] -= len(rest) + len(prefix)  # the tuples built, and the bookkeeping per state
             if len(result) > most:
-                raise TooManyOrderings(
+                raise MergeLimitError(
                     limit or 0, f"the plans merge into more than {limit} distinct orderings"
                 )
             if budget[0] < 0:
-                raise TooManyOrderings(
+                raise MergeLimitError(
                     limit or 0, f"enumerating the merges takes more than {WORK_PER_ORDERING} x {limit} steps"
                 )
         return frozenset(result)

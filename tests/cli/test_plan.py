@@ -128,8 +128,8 @@ def test_merge_with_max_raised_lists_them_all(capsys: pytest.CaptureFixture[str]
 
 
 def test_merge_refuses_many_plans_of_shared_eas_for_the_work() -> None:
-    from robostack.core.plans import TooManyOrderings, enumerate_merges
+    from robostack.core.plans import MergeLimitError, enumerate_merges
 
-    with pytest.raises(TooManyOrderings, match="steps"):
+    with pytest.raises(MergeLimitError, match="steps"):
         enumerate_merges({f"P{index}": ("a", "b", "c") for index in range(14)})
     assert enumerate_merges({f"P{index}": ("a", "b", "c") for index in range(5)}) == [("a", "b", "c")]
