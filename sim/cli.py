@@ -14,7 +14,7 @@ import logging
 import time
 from collections.abc import Sequence
 
-from robostack.cli._common import Parser, print_json
+from robostack.cli._common import Parser, print_json, seed
 from robostack.model.world import TeamColor
 from sim.camera import PROFILES
 from sim.game_stats import GameStats, shares
@@ -135,7 +135,7 @@ def main(argv: Sequence[str], prog: str) -> int:
     parser.add_argument("--match", choices=sorted(MATCHES), default="2v2", help="match format (default 2v2)")
     parser.add_argument("--duration", type=float, default=60.0, help="seconds of sim time (default 60)")
     parser.add_argument(
-        "--seed", type=int, default=0, help="seed of the world, cameras and links (default 0)"
+        "--seed", type=seed, default=0, help="seed of the world, cameras and links (default 0)"
     )
     parser.add_argument(
         "--camera", choices=sorted(PROFILES), default="realistic", help="camera profile (default realistic)"
@@ -182,7 +182,7 @@ def _serve_main(argv: Sequence[str], prog: str) -> int:
     )
     parser.add_argument("--speed", type=float, default=1.0, help="sim seconds per wall second (default 1)")
     parser.add_argument("--duration", type=float, help="stop after this many seconds of sim time")
-    parser.add_argument("--seed", type=int, default=0, help="seed of the world and the cameras (default 0)")
+    parser.add_argument("--seed", type=seed, default=0, help="seed of the world and the cameras (default 0)")
     parser.add_argument(
         "--camera", choices=sorted(PROFILES), default="realistic", help="camera profile (default realistic)"
     )

@@ -39,6 +39,17 @@ def float_list(option: str) -> Any:
     return parse
 
 
+def seed(text: str) -> int:
+    """An argparse ``type`` for ``--seed``: a whole number >= 0 (numpy's generators refuse negative seeds)."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 0, got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"expected a seed >= 0, got {value}")
+    return value
+
+
 def jsonable(value: Any) -> Any:
     """Replace non-finite floats by ``None`` so the output is strict JSON (``json`` would write Infinity)."""
     if isinstance(value, float) and not math.isfinite(value):

@@ -8,12 +8,14 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from robostack.cli._common import Parser, float_list, print_json, print_result, print_table
+from robostack.cli._common import Parser, float_list, print_json, print_result, print_table, seed
 from robostack.core import analysis
 from robostack.errors import ConfigError
 
 # The line `robostack --help` shows; read from this source without importing it (robostack/cli).
 SUMMARY = "Theorem 1 bounds, coding complexity, Monte-Carlo of the chain"
+MAX_TRIALS = 10_000_000
+"""The most runs ``analyze simulate`` holds in memory at once (about 60 bytes each: 0.6 GB)."""
 
 
 def _chain_arguments(parser: argparse.ArgumentParser) -> None:
@@ -76,8 +78,10 @@ def _complexity(args: argparse.Namespace, parser: argparse.ArgumentParser) -> in
 
 def _simulate(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     p, theta = _checked_chain(parser, args)
-    if args.trials < 1:
-        parser.error(f"--trials: expected a number of runs >= 1, got {args.trials}")
+    if not 1 <= args.trials <= MAX_TRIALS:
+        parser.error(f"--trials: expected a number of runs in [1, {MAX_TRIALS}] (memory), got {args.trials}")
+    if args.max_symbols < 1:
+        parser.error(f"--max-symbols: expected a number of symbols >= 1, got {args.max_symbols}")
     sample = analysis.simulate_chain(p, theta, args.trials, args.seed, max_symbols=args.max_symbols)
     theta_max = max(theta)
     finished = sample.times[np.isfinite(sample.times)]
@@ -194,7 +198,7 @@ def main(argv: Sequence[str], prog: str) -> int:
     simulate = commands.add_parser("simulate", help="Monte-Carlo of the worst-case chain against both bounds")
     _chain_arguments(simulate)
     simulate.add_argument("--trials", type=int, default=10_000, help="number of runs (default 10000)")
-    simulate.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    simulate.add_argument("--seed", type=seed, default=0, help="random seed (default 0)")
     simulate.add_argument(
         "--t",
         type=float_list("--t"),

@@ -63,7 +63,7 @@ def _vectors(args: argparse.Namespace) -> int:
 
     from robostack.radio import vectors
 
-    directory = Path(args.dir) if args.dir else vectors.VECTORS_DIR
+    directory = vectors.require_directory(Path(args.dir) if args.dir else vectors.VECTORS_DIR)
     if not args.check:
         for path in sorted(directory.glob("*.json")):
             print(path)
@@ -71,7 +71,7 @@ def _vectors(args: argparse.Namespace) -> int:
     codecs: list[tuple[str, vectors.Codec | str]] = [("python", vectors.python_codec)]
     if not args.no_c:
         try:
-            binary = Path(args.c) if args.c else vectors.build_c()
+            binary = vectors.require_program(Path(args.c)) if args.c else vectors.build_c()
             codecs.append((f"c ({binary})", vectors.c_codec(binary)))
         except (OSError, subprocess.SubprocessError) as error:
             codecs.append(("c", f"cannot build the C codec (make -C {vectors.C_DIR}): {error}"))

@@ -13,6 +13,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Generic, TypeVar
 
+from robostack.core.errors import shown
+
 S = TypeVar("S")
 C = TypeVar("C")
 
@@ -55,7 +57,7 @@ class ElementaryAction(Generic[S, C]):
 def check_probability(value: object, what: str) -> float:
     """Return ``value`` as a float if it is a p̂ in (0, 1]; raise ``ValueError`` naming ``what`` otherwise."""
     if isinstance(value, bool) or not isinstance(value, int | float) or not 0.0 < value <= 1.0:
-        raise ValueError(f"{what}: expected a probability in (0, 1], got {value!r}")
+        raise ValueError(f"{what}: expected a probability in (0, 1], got {shown(value)}")
     return float(value)
 
 
@@ -67,7 +69,7 @@ def check_duration(value: object, what: str) -> float:
         or not math.isfinite(value)
         or not value > 0.0
     ):
-        raise ValueError(f"{what}: expected a finite duration > 0 s, got {value!r}")
+        raise ValueError(f"{what}: expected a finite duration > 0 s, got {shown(value)}")
     return float(value)
 
 

@@ -195,11 +195,14 @@ def asymptotic_bound(p: Sequence[float], theta: Thetas, t: float) -> float:
 
 def finite_bound(p: Sequence[float], theta: Thetas, t: float) -> float:
     """min(1, C r^⌊t/Θ_M⌋): a bound on P(not done by t) that holds for every t ≥ 0 (derived above)."""
-    symbols = math.floor(_time(t) / theta_max(theta, len(p)))
+    ratio = _time(t) / theta_max(theta, len(p))
     constant = bound_constant(p)
     if math.isinf(constant):
         return 1.0
     r = rate(p)
+    if math.isinf(ratio):  # a tiny Θ_M: t / Θ_M overflows, and the bound is its limit r^∞
+        return 0.0 if r < 1.0 else min(1.0, constant)
+    symbols = math.floor(ratio)
     power = r**symbols
     if power < _SMALLEST_NORMAL and r > 0.0 and constant > 0.0:
         # r^k fell below the normal doubles (or to 0) while C r^k may not have: multiply in log space, so the

@@ -8,6 +8,13 @@ also inherits the matching builtin, so callers may catch ``ValueError`` without 
 
 from __future__ import annotations
 
+import reprlib
+
+_SHORT = reprlib.Repr()
+"""How an error message shows a wrong value: briefly, and never recursing into a deeply nested input."""
+_SHORT.maxlevel, _SHORT.maxstring, _SHORT.maxother = 3, 80, 80
+_SHORT.maxlist = _SHORT.maxtuple = _SHORT.maxdict = 8
+
 
 class RobostackError(Exception):
     """Root of every error robostack raises on purpose."""
@@ -27,7 +34,7 @@ class ConfigError(RobostackError, ValueError):
         where = f"{source}: {key}" if key else source
         message = f"{where}: expected {expected}"
         if got is not None:
-            message += f", got {got!r}"
+            message += f", got {shown(got)}"
         super().__init__(message)
 
 
@@ -37,3 +44,12 @@ class NoAdmissibleActionError(RobostackError, RuntimeError):
     Algorithm 1 assumes the ordering is well defined: outside the mission set some precondition always
     holds. Picking an action anyway would hide a hole in the preconditions, so the policy raises instead.
     """
+
+
+def shown(value: object) -> str:
+    """``repr(value)``, cut short for a huge or deeply nested value (a hostile TOML file's array of arrays)."""
+    if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > 64:
+        return f"an integer of {value.bit_length()} bits"
+    if isinstance(value, bool | int | float) or (isinstance(value, str) and len(value) <= 200):
+        return repr(value)
+    return _SHORT.repr(value)

@@ -81,7 +81,16 @@ def test_complexity_json(capsys: pytest.CaptureFixture[str]) -> None:
         (["complexity", "--actions", "0", "--state-bits", "3"], "--actions: expected a number of EAs >= 1"),
         (
             ["simulate", "--p", "0.9", "--theta", "1", "--trials", "0"],
-            "--trials: expected a number of runs >= 1",
+            "--trials: expected a number of runs in [1, 10000000]",
+        ),
+        (
+            ["simulate", "--p", "0.9", "--theta", "1", "--trials", "10000000000000"],
+            "--trials: expected a number of runs in [1, 10000000] (memory)",
+        ),
+        (["simulate", "--p", "0.9", "--theta", "1", "--seed", "-1"], "--seed: expected a seed >= 0, got -1"),
+        (
+            ["simulate", "--p", "0.9", "--theta", "1", "--max-symbols", "-5"],
+            "--max-symbols: expected a number of symbols >= 1, got -5",
         ),
     ],
 )
@@ -149,3 +158,15 @@ def test_console_script_runs_without_traceback() -> None:
     )
     assert done.returncode == 2
     assert "--p: expected probabilities" in done.stderr and "Traceback" not in done.stderr
+
+
+@pytest.mark.parametrize("theta", ["1e-300", "5e-324", "1e-10"])
+def test_bound_with_a_tiny_theta_is_the_limit_not_an_overflow(
+    capsys: pytest.CaptureFixture[str], theta: str
+) -> None:
+    code, out, err = run(
+        capsys, "analyze", "bound", "--p", "0.9,0.5", "--theta", theta, "--t", "100", "--json"
+    )
+    assert code == 0 and err == ""
+    result = json.loads(out)
+    assert result["finite_bound"] == result["asymptotic_bound"] == 0.0

@@ -1,0 +1,121 @@
+"""Mistakes on the command line and in the files it names: one line on stderr and exit 2, never a traceback.
+
+Each case was a traceback (or a silent exit 0) before issue 10.
+"""
+
+from __future__ import annotations
+
+import shutil
+import stat
+from pathlib import Path
+
+import pytest
+
+from robostack.cli import main
+from robostack.radio import vectors
+
+
+def _exit_code(argv: list[str]) -> int:
+    try:
+        return main(argv)
+    except SystemExit as stop:  # argparse's usage errors
+        return int(stop.code or 0)
+
+
+def _one_line(capsys: pytest.CaptureFixture[str], argv: list[str], *expected: str) -> None:
+    code = _exit_code(argv)
+    err = capsys.readouterr().err
+    assert code == 2, err
+    assert err.count("\n") == 1 and "Traceback" not in err
+    for text in expected:
+        assert text in err, err
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["sim", "--seed", "-1"],
+        ["sim", "serve", "--seed", "-1"],
+        ["analyze", "simulate", "--p", "0.9", "--theta", "1", "--seed", "-1"],
+    ],
+)
+def test_a_negative_seed_is_refused(capsys: pytest.CaptureFixture[str], argv: list[str]) -> None:
+    _one_line(capsys, argv, "--seed", "expected a seed >= 0, got -1")
+
+
+DEPTH = 20_000
+DEEP = ".".join(["a"] * DEPTH)  # tables nested by dotted keys: tomllib reads them without recursing
+
+
+def test_deeply_nested_toml_is_one_line_in_every_toml_command(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    examples = Path(__file__).resolve().parents[2] / "examples"
+    plans = tmp_path / "plans.toml"
+    plans.write_text('mission = "m"\n[plans]\nA = ["x"]\n')
+    order = tmp_path / "order.toml"
+    order.write_text('order = ["x"]\n')
+    deep_plans = tmp_path / "deep_plans.toml"
+    deep_plans.write_text(plans.read_text() + f"[implies]\n{DEEP} = 1\n")
+    deep_order = tmp_path / "deep_order.toml"
+    deep_order.write_text(f'order = ["x"]\nphases.{DEEP} = 1\n')
+    deep_p = tmp_path / "deep_p.toml"
+    deep_p.write_text(f"{DEEP} = 1\n")
+    team = tmp_path / "team.toml"
+    team.write_text(
+        (examples / "team.toml").read_text().replace('ordering = "order.toml"', f'ordering = "{deep_order}"')
+    )
+    deep_team = tmp_path / "deep_team.toml"
+    deep_team.write_text((examples / "team.toml").read_text() + f"\n[motion]\n{DEEP} = 1\n")
+    arrays = tmp_path / "arrays.toml"
+    arrays.write_text("order = " + "[" * 100_000 + "]" * 100_000 + "\n")  # this one tomllib recurses into
+    _one_line(capsys, ["plan", "merge", str(deep_plans)], str(deep_plans), "implies.a")
+    _one_line(capsys, ["plan", "check", str(deep_order), "--plans", str(plans)], str(deep_order), "phases.a")
+    _one_line(capsys, ["plan", "check", str(order), "--plans", str(deep_plans)], str(deep_plans))
+    _one_line(capsys, ["plan", "merge", str(plans), "--p-file", str(deep_p)], str(deep_p))
+    _one_line(capsys, ["config", "check", str(team)], str(deep_order))
+    _one_line(capsys, ["config", "check", str(deep_team)], str(deep_team))
+    for command in (["config", "check"], ["plan", "merge"], ["plan", "check", str(order), "--plans"]):
+        _one_line(capsys, [*command, str(arrays)], str(arrays), "nested less deeply")
+
+
+@pytest.fixture
+def vector_copy(tmp_path: Path) -> Path:
+    directory = tmp_path / "vectors"
+    shutil.copytree(vectors.VECTORS_DIR, directory)
+    return directory
+
+
+def test_radio_vectors_refuses_a_missing_or_wrong_directory(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, vector_copy: Path
+) -> None:
+    missing = str(tmp_path / "missing")
+    _one_line(capsys, ["radio", "vectors", "--dir", missing], missing, "no such directory")  # was: exit 0
+    _one_line(capsys, ["radio", "vectors", "--check", "--no-c", "--dir", missing], missing)
+    a_file = str(vector_copy / "can.json")
+    _one_line(capsys, ["radio", "vectors", "--check", "--no-c", "--dir", a_file], a_file, "not a file")
+    (vector_copy / "can.json").write_text("[1")
+    _one_line(
+        capsys, ["radio", "vectors", "--check", "--no-c", "--dir", str(vector_copy)], "can.json", "JSON"
+    )
+    (vector_copy / "can.json").write_text('{"vectors": 3}')
+    _one_line(
+        capsys, ["radio", "vectors", "--check", "--no-c", "--dir", str(vector_copy)], "can.json", "format"
+    )
+    (vector_copy / "can.json").write_text('{"vectors": [{"frame": {}}]}')
+    _one_line(capsys, ["radio", "vectors", "--check", "--no-c", "--dir", str(vector_copy)], "can.json")
+
+
+def test_radio_vectors_refuses_a_missing_failing_or_non_executable_program(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    check = ["radio", "vectors", "--check", "--c"]
+    _one_line(capsys, [*check, str(tmp_path / "nothing")], "nothing", "no such file")
+    _one_line(capsys, [*check, str(tmp_path)], str(tmp_path), "not a file")
+    plain = tmp_path / "plain"
+    plain.write_text("#!/bin/sh\nexit 0\n")
+    _one_line(capsys, [*check, str(plain)], "plain", "not executable")
+    failing = tmp_path / "failing"
+    failing.write_text("#!/bin/sh\necho broken >&2\nexit 3\n")
+    failing.chmod(failing.stat().st_mode | stat.S_IXUSR)
+    _one_line(capsys, [*check, str(failing)], "failing", "exit status 3: broken")
