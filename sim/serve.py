@@ -6,15 +6,23 @@ period and sends what came due — SSL-Vision to the vision port, Referee to the
 10300) so another team's software can drive our robots. The base stations listen on one pty per team (the
 stack opens the printed path as its radio URL), or on a python-can virtual channel per team, which only
 reaches a stack in this same process. Pacing against the wall clock is the caller's (``robostack sim serve``).
+
+Every socket binds 127.0.0.1, the sender too (unbound, its first send would bind 0.0.0.0). What the base
+stations reject on the radio and what the simulation ports refuse is summarised every 10 s of sim time when
+something new came, and once more at close (``sim.input_summary``).
 """
 
 from __future__ import annotations
 
+import logging
 import socket
 
 from robostack.resources import Resource
+from sim.input_summary import InputSummary
 from sim.runner import COLORS, MatchOptions, SimulatedField
 from sim.simproto_server import SimProtocolPorts
+
+log = logging.getLogger(__name__)
 
 LOOPBACK = "127.0.0.1"
 
@@ -42,7 +50,10 @@ class FieldServer(Resource):
         self._sender = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         self.sent = {"vision": 0, "referee": 0}
         self.simulation: SimProtocolPorts | None = None
+        self.summaries: list[InputSummary] = []
         try:
+            # Bound before the first send, which would otherwise bind the wildcard address (0.0.0.0).
+            self._sender.bind((LOOPBACK, 0))
             if simulation_port is not None:
                 ports = (
                     (simulation_port, simulation_port + 1, simulation_port + 2)
@@ -56,6 +67,25 @@ class FieldServer(Resource):
                     yellow_port=ports[2],
                     host=LOOPBACK,
                     clock=lambda: self.field.time,
+                )
+            self.summaries += [
+                InputSummary(
+                    f"radio {color.name.lower()}",
+                    lambda station=self.field.stations[color]: station.stats.errors,  # type: ignore[misc]
+                    lambda: self.field.time,
+                    log,
+                )
+                for color in COLORS
+            ]
+            if self.simulation is not None:
+                protocol = self.simulation
+                self.summaries.append(
+                    InputSummary(
+                        "simulation protocol",
+                        lambda: {k: n for k, n in protocol.counts.items() if not k.endswith("_datagrams")},
+                        lambda: self.field.time,
+                        log,
+                    )
                 )
         except BaseException:
             self.close()
@@ -84,13 +114,18 @@ class FieldServer(Resource):
             self._sender.sendto(datagram, (LOOPBACK, self.referee_port))
         self.sent["vision"] += len(vision)
         self.sent["referee"] += len(referee)
-        if self.simulation is None:
-            return None
-        self.simulation.poll()
-        return self.simulation.take_speed_request()
+        speed = None
+        if self.simulation is not None:
+            self.simulation.poll()
+            speed = self.simulation.take_speed_request()
+        for summary in self.summaries:
+            summary.poll()
+        return speed
 
     def _release(self) -> None:
-        """Release the sockets and the base stations."""
+        """Summarise the bad input one last time, then release the sockets and the base stations."""
+        for summary in self.summaries:
+            summary.close()
         self._sender.close()
         if self.simulation is not None:
             self.simulation.close()

@@ -71,6 +71,7 @@ def traffic(frames: int, rate: float, start: float) -> Iterator[tuple[float, Mes
 
 def send(args: argparse.Namespace) -> int:
     with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as sender:
+        sender.bind((LOOPBACK, 0))  # the sender too: nothing of the sample listens beyond this machine
         start = time.time()
         for index, (t, kind, datagram) in enumerate(traffic(args.frames, args.rate, start)):
             time.sleep(max(0.0, t - time.time()))

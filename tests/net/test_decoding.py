@@ -54,6 +54,7 @@ def test_a_receiver_keeps_counting_through_hostile_traffic(
         opener("127.0.0.1", 0, clock=lambda: 5.0) as receiver,
         socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as sender,
     ):
+        sender.bind(("127.0.0.1", 0))
         for payload in datagrams:
             sender.sendto(payload, ("127.0.0.1", receiver.receiver.port))
         got = drain(receiver, len(datagrams))

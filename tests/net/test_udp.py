@@ -112,6 +112,7 @@ def test_configuration_mistakes_are_named(address: str, interface: str | None, m
 
 def _send_all(port: int, payloads: list[bytes]) -> None:
     with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as sender:
+        sender.bind(("127.0.0.1", 0))
         for payload in payloads:
             sender.sendto(payload, ("127.0.0.1", port))
 
