@@ -20,9 +20,8 @@ def test_the_served_field_binds_loopback_and_summarises_garbage(caplog: pytest.L
     with FieldServer(
         options, vision_port=free_udp_port(), referee_port=free_udp_port(), simulation_port=0
     ) as server:
-        assert (
-            server._sender.getsockname()[0] == "127.0.0.1"
-        )  # the conftest guard also refuses a wildcard send
+        # The conftest guard refuses a send from a wildcard-bound socket as well.
+        assert server._sender.getsockname()[0] == "127.0.0.1" and server.simulation is not None
         pty = os.open(server.field.stations[next(iter(server.field.stations))].stack_url, os.O_WRONLY)
         with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as client:
             client.bind(("127.0.0.1", 0))
