@@ -6,12 +6,16 @@ counter the tracker and the game state use), logging each kind at most once per 
 time. Bad input never raises
 out of ``poll``: a hostile sender can fill the counters but not stop the loop. Every datagram, accepted or
 not, comes back from ``poll`` with its bytes, so the recorder can keep what the field really sent.
+
+A decoder may also accept a datagram *in part*: drop one bad detection of a camera frame, repair a team name
+that is not UTF-8. ``notes`` says what such a message carries (kind, detail); those are counted and logged
+the same way, in a tally of their own (``partial``), since the datagram itself was accepted.
 """
 
 from __future__ import annotations
 
 import logging
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from typing import Generic, TypeVar
 
@@ -40,11 +44,19 @@ class Datagram(Generic[T]):
 class DecodingReceiver(Resource, Generic[T]):
     """``UdpReceiver`` + a pure decoder + ``InputStats``. A context manager; ``close`` is safe twice."""
 
-    def __init__(self, receiver: UdpReceiver, decode: Callable[[bytes], T], logger: logging.Logger) -> None:
+    def __init__(
+        self,
+        receiver: UdpReceiver,
+        decode: Callable[[bytes], T],
+        logger: logging.Logger,
+        notes: Callable[[T], Iterable[tuple[str, str]]] | None = None,
+    ) -> None:
         self.receiver = receiver
         self.rejections = InputStats(logger, LOG_INTERVAL_S)
         self.accepted = 0
+        self.partial = InputStats(logger, LOG_INTERVAL_S)
         self._decode = decode
+        self._notes = notes
 
     def poll(self, max_datagrams: int = 256) -> list[Datagram[T]]:
         """Every datagram waiting now, decoded or marked rejected; never raises on bad input."""
@@ -57,6 +69,8 @@ class DecodingReceiver(Resource, Generic[T]):
                 out.append(Datagram(receive_time, payload, rejection=error.kind))
                 continue
             self.accepted += 1
+            for kind, detail in self._notes(message) if self._notes is not None else ():
+                self.partial.count(kind, receive_time, detail)
             out.append(Datagram(receive_time, payload, message=message))
         return out
 

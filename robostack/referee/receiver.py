@@ -25,5 +25,12 @@ def open_referee(
     *,
     clock: Callable[[], float],
 ) -> RefereeReceiver:
-    """Listen for Referee datagrams; multicast ``address`` joins the group on ``interface``."""
-    return DecodingReceiver(UdpReceiver(address, port, interface, clock=clock), decode_referee, logger)
+    """Listen for Referee datagrams; multicast ``address`` joins the group on ``interface``.
+
+    A packet kept with repaired text counts as ``invalid_utf8``, once per packet."""
+    receiver = UdpReceiver(address, port, interface, clock=clock)
+    return DecodingReceiver(receiver, decode_referee, logger, notes=_repairs)
+
+
+def _repairs(message: RefereeMessage) -> list[tuple[str, str]]:
+    return [("invalid_utf8", ", ".join(message.invalid_text))] if message.invalid_text else []

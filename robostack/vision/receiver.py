@@ -28,8 +28,11 @@ def open_vision(
     *,
     clock: Callable[[], float],
 ) -> VisionReceiver:
-    """Listen for SSL-Vision datagrams; multicast ``address`` joins the group on ``interface``."""
-    return DecodingReceiver(UdpReceiver(address, port, interface, clock=clock), decode_vision, logger)
+    """Listen for SSL-Vision datagrams; multicast ``address`` joins the group on ``interface``.
+
+    A detection the decoder dropped counts as its kind (``detection_non_finite``, ...)."""
+    receiver = UdpReceiver(address, port, interface, clock=clock)
+    return DecodingReceiver(receiver, decode_vision, logger, notes=lambda packet: packet.dropped)
 
 
 def open_tracker(
