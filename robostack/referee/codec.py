@@ -81,12 +81,8 @@ def decode_referee(datagram: bytes) -> RefereeMessage:
         current_action_time_remaining=message.current_action_time_remaining / US
         if message.HasField("current_action_time_remaining")
         else None,
-        source_identifier=text(message.source_identifier, "source_identifier")
-        if message.HasField("source_identifier")
-        else None,
-        status_message=text(message.status_message, "status_message")
-        if message.HasField("status_message")
-        else None,
+        source_identifier=text.optional(message, "source_identifier"),
+        status_message=text.optional(message, "status_message"),
         match_type=MatchType(message.match_type) if message.HasField("match_type") else None,
         game_events=tuple(
             _event_from_proto(event, text, f"game_events[{index}]")
@@ -107,6 +103,10 @@ class _Text:
         if repaired:
             self.repaired.append(field)
         return result
+
+    def optional(self, message: referee_pb2.Referee, field: str) -> str | None:
+        """The optional string ``field`` of ``message`` as text, ``None`` when it was not sent."""
+        return self(getattr(message, field), field) if message.HasField(field) else None
 
 
 def encode_referee(referee: RefereeMessage) -> bytes:

@@ -146,3 +146,21 @@ def test_the_stacks_radio_link_counts_hostile_bytes_and_never_raises(budget: int
                 pass
         errors = link.stats().errors
     assert sum(errors.values()) > 0, errors
+
+
+def test_every_wire_string_that_is_not_utf8_arrives_as_text() -> None:
+    """proto2 strings: a field line name (ignored), a tracker's uuid and source name, the Referee's strings."""
+    from robostack.vision.tracker_packet import encode_tracked
+
+    bad = b"\xff\xfe"
+    geometry = VISION[2].replace(b"TopTouchLine", bad + b"pTouchLine")  # same length: framing kept
+    assert geometry != VISION[2] and decode_vision(geometry).geometry is not None
+    tracked = decode_tracked(TRACKED[0].replace(b"uuid-1", bad + b"id-1").replace(b"tracker", bad + b"acker"))
+    assert tracked.uuid == "\ufffd\ufffdid-1" and tracked.source_name == "\ufffd\ufffdacker"
+    assert decode_tracked(encode_tracked(tracked)) == tracked
+    referee = decode_referee(
+        REFEREE[0].replace(b"Yellows", bad + b"llows").replace(b"autoref", bad + b"toref")
+    )
+    assert referee.invalid_text == ("yellow.name", "game_events[0].origin")
+    for message in (tracked, referee):
+        _usable(message)

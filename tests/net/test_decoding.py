@@ -5,7 +5,6 @@ from __future__ import annotations
 import logging
 import socket
 
-import numpy as np
 import pytest
 
 from robostack.model.world import TeamColor
@@ -16,27 +15,12 @@ from robostack.vision.codec import encode_detection
 from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection
 from robostack.vision.receiver import open_tracker, open_vision
 from robostack.vision.tracker_packet import TrackedFrame, TrackerPacket, encode_tracked
+from tests.fuzz.mutations import hostile
 from tests.net.test_udp import drain
 
 FRAME = DetectionFrame(1, 7, 10.0, 10.001, balls=(BallDetection(0.5, -0.5, 0.9),))
 REFEREE = RefereeMessage(1.0, Stage.NORMAL_FIRST_HALF, RefereeCommand.STOP, 3, 0.5)
 TRACKED = TrackerPacket("uuid", "test", TrackedFrame(1, 2.0))
-
-
-def _hostile(valid: bytes, count: int, seed: int) -> list[bytes]:
-    """Random bytes, truncations and bit flips of ``valid``, from a seeded generator."""
-    rng = np.random.default_rng(seed)
-    out = []
-    for index in range(count):
-        if index % 3 == 0:
-            out.append(rng.bytes(int(rng.integers(0, 200))))
-        elif index % 3 == 1:
-            out.append(valid[: int(rng.integers(0, len(valid)))])
-        else:
-            flipped = bytearray(valid)
-            flipped[int(rng.integers(0, len(valid)))] ^= 1 << int(rng.integers(0, 8))
-            out.append(bytes(flipped))
-    return out
 
 
 @pytest.mark.parametrize(
@@ -50,7 +34,7 @@ def _hostile(valid: bytes, count: int, seed: int) -> list[bytes]:
 def test_a_receiver_keeps_counting_through_hostile_traffic(
     opener, valid: bytes, caplog: pytest.LogCaptureFixture
 ) -> None:
-    datagrams = _hostile(valid, 150, seed=4) + [valid] * 10
+    datagrams = hostile([valid], [], 150, seed=4) + [valid] * 10
     with (
         opener("127.0.0.1", 0, clock=lambda: 5.0) as receiver,
         socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as sender,
