@@ -23,7 +23,7 @@ import os
 import re
 import sys
 import zlib
-from collections.abc import Callable, Iterable, Iterator
+from collections.abc import Iterable, Iterator
 from pathlib import Path
 
 from robostack.resources import Resource
@@ -40,8 +40,8 @@ from robostack.ssllog.format import (
     is_compressed,
     message_type,
 )
+from robostack.ssllog.window import CHUNK, StreamWindow
 
-_CHUNK = 1 << 20  # read in pieces: a corrupt size field must not allocate gigabytes at once
 MAX_TYPE = 255
 """The largest record type believed (6 are defined; a newer writer may add some)."""
 MAX_PAYLOAD = 65_535
@@ -51,46 +51,6 @@ MAX_TIME_JUMP_NS = 24 * 3600 * 10**9
 # A candidate header: type 0..255 and size 0..65535, i.e. zero bytes 8..10 and 12..13 of the header.
 _HEADER_PATTERN = re.compile(b"\\x00\\x00\\x00.\\x00\\x00", re.DOTALL)
 _PATTERN_OFFSET = 8
-
-
-class _Window:
-    """The part of the (uncompressed) stream being framed, read in chunks, addressed by stream offset."""
-
-    def __init__(self, read: Callable[[int], bytes], start: int) -> None:
-        self._read = read
-        self._data = bytearray()
-        self._base = start
-        self._ended = False
-
-    def fill(self, end: int) -> int:
-        """Read until the window reaches stream offset ``end`` or the data ends; the window's end."""
-        while self._base + len(self._data) < end and not self._ended:
-            part = self._read(_CHUNK)
-            self._data += part
-            self._ended = len(part) < _CHUNK
-        return self._base + len(self._data)
-
-    def take(self, start: int, size: int) -> bytes:
-        self.fill(start + size)
-        return bytes(self._data[start - self._base : start - self._base + size])
-
-    def search(self, pattern: re.Pattern[bytes], start: int) -> int | None:
-        """The stream offset of the first match at or after ``start``, reading on as needed."""
-        while True:
-            match = pattern.search(self._data, max(start - self._base, 0))
-            if match is not None:
-                return self._base + match.start()
-            if self._ended:
-                return None
-            self.release(max(start, self._base + len(self._data)) - 2 * RECORD_HEADER.size)
-            self.fill(self._base + len(self._data) + _CHUNK)
-
-    def release(self, before: int) -> None:
-        """Forget what lies before stream offset ``before`` (kept until a chunk has accumulated)."""
-        drop = before - self._base
-        if drop >= _CHUNK:
-            del self._data[:drop]
-            self._base = before
 
 
 class LogReader(Resource):
@@ -146,7 +106,7 @@ class LogReader(Resource):
         """
         wanted = None if types is None else {int(kind) for kind in types}
         self._require_open()
-        window = _Window(self._read, self._offset)
+        window = StreamWindow(self._read, self._offset)
         position = self._offset
         while True:
             end = window.fill(position + RECORD_HEADER.size)
@@ -192,11 +152,11 @@ class LogReader(Resource):
         return size if size <= MAX_PAYLOAD or number == MessageType.SSL_INDEX_2021 else None
 
     @staticmethod
-    def _whole(window: _Window, position: int, size: int) -> bool:
+    def _whole(window: StreamWindow, position: int, size: int) -> bool:
         after = position + RECORD_HEADER.size + size
         return window.fill(after) >= after
 
-    def _followed(self, window: _Window, after: int, strict: bool = False) -> bool:
+    def _followed(self, window: StreamWindow, after: int, strict: bool = False) -> bool:
         """Whether a record ending at ``after`` is followed by a plausible next header, the end of the data,
         or (unless ``strict``) a cut inside the next header."""
         left = window.fill(after + RECORD_HEADER.size) - after
@@ -204,7 +164,7 @@ class LogReader(Resource):
             return left == 0 or not strict
         return self._plausible(window.take(after, RECORD_HEADER.size)) is not None
 
-    def _frames(self, window: _Window, position: int, reference: int, strict: bool) -> bool:
+    def _frames(self, window: StreamWindow, position: int, reference: int, strict: bool) -> bool:
         """A record starts at ``position``: plausible, near ``reference`` in time, whole and followed."""
         if window.fill(position + RECORD_HEADER.size) - position < RECORD_HEADER.size:
             return False
@@ -218,10 +178,12 @@ class LogReader(Resource):
         after = position + RECORD_HEADER.size + size
         return self._whole(window, position, size) and self._followed(window, after, strict)
 
-    def _resync(self, window: _Window, position: int, reference: int, limit: int | None) -> int | None:
+    def _resync(self, window: StreamWindow, position: int, reference: int, limit: int | None) -> int | None:
         """The first position after ``position`` (and before ``limit``) where a record frames."""
         candidate = position + 1
-        while (found := window.search(_HEADER_PATTERN, candidate + _PATTERN_OFFSET)) is not None:
+        # Bounded by a limit, the search must keep the record at ``position``: it may still stand.
+        end = None if limit is None else limit + RECORD_HEADER.size
+        while (found := window.search(_HEADER_PATTERN, candidate + _PATTERN_OFFSET, end)) is not None:
             candidate = found - _PATTERN_OFFSET
             if limit is not None and candidate >= limit:
                 return None
@@ -230,7 +192,7 @@ class LogReader(Resource):
             candidate += 1
         return None
 
-    def _end_corrupt(self, window: _Window, position: int, header: bytes) -> None:
+    def _end_corrupt(self, window: StreamWindow, position: int, header: bytes) -> None:
         """Nothing frames after ``position``: a cut inside a plausible record, or a corrupt tail."""
         size = self._plausible(header)
         if size is not None and not self._whole(window, position, size):
@@ -295,7 +257,7 @@ class LogReader(Resource):
         remaining = size
         while remaining > 0:
             try:
-                part = file.read1(min(remaining, _CHUNK))  # read1: a cut gzip keeps what it gave
+                part = file.read1(min(remaining, CHUNK))  # read1: a cut gzip keeps what it gave
             except (EOFError, zlib.error):  # a gzip stream cut short: its data ends here
                 self._stream_cut = True
                 break

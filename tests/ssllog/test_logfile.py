@@ -316,3 +316,15 @@ def test_log_info_reports_a_corrupt_stretch_and_a_non_utf8_team_name(
     assert main(["log", "info", str(path)]) == 0
     out = capsys.readouterr().out
     assert "18 bytes skipped in 1 stretches" in out and "\ufffd\ufffdAB" in out
+
+
+@pytest.mark.parametrize("name", ["tail.log", "tail.log.gz"])
+def test_a_record_before_megabytes_of_garbage_is_kept_whole(tmp_path: Path, name: str) -> None:
+    """The scan for the next record reads on past the window's chunk; the record before it must survive."""
+    t = 1_700_000_000_000_000_000
+    raw = HEADER + _record(t, 4, b"kept" * 25) + b"\xff" * (3 << 20)
+    path = tmp_path / name
+    path.write_bytes(gzip.compress(raw) if name.endswith("gz") else raw)
+    with LogReader(path) as reader:
+        assert [record.payload for record in reader] == [b"kept" * 25]
+    assert (reader.gaps, reader.skipped_bytes, reader.truncated) == (1, 3 << 20, False)
