@@ -43,7 +43,7 @@ def test_a_negative_seed_is_refused(capsys: pytest.CaptureFixture[str], argv: li
     _one_line(capsys, argv, "--seed", "expected a seed >= 0, got -1")
 
 
-DEPTH = 20_000
+DEPTH = 3_000  # beyond the interpreter's recursion limit (1000)
 DEEP = ".".join(["a"] * DEPTH)  # tables nested by dotted keys: tomllib reads them without recursing
 
 
@@ -68,7 +68,7 @@ def test_deeply_nested_toml_is_one_line_in_every_toml_command(
     deep_team = tmp_path / "deep_team.toml"
     deep_team.write_text((examples / "team.toml").read_text() + f"\n[motion]\n{DEEP} = 1\n")
     arrays = tmp_path / "arrays.toml"
-    arrays.write_text("order = " + "[" * 100_000 + "]" * 100_000 + "\n")  # this one tomllib recurses into
+    arrays.write_text("order = " + "[" * 5_000 + "]" * 5_000 + "\n")  # this one tomllib recurses into
     _one_line(capsys, ["plan", "merge", str(deep_plans)], str(deep_plans), "implies.a")
     _one_line(capsys, ["plan", "check", str(deep_order), "--plans", str(plans)], str(deep_order), "phases.a")
     _one_line(capsys, ["plan", "check", str(order), "--plans", str(deep_plans)], str(deep_plans))
