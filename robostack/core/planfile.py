@@ -22,15 +22,25 @@ from robostack.core.errors import ConfigError
 from robostack.core.plans import PlanSet
 
 
+MAX_TOML_BYTES = 4 * 2**20
+"""The largest configuration file read: far beyond any real one (the team file is 6 kB)."""
+
+
 def read_toml(path: str | Path) -> dict[str, Any]:
     """Parse a TOML file; a missing, unreadable, malformed or absurd file is a ``ConfigError`` naming it.
 
-    tomllib's own message names the line and column of a syntax error.
+    tomllib's own message names the line and column of a syntax error. At most ``MAX_TOML_BYTES`` are read:
+    ``/dev/zero`` or a log file named by mistake must not fill the memory.
     """
     source = str(path)
     try:
         with open(path, "rb") as stream:
-            return tomllib.load(stream)
+            data = stream.read(MAX_TOML_BYTES + 1)
+        if len(data) > MAX_TOML_BYTES:
+            raise ConfigError(source, "", f"a TOML file of at most {MAX_TOML_BYTES // 2**20} MiB")
+        return tomllib.loads(data.decode("utf-8"))
+    except ConfigError:  # a ValueError too: it names the problem already
+        raise
     except FileNotFoundError:
         raise ConfigError(source, "", "an existing TOML file (no such file)") from None
     except OSError as error:

@@ -119,3 +119,14 @@ def test_radio_vectors_refuses_a_missing_failing_or_non_executable_program(
     failing.write_text("#!/bin/sh\necho broken >&2\nexit 3\n")
     failing.chmod(failing.stat().st_mode | stat.S_IXUSR)
     _one_line(capsys, [*check, str(failing)], "failing", "exit status 3: broken")
+
+
+def test_an_endless_or_huge_toml_file_is_refused_unread(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    """``plan merge /dev/zero`` read until the memory ran out."""
+    huge = tmp_path / "huge.toml"
+    huge.write_text("# " + "x" * (5 * 2**20) + "\n")
+    for file in ("/dev/zero", str(huge)):
+        _one_line(capsys, ["plan", "merge", file], file, "at most 4 MiB")
+        _one_line(capsys, ["config", "check", file], file, "at most 4 MiB")
