@@ -21,7 +21,6 @@ from robostack.core.action import check_probability
 from robostack.core.errors import ConfigError
 from robostack.core.plans import PlanSet
 
-
 MAX_TOML_BYTES = 4 * 2**20
 """The largest configuration file read: far beyond any real one (the team file is 6 kB)."""
 
