@@ -9,18 +9,20 @@ One flipped bit in a size field would otherwise misframe everything after it. So
 when it *frames*: its type is 0..255, its size at most ``MAX_PAYLOAD`` (a UDP datagram; the index record is
 exempt), and the next header, where its size says it starts, is plausible too (or the data ends there). When a
 record does not frame, the reader scans forward for the next position where one does and whose time is within
-``MAX_TIME_JUMP_NS`` of the last good record (a regular expression finds candidates: the top bytes of the type
-and the size are zero), skips what lies in between, and counts it (``gaps``, ``skipped_bytes``); a record hit by
+``MAX_TIME_JUMP_NS`` of the last good record (a regular expression finds candidates: the time's top byte near
+the last good one's, zero top bytes of the type and the size), skips what lies in between, and counts it (``gaps``, ``skipped_bytes``); a record hit by
 the flip is lost, the rest of the file is not. A record that frames is believed: a wrong size that happens to
 land exactly on a later header (about one flip in 200 in a vision log) swallows the records in between.
 """
 
 from __future__ import annotations
 
+import functools
 import gzip
 import io
 import os
 import re
+import struct
 import sys
 import zlib
 from collections.abc import Iterable, Iterator
@@ -48,9 +50,22 @@ MAX_PAYLOAD = 65_535
 """The largest payload believed, except the index record's: each record is one UDP datagram."""
 MAX_TIME_JUMP_NS = 24 * 3600 * 10**9
 """The largest step between two records' times believed (a day: a recorder left running overnight)."""
-# A candidate header: type 0..255 and size 0..65535, i.e. zero bytes 8..10 and 12..13 of the header.
-_HEADER_PATTERN = re.compile(b"\\x00\\x00\\x00.\\x00\\x00", re.DOTALL)
-_PATTERN_OFFSET = 8
+_INT64 = struct.Struct(">q")
+
+
+@functools.cache
+def _header_pattern(first: int, last: int) -> re.Pattern[bytes]:
+    """A candidate header: its time's top byte in ``first..last`` (near the last good record: a stretch of
+    zeros is not a candidate at every byte), type 0..255 and size 0..65535 (zero bytes 8..10 and 12..13)."""
+    top = b"." if first > last else b"[" + re.escape(bytes([first])) + b"-" + re.escape(bytes([last])) + b"]"
+    return re.compile(top + b".{7}\\x00\\x00\\x00.\\x00\\x00", re.DOTALL)
+
+
+def _near(reference: int) -> re.Pattern[bytes]:
+    low, high = (
+        max(min(reference + step, 2**63 - 1), -(2**63)) for step in (-MAX_TIME_JUMP_NS, MAX_TIME_JUMP_NS)
+    )
+    return _header_pattern(_INT64.pack(low)[0], _INT64.pack(high)[0])
 
 
 class LogReader(Resource):
@@ -180,16 +195,15 @@ class LogReader(Resource):
 
     def _resync(self, window: StreamWindow, position: int, reference: int, limit: int | None) -> int | None:
         """The first position after ``position`` (and before ``limit``) where a record frames."""
-        candidate = position + 1
         # Bounded by a limit, the search must keep the record at ``position``: it may still stand.
         end = None if limit is None else limit + RECORD_HEADER.size
-        while (found := window.search(_HEADER_PATTERN, candidate + _PATTERN_OFFSET, end)) is not None:
-            candidate = found - _PATTERN_OFFSET
-            if limit is not None and candidate >= limit:
+        pattern, start = _near(reference), position + 1
+        while (found := window.search(pattern, start, end)) is not None:
+            if limit is not None and found >= limit:
                 return None
-            if self._frames(window, candidate, reference, strict=limit is not None):
-                return candidate
-            candidate += 1
+            if self._frames(window, found, reference, strict=limit is not None):
+                return found
+            start = found + 1
         return None
 
     def _end_corrupt(self, window: StreamWindow, position: int, header: bytes) -> None:
