@@ -328,3 +328,14 @@ def test_a_record_before_megabytes_of_garbage_is_kept_whole(tmp_path: Path, name
     with LogReader(path) as reader:
         assert [record.payload for record in reader] == [b"kept" * 25]
     assert (reader.gaps, reader.skipped_bytes, reader.truncated) == (1, 3 << 20, False)
+
+
+def test_a_stretch_of_zeros_after_a_corrupt_header_is_skipped_quickly(tmp_path: Path) -> None:
+    """Zeros match the type and size bytes of a header at every position; the time's top byte does not."""
+    t = 1_700_000_000_000_000_000
+    corrupt = struct.pack(">qii", t + 1, 4, -7) + bytes(3 << 20)
+    path = tmp_path / "zeros.log"
+    path.write_bytes(HEADER + _record(t, 4, b"a" * 50) + corrupt + _record(t + 2, 4, b"b" * 50))
+    with LogReader(path) as reader:
+        assert [record.payload for record in reader] == [b"a" * 50, b"b" * 50]
+    assert (reader.gaps, reader.skipped_bytes) == (1, len(corrupt))
