@@ -10,9 +10,10 @@ when it *frames*: its type is 0..255, its size at most ``MAX_PAYLOAD`` (a UDP da
 exempt), and the next header, where its size says it starts, is plausible too (or the data ends there). When a
 record does not frame, the reader scans forward for the next position where one does and whose time is within
 ``MAX_TIME_JUMP_NS`` of the last good record (a regular expression finds candidates: the time's top byte near
-the last good one's, zero top bytes of the type and the size), skips what lies in between, and counts it (``gaps``, ``skipped_bytes``); a record hit by
-the flip is lost, the rest of the file is not. A record that frames is believed: a wrong size that happens to
-land exactly on a later header (about one flip in 200 in a vision log) swallows the records in between.
+the last good one's, zero top bytes of the type and the size), skips what lies in between, and counts it
+(``gaps``, ``skipped_bytes``); a record hit by the flip is lost, the rest of the file is not. A record that
+frames is believed: a wrong size that happens to land exactly on a later header (about one flip in 200 in a
+vision log) swallows the records in between.
 """
 
 from __future__ import annotations
