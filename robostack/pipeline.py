@@ -24,6 +24,7 @@ from robostack.errors import DecodeError
 from robostack.input_stats import InputStats
 from robostack.model.command import Command
 from robostack.model.game import GameState
+from robostack.model.health import Alert
 from robostack.model.world import FieldGeometry, WorldState
 from robostack.radio.link import RadioLink
 from robostack.radio.wire import WireConverter
@@ -84,6 +85,7 @@ class TeamPipeline:
         self.geometry = config.geometry
         self._last_vision = -math.inf
         self._known_ids: set[int] = set(config.robot_ids)
+        self.alerts: list[Alert] = []  # what the stack noticed about its inputs and link, in time order
 
     def vision(self, datagram: bytes, now: float) -> None:
         """One SSL-Vision datagram received at ``now``."""
