@@ -8,6 +8,11 @@ and per frame: Gaussian position and heading noise, independent drops, the ball 
 :func:`hidden_by_robot`), and now and then a false ball blob. Geometry is announced once a second. All
 randomness comes from one ``numpy.random.default_rng(seed)``, so a seed and the same ticks give the same bytes.
 
+Faults (``sim.injection``) act on what is sent, never on what is drawn, so the random stream and every frame
+outside the fault stay as they were: :meth:`CameraSystem.silence` drops every datagram sent in a window,
+:meth:`CameraSystem.spoof_clock` stamps one frame's ``t_sent`` wrong, :meth:`CameraSystem.announce` sends one
+extra geometry packet.
+
 Timing approximation: :meth:`CameraSystem.tick` is called after world steps, so a capture scheduled between two
 ticks is taken from the later truth extrapolated back to the capture time with the truth's own velocities
 (first order: the error is ½·a·Δt², under 0.1 mm for Δt = 2 ms at 500 Hz physics and 4 m/s² acceleration).
@@ -65,6 +70,8 @@ class CameraStats:
     occluded: int = 0
     false_balls: int = 0
     geometry_packets: int = 0
+    silenced: int = 0  # datagrams not sent: every camera was silent (a vision outage)
+    spoofed: int = 0  # frames sent with a wrong t_sent (a camera clock spoof)
     frames_by_camera: dict[int, int] = field(default_factory=dict)
 
 
@@ -156,6 +163,23 @@ class CameraSystem:
         self._outbox: list[tuple[float, int, bytes]] = []
         self._sequence = 0
         self._geometry_bytes = encode_geometry(geometry, VisionSource.OTHER)
+        self._silent: list[tuple[float, float]] = []  # [start, end) windows of sim time with nothing sent
+        self._spoofs: list[tuple[int, float, float]] = []  # (camera, from sim time, t_sent offset s), pending
+
+    def silence(self, start: float, end: float) -> None:
+        """Send nothing (no frame, no geometry) from sim time ``start`` until ``end``: a vision outage."""
+        self._silent.append((start, end))
+
+    def spoof_clock(self, camera: int, at: float, offset_s: float) -> None:
+        """The first frame of ``camera`` sent at or after sim time ``at`` says ``t_sent`` = ``t_capture`` +
+        ``offset_s``, once: a vision computer's clock glitch."""
+        if not 0 <= camera < len(self.views):
+            raise ConfigError("CameraSystem", "camera", f"0..{len(self.views) - 1}", camera)
+        self._spoofs.append((camera, at, offset_s))
+
+    def announce(self, geometry: FieldGeometry, at: float) -> None:
+        """Send one extra geometry packet announcing ``geometry`` at sim time ``at``."""
+        self._send(at, encode_geometry(geometry, VisionSource.OTHER))
 
     def capture_time(self, camera: int, frame_number: int) -> float:
         """Sim time of a camera's frame: its phase plus whole frame periods (no drift)."""
@@ -180,7 +204,11 @@ class CameraSystem:
         """Every datagram sent at or before sim time ``t`` and not yet handed out, in send order."""
         out = []
         while self._outbox and self._outbox[0][0] <= t + 1e-9:
-            out.append(heapq.heappop(self._outbox)[2])
+            sent, _, datagram = heapq.heappop(self._outbox)
+            if any(start <= sent < end for start, end in self._silent):
+                self.stats.silenced += 1
+                continue
+            out.append(datagram)
         return out
 
     def _send(self, send_time: float, datagram: bytes) -> None:
@@ -220,11 +248,19 @@ class CameraSystem:
         stats.frames_by_camera[view.camera_id] = stats.frames_by_camera.get(view.camera_id, 0) + 1
         stats.robots_seen += len(robots)
         t_capture = self.vision_epoch + t
+        processing = profile.processing_s
+        for spoof in self._spoofs:
+            camera, at, offset = spoof
+            if camera == view.camera_id and t + profile.latency_s >= at - 1e-9:
+                self._spoofs.remove(spoof)
+                processing = offset
+                stats.spoofed += 1
+                break
         frame = DetectionFrame(
             camera_id=view.camera_id,
             frame_number=frame_number,
             t_capture=t_capture,
-            t_sent=t_capture + profile.processing_s,
+            t_sent=t_capture + processing,
             balls=tuple(balls),
             robots=tuple(robots),
         )

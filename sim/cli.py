@@ -15,9 +15,11 @@ import time
 from collections.abc import Sequence
 
 from robostack.cli._common import Parser, print_json
+from robostack.errors import ConfigError
 from robostack.model.world import TeamColor
 from sim.camera import PROFILES
 from sim.game_stats import GameStats, shares
+from sim.injection import FAULT_FORMAT, FaultKind, InjectedFault, parse_fault
 from sim.runner import MATCHES, RADIOS, InProcessMatch, MatchOptions
 from sim.teams import described, parse_team
 
@@ -34,7 +36,19 @@ def _match(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     logging.basicConfig(
         level=logging.WARNING if args.verbose else logging.ERROR, format=f"{parser.prog}: %(message)s"
     )
-    options = MatchOptions(MATCHES[args.match], duration_s=args.duration, seed=args.seed, camera=args.camera)
+    faults: list[InjectedFault] = []
+    for text in args.fault:
+        try:
+            faults.append(parse_fault(text, "--fault"))
+        except ConfigError as error:
+            parser.error(str(error))
+    options = MatchOptions(
+        MATCHES[args.match],
+        duration_s=args.duration,
+        seed=args.seed,
+        camera=args.camera,
+        inject=tuple(faults),
+    )
     specs = {YELLOW: parse_team(args.yellow, "--yellow"), BLUE: parse_team(args.blue, "--blue")}
     teams = {color: spec.make(color, args.seed) for color, spec in specs.items()}
     start = time.perf_counter()
@@ -50,9 +64,12 @@ def _match(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         "realtime_factor": round(result.sim_time_s / wall, 2) if wall > 0 else None,
         "radio": result.radio,
         "rule_violations": result.rule_violations,
+        "watchdog_stops": result.watchdog_stops,
         "teams": {color.name.lower(): str(spec) for color, spec in specs.items()},
         "ea_share": ea_share,
     }
+    if faults:
+        report["faults"] = [fault.as_dict() for fault in result.faults]
     if args.json:
         print_json(report)
         return 0
@@ -63,9 +80,13 @@ def _match(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         f"time), seed {args.seed}, camera {args.camera}, radio {args.radio}"
     )
     print(f"score: yellow ({specs[YELLOW]}) {score['yellow']} : {score['blue']} blue ({specs[BLUE]})")
+    watchdog = ", ".join(f"{team} {count}" for team, count in result.watchdog_stops.items())
     print(
-        f"radio: {result.radio['frames']} frames, {result.radio['errors']} errors; rule violations: {violations}"
+        f"radio: {result.radio['frames']} frames, {result.radio['errors']} errors, watchdog stops {watchdog}; "
+        f"rule violations: {violations}"
     )
+    for fault in result.faults:
+        print(fault.summary())
     for color, share in ea_share.items():
         if share:  # a team of EAs: what its robots did, largest share first
             ranked = sorted(share.items(), key=lambda item: -item[1])
@@ -149,6 +170,16 @@ def main(argv: Sequence[str], prog: str) -> int:
     )
     parser.add_argument("--yellow", default="baseline", help="the yellow team (default baseline); see above")
     parser.add_argument("--blue", default="baseline", help="the blue team (default baseline)")
+    parser.add_argument(
+        "--fault",
+        action="append",
+        default=[],
+        metavar=FAULT_FORMAT,
+        help="inject a fault at sim time T (repeatable) and measure what the stacks did: "
+        + ", ".join(kind.value for kind in FaultKind)
+        + "; D a duration in s, ID a robot id (robot-dead@9:1); radio and robot faults hit yellow unless "
+        "/blue follows (docs/decisions.md, Fault injection)",
+    )
     parser.add_argument("--json", action="store_true", help="print JSON instead of text")
     parser.add_argument("--verbose", action="store_true", help="show the adapters' rate-limited warnings")
     args = parser.parse_args(list(argv))

@@ -5,9 +5,10 @@ up to and including a 0x00 delimiter) or one CAN frame. They act *before* decodi
 frame reaches the decoder and the CRC must catch it. On CAN a corrupted frame never reaches anyone: the
 receivers' CRC-15 rejects it and the sender's controller retransmits it at once (SPEC.md §6), so it is counted
 as ``corrupted`` and delivered intact (bit errors cost CAN bus time, never content). Outages kill the link
-both ways (the transceiver asks :meth:`LinkFaults.dead` before sending telemetry); loss, latency and
-corruption apply to the commands only, so that "extra latency delays the robot's response by exactly that"
-holds.
+both ways (the transceiver asks :meth:`LinkFaults.dead` before sending telemetry); ``downlink_outages`` kill
+only the commands (a base station that no longer reaches its robots, while their telemetry still comes back);
+loss, latency and corruption apply to the commands only, so that "extra latency delays the robot's response by
+exactly that" holds.
 """
 
 from __future__ import annotations
@@ -29,25 +30,30 @@ TIME_EPSILON = 1e-9  # s: tick times are sums of periods
 
 @dataclass(frozen=True, slots=True)
 class LinkFaults:
-    """What goes wrong on the link. ``outages`` are (start_s, end_s) sim-time windows, end exclusive."""
+    """What goes wrong on the link. ``outages`` (both ways) and ``downlink_outages`` (commands only) are
+    (start_s, end_s) sim-time windows, end exclusive."""
 
     loss_rate: float = setting(0.0, minimum=0.0, maximum=1.0)
     extra_latency_s: float = setting(0.0, minimum=0.0)
     bit_error_rate: float = setting(0.0, minimum=0.0, maximum=1.0)
     corrupt_probability: float = setting(0.0, minimum=0.0, maximum=1.0)
     outages: tuple[tuple[float, float], ...] = ()
+    downlink_outages: tuple[tuple[float, float], ...] = ()
 
     def __post_init__(self) -> None:
         check(self)
-        for start, end in self.outages:
-            if not start < end:
-                raise ConfigError(
-                    "LinkFaults", "outages", "(start_s, end_s) windows with start < end", self.outages
-                )
+        for name in ("outages", "downlink_outages"):
+            windows = getattr(self, name)
+            if not all(start < end for start, end in windows):
+                raise ConfigError("LinkFaults", name, "(start_s, end_s) windows with start < end", windows)
 
     def dead(self, t: float) -> bool:
-        """Is the link down at sim time ``t``?"""
+        """Is the link down (both ways) at sim time ``t``?"""
         return any(start <= t < end for start, end in self.outages)
+
+    def deaf(self, t: float) -> bool:
+        """Do the robots hear nothing at sim time ``t`` (the link dead, or only its downlink)?"""
+        return self.dead(t) or any(start <= t < end for start, end in self.downlink_outages)
 
     @property
     def any(self) -> bool:
@@ -57,13 +63,15 @@ class LinkFaults:
             or self.bit_error_rate
             or self.corrupt_probability
             or self.outages
+            or self.downlink_outages
         )
 
 
 class FaultyChannel(Generic[U]):
     """The downlink through the faults: ``send(units, t)`` what the stack wrote, ``deliver(t)`` what arrives.
 
-    ``counts`` has ``lost``, ``corrupted``, ``outage`` (units that hit a dead link) and ``delayed``.
+    ``counts`` has ``lost``, ``corrupted``, ``outage`` (units that hit a dead link), ``downlink`` (units that hit
+    a dead downlink only) and ``delayed``.
     """
 
     def __init__(self, faults: LinkFaults, rng: np.random.Generator) -> None:
@@ -75,8 +83,8 @@ class FaultyChannel(Generic[U]):
     def send(self, units: Sequence[U], t: float) -> None:
         faults = self.faults
         for unit in units:
-            if faults.dead(t):
-                self.counts["outage"] += 1
+            if faults.deaf(t):
+                self.counts["outage" if faults.dead(t) else "downlink"] += 1
                 continue
             if faults.loss_rate and self._rng.random() < faults.loss_rate:
                 self.counts["lost"] += 1
@@ -91,8 +99,8 @@ class FaultyChannel(Generic[U]):
         out: list[U] = []
         while self._in_flight and self._in_flight[0][0] <= t + TIME_EPSILON:
             due, unit = self._in_flight.popleft()
-            if self.faults.dead(due):
-                self.counts["outage"] += 1
+            if self.faults.deaf(due):
+                self.counts["outage" if self.faults.dead(due) else "downlink"] += 1
                 continue
             out.append(unit)
         return out

@@ -13,6 +13,9 @@ robot running the C reference codec would, and it does what firmware_proto's SPE
 - **Watchdog.** No valid frame for ``watchdog_s`` → ``world.halt`` once and the ``RADIO_TIMEOUT`` fault bit
   until the next valid frame. A frame counts for a robot when it commands that robot or is a keep-alive (no
   commands at all): a frame that commands only other robots does not keep this one driving.
+- **Death.** :meth:`RobotFirmware.kill` (fault injection, ``robot-dead``) is a firmware that hangs at a set time:
+  the robot is halted once, as its motor drivers reset and brake it, then ignores every command and sends no
+  telemetry.
 - **Telemetry.** Light barrier (``world.ball_at_bar``), kicker charge, a battery model and the fault bits.
 
 Kicks: the radio's ``kick_speed`` is the ball's launch speed (for a chip the 3-D speed along the kicker's
@@ -121,6 +124,8 @@ class RobotFirmware:
         self._last_tick: float | None = None
         self._timed_out = False
         self._estopped = False
+        self._dead = False
+        self._dies_at: float | None = None
         self._active: Command | None = None  # what the motors are doing (None: stopped by the firmware)
         self._charged_at = config.charge_time_s  # relative to boot until the first tick sets the clock
         self._battery = config.battery_full_v
@@ -128,6 +133,8 @@ class RobotFirmware:
     # -- what the transceiver calls ----------------------------------------------------------------------
     def on_command(self, command: RobotCommand, t: float) -> None:
         """Apply one valid command addressed to this robot, heard at sim time ``t``."""
+        if self._dying(t):
+            return
         self.heard(t)
         self.commands += 1
         if command.estop or command.stop:
@@ -142,12 +149,16 @@ class RobotFirmware:
 
     def heard(self, t: float) -> None:
         """A valid frame that counts for this robot arrived (its command, or a keep-alive): feed the watchdog."""
+        if self._dying(t):
+            return
         self._start(t)
         self._last_valid = t
         self._timed_out = False
 
     def tick(self, t: float) -> None:
         """The firmware's main loop at sim time ``t``: the watchdog, the kicker and the battery."""
+        if self._dying(t):
+            return
         boot = self._start(t)
         dt = max(0.0, t - (self._last_tick if self._last_tick is not None else t))
         self._last_tick = t
@@ -174,7 +185,24 @@ class RobotFirmware:
             faults=self.faults,
         )
 
+    def kill(self, at: float) -> None:
+        """The firmware hangs for good at sim time ``at`` (see the module docstring): from then on halted, deaf
+        and silent."""
+        self._dies_at = at if self._dies_at is None else min(at, self._dies_at)
+
+    def _dying(self, t: float) -> bool:
+        """Is the firmware dead at ``t``? Halts the robot the first time it is."""
+        if not self._dead and self._dies_at is not None and t >= self._dies_at - WATCHDOG_EPSILON:
+            self._halt()
+            self._dead = True
+        return self._dead
+
     # -- state -------------------------------------------------------------------------------------------
+    @property
+    def dead(self) -> bool:
+        """Has the firmware died (:meth:`kill`) by its last tick?"""
+        return self._dead
+
     @property
     def faults(self) -> RobotFault:
         faults = RobotFault.NONE

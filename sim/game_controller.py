@@ -21,12 +21,17 @@ codec writes microseconds).
 A scenario plays the human operator through :meth:`GameController.inject`: a command given at a set sim time,
 mid-play, with a new command counter like any other (HALT, then FORCE_START to resume; STOP, then a restart). Each
 command given is also kept as a :class:`~sim.events.RefereeCall` for :meth:`GameController.pop_calls`. Nothing
-injected, nothing changes: the same seed plays the same match.
+injected, nothing changes: the same seed plays the same match. Fault injection (``sim.injection``) adds two more
+operator actions: :meth:`GameController.resume` (play on after a HALT or STOP) and :meth:`GameController.restart`
+(the game controller's process restarts).
 """
 
 from __future__ import annotations
 
 import math
+import uuid
+from collections.abc import Callable
+from functools import partial
 
 from robostack.model.rules import (
     BALL_IN_PLAY_DISTANCE,
@@ -66,6 +71,9 @@ _RUNNING = {
     RefereeCommand.DIRECT_FREE_BLUE,
 }
 _SETTLED_SPEED = 0.1  # m/s: a placed ball slower than this counts as stationary
+_INSTANCES = uuid.UUID(
+    "6f1c2a3e-9b7d-4e21-8c55-0a1b2c3d4e5f"
+)  # namespace of restarted instances' identifiers
 
 
 class GameController:
@@ -99,8 +107,9 @@ class GameController:
         self._game_events: list[GameEvent] = []
         self._events: list[Event] = []
         self._calls: list[RefereeCall] = []
-        # the operator's commands to come, by time, with a placement's target
-        self._injected: list[tuple[float, RefereeCommand, tuple[float, float] | None]] = []
+        # the operator's actions to come, by time: commands (with a placement's target), resumes, restarts
+        self._injected: list[tuple[float, Callable[[SimWorld], None]]] = []
+        self.restarts = 0  # times the process restarted (restart)
         self._outbox: list[tuple[float, bytes]] = []
         self._next_packet = 0
         self._second_half_kickoff = other(config.first_kickoff)
@@ -162,14 +171,36 @@ class GameController:
         A BALL_PLACEMENT needs its ``target`` (field frame, m), sent as the designated position; with no restart
         pending, it too lasts until the next command is injected.
         """
-        if not math.isfinite(at):
-            raise StepError(f"inject: expected a finite sim time, got {at!r}")
         placing = command in _PLACE.values()
         if placing != (target is not None):
             raise StepError(f"inject: a target goes with a BALL_PLACEMENT and only with it, got {command!r}")
         if target is not None and not all(math.isfinite(value) for value in target):
             raise StepError(f"inject: expected a finite placement target, got {target!r}")
-        self._injected.append((at, RefereeCommand(command), target))
+        self._schedule("inject", at, partial(self._operator, command=RefereeCommand(command), target=target))
+
+    def resume(self, at: float) -> None:
+        """At the first tick at or after ``at``, play on as an operator would after a fault's HALT or STOP.
+
+        A HALT becomes a STOP; a STOP ends, after the usual ``stop_time_s``, with the restart that was pending
+        or, with none, with FORCE_START from where the ball is. Nothing happens if play already went on.
+        """
+        self._schedule("resume", at, self._resume)
+
+    def restart(self, at: float) -> None:
+        """At the first tick at or after ``at``, the game controller's process restarts.
+
+        As a fresh process: packet and command timestamps count from 0 at the restart, the command counter
+        starts at 0 with HALT, the game events are gone and the source identifier is a new one (the
+        reference's "random UUID of the GC instance"; here derived from the old one and the restart count, so
+        that runs repeat). What the real GC keeps in its state store stays: the stage and its clock, the score,
+        the restart that was pending. Play resumes when :meth:`resume` is called.
+        """
+        self._schedule("restart", at, self._restart_process)
+
+    def _schedule(self, what: str, at: float, action: Callable[[SimWorld], None]) -> None:
+        if not math.isfinite(at):
+            raise StepError(f"{what}: expected a finite sim time, got {at!r}")
+        self._injected.append((at, action))
         self._injected.sort(key=lambda item: item[0])  # stable: two at one time keep their order
 
     def due(self, t: float) -> list[bytes]:
@@ -189,7 +220,7 @@ class GameController:
         if self._stage_time_left is not None:  # only the halves and the half-time break have a clock
             self._stage_time_left -= elapsed
         while self._injected and self._injected[0][0] <= now + 1e-9:
-            self._operator(world, *self._injected.pop(0)[1:])
+            self._injected.pop(0)[1](world)
         if not self.finished:
             if self._command in _RUNNING:
                 self._referee(world, events)
@@ -219,6 +250,30 @@ class GameController:
             self._next = None
         taken = command is RefereeCommand.NORMAL_START or command in _FREE.values()
         self._restart_ball = self._ball(world) if taken else None
+
+    def _resume(self, world: SimWorld) -> None:
+        if self._command is RefereeCommand.HALT and self._stage not in (
+            Stage.NORMAL_FIRST_HALF_PRE,
+            Stage.NORMAL_SECOND_HALF_PRE,
+            Stage.POST_GAME,
+        ):
+            self._issue(RefereeCommand.STOP)
+            self._flagged = set()
+        if (
+            self._command is RefereeCommand.STOP
+            and self._next is None
+            and self._stage is not Stage.NORMAL_HALF_TIME
+        ):
+            self._next, self._restart_at = RefereeCommand.FORCE_START, self._ball(world)
+
+    def _restart_process(self, world: SimWorld) -> None:
+        self.restarts += 1
+        self.packet_epoch = -self._now  # the new process's clock: 0 at the restart
+        self.source_identifier = str(uuid.uuid5(_INSTANCES, f"{self.source_identifier}/{self.restarts}"))
+        self._game_events.clear()
+        self._counter = -1  # HALT goes out with 0
+        self._issue(RefereeCommand.HALT)
+        self._flagged = set()
 
     def _since(self) -> float:
         return self._now - self._command_time
@@ -285,6 +340,9 @@ class GameController:
         """End the STOP: place the ball (or have it placed), then the restart command."""
         restart, at = self._next, self._restart_at
         if restart is None:
+            return
+        if restart is RefereeCommand.FORCE_START:  # play on from where the ball is (resume)
+            self._give(world, restart)
             return
         bx, by = self._ball(world)
         if math.hypot(bx - at[0], by - at[1]) > BALL_PLACEMENT_TOLERANCE:
@@ -392,11 +450,11 @@ class GameController:
     def _message(self, sent: float) -> RefereeMessage:
         placing = self._command in _PLACE.values()
         message = RefereeMessage(
-            packet_timestamp=self.packet_epoch + sent,
+            packet_timestamp=max(0.0, self.packet_epoch + sent),  # a restart's epoch: never before 0
             stage=self._stage,
             command=self._command,
             command_counter=self._counter,
-            command_timestamp=self.packet_epoch + self._command_time,
+            command_timestamp=max(0.0, self.packet_epoch + self._command_time),
             yellow=self._team(TeamColor.YELLOW),
             blue=self._team(TeamColor.BLUE),
             stage_time_left=self._stage_time_left,

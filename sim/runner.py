@@ -41,8 +41,10 @@ from robostack.soccer.baseline import BaselineTeam
 from robostack.soccer.team import Team
 from sim.camera import PROFILES, CameraSystem
 from sim.endpoints import open_endpoint
+from sim.fault_report import FaultMeter, FaultReport
 from sim.faults import LinkFaults
 from sim.game_controller import GameController
+from sim.injection import FaultSchedule, InjectedFault
 from sim.match import MatchConfig
 from sim.transceiver import Transceiver
 from sim.world import SimWorld
@@ -77,7 +79,11 @@ MATCHES: dict[str, MatchKind] = {
 
 @dataclass(frozen=True)
 class MatchOptions:
-    """What to play. ``duration_s`` of sim time is split into two halves with a short break between."""
+    """What to play. ``duration_s`` of sim time is split into two halves with a short break between.
+
+    ``faults`` is what goes wrong on both teams' radio links all match long; ``inject`` the faults injected at
+    set times (``sim.injection``), each measured in ``MatchResult.faults``.
+    """
 
     kind: MatchKind
     duration_s: float = 60.0
@@ -87,15 +93,21 @@ class MatchOptions:
     control_hz: int = 100
     half_time_s: float = 2.0
     faults: LinkFaults = field(default_factory=LinkFaults)
+    inject: tuple[InjectedFault, ...] = ()
 
 
 @dataclass(frozen=True)
 class MatchResult:
+    """``watchdog_stops``: times a robot's firmware watchdog halted it, by team; ``faults``: one report per
+    injected fault (``MatchOptions.inject``)."""
+
     score: dict[str, int]
     sim_time_s: float
     radio: dict[str, int]
     rule_violations: dict[str, int]
     input_rejected: dict[str, int]
+    watchdog_stops: dict[str, int] = field(default_factory=dict)
+    faults: tuple[FaultReport, ...] = ()
 
 
 def kickoff_positions(kind: MatchKind, positive_half: bool) -> list[tuple[int, float, float, float]]:
@@ -154,6 +166,7 @@ class SimulatedField:
             )
         )
         self.dt = 1.0 / options.control_hz
+        self.schedule = FaultSchedule(options.inject)
         self.truth = self.world.truth()  # the field as the cameras last captured it (refreshed by advance)
         self.stations: dict[TeamColor, Transceiver] = {}
         for number, color in enumerate(COLORS):
@@ -161,9 +174,10 @@ class SimulatedField:
                 self.world,
                 color,
                 endpoint=open_endpoint(radio_spec(color.name.lower()) if radio_spec else radio),
-                faults=options.faults,
+                faults=self.schedule.link_faults(options.faults, color),
                 seed=options.seed + 10 + number,
             )
+        self.schedule.arm(self.game_controller, self.cameras, self.stations)
 
     @property
     def time(self) -> float:
@@ -183,6 +197,13 @@ class SimulatedField:
         self.cameras.tick(self.truth)
         self.game_controller.tick(self.world)
         return self.cameras.due(now), self.game_controller.due(now)
+
+    def watchdog_stops(self) -> dict[str, int]:
+        """Times a robot's firmware watchdog halted it, by team."""
+        return {
+            color.name.lower(): sum(firmware.watchdog_stops for firmware in station.firmware.values())
+            for color, station in self.stations.items()
+        }
 
     def radio_errors(self) -> int:
         return sum(sum(station.stats.errors.values()) for station in self.stations.values())
@@ -220,6 +241,8 @@ class InProcessMatch:
             TeamColor, Tick
         ] = {}  # what each stack decided in the latest step (tournaments)
         teams = teams or {color: BaselineTeam() for color in COLORS}
+        ids = range(kind.robots)
+        self.fault_meter = FaultMeter(options.inject, dict.fromkeys(COLORS, ids)) if options.inject else None
         try:
             for color in COLORS:
                 link = open_link(
@@ -260,6 +283,8 @@ class InProcessMatch:
                 pipeline.referee(datagram, now)
         for color in COLORS:
             self._drain(color)
+        if self.fault_meter is not None:
+            self.fault_meter.observe(self.last_ticks, self.field.truth)
 
     def _hand_over(self, color: TeamColor) -> None:
         """The frames the stack sent are at its base station: written by the link, read by the station."""
@@ -307,12 +332,18 @@ class InProcessMatch:
         for color, pipeline in self.pipelines.items():
             for kind, count in {**pipeline.stats.as_dict(), **pipeline.tracker.stats.as_dict()}.items():
                 rejected[f"{color.name.lower()}.{kind}"] = count
+        reports: tuple[FaultReport, ...] = ()
+        if self.fault_meter is not None:
+            alerts = {color: pipeline.alerts for color, pipeline in self.pipelines.items()}
+            reports = tuple(self.fault_meter.figures(alerts, self.world.time))
         return MatchResult(
             score={"yellow": score[TeamColor.YELLOW], "blue": score[TeamColor.BLUE]},
             sim_time_s=self.world.time,
             radio={"frames": frames, "errors": errors},
             rule_violations=dict(self.game_controller.rule_violations),
             input_rejected=rejected,
+            watchdog_stops=self.field.watchdog_stops(),
+            faults=reports,
         )
 
     def close(self) -> None:

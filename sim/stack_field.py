@@ -7,11 +7,16 @@ controller (:meth:`StackField.call`). Its observations carry the game controller
 :class:`~sim.scenario.MatchView`: the referee's command, stage and score, and the phase each stack's game-state
 machine has made of the packets — nothing of the teams' insides, so the same scenario runs against any
 :class:`~robostack.soccer.team.Team`.
+
+Faults (``sim.injection``) are part of the match's options: ``StackField.two_v_two(seed, faults=[...])`` plays
+them at their times, and :meth:`StackField.fault_reports` measures them so far, as ``robostack sim --fault``
+does.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+import dataclasses
+from collections.abc import Callable, Iterable, Mapping
 
 from robostack.model.rules import Division
 from robostack.model.world import TeamColor
@@ -19,6 +24,8 @@ from robostack.referee.messages import RefereeCommand
 from robostack.resources import Resource
 from robostack.soccer.team import Team
 from sim.errors import NotReachedError
+from sim.fault_report import FaultReport
+from sim.injection import InjectedFault
 from sim.runner import InProcessMatch, MatchKind, MatchOptions
 from sim.scenario import Happening, MatchView
 from sim.truth import Truth
@@ -36,15 +43,33 @@ class StackField(Resource):
         self.match = InProcessMatch(options, dict(teams) if teams is not None else None)
 
     @classmethod
-    def two_v_two(cls, seed: int, teams: Mapping[TeamColor, Team] | None = None) -> StackField:
+    def two_v_two(
+        cls,
+        seed: int,
+        teams: Mapping[TeamColor, Team] | None = None,
+        *,
+        faults: Iterable[InjectedFault] = (),
+    ) -> StackField:
         """The 2v2 Division B match the scenarios use: halves long enough that no scenario meets the clock."""
-        return cls.division_b(2, seed, teams)
+        return cls.division_b(2, seed, teams, faults=faults)
 
     @classmethod
-    def division_b(cls, robots: int, seed: int, teams: Mapping[TeamColor, Team] | None = None) -> StackField:
+    def division_b(
+        cls,
+        robots: int,
+        seed: int,
+        teams: Mapping[TeamColor, Team] | None = None,
+        *,
+        faults: Iterable[InjectedFault] = (),
+    ) -> StackField:
         """A Division B match of ``robots`` a side (a keeper and field players) with the 2v2's long halves: a
-        3v3 has two field players, for a pass."""
-        return cls(MatchOptions(MatchKind(Division.B, robots), duration_s=120.0, seed=seed), teams)
+        3v3 has two field players, for a pass; ``faults`` are injected at their times."""
+        options = MatchOptions(MatchKind(Division.B, robots), duration_s=120.0, seed=seed)
+        return cls(dataclasses.replace(options, inject=tuple(faults)), teams)
+
+    def fault_reports(self) -> tuple[FaultReport, ...]:
+        """The injected faults measured on the match so far (``MatchResult.faults``)."""
+        return self.match.result().faults
 
     @property
     def world(self) -> SimWorld:

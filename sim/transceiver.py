@@ -11,7 +11,8 @@ time, and the transceiver
    accepted here exactly when a robot running the C codec accepts it;
 4. hands each command to the :class:`~sim.firmware.RobotFirmware` of its robot (one per robot of this colour
    on the field, created as robots appear) and feeds the watchdogs;
-5. sends each robot's telemetry at ``telemetry_hz``, echoing the seq of the last valid frame heard.
+5. sends each robot's telemetry at ``telemetry_hz``, echoing the seq of the last valid frame heard (a robot whose
+   firmware died, :meth:`~sim.firmware.RobotFirmware.kill`, sends none).
 
 A robot sends no telemetry before the base station heard its first valid frame: an echo of a seq the stack
 never sent could otherwise be paired with a later frame of the same number and fake a round-trip time.
@@ -78,7 +79,7 @@ class TransceiverStats:
 
     @property
     def dropped_by_fault(self) -> int:
-        return self.faults.get("lost", 0) + self.faults.get("outage", 0)
+        return self.faults.get("lost", 0) + self.faults.get("outage", 0) + self.faults.get("downlink", 0)
 
 
 class _SerialSplitter:
@@ -268,7 +269,9 @@ class Transceiver(Resource):
             self._counts["telemetry_blocked"] += len(self._firmware)
             return
         reports = [
-            TelemetryFrame(self._firmware[rid].telemetry(self._last_seq)) for rid in sorted(self._firmware)
+            TelemetryFrame(self._firmware[rid].telemetry(self._last_seq))
+            for rid in sorted(self._firmware)
+            if not self._firmware[rid].dead  # a dead robot's radio is silent
         ]
         if self._is_can:
             self._can.write([c for report in reports for c in can_mapping.encode(report)])

@@ -72,6 +72,7 @@ def test_sim_cli_json_keys(capsys: pytest.CaptureFixture[str]) -> None:
         "realtime_factor",
         "radio",
         "rule_violations",
+        "watchdog_stops",
         "teams",
         "ea_share",
     ]
