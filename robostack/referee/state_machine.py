@@ -2,9 +2,16 @@
 
 The game controller sends its state several times a second; a *new* command is one whose ``command_counter``
 differs from the last (the counter wraps mod 2³², so only a change counts, never an order). Repeated packets
-only refresh scores, stage, placement target and sides. A packet older than the last one from the same game
-controller (``packet_timestamp`` going backwards, a reordered or replayed datagram) is dropped and counted;
-if that persists the controller was restarted and its packets are taken again.
+only refresh scores, stage, placement target and sides.
+
+A packet whose ``packet_timestamp`` does not follow the stream — older than the last one taken (a reordered or
+replayed datagram, or a restarted game controller counting from zero), or further ahead of it than the receive
+clock allows (one datagram stamped in the future) — is dropped and counted, with one exception: a packet that
+stops the robots (HALT, STOP) is always taken, since stopping on a stale packet is safe and driving on one is
+not. A restarted controller begins with HALT, so it is followed from its first packet. A stopping packet that
+went back in time also becomes the stream's reference (the restart case); one far ahead never does, so one
+future-stamped datagram cannot make the real stream look stale. Dropped packets that persist mean the
+controller's clock really moved; they are taken after a few.
 
 The machine adds what the packets do not say: a kickoff, penalty or free kick is *ready* until the ball has
 moved :data:`~robostack.model.rules.BALL_IN_PLAY_DISTANCE` from where it lay when the command came (or the
@@ -35,7 +42,9 @@ logger = logging.getLogger(__name__)
 COUNTER_MODULUS = 1 << 32
 """``command_counter`` is a uint32 and wraps."""
 
-_RESTART_AFTER = 10  # consecutive packets going back in time after which the game controller restarted
+_RESTART_AFTER = 10  # consecutive packets off the stream's clock after which its clock really moved
+_AHEAD_TOLERANCE = 1.0  # s a packet may run ahead of the stream's clock (its last time + the receive time since)
+_STOPPING = frozenset({RefereeCommand.HALT, RefereeCommand.STOP})
 
 _FOR_YELLOW = {
     RefereeCommand.PREPARE_KICKOFF_YELLOW,
@@ -126,7 +135,8 @@ class GameStateMachine:
         self.stats = InputStats(logger)
         self._message: RefereeMessage | None = None
         self._counter: int | None = None
-        self._going_back = 0
+        self._off_clock = 0  # consecutive packets off the stream's clock
+        self._reference: tuple[float, float] | None = None  # (packet_timestamp, receive time) of the stream
         self._last_now = -math.inf
         self._phase = GamePhase.HALT
         self._for: TeamColor | None = None
@@ -140,14 +150,22 @@ class GameStateMachine:
     def update(self, message: RefereeMessage, now: float) -> None:
         """Take one decoded Referee packet received at caller time ``now``. Stale packets are dropped, counted."""
         clock = self._clock(now)
-        if clock is None or not self._fresh(message, clock):
+        if clock is None or not self._valid(message, clock):
             return
         now = clock
-        counter = message.command_counter % COUNTER_MODULUS
         restarted = self._message is not None and message.source_identifier != self._message.source_identifier
-        if self._counter is None or counter != self._counter or restarted:
+        if restarted:
+            self._reference = None  # another instance: its clock is its own
+        if not self._on_clock(message, now) and not self._taken_off_clock(message, now):
+            return
+        counter = message.command_counter % COUNTER_MODULUS
+        new_command = self._counter is None or counter != self._counter or restarted
+        command = RefereeCommand(message.command)
+        if command in _STOPPING and _PHASE_OF[command] is not self._phase:
+            new_command = True  # a stopping packet stops us even if its counter looks old
+        if new_command:
             self._counter = counter
-            self._enter(RefereeCommand(message.command), now)
+            self._enter(command, now)
         self._message = message
         self._resolve_our_color(message, now)
 
@@ -215,32 +233,52 @@ class GameStateMachine:
         self._last_now = now
         return now
 
-    def _fresh(self, message: RefereeMessage, now: float) -> bool:
-        """False for a packet older than the last one of the same game controller (unless that persists)."""
+    def _valid(self, message: RefereeMessage, now: float) -> bool:
         if not math.isfinite(message.packet_timestamp):
             self.stats.count("non_finite", now, "packet_timestamp")
             return False
         if message.command not in _KNOWN_COMMANDS:
             self.stats.count("unknown_command", now, f"command {message.command!r}")
             return False
-        last = self._message
-        if last is None or message.source_identifier != last.source_identifier:
-            self._going_back = 0
+        return True
+
+    def _on_clock(self, message: RefereeMessage, now: float) -> bool:
+        """Does the packet follow the stream's clock? If so it becomes the reference."""
+        reference = self._reference
+        stamp = message.packet_timestamp
+        if reference is not None:
+            last_stamp, last_now = reference
+            if stamp < last_stamp:
+                self._count_off_clock("referee_time_backwards", now, f"packet {last_stamp - stamp:.3f} s old")
+                return False
+            ahead = stamp - last_stamp - max(0.0, now - last_now)
+            if ahead > _AHEAD_TOLERANCE:
+                self._count_off_clock("referee_time_ahead", now, f"packet {ahead:.3f} s ahead of the stream")
+                return False
+        self._off_clock = 0
+        self._reference = (stamp, now)
+        return True
+
+    def _count_off_clock(self, kind: str, now: float, detail: str) -> None:
+        self._off_clock += 1
+        self.stats.count(kind, now, detail)
+
+    def _taken_off_clock(self, message: RefereeMessage, now: float) -> bool:
+        """Whether a packet off the stream's clock is taken all the same (see the module docstring)."""
+        stamp = message.packet_timestamp
+        if self._off_clock >= _RESTART_AFTER:
+            self.stats.count("referee_restarted", now, "packets keep missing the stream's clock: taking them")
+            self._off_clock = 0
+            self._counter = None
+            self._reference = (stamp, now)
             return True
-        if message.packet_timestamp >= last.packet_timestamp:
-            self._going_back = 0
-            return True
-        self._going_back += 1
-        if self._going_back < _RESTART_AFTER:
-            self.stats.count(
-                "referee_time_backwards",
-                now,
-                f"packet {last.packet_timestamp - message.packet_timestamp:.3f} s old",
-            )
+        if message.command not in _STOPPING:
             return False
-        self.stats.count("referee_restarted", now, "packets keep going back in time: taking them")
-        self._going_back = 0
-        self._counter = None
+        self.stats.count("referee_stop_taken", now, f"{RefereeCommand(message.command).name} off the clock")
+        assert self._reference is not None  # off the clock means there is a stream
+        if stamp < self._reference[0]:
+            self._off_clock = 0
+            self._reference = (stamp, now)  # a restarted controller: follow it from here
         return True
 
     def _enter(self, command: RefereeCommand, now: float) -> None:

@@ -185,18 +185,67 @@ def test_the_command_counter_wraps(machine: GameStateMachine, referee: Referee) 
     assert machine.state(2.1).since == 2.0
 
 
-def test_a_stale_packet_is_dropped_and_a_restarted_controller_taken(
+def test_a_stale_packet_is_dropped_and_a_controller_whose_clock_moved_taken(
     machine: GameStateMachine, referee: Referee
 ) -> None:
-    referee.send(RefereeCommand.FORCE_START, 1.0)
-    old = RefereeMessage(50.0, Stage.NORMAL_FIRST_HALF, RefereeCommand.HALT, 99, 50.0)
+    referee.send(RefereeCommand.STOP, 1.0)
+    old = RefereeMessage(50.0, Stage.NORMAL_FIRST_HALF, RefereeCommand.FORCE_START, 99, 50.0)
     machine.update(old, 1.1)
-    assert machine.state(1.1).phase is GamePhase.RUNNING
+    assert machine.state(1.1).phase is GamePhase.STOP
     assert machine.stats["referee_time_backwards"] == 1
     for step in range(9):
         machine.update(replace(old, packet_timestamp=50.0 + step * 0.1), 1.2 + step * 0.1)
     assert machine.stats["referee_restarted"] == 1
-    assert machine.state(2.2).phase is GamePhase.HALT
+    assert machine.state(2.2).phase is GamePhase.RUNNING
+
+
+def test_a_restarted_game_controller_halts_us_with_its_first_packet(
+    machine: GameStateMachine, referee: Referee
+) -> None:
+    """A restart starts the timestamps and the counter again and begins with HALT: taken at once, and the
+    restarted stream is followed from there (no packet of it dropped)."""
+    referee.send(RefereeCommand.FORCE_START, 1.0)
+    restarted = RefereeMessage(0.5, Stage.NORMAL_FIRST_HALF, RefereeCommand.HALT, 0, 0.5)
+    machine.update(restarted, 1.1)
+    assert machine.state(1.1).phase is GamePhase.HALT
+    machine.update(replace(restarted, packet_timestamp=0.6, command=RefereeCommand.STOP, command_counter=1), 1.2)
+    assert machine.state(1.2).phase is GamePhase.STOP
+    machine.update(
+        replace(restarted, packet_timestamp=0.7, command=RefereeCommand.FORCE_START, command_counter=2), 1.3
+    )
+    assert machine.state(1.3).phase is GamePhase.RUNNING
+    assert machine.stats["referee_time_backwards"] == 1  # the HALT itself; the rest follows it
+
+
+@pytest.mark.parametrize("counter_clash", [False, True])
+def test_one_datagram_stamped_in_the_future_neither_blinds_us_nor_delays_a_halt(
+    machine: GameStateMachine, referee: Referee, counter_clash: bool
+) -> None:
+    referee.send(RefereeCommand.FORCE_START, 1.0)
+    assert referee.last is not None
+    future = replace(referee.last, packet_timestamp=referee.t + 3600.0, command=RefereeCommand.DIRECT_FREE_YELLOW)
+    machine.update(future, 1.05)
+    assert machine.stats["referee_time_ahead"] == 1
+    assert machine.state(1.05).phase is GamePhase.RUNNING  # dropped: the stream did not follow it
+    if counter_clash:  # the HALT reuses the running command's counter: still a HALT
+        assert referee.last is not None
+        referee.t += 0.1
+        machine.update(replace(referee.last, packet_timestamp=referee.t, command=RefereeCommand.HALT), 1.1)
+    else:
+        referee.send(RefereeCommand.HALT, 1.1)
+    assert machine.state(1.1).phase is GamePhase.HALT
+
+
+def test_a_replayed_halt_halts_and_the_stream_goes_on(machine: GameStateMachine, referee: Referee) -> None:
+    referee.send(RefereeCommand.HALT, 1.0)
+    halt = referee.last
+    referee.send(RefereeCommand.FORCE_START, 2.0)
+    assert halt is not None
+    machine.update(halt, 2.05)  # late or replayed: stopping on it is safe
+    assert machine.state(2.05).phase is GamePhase.HALT
+    assert machine.stats["referee_stop_taken"] == 1
+    referee.repeat(2.1)  # the next real packet resumes what runs
+    assert machine.state(2.1).phase is GamePhase.RUNNING
 
 
 def test_a_new_game_controller_instance_is_taken_at_once(machine: GameStateMachine, referee: Referee) -> None:
