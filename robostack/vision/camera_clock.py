@@ -7,6 +7,12 @@ offset (the classic minimum filter of NTP-like schemes). It may creep up slowly 
 drifting clock. ``t_capture`` plus that offset is then when the image was taken on the caller's clock, and
 predicting the filters from there to "now" compensates the whole vision latency (exposure, processing, network).
 
+A minimum filter believes one low sample for ever, so one datagram whose ``t_sent`` lies (stamped up to a second
+after its capture) would shift the camera's frames into the past, where the tracker drops them as stale, until
+the offset crept back. A sample more than :data:`MAX_CLOCK_JUMP` below the learned offset is therefore not
+believed — the frame keeps the learned offset, and the jump is counted — unless ``reset_frames`` consecutive
+samples agree on it: then the vision computer's clock really stepped, and the new offset is taken.
+
 A camera's capture times must increase. A frame whose time goes backwards (or repeats: the same datagram
 received twice) is dropped and counted; if it keeps happening the camera has restarted or a log has looped, and
 the clock is learned anew.
@@ -20,12 +26,21 @@ from robostack.input_stats import InputStats
 from robostack.vision.detections import DetectionFrame
 
 _MAX_PROCESSING = 1.0  # s between capture and send beyond which t_sent is not believed
+MAX_CLOCK_JUMP = 0.05  # s a sample may fall below the learned offset (network jitter only ever adds delay)
 
 
 class CameraClock:
     """The clock mapping of one camera; see the module docstring."""
 
-    __slots__ = ("_backwards_run", "_last_capture", "_last_now", "_offset", "_reset_frames", "drift")
+    __slots__ = (
+        "_backwards_run",
+        "_jumps",
+        "_last_capture",
+        "_last_now",
+        "_offset",
+        "_reset_frames",
+        "drift",
+    )
 
     def __init__(self, drift: float, reset_frames: int) -> None:
         self.drift = drift
@@ -34,6 +49,7 @@ class CameraClock:
         self._last_capture = -math.inf
         self._last_now = -math.inf
         self._backwards_run = 0
+        self._jumps: list[float] = []  # consecutive samples too far below the offset, not (yet) believed
 
     @property
     def offset(self) -> float | None:
@@ -54,15 +70,36 @@ class CameraClock:
                 return None
             stats.count("camera_reset", now, f"camera {frame.camera_id} restarted its clock")
             self._offset = None
+            self._jumps.clear()
         self._backwards_run = 0
         self._last_capture = t_capture
         t_sent = frame.t_sent
         if not (math.isfinite(t_sent) and t_capture <= t_sent <= t_capture + _MAX_PROCESSING):
             t_sent = t_capture
         sample = now - t_sent
-        if self._offset is None:
-            self._offset = sample
-        else:
-            self._offset = min(self._offset + self.drift * max(0.0, now - self._last_now), sample)
+        offset = self._offset
+        if offset is not None:
+            offset += self.drift * max(0.0, now - self._last_now)
+            if sample >= offset - MAX_CLOCK_JUMP:
+                self._jumps.clear()
+            elif not self._stepped(sample):
+                stats.count(
+                    "camera_clock_jump",
+                    now,
+                    f"camera {frame.camera_id} t_sent {offset - sample:.3f} s off its clock: not believed",
+                )
+                sample = offset
+        self._offset = sample if offset is None else min(offset, sample)
         self._last_now = now
         return t_capture + self._offset
+
+    def _stepped(self, sample: float) -> bool:
+        """Has the clock stepped? True once ``reset_frames`` consecutive low samples agree with each other."""
+        jumps = self._jumps
+        if jumps and abs(sample - jumps[-1]) > MAX_CLOCK_JUMP:
+            jumps.clear()
+        jumps.append(sample)
+        if len(jumps) < self._reset_frames:
+            return False
+        jumps.clear()
+        return True

@@ -8,6 +8,10 @@ and cameras at different rates just interleave their measurements. A robot detec
 an outlier (a misread pattern, a reflection) unless several in a row agree, in which case the robot really was
 moved and is re-initialised there. Robots unseen for ``robot_lost_timeout`` are forgotten.
 
+:attr:`Tracker.last_used` is the caller time of the last frame that changed a track (a robot or ball
+measurement taken): a frame that is dropped, empty, or only carries rejected detections is not news, and the
+stale-vision watchdog counts from that time.
+
 The tracker never reads a clock: ``update`` and ``snapshot`` take the caller's time, so a replay gives the same
 tracks bit for bit.
 """
@@ -18,7 +22,7 @@ import logging
 import math
 from collections import Counter
 from collections.abc import Iterator
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from robostack.input_stats import InputStats
 from robostack.model.rules import MAX_ROBOT_ID
@@ -61,6 +65,7 @@ class Tracker:
         self._robots: dict[RobotKey, _RobotTrack] = {}
         self._ball = BallTracker(config, geometry, self.stats)
         self._last_now = -math.inf
+        self.last_used = -math.inf  # caller time of the last frame that changed a track
         self._x_limit = self._y_limit = 0.0
         self.set_geometry(geometry)
 
@@ -72,7 +77,8 @@ class Tracker:
         self._ball.set_ball_models(geometry.ball_models)
 
     def update(self, frame: DetectionFrame, now: float) -> None:
-        """Take one camera frame, received at caller time ``now``. Bad content is dropped and counted."""
+        """Take one camera frame, received at caller time ``now``. Bad content is dropped and counted; a frame
+        that changed a track sets :attr:`last_used`."""
         if not math.isfinite(now):
             self.stats.count("non_finite", now, "caller clock")
             return
@@ -93,14 +99,17 @@ class Tracker:
         if t is None:
             return
         self._forget_lost(now)
+        used = False
         for key, detection in self._valid_robots(frame, now):
-            self._update_robot(key, detection, t, now)
+            used = self._update_robot(key, detection, t, now) or used
         sightings = [
             BallSighting(t, ball.x, ball.y, ball.z if ball.z is not None else 0.0, ball.confidence)
             for ball in frame.balls
             if self._valid(ball.x, ball.y, ball.confidence, now, "ball", extra=ball.z)
         ]
         self._ball.update(sightings, t, now, self)
+        if used or sightings:
+            self.last_used = now
 
     def snapshot(self, now: float) -> TrackedState:
         """Every live robot and the ball, predicted to caller time ``now`` (the filters are not changed)."""
@@ -112,11 +121,32 @@ class Tracker:
             if track.detections < self.config.robot_min_detections or age > timeout:
                 continue
             x, y, theta, vx, vy, omega = track.filter.state_at(now, self.config.robot_max_prediction)
+            x, y, vx, vy = self._bounded(x, y, vx, vy, self.config.robot_max_speed, now)
             confidence = track.confidence * max(0.0, 1.0 - max(0.0, age) / timeout)
             robots[key] = TrackedRobot(
                 key[0], key[1], x, y, theta, vx, vy, omega, confidence, track.last_seen, age < VISIBLE_WITHIN
             )
-        return TrackedState(now, robots, self._ball.snapshot(now, self))
+        ball = self._ball.snapshot(now, self)
+        if ball is not None:
+            x, y, vx, vy = self._bounded(ball.x, ball.y, ball.vx, ball.vy, self.config.ball_max_speed, now)
+            if (x, y, vx, vy) != (ball.x, ball.y, ball.vx, ball.vy):
+                ball = replace(ball, x=x, y=y, vx=vx, vy=vy)
+        return TrackedState(now, robots, ball)
+
+    def _bounded(
+        self, x: float, y: float, vx: float, vy: float, max_speed: float, now: float
+    ) -> tuple[float, float, float, float]:
+        """A prediction kept where a measurement may be (the field, its run-off and the margin) and no faster
+        than ``max_speed``: a filter extrapolating a wild measurement never hands on the absurd."""
+        bounded_x = min(max(x, -self._x_limit), self._x_limit)
+        bounded_y = min(max(y, -self._y_limit), self._y_limit)
+        speed = math.hypot(vx, vy)
+        if speed > max_speed:
+            vx, vy = vx * max_speed / speed, vy * max_speed / speed
+        elif bounded_x == x and bounded_y == y:
+            return x, y, vx, vy
+        self.stats.count("output_bounded", now, f"prediction ({x:.2f}, {y:.2f}) m at {speed:.1f} m/s")
+        return bounded_x, bounded_y, vx, vy
 
     @property
     def camera_offsets(self) -> dict[int, float | None]:
@@ -173,17 +203,18 @@ class Tracker:
             elif self._valid(robot.x, robot.y, robot.confidence, now, "robot", extra=robot.orientation):
                 yield (robot.color, robot.robot_id), robot
 
-    def _update_robot(self, key: RobotKey, detection: RobotDetection, t: float, now: float) -> None:
+    def _update_robot(self, key: RobotKey, detection: RobotDetection, t: float, now: float) -> bool:
+        """Take one detection into its robot's track; False when it was dropped (stale, an outlier)."""
         theta = detection.orientation
         track = self._robots.get(key)
         if track is None:
             robot = RobotFilter(self.config.robot_noise, t, detection.x, detection.y, theta)
             self._robots[key] = _RobotTrack(robot, t, detection.confidence)
-            return
+            return True
         lag = track.filter.predict_to(t)
         if lag > self.config.max_measurement_lag:
             self.stats.count("stale_measurement", now, f"robot {lag * 1e3:.0f} ms old")
-            return
+            return False
         residual = track.filter.position_residual(detection.x, detection.y, lag)
         gate = self.config.robot_gate + self.config.robot_max_speed * max(0.0, t - track.last_seen)
         if residual <= gate:
@@ -195,10 +226,11 @@ class Tracker:
             track.outliers.clear()
         else:
             self.stats.count("robot_outlier", now, f"{key[0].name} {key[1]} {residual:.2f} m off")
-            return
+            return False
         track.last_seen = max(track.last_seen, t)
         track.detections += 1
         track.confidence += 0.2 * (detection.confidence - track.confidence)
+        return True
 
     def _persistent_outlier(self, track: _RobotTrack, detection: RobotDetection, t: float) -> bool:
         """Record an outlier; true once ``reinit_detections`` consecutive ones agree with each other."""

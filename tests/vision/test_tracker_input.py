@@ -101,7 +101,8 @@ def test_bad_times_are_dropped() -> None:
     tracker.update(_frame(1.0, (GOOD,)), math.inf)
     tracker.update(_frame(0.01, (GOOD,)), 0.2)  # this camera's time went backwards
     tracker.update(_frame(0.3, (GOOD,)), 0.05)  # the caller's clock went backwards: clamped, frame kept
-    assert tracker.stats.as_dict() == {"camera_time_backwards": 1, "clock_backwards": 1, "non_finite": 2}
+    expected = {"camera_time_backwards": 1, "clock_backwards": 1, "non_finite": 2}
+    assert tracker.stats.as_dict() == {**expected, "camera_clock_jump": 1}  # its offset sample is not believed
     assert (TeamColor.YELLOW, 1) in tracker.snapshot(0.3).robots
 
 
@@ -186,3 +187,60 @@ def test_absurd_times_are_refused_not_tracked() -> None:
     assert tracker.stats["absurd_time"] == 2
     for tracked in tracker.snapshot(0.0).robots.values():
         assert math.isfinite(tracked.x) and math.isfinite(tracked.vx)
+
+
+def test_one_spoofed_t_sent_does_not_blind_its_camera() -> None:
+    """t_sent = t_capture + 0.99 s once: the sample is not believed, every frame after it is still used."""
+    tracker = _tracker()
+    _warm(tracker)
+    t = 5 / 60.0
+    tracker.update(DetectionFrame(0, 5, t, t + 0.99, (), (GOOD,)), t)
+    for step in range(6, 60):
+        t = step / 60.0
+        tracker.update(_frame(t, (GOOD,)), t)
+        assert tracker.last_used == t
+    assert tracker.stats["camera_clock_jump"] == 1
+    assert tracker.stats["stale_measurement"] == 0
+    assert tracker.camera_offsets[0] == pytest.approx(0.0, abs=1e-9)
+    assert tracker.snapshot(t).robots[(TeamColor.YELLOW, 1)].visible
+
+
+def test_a_camera_clock_that_really_stepped_is_followed() -> None:
+    tracker = _tracker()
+    _warm(tracker)
+    for step in range(5, 30):  # the vision computer's clock jumped 0.5 s ahead: every frame says so
+        t = step / 60.0
+        tracker.update(_frame(t + 0.5, (GOOD,)), t)
+    assert tracker.camera_offsets[0] == pytest.approx(-0.5, abs=1e-9)
+    assert 0 < tracker.stats["camera_clock_jump"] < TrackerConfig().camera_reset_frames
+    assert (TeamColor.YELLOW, 1) in tracker.snapshot(30 / 60.0).robots
+
+
+def test_only_a_frame_that_changed_a_track_is_news() -> None:
+    tracker = _tracker()
+    _warm(tracker)
+    used = tracker.last_used
+    assert used == 4 / 60.0
+    tracker.update(_frame(0.1), 0.1)  # empty
+    assert tracker.last_used == used
+    tracker.update(_frame(0.11, (RobotDetection(TeamColor.BLUE, 2, math.nan, 1.0, 0.0, 0.9),)), 0.11)
+    tracker.update(DetectionFrame(9, 0, 0.12, 0.12, (), (GOOD,)), 0.12)  # another camera sees the robot: news
+    assert tracker.last_used == 0.12
+    limited = Tracker(TrackerConfig(max_cameras=1), FieldGeometry.division_a())
+    _warm(limited)
+    limited.update(DetectionFrame(7, 0, 0.2, 0.2, (), (GOOD,)), 0.2)  # a second camera: over the limit
+    assert limited.stats["too_many_cameras"] == 1
+    assert limited.last_used == 4 / 60.0
+
+
+def test_the_tracker_never_hands_on_a_robot_off_the_field_or_too_fast() -> None:
+    tracker = _tracker()
+    limit_x = FieldGeometry.division_a().half_length + FieldGeometry.division_a().boundary_width_goal_line
+    x = limit_x + 0.4
+    for step in range(6):  # a robot racing along the edge of what is plausible, at 20 m/s
+        t = step / 60.0
+        tracker.update(_frame(t, (RobotDetection(TeamColor.BLUE, 3, x - 0.3 * (5 - step), 0.0, 0.0, 0.9),)), t)
+    robot = tracker.snapshot(5 / 60.0 + 0.15).robots[(TeamColor.BLUE, 3)]
+    assert abs(robot.x) <= limit_x + TrackerConfig().field_margin + 1e-9
+    assert math.hypot(robot.vx, robot.vy) <= TrackerConfig().robot_max_speed + 1e-9
+    assert tracker.stats["output_bounded"] >= 1
