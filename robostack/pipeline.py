@@ -9,7 +9,15 @@ daemon (multicast datagrams on the wall clock) and log replay (a recording) do n
                                                                      wire records <─ WireConverter <─┘ ─> link
 
 Nothing here reads a clock; every call carries ``now`` (seconds, the caller's clock). Bad datagrams are
-counted in ``stats`` by kind and dropped.
+counted in ``stats`` by kind and dropped. A geometry packet far from the configured field (:data:`GEOMETRY_TOLERANCE`
+of its length or width) is refused and counted: one packet must not shrink the field the safety layer and the
+tracker judge by.
+
+What the stack notices about its inputs and link goes to :attr:`TeamPipeline.alerts`
+(:mod:`robostack.model.health`): stale vision (no frame the tracker *used* for the safety layer's
+``stale_vision_s``: the robots stop), a lost link or downlink, a silent robot — raised when they begin and
+cleared when they end — and the one-off refusals (a geometry packet, a camera clock jump), raised at most once
+per :data:`ONE_OFF_INTERVAL` s of each kind.
 """
 
 from __future__ import annotations
@@ -24,7 +32,7 @@ from robostack.errors import DecodeError
 from robostack.input_stats import InputStats
 from robostack.model.command import Command
 from robostack.model.game import GameState
-from robostack.model.health import Alert
+from robostack.model.health import Alert, AlertKind, LinkState
 from robostack.model.world import FieldGeometry, WorldState
 from robostack.radio.link import RadioLink
 from robostack.radio.wire import WireConverter
@@ -38,6 +46,9 @@ from robostack.vision.tracker_config import TrackerConfig
 from robostack.vision.world_view import to_world
 
 log = logging.getLogger(__name__)
+
+GEOMETRY_TOLERANCE = 0.15  # relative difference in field length or width beyond which a geometry is refused
+ONE_OFF_INTERVAL = 5.0  # s of the caller's clock between two alerts of the same one-off kind
 
 
 @dataclass(frozen=True)
@@ -83,9 +94,12 @@ class TeamPipeline:
         self.stats = InputStats(log)
         self.wire = WireConverter()
         self.geometry = config.geometry
-        self._last_vision = -math.inf
         self._known_ids: set[int] = set(config.robot_ids)
         self.alerts: list[Alert] = []  # what the stack noticed about its inputs and link, in time order
+        self._active: set[tuple[AlertKind, int | None]] = set()
+        self._one_off_at: dict[AlertKind, float] = {}
+        self._clock_jumps = 0
+        self.link_state = LinkState.UNKNOWN
 
     def vision(self, datagram: bytes, now: float) -> None:
         """One SSL-Vision datagram received at ``now``."""
@@ -95,11 +109,15 @@ class TeamPipeline:
             self.stats.count(f"vision_{error.kind}", now, str(error))
             return
         if packet.geometry is not None:
-            self.geometry = packet.geometry
-            self.tracker.set_geometry(packet.geometry)
+            refusal = _far_from(packet.geometry, self.config.geometry)
+            if refusal is not None:
+                self.stats.count("vision_geometry_refused", now, refusal)
+                self._one_off(AlertKind.GEOMETRY_REFUSED, now, refusal)
+            else:
+                self.geometry = packet.geometry
+                self.tracker.set_geometry(packet.geometry)
         if packet.detection is not None:
             self.tracker.update(packet.detection, now)
-            self._last_vision = now
 
     def referee(self, datagram: bytes, now: float) -> None:
         """One Referee datagram received at ``now``."""
@@ -127,12 +145,14 @@ class TeamPipeline:
             )
             self._known_ids.update(robot.id for robot in world.ours)
         decision = self.team.decide(world, game) if world is not None else TeamDecision(())
+        vision_age = now - self.tracker.last_used
+        self._watch(now, vision_age)
         commands = enforce(
             decision.commands,
             self._known_ids,
             world,
             game,
-            vision_age=now - self._last_vision,
+            vision_age=vision_age,
             exempt=decision.exempt,
             config=self.config.safety,
         )
@@ -141,7 +161,59 @@ class TeamPipeline:
             self.link.send(wire)
         return Tick(now, world, game, tuple(commands), wire, decision.decisions)
 
+    def _watch(self, now: float, vision_age: float) -> None:
+        """Raise and clear the alerts of this tick (see the module docstring)."""
+        stale = vision_age > self.config.safety.stale_vision_s
+        since = "yet" if math.isinf(vision_age) else f"for {vision_age:.3f} s"
+        self._alert(AlertKind.VISION_STALE, stale, now, detail=f"no camera frame used {since}")
+        jumps = self.tracker.stats["camera_clock_jump"]
+        if jumps > self._clock_jumps:
+            self._clock_jumps = jumps
+            self._one_off(AlertKind.CAMERA_CLOCK, now, "a camera's t_sent jumped; not believed")
+        if self.link is None:
+            return
+        state, silent = self.link.health()
+        self.link_state = state
+        self._alert(AlertKind.LINK_LOST, state is LinkState.LOST, now, detail=self.link.url)
+        self._alert(AlertKind.DOWNLINK_LOST, state is LinkState.DOWNLINK_LOST, now, detail=self.link.url)
+        answering = self._known_ids.difference(silent)
+        for robot_id in silent:
+            self._alert(AlertKind.ROBOT_SILENT, True, now, robot_id)
+        for kind, robot_id in list(self._active):
+            if kind is AlertKind.ROBOT_SILENT and robot_id in answering:
+                self._alert(kind, False, now, robot_id)
+
+    def _alert(
+        self, kind: AlertKind, active: bool, now: float, robot_id: int | None = None, detail: str = ""
+    ) -> None:
+        key = (kind, robot_id)
+        if active == (key in self._active):
+            return
+        if active:
+            self._active.add(key)
+            log.warning("%s%s: %s", kind.value, "" if robot_id is None else f" robot {robot_id}", detail)
+        else:
+            self._active.discard(key)
+            log.info("%s%s: cleared", kind.value, "" if robot_id is None else f" robot {robot_id}")
+        self.alerts.append(Alert(now, kind, active, robot_id, detail if active else ""))
+
+    def _one_off(self, kind: AlertKind, now: float, detail: str) -> None:
+        last = self._one_off_at.get(kind)
+        if last is not None and 0.0 <= now - last < ONE_OFF_INTERVAL:
+            return
+        self._one_off_at[kind] = now
+        self.alerts.append(Alert(now, kind, True, None, detail))
+
     def close(self) -> None:
         """Stop every robot (the link sends its stop frames) and release the link. Safe twice."""
         if self.link is not None:
             self.link.close()
+
+
+def _far_from(geometry: FieldGeometry, configured: FieldGeometry) -> str | None:
+    """Why ``geometry`` is too far from the configured field to be believed, or ``None``."""
+    for name in ("length", "width"):
+        got, expected = getattr(geometry, name), getattr(configured, name)
+        if not abs(got - expected) <= GEOMETRY_TOLERANCE * expected:
+            return f"field {name} {got:g} m, configured {expected:g} m (± {GEOMETRY_TOLERANCE:.0%})"
+    return None

@@ -35,7 +35,7 @@ class SafetyConfig:
     Attributes:
         speed_margin: fraction of a speed limit kept in reserve (1.5 m/s → 1.35 m/s at 0.1).
         distance_margin: metres added to a ball distance.
-        stale_vision_s: seconds without a camera frame after which every robot stops.
+        stale_vision_s: seconds without a camera frame the tracker used after which every robot stops.
         retreat_speed: m/s at which a robot inside a ball distance at least backs away.
         approach_deceleration: m/s², the braking the approach to a ball distance counts on: the motion law's
             ``max_brake``, under what the robots can do (the sim's motor model: 4 m/s²).
@@ -45,7 +45,7 @@ class SafetyConfig:
 
     speed_margin: float = setting(0.1, minimum=0.0, below=1.0)
     distance_margin: float = setting(0.1, minimum=0.0)
-    stale_vision_s: float = setting(0.25, above=0.0)
+    stale_vision_s: float = setting(0.1, above=0.0)
     retreat_speed: float = setting(0.5, minimum=0.0)
     approach_deceleration: float = setting(3.0, above=0.0)
     reaction_time: float = setting(0.1, minimum=0.0)

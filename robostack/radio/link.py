@@ -17,7 +17,8 @@ from collections import Counter, deque
 from collections.abc import Iterable, Mapping
 from typing import Any, ClassVar
 
-from firmware_proto import ErrorKind, Frame, FrameError, RadioFrame, RobotCommand, TelemetryFrame
+from firmware_proto import ErrorKind, Frame, FrameError, RadioFrame, RobotCommand, RobotFault, TelemetryFrame
+from robostack.model.health import LinkState
 from robostack.radio.errors import LinkError, RadioFrameError
 from robostack.radio.stats import Clock, LinkStats, RateLimitedLog, RttTracker
 from robostack.resources import Resource
@@ -34,7 +35,10 @@ class RadioLink(Resource):
 
     ``queue_size`` frames wait for the writer; when the link stalls the oldest is dropped and counted (a
     stale command is worse than none). A robot that sent telemetry is *lost* after ``loss_timeout`` seconds
-    of silence; the link is lost when frames were sent and nothing came back for that long. ``close()`` sends
+    of silence; the link is lost when frames were sent and nothing came back for that long. The *downlink* is
+    lost when telemetry still comes but no answering robot hears us: each reports ``RADIO_TIMEOUT`` (its
+    watchdog stopped it) or has echoed the same sequence number for ``loss_timeout`` while we kept sending
+    (:meth:`health`). ``close()`` sends
     ``stop_repeats`` stop frames to ``stop_robots`` (all 16 ids by default) and waits up to ``close_timeout``.
 
     One thread uses a link (the control loop); the link's own writer thread is the only other one. A backend
@@ -77,6 +81,9 @@ class RadioLink(Resource):
         self._first_send: float | None = None
         self._last_heard: float | None = None
         self._last_telemetry: dict[int, float] = {}
+        self._robot_faults: dict[int, RobotFault] = {}  # the latest telemetry's fault bits per robot
+        self._echo_since: dict[int, tuple[int, float]] = {}  # robot -> (seq it echoes, when that echo began)
+        self._last_write: float | None = None
         self._lost: set[int] = set()
         self._link_lost = False
         self._rtt = RttTracker()
@@ -177,6 +184,7 @@ class RadioLink(Resource):
             return
         with self._lock:
             self._sent += 1
+            self._last_write = now
             if self._first_send is None:
                 self._first_send = now
 
@@ -225,9 +233,14 @@ class RadioLink(Resource):
         with self._lock:
             self._last_heard = now
             if isinstance(frame, TelemetryFrame):
-                robot = frame.telemetry.robot_id
+                telemetry = frame.telemetry
+                robot = telemetry.robot_id
                 self._telemetry += 1
                 self._last_telemetry[robot] = now
+                self._robot_faults[robot] = telemetry.faults
+                echo = self._echo_since.get(robot)
+                if echo is None or echo[0] != telemetry.seq_echo:
+                    self._echo_since[robot] = (telemetry.seq_echo, now)
                 if robot in self._lost:
                     self._lost.discard(robot)
                     log.info("%s: robot %d is back", self.url, robot)
@@ -256,6 +269,31 @@ class RadioLink(Resource):
             if lost != self._link_lost:
                 self._link_lost = lost
                 (log.warning if lost else log.info)("%s: link %s", self.url, "lost" if lost else "restored")
+
+    def health(self) -> tuple[LinkState, tuple[int, ...]]:
+        """The link's state now and the robots that stopped answering; cheap enough for every control tick."""
+        now = self._clock()
+        self._check_loss(now)
+        with self._lock:
+            silent = tuple(sorted(self._lost))
+            if self._first_send is None:
+                return LinkState.UNKNOWN, silent
+            if self._link_lost:
+                return LinkState.LOST, silent
+            answering = [robot for robot in self._last_telemetry if robot not in self._lost]
+            if answering and all(self._deaf(robot, now) for robot in answering):
+                return LinkState.DOWNLINK_LOST, silent
+            return LinkState.OK, silent
+
+    def _deaf(self, robot: int, now: float) -> bool:
+        """Does an answering robot say it hears nothing (under the lock)?"""
+        if self._robot_faults.get(robot, RobotFault.NONE) & RobotFault.RADIO_TIMEOUT:
+            return True
+        echo = self._echo_since.get(robot)
+        if echo is None or self._last_write is None:
+            return False
+        # we kept sending for the loss timeout after its echo froze, and still it echoes the same frame
+        return self._last_write - echo[1] > self._loss_timeout and now - echo[1] > self._loss_timeout
 
     # ---- statistics ----
 
