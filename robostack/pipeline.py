@@ -176,12 +176,15 @@ class TeamPipeline:
         self.link_state = state
         self._alert(AlertKind.LINK_LOST, state is LinkState.LOST, now, detail=self.link.url)
         self._alert(AlertKind.DOWNLINK_LOST, state is LinkState.DOWNLINK_LOST, now, detail=self.link.url)
-        answering = self._known_ids.difference(silent)
         for robot_id in silent:
             self._alert(AlertKind.ROBOT_SILENT, True, now, robot_id)
-        for kind, robot_id in list(self._active):
-            if kind is AlertKind.ROBOT_SILENT and robot_id in answering:
-                self._alert(kind, False, now, robot_id)
+        back = sorted(
+            robot
+            for kind, robot in self._active
+            if kind is AlertKind.ROBOT_SILENT and robot is not None and robot not in silent
+        )  # sorted: a set's order is not the same in every process, the alert log must be
+        for robot_id in back:
+            self._alert(AlertKind.ROBOT_SILENT, False, now, robot_id)
 
     def _alert(
         self, kind: AlertKind, active: bool, now: float, robot_id: int | None = None, detail: str = ""

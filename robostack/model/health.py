@@ -9,11 +9,11 @@ fault-injection run measures its ``reported_after_s`` from.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from enum import Enum
+from enum import StrEnum
 
 
-class AlertKind(str, Enum):
-    VISION_STALE = "vision_stale"  # no camera frame the tracker used for the stale-vision time: every robot stops
+class AlertKind(StrEnum):
+    VISION_STALE = "vision_stale"  # no frame the tracker used for the stale-vision time: every robot stops
     LINK_LOST = "link_lost"  # nothing heard back from the link for its loss timeout
     DOWNLINK_LOST = "downlink_lost"  # telemetry flows but the robots hear nothing (RADIO_TIMEOUT, stale echo)
     ROBOT_SILENT = "robot_silent"  # one robot stopped answering
@@ -21,7 +21,7 @@ class AlertKind(str, Enum):
     CAMERA_CLOCK = "camera_clock"  # a camera's clock sample jumped and was not believed
 
 
-class LinkState(str, Enum):
+class LinkState(StrEnum):
     UNKNOWN = "unknown"  # nothing sent yet, or no link
     OK = "ok"
     DOWNLINK_LOST = "downlink_lost"

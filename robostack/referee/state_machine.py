@@ -43,7 +43,9 @@ COUNTER_MODULUS = 1 << 32
 """``command_counter`` is a uint32 and wraps."""
 
 _RESTART_AFTER = 10  # consecutive packets off the stream's clock after which its clock really moved
-_AHEAD_TOLERANCE = 1.0  # s a packet may run ahead of the stream's clock (its last time + the receive time since)
+_AHEAD_TOLERANCE = (
+    1.0  # s a packet may run ahead of the stream's clock (its last time + the receive time since)
+)
 _STOPPING = frozenset({RefereeCommand.HALT, RefereeCommand.STOP})
 
 _FOR_YELLOW = {

@@ -121,20 +121,22 @@ class Tracker:
             if track.detections < self.config.robot_min_detections or age > timeout:
                 continue
             x, y, theta, vx, vy, omega = track.filter.state_at(now, self.config.robot_max_prediction)
-            x, y, vx, vy = self._bounded(x, y, vx, vy, self.config.robot_max_speed, now)
+            x, y, vx, vy = self._bounded(x, y, vx, vy, max_speed=self.config.robot_max_speed, now=now)
             confidence = track.confidence * max(0.0, 1.0 - max(0.0, age) / timeout)
             robots[key] = TrackedRobot(
                 key[0], key[1], x, y, theta, vx, vy, omega, confidence, track.last_seen, age < VISIBLE_WITHIN
             )
         ball = self._ball.snapshot(now, self)
         if ball is not None:
-            x, y, vx, vy = self._bounded(ball.x, ball.y, ball.vx, ball.vy, self.config.ball_max_speed, now)
+            x, y, vx, vy = self._bounded(
+                ball.x, ball.y, ball.vx, ball.vy, max_speed=self.config.ball_max_speed, now=now
+            )
             if (x, y, vx, vy) != (ball.x, ball.y, ball.vx, ball.vy):
                 ball = replace(ball, x=x, y=y, vx=vx, vy=vy)
         return TrackedState(now, robots, ball)
 
     def _bounded(
-        self, x: float, y: float, vx: float, vy: float, max_speed: float, now: float
+        self, x: float, y: float, vx: float, vy: float, *, max_speed: float, now: float
     ) -> tuple[float, float, float, float]:
         """A prediction kept where a measurement may be (the field, its run-off and the margin) and no faster
         than ``max_speed``: a filter extrapolating a wild measurement never hands on the absurd."""

@@ -11,8 +11,9 @@ from typing import Any
 
 import pytest
 
-from firmware_proto import ErrorKind, Frame, RadioFrame, RobotCommand, Telemetry, TelemetryFrame
+from firmware_proto import ErrorKind, Frame, RadioFrame, RobotCommand, RobotFault, Telemetry, TelemetryFrame
 from robostack.errors import RobostackError
+from robostack.model.health import LinkState
 from robostack.radio import LinkError, RadioFrameError, RadioLink, open_link
 from robostack.radio.stats import RttTracker, percentile
 from tests.radio.conftest import FakeClock
@@ -160,6 +161,54 @@ def test_telemetry_age_and_link_loss_are_reported(clock: FakeClock, caplog: pyte
         link.inbox = [TelemetryFrame(Telemetry(1, 0))]
         link.recv()
         assert link.stats().lost_robots == (2,) and not link.stats().link_lost
+
+
+def _tick(link: ScriptedLink, clock: FakeClock, *telemetry: Telemetry) -> None:
+    """One control tick: a frame out, the robots' telemetry in, 10 ms on."""
+    link.send([])
+    _wait_written(link, 1)
+    link.inbox = [TelemetryFrame(answer) for answer in telemetry]
+    while link.recv() is not None:
+        pass
+    clock.advance(0.01)
+
+
+def test_a_downlink_loss_is_told_by_the_robots_radio_timeout(clock: FakeClock) -> None:
+    with ScriptedLink(clock, loss_timeout=0.5) as link:
+        assert link.health() == (LinkState.UNKNOWN, ())
+        for seq in range(5):
+            _tick(link, clock, Telemetry(1, seq), Telemetry(2, seq))
+        assert link.health() == (LinkState.OK, ())
+        _tick(link, clock, Telemetry(1, 4, faults=RobotFault.RADIO_TIMEOUT), Telemetry(2, 4))
+        assert link.health()[0] is LinkState.OK  # one robot deaf: that robot's problem, not the link's
+        _tick(link, clock, *(Telemetry(robot, 4, faults=RobotFault.RADIO_TIMEOUT) for robot in (1, 2)))
+        assert link.health() == (LinkState.DOWNLINK_LOST, ())
+
+
+def test_a_downlink_loss_is_told_by_a_frozen_echo(clock: FakeClock) -> None:
+    """Robots without a watchdog bit still echo the last frame they heard: frozen for the loss timeout while
+    we kept sending, the downlink is lost; a robot that hears again clears it."""
+    with ScriptedLink(clock, loss_timeout=0.5) as link:
+        for seq in range(5):
+            _tick(link, clock, Telemetry(1, seq))
+        for _ in range(45):
+            _tick(link, clock, Telemetry(1, 4))
+        assert link.health()[0] is LinkState.OK
+        for _ in range(10):
+            _tick(link, clock, Telemetry(1, 4))
+        assert link.health()[0] is LinkState.DOWNLINK_LOST
+        _tick(link, clock, Telemetry(1, 60))
+        assert link.health()[0] is LinkState.OK
+
+
+def test_an_idle_link_is_not_a_lost_downlink(clock: FakeClock) -> None:
+    with ScriptedLink(clock, loss_timeout=0.5) as link:
+        _tick(link, clock, Telemetry(1, 0))
+        for _ in range(100):  # we send nothing; the robot keeps echoing our one frame
+            link.inbox = [TelemetryFrame(Telemetry(1, 0))]
+            link.recv()
+            clock.advance(0.01)
+        assert link.health()[0] is LinkState.OK
 
 
 def test_malformed_input_is_counted_and_logged_at_a_bounded_rate(

@@ -208,7 +208,9 @@ def test_a_restarted_game_controller_halts_us_with_its_first_packet(
     restarted = RefereeMessage(0.5, Stage.NORMAL_FIRST_HALF, RefereeCommand.HALT, 0, 0.5)
     machine.update(restarted, 1.1)
     assert machine.state(1.1).phase is GamePhase.HALT
-    machine.update(replace(restarted, packet_timestamp=0.6, command=RefereeCommand.STOP, command_counter=1), 1.2)
+    machine.update(
+        replace(restarted, packet_timestamp=0.6, command=RefereeCommand.STOP, command_counter=1), 1.2
+    )
     assert machine.state(1.2).phase is GamePhase.STOP
     machine.update(
         replace(restarted, packet_timestamp=0.7, command=RefereeCommand.FORCE_START, command_counter=2), 1.3
@@ -223,7 +225,9 @@ def test_one_datagram_stamped_in_the_future_neither_blinds_us_nor_delays_a_halt(
 ) -> None:
     referee.send(RefereeCommand.FORCE_START, 1.0)
     assert referee.last is not None
-    future = replace(referee.last, packet_timestamp=referee.t + 3600.0, command=RefereeCommand.DIRECT_FREE_YELLOW)
+    future = replace(
+        referee.last, packet_timestamp=referee.t + 3600.0, command=RefereeCommand.DIRECT_FREE_YELLOW
+    )
     machine.update(future, 1.05)
     assert machine.stats["referee_time_ahead"] == 1
     assert machine.state(1.05).phase is GamePhase.RUNNING  # dropped: the stream did not follow it

@@ -3,18 +3,20 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import pytest
 
 from robostack.model import KickKind, robot_velocity_to_field
 from robostack.model.game import GamePhase
+from robostack.model.health import Alert, AlertKind
 from robostack.model.world import FieldGeometry, TeamColor
 from robostack.pipeline import PipelineConfig, TeamPipeline
 from robostack.referee.codec import encode_referee
 from robostack.referee.messages import RefereeCommand, RefereeMessage, Stage, TeamInfo
 from robostack.referee.state_machine import GameStateConfig
 from robostack.soccer.baseline import BaselineTeam
-from robostack.vision.codec import encode_detection
+from robostack.vision.codec import encode_detection, encode_geometry
 from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection
 
 
@@ -98,6 +100,39 @@ def test_stale_vision_stops_the_robots() -> None:
     now = feed(stack, RefereeCommand.FORCE_START)
     assert all(not w.stop for w in stack.tick(now).wire)
     assert all(w.stop for w in stack.tick(now + 0.3).wire)
+
+
+def test_frames_the_tracker_cannot_use_do_not_keep_vision_fresh() -> None:
+    """Empty frames arrive at 60 Hz, but nothing in them is news: the robots stop 0.1 s + one tick after
+    the last frame the tracker used, and the alert says so; a frame it uses clears it."""
+    stack = pipeline()
+    now = feed(stack, RefereeCommand.FORCE_START)
+    assert all(not w.stop for w in stack.tick(now).wire)
+    last_used = now
+    for k in range(20, 40):
+        now = k / 60.0
+        t = 2000.0 + now
+        stack.vision(encode_detection(DetectionFrame(0, k, t, t + 0.01)), now)
+        stopped = all(w.stop for w in stack.tick(now).wire)
+        assert stopped == (now - last_used > 0.1)
+    assert [(a.kind, a.raised) for a in stack.alerts] == [(AlertKind.VISION_STALE, True)]
+    stack.vision(camera(40), 40 / 60.0)
+    assert all(not w.stop for w in stack.tick(40 / 60.0).wire)
+    assert stack.alerts[-1] == Alert(40 / 60.0, AlertKind.VISION_STALE, False)
+
+
+@pytest.mark.parametrize("size", [1.0, 6.0])
+def test_a_geometry_far_from_the_configured_field_is_refused(size: float) -> None:
+    stack = pipeline()
+    tiny = replace(FieldGeometry.division_b(), length=size, width=size)
+    for k in range(3):
+        stack.vision(encode_geometry(tiny), k * 0.1)
+    assert stack.geometry == FieldGeometry.division_b()
+    assert stack.stats["vision_geometry_refused"] == 3
+    assert [(a.kind, a.raised) for a in stack.alerts] == [(AlertKind.GEOMETRY_REFUSED, True)]  # one a while
+    close = replace(FieldGeometry.division_b(), length=9.2, width=6.1)  # a real field a little off the rules
+    stack.vision(encode_geometry(close), 0.5)
+    assert stack.geometry.length == 9.2
 
 
 def test_garbage_is_counted_by_kind_and_does_not_stop_the_loop() -> None:

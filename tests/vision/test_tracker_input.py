@@ -102,7 +102,10 @@ def test_bad_times_are_dropped() -> None:
     tracker.update(_frame(0.01, (GOOD,)), 0.2)  # this camera's time went backwards
     tracker.update(_frame(0.3, (GOOD,)), 0.05)  # the caller's clock went backwards: clamped, frame kept
     expected = {"camera_time_backwards": 1, "clock_backwards": 1, "non_finite": 2}
-    assert tracker.stats.as_dict() == {**expected, "camera_clock_jump": 1}  # its offset sample is not believed
+    assert tracker.stats.as_dict() == {
+        **expected,
+        "camera_clock_jump": 1,
+    }  # its offset sample is not believed
     assert (TeamColor.YELLOW, 1) in tracker.snapshot(0.3).robots
 
 
@@ -239,7 +242,9 @@ def test_the_tracker_never_hands_on_a_robot_off_the_field_or_too_fast() -> None:
     x = limit_x + 0.4
     for step in range(6):  # a robot racing along the edge of what is plausible, at 20 m/s
         t = step / 60.0
-        tracker.update(_frame(t, (RobotDetection(TeamColor.BLUE, 3, x - 0.3 * (5 - step), 0.0, 0.0, 0.9),)), t)
+        tracker.update(
+            _frame(t, (RobotDetection(TeamColor.BLUE, 3, x - 0.3 * (5 - step), 0.0, 0.0, 0.9),)), t
+        )
     robot = tracker.snapshot(5 / 60.0 + 0.15).robots[(TeamColor.BLUE, 3)]
     assert abs(robot.x) <= limit_x + TrackerConfig().field_margin + 1e-9
     assert math.hypot(robot.vx, robot.vy) <= TrackerConfig().robot_max_speed + 1e-9
