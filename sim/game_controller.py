@@ -186,16 +186,17 @@ class GameController:
         """
         self._schedule("resume", at, self._resume)
 
-    def restart(self, at: float) -> None:
+    def restart(self, at: float, *, new_identifier: bool = True) -> None:
         """At the first tick at or after ``at``, the game controller's process restarts.
 
         As a fresh process: packet and command timestamps count from 0 at the restart, the command counter
         starts at 0 with HALT, the game events are gone and the source identifier is a new one (the
         reference's "random UUID of the GC instance"; here derived from the old one and the restart count, so
-        that runs repeat). What the real GC keeps in its state store stays: the stage and its clock, the score,
-        the restart that was pending. Play resumes when :meth:`resume` is called.
+        that runs repeat) unless ``new_identifier`` is false (a controller whose identifier does not change,
+        as one that sends none). What the real GC keeps in its state store stays: the stage and its clock, the
+        score, the restart that was pending. Play resumes when :meth:`resume` is called.
         """
-        self._schedule("restart", at, self._restart_process)
+        self._schedule("restart", at, partial(self._restart_process, new_identifier=new_identifier))
 
     def _schedule(self, what: str, at: float, action: Callable[[SimWorld], None]) -> None:
         if not math.isfinite(at):
@@ -266,10 +267,11 @@ class GameController:
         ):
             self._next, self._restart_at = RefereeCommand.FORCE_START, self._ball(world)
 
-    def _restart_process(self, world: SimWorld) -> None:
+    def _restart_process(self, world: SimWorld, new_identifier: bool) -> None:
         self.restarts += 1
         self.packet_epoch = -self._now  # the new process's clock: 0 at the restart
-        self.source_identifier = str(uuid.uuid5(_INSTANCES, f"{self.source_identifier}/{self.restarts}"))
+        if new_identifier:
+            self.source_identifier = str(uuid.uuid5(_INSTANCES, f"{self.source_identifier}/{self.restarts}"))
         self._game_events.clear()
         self._counter = -1  # HALT goes out with 0
         self._issue(RefereeCommand.HALT)
