@@ -18,6 +18,7 @@ from robostack.model.world import TeamColor
 from robostack.referee.messages import RefereeCommand
 from sim.fault_report import FaultReport
 from sim.injection import parse_fault
+from sim.runner import MATCHES, InProcessMatch, MatchOptions
 from sim.stack_field import StackField
 
 TICK = 0.01
@@ -158,3 +159,51 @@ def test_sim_text_prints_one_line_per_fault(capsys: pytest.CaptureFixture[str]) 
     assert main(["sim", "--duration", "1.5", "--seed", "1", "--fault", "radio-outage@0.5:0.5/blue"]) == 0
     lines = [line for line in capsys.readouterr().out.splitlines() if line.startswith("fault ")]
     assert len(lines) == 1 and lines[0].startswith("fault radio-outage@0.5:0.5/blue: commands stopped ")
+
+
+def test_the_same_seed_and_faults_play_the_same_match() -> None:
+    options = MatchOptions(
+        MATCHES["2v2"],
+        duration_s=1.5,
+        seed=2,
+        inject=(parse_fault("vision-outage@0.6:0.2"), parse_fault("radio-downlink@1:0.3/blue")),
+    )
+    results = []
+    for _ in range(2):
+        with InProcessMatch(options) as match:
+            results.append(match.run())
+    assert results[0] == results[1] and len(results[0].faults) == 2
+    assert results[0].watchdog_stops == {"yellow": 0, "blue": 2}
+
+
+# The CLI's case, longer: a 20 s 2v2 with the fault at 10 s, in the kickoff's open play, on three seeds. Bounds
+# on times are upper bounds (s after T), the bound on tracked_fraction_after a lower one.
+ONE_TICK = TICK + EPSILON
+TARGETS: dict[str, dict[str, float]] = {
+    "halt@10": {"commands_stopped_after_s": ONE_TICK, "robots_stopped_after_s": 2.0},
+    "gc-restart@10": {"commands_stopped_after_s": ONE_TICK, "robots_stopped_after_s": 2.0},
+    "stop@10": {"reported_after_s": ONE_TICK},
+    "vision-outage@10:0.5": {"commands_stopped_after_s": 0.1 + ONE_TICK, "reported_after_s": 0.1 + ONE_TICK},
+    "radio-downlink@10:1": {"reported_after_s": 0.5},
+    "radio-outage@10:1": {"reported_after_s": 0.5},
+    "robot-dead@10:1": {"reported_after_s": 0.5, "robots_stopped_after_s": 2.0},
+    "clock-spoof@10": {"tracked_fraction_after": 0.95},
+    "tiny-geometry@10": {"reported_after_s": ONE_TICK},
+}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", [1, 2, 3])
+@pytest.mark.parametrize("fault", sorted(TARGETS))
+def test_the_targets_hold_in_a_20_s_match(fault: str, seed: int) -> None:
+    options = MatchOptions(MATCHES["2v2"], duration_s=20.0, seed=seed, inject=(parse_fault(fault),))
+    with InProcessMatch(options) as match:
+        (report,) = match.run().faults
+    for color, figures in report.teams.items():
+        got = figures.as_dict()
+        for name, bound in TARGETS[fault].items():
+            value = got[name]
+            held = value is not None and (
+                value >= bound if name == "tracked_fraction_after" else value <= bound
+            )
+            assert held, f"{fault}, seed {seed}, {color.name.lower()}: {name} {value}, bound {bound}"
