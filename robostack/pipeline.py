@@ -26,7 +26,7 @@ import logging
 import math
 from dataclasses import dataclass, field
 
-from firmware_proto import RobotCommand
+from firmware_proto import RobotCommand, RobotFault
 from robostack.config import check, setting
 from robostack.errors import DecodeError
 from robostack.input_stats import InputStats
@@ -172,19 +172,28 @@ class TeamPipeline:
             self._one_off(AlertKind.CAMERA_CLOCK, now, "a camera's t_sent jumped; not believed")
         if self.link is None:
             return
-        state, silent = self.link.health()
-        self.link_state = state
+        health = self.link.health()
+        self.link_state = state = health.state
         self._alert(AlertKind.LINK_LOST, state is LinkState.LOST, now, detail=self.link.url)
         self._alert(AlertKind.DOWNLINK_LOST, state is LinkState.DOWNLINK_LOST, now, detail=self.link.url)
-        for robot_id in silent:
-            self._alert(AlertKind.ROBOT_SILENT, True, now, robot_id)
+        self._per_robot(AlertKind.ROBOT_SILENT, {robot: "silent" for robot in health.silent}, now)
+        reports = {
+            robot: ", ".join(flag.name or "" for flag in RobotFault if flag & bits)
+            for robot, bits in health.faults.items()
+            if bits & ~RobotFault.RADIO_TIMEOUT  # the watchdog's bit is the downlink's alert
+        }
+        self._per_robot(AlertKind.ROBOT_FAULT, reports, now)
+
+    def _per_robot(self, kind: AlertKind, active: dict[int, str], now: float) -> None:
+        """Raise ``kind`` for the robots in ``active`` (with their detail), clear it for the others."""
+        for robot_id, detail in sorted(active.items()):
+            self._alert(kind, True, now, robot_id, detail)
+        # sorted: a set's order differs between processes, the alert log must not
         back = sorted(
-            robot
-            for kind, robot in self._active
-            if kind is AlertKind.ROBOT_SILENT and robot is not None and robot not in silent
-        )  # sorted: a set's order is not the same in every process, the alert log must be
+            robot for k, robot in self._active if k is kind and robot is not None and robot not in active
+        )
         for robot_id in back:
-            self._alert(AlertKind.ROBOT_SILENT, False, now, robot_id)
+            self._alert(kind, False, now, robot_id)
 
     def _alert(
         self, kind: AlertKind, active: bool, now: float, robot_id: int | None = None, detail: str = ""

@@ -17,6 +17,9 @@ class AlertKind(StrEnum):
     LINK_LOST = "link_lost"  # nothing heard back from the link for its loss timeout
     DOWNLINK_LOST = "downlink_lost"  # telemetry flows but the robots hear nothing (RADIO_TIMEOUT, stale echo)
     ROBOT_SILENT = "robot_silent"  # one robot stopped answering
+    ROBOT_FAULT = (
+        "robot_fault"  # one robot reports a fault (motor, kicker, battery low, ...) in its telemetry
+    )
     GEOMETRY_REFUSED = "geometry_refused"  # a geometry packet far from the configured division, not adopted
     CAMERA_CLOCK = "camera_clock"  # a camera's clock sample jumped and was not believed
 

@@ -20,7 +20,7 @@ from typing import Any, ClassVar
 from firmware_proto import ErrorKind, Frame, FrameError, RadioFrame, RobotCommand, RobotFault, TelemetryFrame
 from robostack.model.health import LinkState
 from robostack.radio.errors import LinkError, RadioFrameError
-from robostack.radio.stats import Clock, LinkStats, RateLimitedLog, RttTracker
+from robostack.radio.stats import Clock, LinkHealth, LinkStats, RateLimitedLog, RttTracker
 from robostack.resources import Resource
 
 log = logging.getLogger(__name__)
@@ -270,20 +270,24 @@ class RadioLink(Resource):
                 self._link_lost = lost
                 (log.warning if lost else log.info)("%s: link %s", self.url, "lost" if lost else "restored")
 
-    def health(self) -> tuple[LinkState, tuple[int, ...]]:
-        """The link's state now and the robots that stopped answering; cheap enough for every control tick."""
+    def health(self) -> LinkHealth:
+        """The link's state now, the robots that stopped answering and what the others report; cheap enough
+        for every control tick."""
         now = self._clock()
         self._check_loss(now)
         with self._lock:
             silent = tuple(sorted(self._lost))
+            answering = [robot for robot in sorted(self._last_telemetry) if robot not in self._lost]
+            faults = {robot: self._robot_faults[robot] for robot in answering if self._robot_faults[robot]}
             if self._first_send is None:
-                return LinkState.UNKNOWN, silent
-            if self._link_lost:
-                return LinkState.LOST, silent
-            answering = [robot for robot in self._last_telemetry if robot not in self._lost]
-            if answering and all(self._deaf(robot, now) for robot in answering):
-                return LinkState.DOWNLINK_LOST, silent
-            return LinkState.OK, silent
+                state = LinkState.UNKNOWN
+            elif self._link_lost:
+                state = LinkState.LOST
+            elif answering and all(self._deaf(robot, now) for robot in answering):
+                state = LinkState.DOWNLINK_LOST
+            else:
+                state = LinkState.OK
+            return LinkHealth(state, silent, faults)
 
     def _deaf(self, robot: int, now: float) -> bool:
         """Does an answering robot say it hears nothing (under the lock)?"""

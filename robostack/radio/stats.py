@@ -10,10 +10,12 @@ import logging
 import math
 from collections import OrderedDict, deque
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
+from firmware_proto import RobotFault
 from robostack.input_stats import InputStats
+from robostack.model.health import LinkState
 
 Clock = Callable[[], float]
 
@@ -73,6 +75,16 @@ class RttTracker:
         return RttSummary(
             len(values), percentile(values, 50), percentile(values, 90), percentile(values, 99), values[-1]
         )
+
+
+@dataclass(frozen=True, slots=True)
+class LinkHealth:
+    """What the control loop asks a link every tick (``RadioLink.health()``): its state, the robots that stopped
+    answering, and the fault bits each answering robot reports (``RADIO_TIMEOUT`` included)."""
+
+    state: LinkState
+    silent: tuple[int, ...] = ()
+    faults: Mapping[int, RobotFault] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)

@@ -15,7 +15,7 @@ from firmware_proto import ErrorKind, Frame, RadioFrame, RobotCommand, RobotFaul
 from robostack.errors import RobostackError
 from robostack.model.health import LinkState
 from robostack.radio import LinkError, RadioFrameError, RadioLink, open_link
-from robostack.radio.stats import RttTracker, percentile
+from robostack.radio.stats import LinkHealth, RttTracker, percentile
 from tests.radio.conftest import FakeClock
 
 
@@ -175,14 +175,14 @@ def _tick(link: ScriptedLink, clock: FakeClock, *telemetry: Telemetry) -> None:
 
 def test_a_downlink_loss_is_told_by_the_robots_radio_timeout(clock: FakeClock) -> None:
     with ScriptedLink(clock, loss_timeout=0.5) as link:
-        assert link.health() == (LinkState.UNKNOWN, ())
+        assert link.health() == LinkHealth(LinkState.UNKNOWN)
         for seq in range(5):
             _tick(link, clock, Telemetry(1, seq), Telemetry(2, seq))
-        assert link.health() == (LinkState.OK, ())
+        assert link.health() == LinkHealth(LinkState.OK)
         _tick(link, clock, Telemetry(1, 4, faults=RobotFault.RADIO_TIMEOUT), Telemetry(2, 4))
-        assert link.health()[0] is LinkState.OK  # one robot deaf: that robot's problem, not the link's
+        assert link.health() == LinkHealth(LinkState.OK, (), {1: RobotFault.RADIO_TIMEOUT})  # one deaf robot
         _tick(link, clock, *(Telemetry(robot, 4, faults=RobotFault.RADIO_TIMEOUT) for robot in (1, 2)))
-        assert link.health() == (LinkState.DOWNLINK_LOST, ())
+        assert link.health().state is LinkState.DOWNLINK_LOST
 
 
 def test_a_downlink_loss_is_told_by_a_frozen_echo(clock: FakeClock) -> None:
@@ -193,12 +193,12 @@ def test_a_downlink_loss_is_told_by_a_frozen_echo(clock: FakeClock) -> None:
             _tick(link, clock, Telemetry(1, seq))
         for _ in range(45):
             _tick(link, clock, Telemetry(1, 4))
-        assert link.health()[0] is LinkState.OK
+        assert link.health().state is LinkState.OK
         for _ in range(10):
             _tick(link, clock, Telemetry(1, 4))
-        assert link.health()[0] is LinkState.DOWNLINK_LOST
+        assert link.health().state is LinkState.DOWNLINK_LOST
         _tick(link, clock, Telemetry(1, 60))
-        assert link.health()[0] is LinkState.OK
+        assert link.health().state is LinkState.OK
 
 
 def test_an_idle_link_is_not_a_lost_downlink(clock: FakeClock) -> None:
@@ -208,7 +208,7 @@ def test_an_idle_link_is_not_a_lost_downlink(clock: FakeClock) -> None:
             link.inbox = [TelemetryFrame(Telemetry(1, 0))]
             link.recv()
             clock.advance(0.01)
-        assert link.health()[0] is LinkState.OK
+        assert link.health().state is LinkState.OK
 
 
 def test_malformed_input_is_counted_and_logged_at_a_bounded_rate(
