@@ -197,6 +197,10 @@ class FaultMeter:
         self.ticks: dict[TeamColor, list[TeamSample]] = {color: [] for color in self.robot_ids}
         self.speeds: list[SpeedSample] = []
 
+    def add(self, fault: InjectedFault) -> None:
+        """Measure one more fault (injected mid-match)."""
+        self.faults = tuple(sorted((*self.faults, fault), key=lambda known: known.t))
+
     def observe(self, ticks: Mapping[TeamColor, Tick], truth: Truth) -> None:
         """One control tick: each team's ``Tick`` and the physics after it (``truth``)."""
         on_field = {color: {r.id for r in truth.robots if r.color is color} for color in self.robot_ids}

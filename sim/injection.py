@@ -187,16 +187,7 @@ class FaultSchedule:
 
     def link_faults(self, base: LinkFaults, color: TeamColor) -> LinkFaults:
         """``base`` with this schedule's radio windows for team ``color`` added."""
-        mine = [fault for fault in self.faults if fault.team is color]
-        outages = [(f.t, f.end) for f in mine if f.kind is FaultKind.RADIO_OUTAGE]
-        downlink = [(f.t, f.end) for f in mine if f.kind is FaultKind.RADIO_DOWNLINK]
-        if not (outages or downlink):
-            return base
-        return dataclasses.replace(
-            base,
-            outages=base.outages + tuple(outages),
-            downlink_outages=base.downlink_outages + tuple(downlink),
-        )
+        return _with_windows(base, [fault for fault in self.faults if fault.team is color])
 
     def arm(
         self,
@@ -209,6 +200,33 @@ class FaultSchedule:
         it is the one a spoof stamps, as it would be). Called once, when the field is built."""
         for fault in self.faults:
             _arm(fault, game_controller, cameras, stations)
+
+    def add(
+        self,
+        fault: InjectedFault,
+        game_controller: GameController,
+        cameras: CameraSystem,
+        stations: Mapping[TeamColor, Transceiver],
+    ) -> None:
+        """One more fault on a field already built and running (a scenario's trigger): armed at once, a radio
+        window added to its team's base station. A fault whose time has passed strikes at the next tick."""
+        self.faults = tuple(sorted((*self.faults, fault), key=lambda known: known.t))
+        _arm(fault, game_controller, cameras, stations)
+        if fault.team is not None and fault.kind in (FaultKind.RADIO_OUTAGE, FaultKind.RADIO_DOWNLINK):
+            station = stations[fault.team]
+            station.set_faults(_with_windows(station.faults, [fault]))
+
+
+def _with_windows(base: LinkFaults, faults: Iterable[InjectedFault]) -> LinkFaults:
+    """``base`` with the radio windows of ``faults`` added."""
+    faults = list(faults)
+    outages = tuple((f.t, f.end) for f in faults if f.kind is FaultKind.RADIO_OUTAGE)
+    downlink = tuple((f.t, f.end) for f in faults if f.kind is FaultKind.RADIO_DOWNLINK)
+    if not (outages or downlink):
+        return base
+    return dataclasses.replace(
+        base, outages=base.outages + outages, downlink_outages=base.downlink_outages + downlink
+    )
 
 
 def _arm(

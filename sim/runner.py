@@ -198,6 +198,10 @@ class SimulatedField:
         self.game_controller.tick(self.world)
         return self.cameras.due(now), self.game_controller.due(now)
 
+    def inject(self, fault: InjectedFault) -> None:
+        """One more fault, mid-match (``FaultSchedule.add``)."""
+        self.schedule.add(fault, self.game_controller, self.cameras, self.stations)
+
     def watchdog_stops(self) -> dict[str, int]:
         """Times a robot's firmware watchdog halted it, by team."""
         return {
@@ -263,6 +267,14 @@ class InProcessMatch:
 
     def _clock(self) -> float:
         return self.world.time
+
+    def inject(self, fault: InjectedFault) -> None:
+        """One more fault, mid-match: armed on the field and measured with the others (``MatchResult.faults``)."""
+        self.field.inject(fault)
+        if self.fault_meter is None:
+            ids = range(self.options.kind.robots)
+            self.fault_meter = FaultMeter((), dict.fromkeys(COLORS, ids))
+        self.fault_meter.add(fault)
 
     @property
     def time(self) -> float:

@@ -9,8 +9,8 @@ machine has made of the packets — nothing of the teams' insides, so the same s
 :class:`~robostack.soccer.team.Team`.
 
 Faults (``sim.injection``) are part of the match's options: ``StackField.two_v_two(seed, faults=[...])`` plays
-them at their times, and :meth:`StackField.fault_reports` measures them so far, as ``robostack sim --fault``
-does.
+them at their times; a scenario's trigger may add one as it goes (:meth:`StackField.inject`); and
+:meth:`StackField.fault_reports` measures them so far, as ``robostack sim --fault`` does.
 """
 
 from __future__ import annotations
@@ -66,6 +66,10 @@ class StackField(Resource):
         3v3 has two field players, for a pass; ``faults`` are injected at their times."""
         options = MatchOptions(MatchKind(Division.B, robots), duration_s=120.0, seed=seed)
         return cls(dataclasses.replace(options, inject=tuple(faults)), teams)
+
+    def inject(self, fault: InjectedFault) -> None:
+        """One more fault, from now on (a scenario's trigger): ``InProcessMatch.inject``."""
+        self.match.inject(fault)
 
     def fault_reports(self) -> tuple[FaultReport, ...]:
         """The injected faults measured on the match so far (``MatchResult.faults``)."""

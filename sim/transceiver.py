@@ -155,6 +155,13 @@ class Transceiver(Resource):
         self._log = RateLimitedLog(log, lambda: self.world.time)
         self._sync_robots()
 
+    def set_faults(self, faults: LinkFaults) -> None:
+        """From now on, the link faults are ``faults`` (fault injection adds a window mid-match); what is in
+        flight keeps its delivery time."""
+        self.faults = faults
+        self._serial_channel.faults = faults
+        self._can_channel.faults = faults
+
     @property
     def stack_url(self) -> str:
         """What the stack passes to ``open_link`` to reach this base station."""

@@ -206,19 +206,28 @@ def test_a_fault_after_the_end_changes_nothing() -> None:
 
 
 # -- the radio and the robots ----------------------------------------------------------------------------------
-def radio_rig(fault: str, until: float) -> tuple[Transceiver, list[tuple[float, TelemetryFrame]]]:
-    """Blue robots 0 and 1 driven at 1 m/s over a ``pair://`` link through ``fault``; the telemetry heard."""
+def radio_rig(
+    fault: str, until: float, *, added_at: float | None = None
+) -> tuple[Transceiver, list[tuple[float, TelemetryFrame]]]:
+    """Blue robots 0 and 1 driven at 1 m/s over a ``pair://`` link through ``fault``; the telemetry heard.
+
+    The fault is armed when the base station is built or, with ``added_at``, added then, mid-run."""
     world = SimWorld(MATCHES["2v2"].geometry, seed=0)
     world.add_robot(BLUE, 0, -2.0, 0.0)
     world.add_robot(BLUE, 1, -2.0, 1.0)
-    faults = FaultSchedule([parse_fault(fault)])
+    faults = FaultSchedule([parse_fault(fault)] if added_at is None else [])
     station = Transceiver(world, BLUE, endpoint="memory", faults=faults.link_faults(LinkFaults(), BLUE))
     link = open_link(station.stack_url, clock=lambda: world.time)
     heard: list[tuple[float, TelemetryFrame]] = []
-    cameras = CameraSystem(world.geometry, PROFILES["realistic"], seed=0)
-    faults.arm(GameController(MatchConfig()), cameras, {BLUE: station})
+    referee, cameras = (
+        GameController(MatchConfig()),
+        CameraSystem(world.geometry, PROFILES["realistic"], seed=0),
+    )
+    faults.arm(referee, cameras, {BLUE: station})
     try:
         while world.time < until - 1e-9:
+            if added_at is not None and abs(world.time - added_at) < 1e-6:
+                faults.add(parse_fault(fault), referee, cameras, {BLUE: station})
             link.send([RobotCommand(0, vx=1.0), RobotCommand(1, vx=1.0)])
             assert link.flush(1.0)
             station.tick(world.time)
@@ -236,8 +245,11 @@ def timed_out(frame: TelemetryFrame) -> bool:
     return bool(frame.telemetry.faults & RobotFault.RADIO_TIMEOUT)
 
 
-def test_a_downlink_loss_stops_the_robots_and_they_report_radio_timeout_while_telemetry_flows() -> None:
-    station, heard = radio_rig("radio-downlink@1:0.5/blue", until=2.0)
+@pytest.mark.parametrize("added_at", [None, 0.5])
+def test_a_downlink_loss_stops_the_robots_and_they_report_radio_timeout_while_telemetry_flows(
+    added_at: float | None,
+) -> None:
+    station, heard = radio_rig("radio-downlink@1:0.5/blue", until=2.0, added_at=added_at)
     during = [frame for t, frame in heard if 1.15 <= t < 1.5]
     assert len(during) >= 2 * 0.3 * 50 * 0.9  # two robots at 50 Hz: telemetry still flows
     assert all(timed_out(frame) for frame in during)
@@ -247,14 +259,16 @@ def test_a_downlink_loss_stops_the_robots_and_they_report_radio_timeout_while_te
     assert stats.telemetry_blocked == 0
 
 
-def test_a_radio_outage_silences_both_ways() -> None:
-    station, heard = radio_rig("radio-outage@1:0.5/blue", until=2.0)
+@pytest.mark.parametrize("added_at", [None, 0.5])
+def test_a_radio_outage_silences_both_ways(added_at: float | None) -> None:
+    station, heard = radio_rig("radio-outage@1:0.5/blue", until=2.0, added_at=added_at)
     assert not [t for t, _ in heard if 1.02 <= t < 1.5]
     assert station.stats.telemetry_blocked > 0 and station.stats.watchdog_stops == 2
 
 
-def test_a_dead_robot_stops_answering_ignores_commands_and_comes_to_rest() -> None:
-    station, heard = radio_rig("robot-dead@1:0/blue", until=3.0)
+@pytest.mark.parametrize("added_at", [None, 0.5])
+def test_a_dead_robot_stops_answering_ignores_commands_and_comes_to_rest(added_at: float | None) -> None:
+    station, heard = radio_rig("robot-dead@1:0/blue", until=3.0, added_at=added_at)
     assert {frame.telemetry.robot_id for t, frame in heard if t > 1.05} == {1}
     assert {frame.telemetry.robot_id for t, frame in heard if t < 1.0} == {0, 1}
     dead = station.firmware[0]
