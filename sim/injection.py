@@ -119,15 +119,15 @@ class InjectedFault:
         return (self.team,) if self.team is not None else (TeamColor.YELLOW, TeamColor.BLUE)
 
     def __str__(self) -> str:
-        value = (
-            f":{self.duration_s:g}"
-            if self.kind.lasts
-            else f":{self.robot_id}"
-            if self.robot_id is not None
-            else ""
-        )
-        team = f"/{self.team.name.lower()}" if self.team is not None else ""
-        return f"{self.kind.value}@{self.t:g}{value}{team}"
+        """The fault as ``--fault`` takes it (``parse_fault(str(fault)) == fault``)."""
+        text = f"{self.kind.value}@{_text(self.t)}"
+        if self.kind.lasts:
+            text += f":{_text(self.duration_s)}"
+        if self.robot_id is not None:
+            text += f":{self.robot_id}"
+        if self.team is not None:
+            text += f"/{self.team.name.lower()}"
+        return text
 
 
 def parse_fault(text: str, option: str = "--fault") -> InjectedFault:
@@ -150,11 +150,12 @@ def parse_fault(text: str, option: str = "--fault") -> InjectedFault:
         raise wrong(f"{form} with T a sim time >= 0 in seconds")
     value, duration, robot_id = match["value"], 0.0, None
     if kind.lasts:
-        duration = _number(value) if value is not None else None  # type: ignore[assignment]
-        if duration is None or not duration > 0.0:
+        length = _number(value)
+        if length is None or not length > 0.0:
             raise wrong(f"{form} with D a duration > 0 in seconds")
+        duration = length
     elif kind is FaultKind.ROBOT_DEAD:
-        if value is None or not value.strip().isdigit() or not 0 <= int(value) <= 15:
+        if value is None or not re.fullmatch(r"[0-9]{1,2}", value.strip()) or not 0 <= int(value) <= 15:
             raise wrong(f"{form} with ID a robot id 0..15")
         robot_id = int(value)
     elif value is not None:
@@ -167,6 +168,12 @@ def parse_fault(text: str, option: str = "--fault") -> InjectedFault:
     elif match["team"] is not None:
         raise wrong(f"{form} without a team: {kind.value} hits the field both teams share")
     return InjectedFault(kind, t, duration, robot_id, team)
+
+
+def _text(value: float) -> str:
+    """``value`` short (``10``, ``0.5``) where that is exact, else in full."""
+    short = f"{value:g}"
+    return short if float(short) == value else repr(value)
 
 
 def _number(text: str | None) -> float | None:

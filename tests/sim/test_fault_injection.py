@@ -34,6 +34,7 @@ HALT, STOP = RefereeCommand.HALT, RefereeCommand.STOP
         ("halt@10", InjectedFault(FaultKind.HALT, 10.0)),
         ("stop@5", InjectedFault(FaultKind.STOP, 5.0)),
         ("gc-restart@12.5", InjectedFault(FaultKind.GC_RESTART, 12.5)),
+        ("gc-restart@7.123456789", InjectedFault(FaultKind.GC_RESTART, 7.123456789)),
         ("vision-outage@10:0.5", InjectedFault(FaultKind.VISION_OUTAGE, 10.0, 0.5)),
         ("radio-downlink@8:1", InjectedFault(FaultKind.RADIO_DOWNLINK, 8.0, 1.0, team=YELLOW)),
         ("radio-outage@8:1/blue", InjectedFault(FaultKind.RADIO_OUTAGE, 8.0, 1.0, team=BLUE)),
@@ -67,6 +68,7 @@ def test_good_fault_strings_parse_and_print_back(text: str, fault: InjectedFault
         ("robot-dead@3", "robot-dead@T:ID with ID a robot id 0..15"),
         ("robot-dead@3:16", "robot-dead@T:ID with ID a robot id 0..15"),
         ("robot-dead@3:1.5", "robot-dead@T:ID with ID a robot id 0..15"),
+        ("robot-dead@3:\u00b2", "robot-dead@T:ID with ID a robot id 0..15"),
         ("radio-downlink@3:1/green", "TEAM yellow (the default) or blue"),
     ],
 )
