@@ -71,9 +71,8 @@ _RUNNING = {
     RefereeCommand.DIRECT_FREE_BLUE,
 }
 _SETTLED_SPEED = 0.1  # m/s: a placed ball slower than this counts as stationary
-_INSTANCES = uuid.UUID(
-    "6f1c2a3e-9b7d-4e21-8c55-0a1b2c3d4e5f"
-)  # namespace of restarted instances' identifiers
+# the namespace of a restarted instance's source identifier (uuid5 of the old one and the restart count)
+_INSTANCES = uuid.UUID("6f1c2a3e-9b7d-4e21-8c55-0a1b2c3d4e5f")
 
 
 class GameController:
