@@ -55,7 +55,7 @@ class RadioLink(Resource):
         *,
         clock: Clock,
         queue_size: int = 4,
-        loss_timeout: float = 0.5,
+        loss_timeout: float = 0.3,
         stop_robots: Iterable[int] = ALL_ROBOTS,
         stop_repeats: int = 3,
         close_timeout: float = 1.0,

@@ -17,6 +17,6 @@ def test_a_radio_outage_is_reported_within_half_a_second_and_cleared_after() -> 
             states.append((match.time, match.pipelines[TeamColor.YELLOW].link_state))
         alerts = [a for a in match.pipelines[TeamColor.YELLOW].alerts if a.kind is AlertKind.LINK_LOST]
     assert [a.raised for a in alerts] == [True, False]
-    assert 1.0 < alerts[0].t <= 1.5
+    assert 1.0 < alerts[0].t <= 1.0 + 0.3 + 0.01  # the link's loss timeout and a tick
     assert 2.0 <= alerts[1].t <= 2.1
     assert all(state is LinkState.OK for t, state in states if 0.5 < t < 1.0 or t > 2.2)
