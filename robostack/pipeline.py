@@ -108,6 +108,8 @@ class TeamPipeline:
         except DecodeError as error:
             self.stats.count(f"vision_{error.kind}", now, str(error))
             return
+        for kind, detail in packet.dropped:  # one detection left out, the rest of the frame kept
+            self.stats.count(f"vision_{kind}", now, detail)
         if packet.geometry is not None:
             refusal = _far_from(packet.geometry, self.config.geometry)
             if refusal is not None:
@@ -126,6 +128,8 @@ class TeamPipeline:
         except DecodeError as error:
             self.stats.count(f"referee_{error.kind}", now, str(error))
             return
+        if message.invalid_text:  # repaired, not dropped: the command still counts
+            self.stats.count("referee_invalid_utf8", now, f"not UTF-8: {', '.join(message.invalid_text)}")
         self.game.update(message, now)
 
     def tick(self, now: float) -> Tick:

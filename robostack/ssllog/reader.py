@@ -4,13 +4,27 @@ A recorder killed at the end of a match leaves a file cut inside its last record
 their trailer. The reader yields every whole record before the cut and then reports ``truncated`` (with the
 byte offset of the cut) instead of failing, since those records are the match. A file that is not an SSL log
 at all fails at once with a ``LogFormatError`` naming the file and what was expected.
+
+One flipped bit in a size field would otherwise misframe everything after it. So a record is believed only
+when it *frames*: its type is 0..255, its size at most ``MAX_PAYLOAD`` (a UDP datagram; the index record is
+exempt), and the next header, where its size says it starts, is plausible too (or the data ends there). When a
+record does not frame, the reader scans forward for the next position where one does and whose time is within
+``MAX_TIME_JUMP_NS`` of the last good record (a regular expression finds candidates: the time's top byte near
+the last good one's, zero top bytes of the type and the size), skips what lies in between, and counts it
+(``gaps``, ``skipped_bytes``); a record hit by the flip is lost, the rest of the file is not. A record that
+frames is believed: a wrong size that happens to land exactly on a later header (about one flip in 200 in a
+vision log) swallows the records in between.
 """
 
 from __future__ import annotations
 
+import functools
 import gzip
 import io
 import os
+import re
+import struct
+import sys
 import zlib
 from collections.abc import Iterable, Iterator
 from pathlib import Path
@@ -29,15 +43,38 @@ from robostack.ssllog.format import (
     is_compressed,
     message_type,
 )
+from robostack.ssllog.window import CHUNK, StreamWindow
 
-_CHUNK = 1 << 20  # read big payloads in pieces: a corrupt size field must not allocate gigabytes at once
+MAX_TYPE = 255
+"""The largest record type believed (6 are defined; a newer writer may add some)."""
+MAX_PAYLOAD = 65_535
+"""The largest payload believed, except the index record's: each record is one UDP datagram."""
+MAX_TIME_JUMP_NS = 24 * 3600 * 10**9
+"""The largest step between two records' times believed (a day: a recorder left running overnight)."""
+_INT64 = struct.Struct(">q")
+
+
+@functools.cache
+def _header_pattern(first: int, last: int) -> re.Pattern[bytes]:
+    """A candidate header: its time's top byte in ``first..last`` (near the last good record: a stretch of
+    zeros is not a candidate at every byte), type 0..255 and size 0..65535 (zero bytes 8..10 and 12..13)."""
+    top = b"." if first > last else b"[" + re.escape(bytes([first])) + b"-" + re.escape(bytes([last])) + b"]"
+    return re.compile(top + b".{7}\\x00\\x00\\x00.\\x00\\x00", re.DOTALL)
+
+
+def _near(reference: int) -> re.Pattern[bytes]:
+    low, high = (
+        max(min(reference + step, 2**63 - 1), -(2**63)) for step in (-MAX_TIME_JUMP_NS, MAX_TIME_JUMP_NS)
+    )
+    return _header_pattern(_INT64.pack(low)[0], _INT64.pack(high)[0])
 
 
 class LogReader(Resource):
     """Iterate the records of the SSL log file at ``path`` (``.log`` or ``.log.gz``).
 
     After iteration, ``records_read`` counts the whole records and ``truncated`` says whether the file ended
-    inside one (at byte ``truncated_at`` of the uncompressed stream).
+    inside one (at byte ``truncated_at`` of the uncompressed stream); ``gaps`` counts the corrupt stretches
+    skipped and ``skipped_bytes`` their total length.
     """
 
     def __init__(self, path: Path | str) -> None:
@@ -46,6 +83,9 @@ class LogReader(Resource):
         self.records_read = 0
         self.truncated = False
         self.truncated_at: int | None = None
+        self.gaps = 0
+        self.skipped_bytes = 0
+        self._last_timestamp_ns: int | None = None
         self._offset = 0  # bytes of the (uncompressed) stream consumed so far
         self._stream_cut = False  # the gzip stream ended without its trailer
         try:
@@ -76,34 +116,105 @@ class LogReader(Resource):
         return self.records()
 
     def records(self, types: Iterable[MessageType | int] | None = None) -> Iterator[LogRecord]:
-        """Every whole record from the current position, optionally only those of ``types``."""
+        """Every whole record from the current position, optionally only those of ``types``.
+
+        Corrupt stretches are skipped and counted (``gaps``, ``skipped_bytes``; see the module docstring).
+        """
         wanted = None if types is None else {int(kind) for kind in types}
         self._require_open()
+        window = StreamWindow(self._read, self._offset)
+        position = self._offset
         while True:
-            start = self._offset
-            header = self._read(RECORD_HEADER.size)
-            if not header:
+            end = window.fill(position + RECORD_HEADER.size)
+            if position == end:
                 if self._stream_cut:  # every record is whole, but the gzip trailer is missing
-                    self._cut(start)
+                    self._cut(position)
                 return
-            if len(header) < RECORD_HEADER.size:
-                self._cut(start)
+            if end - position < RECORD_HEADER.size:
+                self._cut(position)
                 return
+            header = window.take(position, RECORD_HEADER.size)
             timestamp_ns, number, size = RECORD_HEADER.unpack(header)
-            if size < 0:
-                raise LogFormatError(self.path, f"record {self.records_read}", "a payload size >= 0", size)
-            if wanted is not None and number not in wanted:
-                if not self._skip(size):
-                    self._cut(start)
+            whole = self._plausible(header) is not None and self._whole(window, position, size)
+            if not whole or not self._followed(window, position + RECORD_HEADER.size + size):
+                # This header is corrupt, or the next one is: a record that frames before the next header's
+                # place says it is this one's size; none, and this record stands.
+                reference = self._last_timestamp_ns if self._last_timestamp_ns is not None else timestamp_ns
+                limit = position + RECORD_HEADER.size + size if whole else None
+                resumed = self._resync(window, position, reference, limit)
+                if resumed is not None:
+                    self.gaps += 1
+                    self.skipped_bytes += resumed - position
+                    position = resumed
+                    continue
+                if not whole:
+                    self._end_corrupt(window, position, header)
                     return
-                self.records_read += 1
-                continue
-            payload = self._read(size)
-            if len(payload) < size:
-                self._cut(start)
-                return
+            payload = window.take(position + RECORD_HEADER.size, size)
+            position += RECORD_HEADER.size + size
+            window.release(position)
+            if number != MessageType.SSL_INDEX_2021:
+                self._last_timestamp_ns = timestamp_ns
             self.records_read += 1
-            yield LogRecord(timestamp_ns, message_type(number), payload)
+            if wanted is None or number in wanted:
+                yield LogRecord(timestamp_ns, message_type(number), payload)
+
+    @staticmethod
+    def _plausible(header: bytes) -> int | None:
+        """The payload size of a record header that could be real, else ``None``."""
+        _, number, size = RECORD_HEADER.unpack(header)
+        if not 0 <= number <= MAX_TYPE or size < 0:
+            return None
+        return size if size <= MAX_PAYLOAD or number == MessageType.SSL_INDEX_2021 else None
+
+    @staticmethod
+    def _whole(window: StreamWindow, position: int, size: int) -> bool:
+        after = position + RECORD_HEADER.size + size
+        return window.fill(after) >= after
+
+    def _followed(self, window: StreamWindow, after: int, strict: bool = False) -> bool:
+        """Whether a record ending at ``after`` is followed by a plausible next header, the end of the data,
+        or (unless ``strict``) a cut inside the next header."""
+        left = window.fill(after + RECORD_HEADER.size) - after
+        if left < RECORD_HEADER.size:
+            return left == 0 or not strict
+        return self._plausible(window.take(after, RECORD_HEADER.size)) is not None
+
+    def _frames(self, window: StreamWindow, position: int, reference: int, strict: bool) -> bool:
+        """A record starts at ``position``: plausible, near ``reference`` in time, whole and followed."""
+        if window.fill(position + RECORD_HEADER.size) - position < RECORD_HEADER.size:
+            return False
+        header = window.take(position, RECORD_HEADER.size)
+        size = self._plausible(header)
+        if size is None:
+            return False
+        timestamp_ns, number, _ = RECORD_HEADER.unpack(header)
+        if number != MessageType.SSL_INDEX_2021 and abs(timestamp_ns - reference) > MAX_TIME_JUMP_NS:
+            return False
+        after = position + RECORD_HEADER.size + size
+        return self._whole(window, position, size) and self._followed(window, after, strict)
+
+    def _resync(self, window: StreamWindow, position: int, reference: int, limit: int | None) -> int | None:
+        """The first position after ``position`` (and before ``limit``) where a record frames."""
+        # Bounded by a limit, the search must keep the record at ``position``: it may still stand.
+        end = None if limit is None else limit + RECORD_HEADER.size
+        pattern, start = _near(reference), position + 1
+        while (found := window.search(pattern, start, end)) is not None:
+            if limit is not None and found >= limit:
+                return None
+            if self._frames(window, found, reference, strict=limit is not None):
+                return found
+            start = found + 1
+        return None
+
+    def _end_corrupt(self, window: StreamWindow, position: int, header: bytes) -> None:
+        """Nothing frames after ``position``: a cut inside a plausible record, or a corrupt tail."""
+        size = self._plausible(header)
+        if size is not None and not self._whole(window, position, size):
+            self._cut(position)
+            return
+        self.gaps += 1
+        self.skipped_bytes += window.fill(sys.maxsize) - position  # the search has read to the end already
 
     def index(self) -> list[int] | None:
         """The record offsets of an indexed uncompressed file, or ``None`` when it has no index."""
@@ -161,7 +272,7 @@ class LogReader(Resource):
         remaining = size
         while remaining > 0:
             try:
-                part = file.read(min(remaining, _CHUNK))
+                part = file.read1(min(remaining, CHUNK))  # read1: a cut gzip keeps what it gave
             except (EOFError, zlib.error):  # a gzip stream cut short: its data ends here
                 self._stream_cut = True
                 break
@@ -173,18 +284,6 @@ class LogReader(Resource):
             remaining -= len(part)
             self._offset += len(part)
         return b"".join(parts)
-
-    def _skip(self, size: int) -> bool:
-        file = self._require_open()
-        if not self.compressed:
-            here = file.tell()
-            end = file.seek(0, os.SEEK_END)
-            if here + size > end:
-                return False
-            file.seek(here + size)
-            self._offset += size
-            return True
-        return len(self._read(size)) == size
 
     def _require_open(self) -> io.BufferedIOBase:
         if self._file is None:
