@@ -36,18 +36,9 @@ def _match(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     logging.basicConfig(
         level=logging.WARNING if args.verbose else logging.ERROR, format=f"{parser.prog}: %(message)s"
     )
-    faults: list[InjectedFault] = []
-    for text in args.fault:
-        try:
-            faults.append(parse_fault(text, "--fault"))
-        except ConfigError as error:
-            parser.error(str(error))
+    faults = _faults(args, parser)
     options = MatchOptions(
-        MATCHES[args.match],
-        duration_s=args.duration,
-        seed=args.seed,
-        camera=args.camera,
-        inject=tuple(faults),
+        MATCHES[args.match], duration_s=args.duration, seed=args.seed, camera=args.camera, inject=faults
     )
     specs = {YELLOW: parse_team(args.yellow, "--yellow"), BLUE: parse_team(args.blue, "--blue")}
     teams = {color: spec.make(color, args.seed) for color, spec in specs.items()}
@@ -97,6 +88,29 @@ def _match(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     return 0
 
 
+def _faults(args: argparse.Namespace, parser: argparse.ArgumentParser) -> tuple[InjectedFault, ...]:
+    faults: list[InjectedFault] = []
+    for text in args.fault:
+        try:
+            faults.append(parse_fault(text, "--fault"))
+        except ConfigError as error:
+            parser.error(str(error))
+    return tuple(faults)
+
+
+def _add_fault_option(parser: argparse.ArgumentParser, what: str) -> None:
+    parser.add_argument(
+        "--fault",
+        action="append",
+        default=[],
+        metavar=FAULT_FORMAT,
+        help=f"inject a fault at sim time T (repeatable){what}: "
+        + ", ".join(kind.value for kind in FaultKind)
+        + "; D a duration in s, ID a robot id (robot-dead@9:1); radio and robot faults hit yellow unless "
+        "/blue follows (docs/decisions.md, Fault injection)",
+    )
+
+
 def _serve(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     from robostack.cli._common import stderr
     from sim.serve import FieldServer
@@ -112,7 +126,11 @@ def _serve(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         parser.error(f"--duration: expected seconds of sim time > 0, got {args.duration:g}")
     logging.basicConfig(level=logging.WARNING, format=f"{parser.prog}: %(message)s")
     options = MatchOptions(
-        MATCHES[args.match], duration_s=args.duration or 600.0, seed=args.seed, camera=args.camera
+        MATCHES[args.match],
+        duration_s=args.duration or 600.0,
+        seed=args.seed,
+        camera=args.camera,
+        inject=_faults(args, parser),
     )
     simulation = None if args.no_simulation_protocol else args.simulation_port
     try:
@@ -170,16 +188,7 @@ def main(argv: Sequence[str], prog: str) -> int:
     )
     parser.add_argument("--yellow", default="baseline", help="the yellow team (default baseline); see above")
     parser.add_argument("--blue", default="baseline", help="the blue team (default baseline)")
-    parser.add_argument(
-        "--fault",
-        action="append",
-        default=[],
-        metavar=FAULT_FORMAT,
-        help="inject a fault at sim time T (repeatable) and measure what the stacks did: "
-        + ", ".join(kind.value for kind in FaultKind)
-        + "; D a duration in s, ID a robot id (robot-dead@9:1); radio and robot faults hit yellow unless "
-        "/blue follows (docs/decisions.md, Fault injection)",
-    )
+    _add_fault_option(parser, " and measure what the stacks did")
     parser.add_argument("--json", action="store_true", help="print JSON instead of text")
     parser.add_argument("--verbose", action="store_true", help="show the adapters' rate-limited warnings")
     args = parser.parse_args(list(argv))
@@ -217,5 +226,6 @@ def _serve_main(argv: Sequence[str], prog: str) -> int:
     parser.add_argument(
         "--camera", choices=sorted(PROFILES), default="realistic", help="camera profile (default realistic)"
     )
+    _add_fault_option(parser, " (the stack in the other process reports it; nothing is measured here)")
     args = parser.parse_args(list(argv))
     return _serve(args, parser)

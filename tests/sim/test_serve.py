@@ -99,3 +99,34 @@ def test_another_teams_software_drives_our_robot_over_the_simulation_protocol() 
         if r.color is TeamColor.BLUE and r.robot_id == 1
     ]
     assert xs[0] - xs[-1] > 0.5  # it drove towards -x, as commanded in its own frame
+
+
+def test_a_served_field_injects_its_faults() -> None:
+    """``sim serve --fault vision-outage@0.3:0.2``: the served cameras fall silent for 0.2 s (a stack in another
+    process sees the gap; nothing is measured on this side)."""
+    from sim.injection import parse_fault
+    from sim.runner import MATCHES, MatchOptions
+    from sim.serve import FieldServer
+
+    vision = _receiver()
+    options = MatchOptions(
+        MATCHES["2v2"],
+        duration_s=1.0,
+        camera="ideal",
+        inject=(parse_fault("vision-outage@0.3:0.2", "--fault"),),
+    )
+    sent: list[tuple[float, int]] = []
+    try:
+        with FieldServer(
+            options, vision_port=vision.getsockname()[1], referee_port=9, radio="can", simulation_port=None
+        ) as server:
+            while server.time < 0.8 - 1e-9:
+                before = server.sent["vision"]
+                server.step()
+                sent.append((server.time, server.sent["vision"] - before))
+                _drain(vision)
+    finally:
+        vision.close()
+    silent = [n for t, n in sent if 0.31 < t < 0.5]
+    assert silent and not any(silent)
+    assert any(n for t, n in sent if t > 0.55)
