@@ -18,6 +18,9 @@ What the stack notices about its inputs and link goes to :attr:`TeamPipeline.ale
 ``stale_vision_s``: the robots stop), a lost link or downlink, a silent robot — raised when they begin and
 cleared when they end — and the one-off refusals (a geometry packet, a camera clock jump), raised at most once
 per :data:`ONE_OFF_INTERVAL` s of each kind.
+
+A :class:`PipelineTap` (a recorder, :mod:`robostack.recording`) set as :attr:`TeamPipeline.tap` sees every
+datagram as received and every tick as decided; with none set nothing changes.
 """
 
 from __future__ import annotations
@@ -25,6 +28,7 @@ from __future__ import annotations
 import logging
 import math
 from dataclasses import dataclass, field
+from typing import Protocol
 
 from firmware_proto import RobotCommand, RobotFault
 from robostack.config import check, setting
@@ -82,6 +86,16 @@ class Tick:
     decisions: tuple[RobotDecision, ...] = ()
 
 
+class PipelineTap(Protocol):
+    """Told of every input and every tick of a pipeline, on the caller's thread; must not block or raise."""
+
+    def vision(self, datagram: bytes, now: float) -> None: ...
+
+    def referee(self, datagram: bytes, now: float) -> None: ...
+
+    def ticked(self, pipeline: TeamPipeline, tick: Tick) -> None: ...
+
+
 class TeamPipeline:
     """Decode, track, decide, make safe, serialise — for one team. ``close()`` stops every robot."""
 
@@ -100,9 +114,12 @@ class TeamPipeline:
         self._one_off_at: dict[AlertKind, float] = {}
         self._clock_jumps = 0
         self.link_state = LinkState.UNKNOWN
+        self.tap: PipelineTap | None = None
 
     def vision(self, datagram: bytes, now: float) -> None:
         """One SSL-Vision datagram received at ``now``."""
+        if self.tap is not None:
+            self.tap.vision(datagram, now)
         try:
             packet = decode_vision(datagram)
         except DecodeError as error:
@@ -123,6 +140,8 @@ class TeamPipeline:
 
     def referee(self, datagram: bytes, now: float) -> None:
         """One Referee datagram received at ``now``."""
+        if self.tap is not None:
+            self.tap.referee(datagram, now)
         try:
             message = decode_referee(datagram)
         except DecodeError as error:
@@ -163,7 +182,10 @@ class TeamPipeline:
         wire = tuple(self.wire(command) for command in commands)
         if self.link is not None and wire:
             self.link.send(wire)
-        return Tick(now, world, game, tuple(commands), wire, decision.decisions)
+        result = Tick(now, world, game, tuple(commands), wire, decision.decisions)
+        if self.tap is not None:
+            self.tap.ticked(self, result)
+        return result
 
     def _watch(self, now: float, vision_age: float) -> None:
         """Raise and clear the alerts of this tick (see the module docstring)."""

@@ -69,7 +69,9 @@ LAYERS: dict[str, Rule] = {
     "referee": Rule((*ADAPTER, *WIRE, "robostack.net")),
     "ssllog": Rule((*ADAPTER, *WIRE)),
     "radio": Rule((*ADAPTER, "firmware_proto")),
-    "recording": Rule((*ADAPTER, *WIRE, "firmware_proto")),
+    # The recorder: like an adapter it knows wire schemas (the SSL datagrams' descriptors) and the model; like
+    # a composer it takes the pipeline's tick (and is the pipeline's tap) — but never a policy, safety or the CLI.
+    "recording": Rule((*ADAPTER, *WIRE, "robostack.pipeline")),
     # Composers: any part of the stack but the CLI; the wire schemas stay behind the adapters.
     "pipeline": COMPOSER,
     "daemon": COMPOSER,
@@ -85,7 +87,8 @@ PACKAGES: dict[str, Rule] = {
     "sim": Rule(("robostack", "firmware_proto", "google.protobuf")),
 }
 
-ADAPTERS = ("proto", "net", "vision", "referee", "ssllog", "radio", "recording")
+ADAPTERS = ("proto", "net", "vision", "referee", "ssllog", "radio")
+WIRE_READERS = (*ADAPTERS, "recording")  # the layers that may see the SSL wire schemas
 PROJECT = ("robostack", "firmware_proto", "sim", "tools", "tests", "google.protobuf")
 
 
@@ -161,9 +164,18 @@ def test_the_table_keeps_the_design_rules() -> None:
         rule = LAYERS[area]
         for other in ("robostack.soccer", "robostack.safety", "robostack.pipeline", "robostack.cli"):
             assert not rule.permits(other), f"{area} may import {other}"
+    recording = LAYERS["recording"]
+    for other in (
+        "robostack.soccer",
+        "robostack.safety",
+        "robostack.cli",
+        "robostack.radio",
+        "robostack.vision",
+    ):
+        assert not recording.permits(other), f"recording may import {other}"
     for area, rule in LAYERS.items():
         assert not rule.permits("sim"), f"robostack/{area} may import sim"
-        if area not in ADAPTERS:
+        if area not in WIRE_READERS:
             assert not rule.permits("robostack.proto") and not rule.permits("google.protobuf"), area
     assert not PACKAGES["firmware_proto"].permits("robostack")
     assert set(LAYERS["config"].allow) <= set(ERROR_ROOT)

@@ -14,10 +14,19 @@ import threading
 import weakref
 from abc import abstractmethod
 from collections import Counter, deque
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from typing import Any, ClassVar
 
-from firmware_proto import ErrorKind, Frame, FrameError, RadioFrame, RobotCommand, RobotFault, TelemetryFrame
+from firmware_proto import (
+    ErrorKind,
+    Frame,
+    FrameError,
+    RadioFrame,
+    RobotCommand,
+    RobotFault,
+    TelemetryFrame,
+    frames,
+)
 from robostack.model.health import LinkState
 from robostack.radio.errors import LinkError, RadioFrameError
 from robostack.radio.stats import Clock, LinkHealth, LinkStats, RateLimitedLog, RttTracker
@@ -28,6 +37,9 @@ log = logging.getLogger(__name__)
 ALL_ROBOTS = tuple(range(16))
 MAX_READS = 1000  # backend reads per recv() call
 LOOPBACK_RESPONDER = -1  # the RTT responder id of our own frames heard back (loop://)
+
+FrameTap = Callable[[str, bytes], None]
+"""Told of every frame: ``("tx", bytes)`` as sent, ``("rx", bytes)`` as received (serial framing, SPEC.md §5)."""
 
 
 class RadioLink(Resource):
@@ -45,6 +57,11 @@ class RadioLink(Resource):
     whose writes cannot block (``pair://``, an in-process pipe) passes ``inline_writes=True``: frames are then
     written on the caller's thread, with no writer thread and no queue, which keeps an in-process simulation
     free of thread hand-offs and deterministic.
+
+    ``tap`` (a recorder) is called on the caller's thread with every frame sent — the bytes written, for a
+    serial link; the frame's serial encoding for a transport with another framing (CAN) — and every frame
+    received, re-encoded (a frame that did not decode is counted in ``stats().errors``, not tapped). It must
+    not block or raise.
     """
 
     _open_links: ClassVar[weakref.WeakSet[RadioLink]] = weakref.WeakSet()
@@ -92,6 +109,7 @@ class RadioLink(Resource):
         self._log = RateLimitedLog(log, clock)
         self._writing = False  # the writer holds a frame it took from the queue (guarded by _wakeup)
         self._stops_queued = False  # close() has replaced the queue by its stop frames (guarded by _wakeup)
+        self.tap: FrameTap | None = None
         # A transport whose writes cannot block (an in-process pipe) is written on the caller's thread: no
         # writer thread and no queue, so `send` still never blocks and `flush` has nothing to wait for.
         self._writer: threading.Thread | None = None
@@ -135,12 +153,19 @@ class RadioLink(Resource):
         with self._lock:
             seq = self._seq
             self._seq = (seq + 1) & 0xFFFF
+        frame = RadioFrame(seq, tuple(commands))
         try:
-            encoded = self._encode(RadioFrame(seq, tuple(commands)))
+            encoded = self._encode(frame)
         except FrameError as error:
             raise RadioFrameError.from_frame_error(error) from error
+        self._tapped(frame, encoded)
         self._enqueue(seq, encoded)
         return seq
+
+    def _tapped(self, frame: RadioFrame, encoded: Any) -> None:
+        tap = self.tap
+        if tap is not None:
+            tap("tx", encoded if isinstance(encoded, bytes) else frames.encode(frame))
 
     def _enqueue(self, seq: int, encoded: Any) -> None:
         if self._writer is None:
@@ -230,6 +255,9 @@ class RadioLink(Resource):
         return self._pending.popleft() if self._pending else None
 
     def _account(self, frame: Frame, now: float) -> None:
+        tap = self.tap
+        if tap is not None:
+            tap("rx", frames.encode(frame))
         with self._lock:
             self._last_heard = now
             if isinstance(frame, TelemetryFrame):
@@ -364,7 +392,10 @@ class RadioLink(Resource):
             with self._lock:
                 seq = self._seq
                 self._seq = (seq + 1) & 0xFFFF
-            self._enqueue(seq, self._encode(RadioFrame(seq, tuple(stops))))
+            frame = RadioFrame(seq, tuple(stops))
+            encoded = self._encode(frame)
+            self._tapped(frame, encoded)
+            self._enqueue(seq, encoded)
             with self._wakeup:  # wait for room: every stop frame must go out, none may be dropped
                 self._wakeup.wait_for(
                     lambda: len(self._queue) < (self._queue.maxlen or 1), self._close_timeout

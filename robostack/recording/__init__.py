@@ -1,0 +1,12 @@
+"""Recordings: every frame in and out of the stack, and what it made of them, in one MCAP file.
+
+:class:`Recorder` writes the file on a thread of its own (it never blocks or raises into the control loop);
+:class:`TeamRecorder` records one ``TeamPipeline`` into it; :mod:`.schemas` names the channels and their
+schemas; :mod:`.summary` reads a file's summary (``robostack log info``). docs/decisions.md, "Recording".
+"""
+
+from robostack.recording.recorder import Recorder
+from robostack.recording.schemas import ChannelSpec, channels
+from robostack.recording.team import TeamRecorder, log_time_ns
+
+__all__ = ["ChannelSpec", "Recorder", "TeamRecorder", "channels", "log_time_ns"]

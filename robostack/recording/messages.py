@@ -1,0 +1,153 @@
+"""The JSON messages of a recording, built from the model's types (schemas in :mod:`.schemas`).
+
+Pure functions, value in, bytes out, so that the writer thread can call them (the recorder hands it the
+immutable value and the function, the control loop never encodes). Floats keep full precision (``repr``),
+SI units and our frame throughout, as inside the stack. A non-finite number, which JSON cannot carry, is
+written as ``null``.
+"""
+
+from __future__ import annotations
+
+import base64
+import dataclasses
+import json
+import math
+from collections.abc import Iterable, Mapping
+from enum import Enum
+from typing import Any
+
+from robostack.model.game import GameState
+from robostack.model.health import Alert
+from robostack.model.world import Ball, Robot, WorldState
+
+
+def _dumps(document: object) -> bytes:
+    return json.dumps(document, separators=(",", ":"), allow_nan=False).encode()
+
+
+def _num(value: float) -> float | None:
+    return value if math.isfinite(value) else None
+
+
+def _robot(robot: Robot) -> dict[str, Any]:
+    return {
+        "id": robot.id,
+        "x": _num(robot.x),
+        "y": _num(robot.y),
+        "theta": _num(robot.theta),
+        "vx": _num(robot.vx),
+        "vy": _num(robot.vy),
+        "omega": _num(robot.omega),
+        "confidence": _num(robot.confidence),
+    }
+
+
+def _ball(ball: Ball) -> dict[str, Any]:
+    return {
+        "x": _num(ball.x),
+        "y": _num(ball.y),
+        "z": _num(ball.z),
+        "vx": _num(ball.vx),
+        "vy": _num(ball.vy),
+        "vz": _num(ball.vz),
+        "confidence": _num(ball.confidence),
+    }
+
+
+def world_message(t: float, world: WorldState | None, game: GameState) -> bytes:
+    """``/world``: the tracked world in our frame at tick time ``t`` (``tracked`` false while there is none)."""
+    if world is None:
+        return _dumps(
+            {"t": _num(t), "tracked": False, "phase": game.phase.name, "ours": [], "theirs": [], "ball": None}
+        )
+    return _dumps(
+        {
+            "t": _num(t),
+            "tracked": True,
+            "phase": game.phase.name,
+            "ours": [_robot(robot) for robot in world.ours],
+            "theirs": [_robot(robot) for robot in world.theirs],
+            "ball": None if world.ball is None else _ball(world.ball),
+        }
+    )
+
+
+def decisions_message(t: float, robots: Iterable[Any]) -> bytes:
+    """``/decisions``: per robot the admissible EAs, the active one, for how long, and its ψ.
+
+    ``robots`` are the pipeline's per-robot decision records (read by attribute name, so that this adapter
+    does not import the decision layer).
+    """
+    return _dumps(
+        {
+            "t": _num(t),
+            "robots": [
+                {
+                    "robot_id": robot.robot_id,
+                    "admissible": list(robot.admissible),
+                    "active": robot.active,
+                    "active_for": _num(robot.active_for),
+                    "postcondition": robot.postcondition,
+                    "mission": robot.mission,
+                    "ordering": robot.ordering,
+                }
+                for robot in robots
+            ],
+        }
+    )
+
+
+def diagnostics_message(
+    t: float,
+    rejected: Mapping[str, Mapping[str, int]],
+    link_state: str,
+    alerts: Iterable[Alert],
+    dropped: int,
+) -> bytes:
+    """``/diagnostics``: rejected-input counters by source, the link state, new alerts, the recording's drops."""
+    return _dumps(
+        {
+            "t": _num(t),
+            "rejected": {source: dict(counts) for source, counts in rejected.items()},
+            "link_state": link_state,
+            "alerts": [
+                {
+                    "t": _num(alert.t),
+                    "kind": alert.kind.value,
+                    "raised": alert.raised,
+                    "robot_id": alert.robot_id,
+                    "detail": alert.detail,
+                }
+                for alert in alerts
+            ],
+            "recording": {"dropped": dropped},
+        }
+    )
+
+
+def radio_message(link: str, data: bytes) -> bytes:
+    """``/radio/tx``, ``/radio/rx``: one frame's bytes, exact, in base64."""
+    return _dumps({"link": link, "data": base64.b64encode(data).decode("ascii")})
+
+
+def config_message(pipeline: object, team: Mapping[str, object]) -> bytes:
+    """``/config``: the resolved pipeline configuration (a dataclass) and what the caller says of the team."""
+    return _dumps({"pipeline": plain(pipeline), "team": plain(team)})
+
+
+def plain(value: object) -> Any:  # noqa: PLR0911 (one return per kind of value)
+    """``value`` as JSON-native data: dataclasses as objects, enums by name, non-finite floats as text."""
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        return {item.name: plain(getattr(value, item.name)) for item in dataclasses.fields(value)}
+    if isinstance(value, Enum):
+        return value.name
+    if isinstance(value, float):
+        return value if math.isfinite(value) else str(value)
+    if isinstance(value, bool | int | str) or value is None:
+        return value
+    if isinstance(value, Mapping):
+        return {str(key): plain(item) for key, item in value.items()}
+    if isinstance(value, list | tuple | set | frozenset):
+        items = [plain(item) for item in value]
+        return sorted(items, key=repr) if isinstance(value, set | frozenset) else items
+    return str(value)

@@ -1,0 +1,187 @@
+"""The channels of a robostack recording and the schemas that let any MCAP tool read them.
+
+Two kinds of channel:
+
+- the SSL datagrams exactly as received (``/vision/wrapper``, ``/referee``): message encoding ``protobuf``,
+  the schema a ``FileDescriptorSet`` built from the generated modules' ``DESCRIPTOR`` (the file and every
+  file it imports), as the MCAP well-known encodings ask;
+- everything the stack made of them (``/radio/tx``, ``/radio/rx``, ``/world``, ``/decisions``,
+  ``/diagnostics``, ``/config``): message encoding ``json``, schema encoding ``jsonschema`` with a real JSON
+  schema per channel. The radio frames are the wire bytes in base64 (``contentEncoding``), so they stay exact.
+
+A :class:`ChannelSpec` names a channel by its topic *suffix*; a recorder of one team puts it under the team's
+prefix (``/yellow`` + ``/world``).
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from functools import cache
+from typing import Any
+
+from google.protobuf import descriptor_pb2
+from google.protobuf.descriptor import FileDescriptor
+
+from robostack.proto import ssl_gc_referee_message_pb2, ssl_vision_wrapper_pb2
+
+JSON_SCHEMA_DIALECT = "https://json-schema.org/draft/2020-12/schema"
+
+
+@dataclass(frozen=True)
+class ChannelSpec:
+    """A topic suffix with its message encoding and schema (name, encoding, data)."""
+
+    topic: str
+    message_encoding: str
+    schema_name: str
+    schema_encoding: str
+    schema_data: bytes
+
+
+def file_descriptor_set(file: FileDescriptor) -> bytes:
+    """``file`` and everything it imports, dependencies first, as a serialized ``FileDescriptorSet``."""
+    ordered: list[FileDescriptor] = []
+    seen: set[str] = set()
+
+    def visit(current: FileDescriptor) -> None:
+        if current.name in seen:
+            return
+        seen.add(current.name)
+        for dependency in current.dependencies:
+            visit(dependency)
+        ordered.append(current)
+
+    visit(file)
+    descriptors = descriptor_pb2.FileDescriptorSet()
+    for current in ordered:
+        current.CopyToProto(descriptors.file.add())
+    return descriptors.SerializeToString()
+
+
+def _protobuf(topic: str, file: FileDescriptor, message: str) -> ChannelSpec:
+    full_name = file.message_types_by_name[message].full_name
+    return ChannelSpec(topic, "protobuf", full_name, "protobuf", file_descriptor_set(file))
+
+
+def _json(topic: str, name: str, schema: dict[str, Any]) -> ChannelSpec:
+    document = {"$schema": JSON_SCHEMA_DIALECT, "title": name, **schema}
+    return ChannelSpec(topic, "json", name, "jsonschema", json.dumps(document, sort_keys=True).encode())
+
+
+# ---- the JSON schemas ----
+
+NUMBER_OR_NULL = {"type": ["number", "null"]}
+STRING = {"type": "string"}
+INTEGER = {"type": "integer"}
+
+
+def _object(properties: dict[str, Any], optional: tuple[str, ...] = ()) -> dict[str, Any]:
+    required = [name for name in properties if name not in optional]
+    return {"type": "object", "properties": properties, "required": required, "additionalProperties": False}
+
+
+# A measured number is null when it was not finite (JSON has no NaN).
+ROBOT = _object(
+    {"id": INTEGER, **dict.fromkeys(("x", "y", "theta", "vx", "vy", "omega", "confidence"), NUMBER_OR_NULL)}
+)
+BALL = _object(dict.fromkeys(("x", "y", "z", "vx", "vy", "vz", "confidence"), NUMBER_OR_NULL))
+
+WORLD_SCHEMA = _object(
+    {
+        "t": NUMBER_OR_NULL,
+        "tracked": {
+            "type": "boolean",
+            "description": "false before the referee names our colour: no world yet",
+        },
+        "phase": STRING,
+        "ours": {"type": "array", "items": ROBOT},
+        "theirs": {"type": "array", "items": ROBOT},
+        "ball": {"anyOf": [BALL, {"type": "null"}]},
+    }
+)
+WORLD_SCHEMA["description"] = "The tracked world in our frame (metres, radians, seconds; we attack +x)."
+
+DECISION = _object(
+    {
+        "robot_id": INTEGER,
+        "admissible": {
+            "type": "array",
+            "items": STRING,
+            "description": "EAs whose precondition held, low first",
+        },
+        "active": {"type": ["string", "null"]},
+        "active_for": {**NUMBER_OR_NULL, "description": "s the active EA has been active"},
+        "postcondition": {"type": ["boolean", "null"], "description": "psi of the active EA"},
+        "mission": {"type": "boolean"},
+        "ordering": STRING,
+    }
+)
+DECISIONS_SCHEMA = _object({"t": NUMBER_OR_NULL, "robots": {"type": "array", "items": DECISION}})
+COUNTS = {"type": "object", "additionalProperties": INTEGER}
+ALERT = _object(
+    {
+        "t": NUMBER_OR_NULL,
+        "kind": STRING,
+        "raised": {"type": "boolean"},
+        "robot_id": {"type": ["integer", "null"]},
+        "detail": STRING,
+    }
+)
+DIAGNOSTICS_SCHEMA = _object(
+    {
+        "t": NUMBER_OR_NULL,
+        "rejected": _object({"pipeline": COUNTS, "tracker": COUNTS, "game": COUNTS}),
+        "link_state": STRING,
+        "alerts": {
+            "type": "array",
+            "items": ALERT,
+            "description": "alerts raised or cleared since the last one",
+        },
+        "recording": _object({"dropped": INTEGER}),
+    }
+)
+RADIO_SCHEMA = _object(
+    {
+        "link": {**STRING, "description": "the link's URL"},
+        "data": {
+            **STRING,
+            "contentEncoding": "base64",
+            "description": "one frame exactly as written (tx) or as decoded from the stream (rx), serial framing",
+        },
+    }
+)
+CONFIG_SCHEMA = {
+    "type": "object",
+    "description": "The resolved configuration at start: the pipeline's settings, the team, its orderings",
+    "properties": {"pipeline": {"type": "object"}, "team": {"type": "object"}},
+    "required": ["pipeline", "team"],
+}
+
+
+@cache
+def channels() -> dict[str, ChannelSpec]:
+    """Every channel of one team's recording, by topic suffix."""
+    specs = (
+        _protobuf("/vision/wrapper", ssl_vision_wrapper_pb2.DESCRIPTOR, "SSL_WrapperPacket"),
+        _protobuf("/referee", ssl_gc_referee_message_pb2.DESCRIPTOR, "Referee"),
+        _json("/radio/tx", "robostack.RadioFrame", RADIO_SCHEMA),
+        _json("/radio/rx", "robostack.RadioFrame", RADIO_SCHEMA),
+        _json("/world", "robostack.World", WORLD_SCHEMA),
+        _json("/decisions", "robostack.Decisions", DECISIONS_SCHEMA),
+        _json("/diagnostics", "robostack.Diagnostics", DIAGNOSTICS_SCHEMA),
+        _json("/config", "robostack.Config", CONFIG_SCHEMA),
+    )
+    return {spec.topic: spec for spec in specs}
+
+
+VISION, REFEREE, RADIO_TX, RADIO_RX, WORLD, DECISIONS, DIAGNOSTICS, CONFIG = (
+    "/vision/wrapper",
+    "/referee",
+    "/radio/tx",
+    "/radio/rx",
+    "/world",
+    "/decisions",
+    "/diagnostics",
+    "/config",
+)
