@@ -43,10 +43,11 @@ def _match(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     specs = {YELLOW: parse_team(args.yellow, "--yellow"), BLUE: parse_team(args.blue, "--blue")}
     teams = {color: spec.make(color, args.seed) for color, spec in specs.items()}
     start = time.perf_counter()
-    with InProcessMatch(options, teams, radio=args.radio) as match:
+    with InProcessMatch(options, teams, radio=args.radio, record=args.record) as match:
         stats = GameStats.of(match)
         result = match.run(observe=stats.observe)
     wall = time.perf_counter() - start
+    recording = _recording(match, args.record)
     ea_share = {color.name.lower(): shares(stats.ea_time_s.get(color, {})) for color in specs}
     report = {
         "score": result.score,
@@ -61,9 +62,12 @@ def _match(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     }
     if faults:
         report["faults"] = [fault.as_dict() for fault in result.faults]
+    if recording is not None:
+        report["recording"] = recording
+    status = 1 if recording is not None and recording["error"] is not None else 0
     if args.json:
         print_json(report)
-        return 0
+        return status
     score = result.score
     violations = ", ".join(f"{kind} {count}" for kind, count in result.rule_violations.items()) or "none"
     print(
@@ -85,7 +89,26 @@ def _match(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     if args.verbose:
         dropped = ", ".join(f"{kind} {count}" for kind, count in sorted(result.input_rejected.items()))
         print(f"input the stacks dropped or flagged: {dropped or 'none'}")
-    return 0
+    if recording is not None:
+        failed = f", STOPPED: {recording['error']}" if recording["error"] else ""
+        print(
+            f"recorded {recording['messages']} messages to {args.record} ({recording['dropped']} dropped{failed})"
+        )
+    return status
+
+
+def _recording(match: InProcessMatch, path: str | None) -> dict[str, object] | None:
+    """What ``--record`` wrote: the file, its message count, the drops, the error that stopped it (or None)."""
+    recorder = match.recorder
+    if path is None or recorder is None:
+        return None
+    error = None if recorder.error is None else str(recorder.error)
+    return {
+        "file": path,
+        "messages": recorder.written,
+        "dropped": recorder.dropped + recorder.lost,
+        "error": error,
+    }
 
 
 def _faults(args: argparse.Namespace, parser: argparse.ArgumentParser) -> tuple[InjectedFault, ...]:
@@ -189,6 +212,12 @@ def main(argv: Sequence[str], prog: str) -> int:
     parser.add_argument("--yellow", default="baseline", help="the yellow team (default baseline); see above")
     parser.add_argument("--blue", default="baseline", help="the blue team (default baseline)")
     _add_fault_option(parser, " and measure what the stacks did")
+    parser.add_argument(
+        "--record",
+        metavar="FILE.mcap",
+        help="record both stacks (every datagram, radio frame, world, decision, diagnostics) into one MCAP "
+        "file, topics under /yellow and /blue; the match plays the same",
+    )
     parser.add_argument("--json", action="store_true", help="print JSON instead of text")
     parser.add_argument("--verbose", action="store_true", help="show the adapters' rate-limited warnings")
     args = parser.parse_args(list(argv))

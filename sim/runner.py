@@ -19,6 +19,10 @@ channel per team). The same bytes go over each, and the hand-offs above make the
 gives the same match on all three; a hand-off that does not complete within ``HANDOFF_TIMEOUT`` seconds is
 counted as a radio error (``late``) rather than waited for forever.
 
+With ``record`` (a path or a binary stream) both stacks are recorded into one MCAP file, each team's topics
+under ``/yellow`` and ``/blue`` (:class:`robostack.recording.TeamRecorder`); the file is finished at
+``close()``, after the stop frames. Recording changes no decision: it only taps the pipelines and links.
+
 The stack cannot tell this from the field: it only ever sees datagrams and a link. Nothing here reads the
 wall clock (the hand-offs wait on the transport, bounded); ``robostack sim`` measures the real-time factor
 around ``run``.
@@ -29,6 +33,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import IO
 
 from firmware_proto import TelemetryFrame
 from robostack.errors import ConfigError
@@ -36,8 +41,10 @@ from robostack.model.rules import Division
 from robostack.model.world import FieldGeometry, TeamColor
 from robostack.pipeline import PipelineConfig, TeamPipeline, Tick
 from robostack.radio import RadioLink, open_link
+from robostack.recording import Recorder, TeamRecorder
 from robostack.referee.state_machine import GameStateConfig
 from robostack.soccer.baseline import BaselineTeam
+from robostack.soccer.ordered import OrderedTeam
 from robostack.soccer.team import Team
 from sim.camera import PROFILES, CameraSystem
 from sim.endpoints import open_endpoint
@@ -227,7 +234,12 @@ class InProcessMatch:
     """
 
     def __init__(
-        self, options: MatchOptions, teams: dict[TeamColor, Team] | None = None, *, radio: str = "pair"
+        self,
+        options: MatchOptions,
+        teams: dict[TeamColor, Team] | None = None,
+        *,
+        radio: str = "pair",
+        record: str | IO[bytes] | None = None,
     ) -> None:
         if radio not in RADIOS:
             raise ConfigError("InProcessMatch", "radio", " or ".join(RADIOS), radio)
@@ -264,6 +276,14 @@ class InProcessMatch:
                 link.close()
             self.field.close()
             raise
+        self.recorder: Recorder | None = None
+        if record is not None:
+            self.recorder = Recorder(record, clock=self._clock)
+            for color, pipeline in self.pipelines.items():
+                prefix = f"/{color.name.lower()}"
+                TeamRecorder(
+                    self.recorder, pipeline, clock=self._clock, prefix=prefix, team=_team_info(pipeline.team)
+                ).attach()
 
     def _clock(self) -> float:
         return self.world.time
@@ -368,6 +388,8 @@ class InProcessMatch:
             station = self.field.stations[color]
             if not station.closed:
                 station.await_frames(self.links[color].frames_sent, HANDOFF_TIMEOUT)
+        if self.recorder is not None:
+            self.recorder.close()
         self.field.close()
 
     def __enter__(self) -> InProcessMatch:
@@ -375,3 +397,13 @@ class InProcessMatch:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
+
+
+def _team_info(team: Team) -> dict[str, object]:
+    """What a recording's ``/config`` says of a team beyond its type: an order-based team's orderings."""
+    if isinstance(team, OrderedTeam):
+        return {
+            "ordering_file": team.source,
+            "orderings": {key: policy.names for key, policy in team.policies.items()},
+        }
+    return {}

@@ -1,0 +1,85 @@
+"""A recorded in-process match: every topic of both teams in the file, the datagrams exactly as the stacks got
+them, and the same match as without recording."""
+
+from __future__ import annotations
+
+import base64
+import hashlib
+import json
+from pathlib import Path
+
+from mcap.reader import make_reader
+
+from firmware_proto import RadioFrame, frames
+from robostack.model.world import TeamColor
+from robostack.recording import channels
+from robostack.soccer.ordered import OrderedTeam
+from robostack.soccer.team import Team
+from sim.runner import MATCHES, InProcessMatch, MatchOptions
+from sim.teams import parse_team
+
+OPTIONS = MatchOptions(MATCHES["2v2"], duration_s=2.0, seed=3)
+
+
+def _teams() -> dict[TeamColor, Team]:
+    return {
+        TeamColor.YELLOW: OrderedTeam(),
+        TeamColor.BLUE: parse_team("baseline", "--blue").make(TeamColor.BLUE, 3),
+    }
+
+
+def _play(record: Path | None) -> tuple[str, dict[str, int], list[bytes]]:
+    """The match's fingerprint (every tick's commands, decisions, truth), its score, yellow's vision input."""
+    digest = hashlib.sha256()
+    seen: list[bytes] = []
+    with InProcessMatch(OPTIONS, _teams(), record=None if record is None else str(record)) as match:
+        pipeline = match.pipelines[TeamColor.YELLOW]
+        received = pipeline.vision
+
+        def vision(datagram: bytes, now: float) -> None:
+            seen.append(datagram)
+            received(datagram, now)
+
+        pipeline.vision = vision  # type: ignore[method-assign]
+
+        def observe(match: InProcessMatch) -> None:
+            ticks = [match.last_ticks[color] for color in (TeamColor.YELLOW, TeamColor.BLUE)]
+            digest.update(repr(([(t.commands, t.decisions) for t in ticks], match.field.truth)).encode())
+
+        result = match.run(observe=observe)
+    return digest.hexdigest(), result.score, seen
+
+
+def test_a_recorded_match_has_every_topic_and_plays_the_same(tmp_path: Path) -> None:
+    path = tmp_path / "match.mcap"
+    recorded = _play(path)
+    plain = _play(None)
+    assert recorded[:2] == plain[:2]  # the same decisions, commands, physics and score
+
+    with path.open("rb") as file:
+        reader = make_reader(file)
+        summary = reader.get_summary()
+        assert summary is not None and summary.statistics is not None
+        counts = {
+            summary.channels[channel].topic: count
+            for channel, count in summary.statistics.channel_message_counts.items()
+        }
+        expected = {f"/{team}{topic}" for team in ("yellow", "blue") for topic in channels()}
+        assert set(counts) == expected
+        assert all(count > 0 for count in counts.values()), counts
+        assert counts["/yellow/world"] == counts["/yellow/decisions"] == 200  # one per tick
+        file.seek(0)
+        by_topic: dict[str, list[bytes]] = {}
+        for _, channel, message in make_reader(file).iter_messages(log_time_order=False):
+            by_topic.setdefault(channel.topic, []).append(message.data)
+    assert by_topic["/yellow/vision/wrapper"] == recorded[2]  # exactly as received, in order
+    decisions = [json.loads(data) for data in by_topic["/yellow/decisions"]]
+    assert any(robot["active"] for document in decisions for robot in document["robots"])
+    sent = [
+        frames.decode(base64.b64decode(json.loads(data)["data"])) for data in by_topic["/yellow/radio/tx"]
+    ]
+    commands = [frame for frame in sent if isinstance(frame, RadioFrame)]
+    assert len(commands) == len(sent)
+    assert [frame.seq for frame in commands] == list(range(len(sent)))  # every frame, the stop frames last
+    config = json.loads(by_topic["/yellow/config"][0])
+    assert config["team"]["type"].endswith("OrderedTeam") and "running" in config["team"]["orderings"]
