@@ -1,4 +1,5 @@
-"""``robostack log``: official SSL log files (``.log``, ``.log.gz``) recorded at competitions."""
+"""``robostack log``: official SSL log files (``.log``, ``.log.gz``) recorded at competitions, and our own MCAP
+recordings (``robostack sim --record``)."""
 
 from __future__ import annotations
 
@@ -8,10 +9,14 @@ from collections.abc import Sequence
 from robostack.cli._common import Parser, print_json, print_table, stderr
 
 # The line `robostack --help` shows; read from this source without importing it (robostack/cli).
-SUMMARY = "official SSL log files: info"
+SUMMARY = "official SSL log files and MCAP recordings: info"
 
 
 def _info(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
+    from robostack.recording.summary import is_mcap
+
+    if is_mcap(args.file):
+        return _mcap_info(args)
     from robostack.ssllog import LogReader
     from robostack.ssllog.summary import summarize
 
@@ -45,15 +50,41 @@ def _info(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     return 0
 
 
+def _mcap_info(args: argparse.Namespace) -> int:
+    from robostack.recording.summary import summarize
+
+    summary = summarize(args.file)
+    if not summary.finished:
+        stderr(
+            f"{args.file}: not finished (no summary: the recording was cut); counted the messages before the cut"
+        )
+    if args.json:
+        print_json(summary.as_json())
+        return 0
+    state = "" if summary.finished else ", not finished"
+    print(f"{args.file}: MCAP, {summary.messages} messages, {summary.duration_s:.3f} s{state}")
+    print_table(
+        [
+            (channel.topic, channel.messages, f"{channel.schema_name} ({channel.schema_encoding})")
+            for channel in summary.channels
+        ],
+        header=("topic", "count", "schema"),
+    )
+    return 0
+
+
 def main(argv: Sequence[str], prog: str) -> int:
     parser = Parser(prog=prog, description=__doc__)
     commands = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
-    info = commands.add_parser("info", help="duration, message counts by type, team names seen")
-    info.add_argument("file", metavar="FILE", help="an SSL log file (.log or .log.gz)")
+    info = commands.add_parser(
+        "info", help="duration, message counts by type (SSL log) or by channel (MCAP), team names seen"
+    )
+    info.add_argument("file", metavar="FILE", help="an SSL log file (.log or .log.gz) or an MCAP recording")
     info.add_argument(
         "--json",
         action="store_true",
-        help="print JSON: duration_s, messages, teams (and skipped, if corrupt)",
+        help="print JSON: duration_s, messages, teams (and skipped, if corrupt); for MCAP: format, finished, "
+        "duration_s, start_s, messages, channels",
     )
     info.set_defaults(run=_info, parser=info)
     args = parser.parse_args(list(argv))
