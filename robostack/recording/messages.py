@@ -12,7 +12,7 @@ import base64
 import dataclasses
 import json
 import math
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from enum import Enum
 from typing import Any
 
@@ -29,47 +29,53 @@ def _num(value: float) -> float | None:
     return value if math.isfinite(value) else None
 
 
-def _robot(robot: Robot) -> dict[str, Any]:
-    return {
-        "id": robot.id,
-        "x": _num(robot.x),
-        "y": _num(robot.y),
-        "theta": _num(robot.theta),
-        "vx": _num(robot.vx),
-        "vy": _num(robot.vy),
-        "omega": _num(robot.omega),
-        "confidence": _num(robot.confidence),
-    }
+_ROBOT_FIELDS = ("x", "y", "theta", "vx", "vy", "omega", "confidence")
+_BALL_FIELDS = ("x", "y", "z", "vx", "vy", "vz", "confidence")
 
 
-def _ball(ball: Ball) -> dict[str, Any]:
-    return {
-        "x": _num(ball.x),
-        "y": _num(ball.y),
-        "z": _num(ball.z),
-        "vx": _num(ball.vx),
-        "vy": _num(ball.vy),
-        "vz": _num(ball.vz),
-        "confidence": _num(ball.confidence),
-    }
+def _robot(robot: Robot, number: Callable[[float], float | None]) -> dict[str, Any]:
+    entry: dict[str, Any] = {"id": robot.id}
+    for name in _ROBOT_FIELDS:
+        entry[name] = number(getattr(robot, name))
+    return entry
+
+
+def _ball(ball: Ball, number: Callable[[float], float | None]) -> dict[str, Any]:
+    return {name: number(getattr(ball, name)) for name in _BALL_FIELDS}
+
+
+def _as_is(value: float) -> float:
+    return value
 
 
 def world_message(t: float, world: WorldState | None, game: GameState) -> bytes:
     """``/world``: the tracked world in our frame at tick time ``t`` (``tracked`` false while there is none)."""
+    try:
+        return _dumps(_world(t, world, game, _as_is))
+    except ValueError:  # a NaN or an infinity somewhere (rare: the tracker refuses them): null it
+        return _dumps(_world(t, world, game, _num))
+
+
+def _world(
+    t: float, world: WorldState | None, game: GameState, number: Callable[[float], float | None]
+) -> dict[str, Any]:
     if world is None:
-        return _dumps(
-            {"t": _num(t), "tracked": False, "phase": game.phase.name, "ours": [], "theirs": [], "ball": None}
-        )
-    return _dumps(
-        {
-            "t": _num(t),
-            "tracked": True,
+        return {
+            "t": number(t),
+            "tracked": False,
             "phase": game.phase.name,
-            "ours": [_robot(robot) for robot in world.ours],
-            "theirs": [_robot(robot) for robot in world.theirs],
-            "ball": None if world.ball is None else _ball(world.ball),
+            "ours": [],
+            "theirs": [],
+            "ball": None,
         }
-    )
+    return {
+        "t": number(t),
+        "tracked": True,
+        "phase": game.phase.name,
+        "ours": [_robot(robot, number) for robot in world.ours],
+        "theirs": [_robot(robot, number) for robot in world.theirs],
+        "ball": None if world.ball is None else _ball(world.ball, number),
+    }
 
 
 def decisions_message(t: float, robots: Iterable[Any]) -> bytes:

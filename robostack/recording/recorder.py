@@ -1,7 +1,7 @@
 """``Recorder``: an MCAP file written on a thread of its own, so that the control loop never waits for a disk.
 
-The caller's side (:meth:`Recorder.channel`, :meth:`Recorder.record`) only puts a tuple on a bounded queue: it
-never blocks and never raises. A full queue drops the message and counts it (:attr:`Recorder.dropped`); the
+The caller's side (:meth:`Recorder.channel`, :meth:`Recorder.record`) only appends a tuple to a bounded queue:
+it never blocks and never raises. A full queue drops the message and counts it (:attr:`Recorder.dropped`); the
 writer thread takes the messages in order, encodes the ones given as a function (so that turning a tick into
 JSON costs the control loop nothing but the hand-over), and writes them with ``mcap``'s ``Writer``: chunked,
 zstd-compressed. It finishes the chunk in progress (``Writer.flush``) whenever ``flush_interval`` seconds of
@@ -18,10 +18,10 @@ from __future__ import annotations
 
 import contextlib
 import logging
-import queue
 import threading
+from collections import deque
 from collections.abc import Callable
-from typing import IO
+from typing import IO, Protocol
 
 from mcap.writer import CompressionType, Writer
 
@@ -39,8 +39,18 @@ LIBRARY = "robostack recording"
 QUEUE_SIZE = 16_384  # messages waiting for the writer: ≈ 10 s of a 2v2 team at 100 Hz
 CHUNK_SIZE = 1 << 20  # bytes of uncompressed messages per chunk (a chunk ends earlier at each flush)
 FLUSH_INTERVAL = 0.5  # s of the recorder's clock between two finished chunks
-POLL = 0.05  # s of wall time the idle writer waits for a message before it looks at the clock
-_IDLE = (-1, 0, b"")  # what the writer thread "took" when the queue stayed empty for POLL
+POLL = 0.01  # s of wall time the writer sleeps between two looks at the queue (and at the clock)
+
+
+class MessageSink(Protocol):
+    """Where a :class:`~robostack.recording.team.TeamRecorder` puts its messages: a :class:`Recorder`, or a
+    benchmark's inline writer."""
+
+    dropped: int
+
+    def channel(self, topic: str, spec: ChannelSpec) -> int: ...
+
+    def record(self, channel: int, log_time_ns: int, payload: Payload) -> bool: ...
 
 
 class Recorder(Resource):
@@ -65,7 +75,12 @@ class Recorder(Resource):
         self._clock = clock
         self._chunk_size = chunk_size
         self._flush_interval = flush_interval
-        self._queue: queue.Queue[tuple[int, int, Payload] | None] = queue.Queue(queue_size)
+        # A deque, not a queue.Queue: appending is one atomic call, with no lock and no notify, and the writer
+        # takes what came every POLL. Its bound is checked by length (a race may let a message or two more in).
+        self._queue: deque[tuple[int, int, Payload]] = deque()
+        self._queue_size = queue_size
+        self._wake = threading.Event()
+        self._stopping = False
         self._lock = threading.Lock()  # the channel table and the counters below
         self._specs: list[tuple[str, ChannelSpec]] = []
         self._topics: dict[str, int] = {}
@@ -99,12 +114,11 @@ class Recorder(Resource):
             with self._lock:
                 self.lost += 1
             return False
-        try:
-            self._queue.put_nowait((channel, log_time_ns, payload))
-        except queue.Full:
+        if len(self._queue) >= self._queue_size:
             with self._lock:
                 self.dropped += 1
             return False
+        self._queue.append((channel, log_time_ns, payload))
         return True
 
     # ---- the writer thread ----
@@ -136,14 +150,9 @@ class Recorder(Resource):
         last_flush = self._now()
         pending = 0  # messages since the last flush
         while True:
-            try:
-                item = self._queue.get(timeout=POLL)
-            except queue.Empty:
-                item = _IDLE
-            if item is None:
-                return
-            if item is not _IDLE:
-                handle, log_time, payload = item
+            stopping = self._stopping  # read before draining: what was queued before close() is written
+            while self._queue:
+                handle, log_time, payload = self._queue.popleft()
                 if handle not in registered:
                     registered[handle] = self._register(writer, handle, schemas)
                 try:
@@ -154,12 +163,15 @@ class Recorder(Resource):
                 writer.add_message(registered[handle], log_time=log_time, data=data, publish_time=log_time)
                 pending += 1
                 self.written += 1
+            if stopping:
+                return
             now = self._now()
             last_flush = min(last_flush, now)  # a clock that went back (a new replay): start again
             if pending and now - last_flush >= self._flush_interval:
                 writer.flush()  # type: ignore[no-untyped-call]
                 self.flushes += 1
                 last_flush, pending = now, 0
+            self._wake.wait(POLL)
 
     def _register(self, writer: Writer, handle: int, schemas: dict[tuple[str, str, bytes], int]) -> int:
         """The MCAP channel of ``handle``, registered with its schema (one schema record per distinct schema)."""
@@ -194,19 +206,17 @@ class Recorder(Resource):
         log.error("recording stopped: %s %s: %s", what, self.name, error)
 
     def _discard(self) -> None:
-        """After an error: take what is queued and count it lost, until close() says stop."""
-        while True:
-            item = self._queue.get()
-            if item is None:
-                return
-            with self._lock:
-                self.lost += 1
+        """After an error: count what is queued as lost (``record`` refuses and counts the rest)."""
+        with self._lock:
+            self.lost += len(self._queue)
+            self._queue.clear()
 
     # ---- closing ----
 
     def _release(self) -> None:
         """Write what is queued, then the index and summary; waits for the writer thread."""
-        self._queue.put(None)  # blocks only while the queue is full, and the writer is emptying it
+        self._stopping = True
+        self._wake.set()
         self._thread.join()
 
     @property

@@ -1,4 +1,5 @@
-"""``TeamRecorder``: one ``TeamPipeline`` into a :class:`~robostack.recording.recorder.Recorder`.
+"""``TeamRecorder``: one ``TeamPipeline`` into a :class:`~robostack.recording.recorder.Recorder` (or any
+:class:`~robostack.recording.recorder.MessageSink`).
 
 It is the pipeline's tap (``TeamPipeline.tap``) and its link's (``RadioLink.tap``), so whatever drives the
 pipeline — the in-process match, the field daemon, a replay — is recorded the same way, and nothing the
@@ -23,7 +24,7 @@ from functools import partial
 
 from robostack.pipeline import TeamPipeline, Tick
 from robostack.recording import messages, schemas
-from robostack.recording.recorder import Clock, Recorder
+from robostack.recording.recorder import Clock, MessageSink
 
 DIAGNOSTICS_INTERVAL = 1.0  # s of the tick clock between two diagnostics without news
 
@@ -40,7 +41,7 @@ class TeamRecorder:
 
     def __init__(
         self,
-        recorder: Recorder,
+        recorder: MessageSink,
         pipeline: TeamPipeline,
         *,
         clock: Clock,
@@ -79,7 +80,7 @@ class TeamRecorder:
         self.recorder.record(self._config, log_time_ns(self._now()), config)
         self.pipeline.tap = self
         if self.pipeline.link is not None:
-            self.pipeline.link.tap = self._radio
+            self.pipeline.link.tap = self.radio
         return self
 
     def detach(self) -> None:
@@ -87,7 +88,7 @@ class TeamRecorder:
         if self.pipeline.tap is self:
             self.pipeline.tap = None
         link = self.pipeline.link
-        if link is not None and link.tap == self._radio:
+        if link is not None and link.tap == self.radio:
             link.tap = None
 
     # ---- the taps (the caller's thread) ----
@@ -122,7 +123,7 @@ class TeamRecorder:
         )
         self.recorder.record(self._diagnostics, log_time_ns(t), message)
 
-    def _radio(self, direction: str, data: bytes) -> None:
+    def radio(self, direction: str, data: bytes) -> None:
         channel = self._tx if direction == "tx" else self._rx
         self.recorder.record(
             channel, log_time_ns(self._now()), partial(messages.radio_message, self._link_url, data)
