@@ -4,8 +4,10 @@ The table below *is* the architecture of shared/DESIGN.md §3. Read from the bot
 and imports nothing else; the error root and the configuration mechanism (``robostack.config``, which itself
 imports only the error root) sit beneath every other layer; the model imports nothing but the error root; the
 decision layers (``soccer``, ``safety``) see only the core and the model; adapters turn wire formats into model
-types and never see a policy, the pipeline or the CLI; the composers (``pipeline``, ``team_config``,
-``daemon``, ``replay``) may use any part of the stack but the CLI; the CLI may use everything. Nothing under
+types and never see a policy, the pipeline or the CLI; the recorder (``recording``) is an adapter that may
+also take the pipeline's tick (it is the pipeline's tap), never a policy, safety, another adapter or the CLI;
+the composers (``pipeline``, ``team_config``, ``daemon``, ``replay``) may use any part of the stack but the
+CLI; the CLI may use everything. Nothing under
 ``robostack/`` names ``sim``, not even in a string. ``firmware_proto`` is the robots' wire format and imports
 nothing of robostack; ``sim`` may use both.
 
