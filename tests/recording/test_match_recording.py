@@ -15,6 +15,7 @@ from robostack.model.world import TeamColor
 from robostack.recording import channels
 from robostack.soccer.ordered import OrderedTeam
 from robostack.soccer.team import Team
+from sim.injection import parse_fault
 from sim.runner import MATCHES, InProcessMatch, MatchOptions
 from sim.teams import parse_team
 
@@ -83,3 +84,33 @@ def test_a_recorded_match_has_every_topic_and_plays_the_same(tmp_path: Path) -> 
     assert [frame.seq for frame in commands] == list(range(len(sent)))  # every frame, the stop frames last
     config = json.loads(by_topic["/yellow/config"][0])
     assert config["team"]["type"].endswith("OrderedTeam") and "running" in config["team"]["orderings"]
+
+
+def test_diagnostics_carry_the_alerts_and_the_counters(tmp_path: Path) -> None:
+    """A vision outage at 1 s: yellow's /diagnostics say so at once (not at the next 1 s report), then clear."""
+    path = tmp_path / "outage.mcap"
+    options = MatchOptions(
+        MATCHES["2v2"], duration_s=2.0, seed=3, inject=(parse_fault("vision-outage@1:0.5"),)
+    )
+    with InProcessMatch(options, record=str(path)) as match:
+        match.run()
+    with path.open("rb") as file:
+        documents = [
+            json.loads(message.data)
+            for _, _, message in make_reader(file).iter_messages(topics=["/yellow/diagnostics"])
+        ]
+    alerts = [
+        (alert["kind"], alert["raised"], alert["t"]) for document in documents for alert in document["alerts"]
+    ]
+    stale = [(raised, t) for kind, raised, t in alerts if kind == "vision_stale"]
+    assert [raised for raised, _ in stale] == [
+        True,
+        False,
+        True,
+        False,
+    ]  # before the first frame, and the outage
+    raised_at = stale[2][1]
+    assert 1.0 < raised_at < 1.5
+    assert any(document["t"] == raised_at for document in documents)  # reported in the tick it was raised
+    assert set(documents[-1]["rejected"]) == {"pipeline", "tracker", "game"}
+    assert all(document["link_state"] in {"unknown", "ok", "lost", "downlink_lost"} for document in documents)
