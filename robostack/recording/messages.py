@@ -14,6 +14,7 @@ import json
 import math
 from collections.abc import Callable, Iterable, Mapping
 from enum import Enum
+from functools import cache
 from typing import Any
 
 from robostack.model.game import GameState
@@ -29,19 +30,29 @@ def _num(value: float) -> float | None:
     return value if math.isfinite(value) else None
 
 
-_ROBOT_FIELDS = ("x", "y", "theta", "vx", "vy", "omega", "confidence")
-_BALL_FIELDS = ("x", "y", "z", "vx", "vy", "vz", "confidence")
-
-
 def _robot(robot: Robot, number: Callable[[float], float | None]) -> dict[str, Any]:
-    entry: dict[str, Any] = {"id": robot.id}
-    for name in _ROBOT_FIELDS:
-        entry[name] = number(getattr(robot, name))
-    return entry
+    return {
+        "id": robot.id,
+        "x": number(robot.x),
+        "y": number(robot.y),
+        "theta": number(robot.theta),
+        "vx": number(robot.vx),
+        "vy": number(robot.vy),
+        "omega": number(robot.omega),
+        "confidence": number(robot.confidence),
+    }
 
 
 def _ball(ball: Ball, number: Callable[[float], float | None]) -> dict[str, Any]:
-    return {name: number(getattr(ball, name)) for name in _BALL_FIELDS}
+    return {
+        "x": number(ball.x),
+        "y": number(ball.y),
+        "z": number(ball.z),
+        "vx": number(ball.vx),
+        "vy": number(ball.vy),
+        "vz": number(ball.vz),
+        "confidence": number(ball.confidence),
+    }
 
 
 def _as_is(value: float) -> float:
@@ -132,8 +143,14 @@ def diagnostics_message(
 
 
 def radio_message(link: str, data: bytes) -> bytes:
-    """``/radio/tx``, ``/radio/rx``: one frame's bytes, exact, in base64."""
-    return _dumps({"link": link, "data": base64.b64encode(data).decode("ascii")})
+    """``/radio/tx``, ``/radio/rx``: one frame's bytes, exact, in base64 (which needs no JSON escaping; the
+    link's URL is escaped once per link: a dozen frames a tick go through here)."""
+    return b'{"link":' + _json_text(link) + b',"data":"' + base64.b64encode(data) + b'"}'
+
+
+@cache
+def _json_text(text: str) -> bytes:
+    return json.dumps(text).encode()
 
 
 def config_message(pipeline: object, team: Mapping[str, object]) -> bytes:
