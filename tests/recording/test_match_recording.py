@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import base64
 import hashlib
+import io
 import json
 from pathlib import Path
 
@@ -12,7 +13,7 @@ from mcap.reader import make_reader
 
 from firmware_proto import RadioFrame, frames
 from robostack.model.world import TeamColor
-from robostack.recording import channels
+from robostack.recording import Recorder, TeamRecorder, channels
 from robostack.soccer.ordered import OrderedTeam
 from robostack.soccer.team import Team
 from sim.injection import parse_fault
@@ -114,3 +115,25 @@ def test_diagnostics_carry_the_alerts_and_the_counters(tmp_path: Path) -> None:
     assert any(document["t"] == raised_at for document in documents)  # reported in the tick it was raised
     assert set(documents[-1]["rejected"]) == {"pipeline", "tracker", "game"}
     assert all(document["link_state"] in {"unknown", "ok", "lost", "downlink_lost"} for document in documents)
+
+
+def test_one_team_has_the_bare_topics_and_detaching_stops_the_recording() -> None:
+    """The field daemon's shape: one team, prefix "", topics as the issue names them."""
+    output = io.BytesIO()
+    with InProcessMatch(MatchOptions(MATCHES["2v2"], duration_s=0.5, seed=3)) as match:
+        recorder = Recorder(output, clock=match._clock)
+        pipeline = match.pipelines[TeamColor.BLUE]
+        team = TeamRecorder(recorder, pipeline, clock=match._clock).attach()
+        for _ in range(20):
+            match.step()
+        team.detach()
+        team.detach()  # safe twice
+        assert pipeline.tap is None and pipeline.link is not None and pipeline.link.tap is None
+        match.step()
+        recorder.close()
+    output.seek(0)
+    counts: dict[str, int] = {}
+    for _, channel, _ in make_reader(output).iter_messages():
+        counts[channel.topic] = counts.get(channel.topic, 0) + 1
+    assert set(counts) == set(channels())
+    assert counts["/world"] == counts["/decisions"] == 20  # nothing after detach
