@@ -4,8 +4,10 @@ The table below *is* the architecture of shared/DESIGN.md §3. Read from the bot
 and imports nothing else; the error root and the configuration mechanism (``robostack.config``, which itself
 imports only the error root) sit beneath every other layer; the model imports nothing but the error root; the
 decision layers (``soccer``, ``safety``) see only the core and the model; adapters turn wire formats into model
-types and never see a policy, the pipeline or the CLI; the composers (``pipeline``, ``team_config``,
-``daemon``, ``replay``) may use any part of the stack but the CLI; the CLI may use everything. Nothing under
+types and never see a policy, the pipeline or the CLI; the recorder (``recording``) is an adapter that may
+also take the pipeline's tick (it is the pipeline's tap), never a policy, safety, another adapter or the CLI;
+the composers (``pipeline``, ``team_config``, ``daemon``, ``replay``) may use any part of the stack but the
+CLI; the CLI may use everything. Nothing under
 ``robostack/`` names ``sim``, not even in a string. ``firmware_proto`` is the robots' wire format and imports
 nothing of robostack; ``sim`` may use both.
 
@@ -69,7 +71,9 @@ LAYERS: dict[str, Rule] = {
     "referee": Rule((*ADAPTER, *WIRE, "robostack.net")),
     "ssllog": Rule((*ADAPTER, *WIRE)),
     "radio": Rule((*ADAPTER, "firmware_proto")),
-    "recording": Rule((*ADAPTER, *WIRE, "firmware_proto")),
+    # The recorder: like an adapter it knows wire schemas (the SSL datagrams' descriptors) and the model; like
+    # a composer it takes the pipeline's tick (and is the pipeline's tap) — but never a policy, safety or the CLI.
+    "recording": Rule((*ADAPTER, *WIRE, "robostack.pipeline")),
     # Composers: any part of the stack but the CLI; the wire schemas stay behind the adapters.
     "pipeline": COMPOSER,
     "daemon": COMPOSER,
@@ -85,7 +89,8 @@ PACKAGES: dict[str, Rule] = {
     "sim": Rule(("robostack", "firmware_proto", "google.protobuf")),
 }
 
-ADAPTERS = ("proto", "net", "vision", "referee", "ssllog", "radio", "recording")
+ADAPTERS = ("proto", "net", "vision", "referee", "ssllog", "radio")
+WIRE_READERS = (*ADAPTERS, "recording")  # the layers that may see the SSL wire schemas
 PROJECT = ("robostack", "firmware_proto", "sim", "tools", "tests", "google.protobuf")
 
 
@@ -161,9 +166,18 @@ def test_the_table_keeps_the_design_rules() -> None:
         rule = LAYERS[area]
         for other in ("robostack.soccer", "robostack.safety", "robostack.pipeline", "robostack.cli"):
             assert not rule.permits(other), f"{area} may import {other}"
+    recording = LAYERS["recording"]
+    for other in (
+        "robostack.soccer",
+        "robostack.safety",
+        "robostack.cli",
+        "robostack.radio",
+        "robostack.vision",
+    ):
+        assert not recording.permits(other), f"recording may import {other}"
     for area, rule in LAYERS.items():
         assert not rule.permits("sim"), f"robostack/{area} may import sim"
-        if area not in ADAPTERS:
+        if area not in WIRE_READERS:
             assert not rule.permits("robostack.proto") and not rule.permits("google.protobuf"), area
     assert not PACKAGES["firmware_proto"].permits("robostack")
     assert set(LAYERS["config"].allow) <= set(ERROR_ROOT)
