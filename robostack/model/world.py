@@ -166,7 +166,9 @@ class FieldGeometry:
 
 @dataclass(frozen=True, slots=True)
 class Robot:
-    """A tracked robot in our frame: position (m), heading θ (rad, CCW from +x), velocities (m/s, rad/s)."""
+    """A tracked robot in our frame: position (m), heading θ (rad, CCW from +x), velocities (m/s, rad/s);
+    ``position_sigma`` is the tracker's standard deviation of x or y (m; 0 when nobody said), which the safety
+    layer adds to its margins."""
 
     side: Side
     id: int
@@ -177,6 +179,7 @@ class Robot:
     vy: float = 0.0
     omega: float = 0.0
     confidence: float = 1.0
+    position_sigma: float = 0.0
 
     def distance_to(self, x: float, y: float) -> float:
         return math.hypot(self.x - x, self.y - y)
@@ -184,7 +187,8 @@ class Robot:
 
 @dataclass(frozen=True, slots=True)
 class Ball:
-    """The tracked ball in our frame; z is the height above the carpet (0 while it rolls)."""
+    """The tracked ball in our frame; z is the height above the carpet (0 while it rolls); ``position_sigma``
+    as for :class:`Robot`."""
 
     x: float
     y: float
@@ -193,6 +197,7 @@ class Ball:
     vy: float = 0.0
     vz: float = 0.0
     confidence: float = 1.0
+    position_sigma: float = 0.0
 
     @property
     def speed(self) -> float:

@@ -111,6 +111,11 @@ class BallFilter:
         self.x.correct(self.x.innovation(x, lag), r, lag)
         self.y.correct(self.y.innovation(y, lag), r, lag)
 
+    def position_sigma_at(self, t: float) -> float:
+        """One axis' standard deviation of the position at ``t`` (the larger of x and y), m."""
+        dt, q = max(0.0, t - self.t), self.noise.accel_density
+        return max(self.x.position_sigma(dt, q), self.y.position_sigma(dt, q))
+
     def state_at(self, t: float) -> tuple[float, float, float, float]:
         """(x, y, vx, vy) extrapolated to ``t`` with friction, without changing the filter."""
         dt = t - self.t

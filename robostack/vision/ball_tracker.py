@@ -138,6 +138,7 @@ class BallTracker:
             age < VISIBLE_WITHIN,
             self.last_kick,
             self._holder,
+            ball.position_sigma_at(now),
         )
 
     def _occluded(self) -> bool:

@@ -22,11 +22,19 @@ from robostack.config import check, setting
 from robostack.errors import ConfigError
 from robostack.model.world import wrap_angle
 
+_NIS_RATE = 0.05  # gain of the running mean of the normalised innovation: about the last 20 updates
+_NIS_CAP = 100.0  # one wild innovation (a kick, a misread) moves the mean by at most this times the rate
+
 
 class KinematicAxis:
-    """One axis of a constant-velocity Kalman filter: mean (p, v) and covariance [[pp, pv], [pv, vv]]."""
+    """One axis of a constant-velocity Kalman filter: mean (p, v) and covariance [[pp, pv], [pv, vv]].
 
-    __slots__ = ("p", "pp", "pv", "v", "vv")
+    ``nis`` is a running mean of the normalised innovation squared (innovation² over its predicted variance):
+    about 1 when the configured noise fits the camera, larger when the camera is noisier than configured (a bad
+    day); :meth:`position_sigma` scales the covariance by it so that the uncertainty it reports stays honest.
+    """
+
+    __slots__ = ("nis", "p", "pp", "pv", "v", "vv")
 
     def __init__(self, position: float, position_var: float, velocity: float, velocity_var: float) -> None:
         self.p = position
@@ -34,6 +42,7 @@ class KinematicAxis:
         self.pp = position_var
         self.pv = 0.0
         self.vv = velocity_var
+        self.nis = 1.0
 
     def predict(self, dt: float, q: float) -> None:
         """Advance by ``dt`` seconds under white-noise acceleration of spectral density ``q`` (units²/s³)."""
@@ -46,6 +55,14 @@ class KinematicAxis:
         self.pp += 2.0 * dt * self.pv + dt2 * self.vv + q * dt2 * dt / 3.0
         self.pv += dt * self.vv + q * dt2 / 2.0
         self.vv += q * dt
+
+    def position_sigma(self, dt: float, q: float) -> float:
+        """Standard deviation of the position predicted ``dt`` s ahead under process noise ``q`` (what
+        :meth:`predict` would make ``pp``), scaled up by ``nis`` when the innovations were larger than the
+        filter expected; never below the filter's own figure."""
+        dt2 = dt * dt
+        var = self.pp + 2.0 * dt * self.pv + dt2 * self.vv + q * dt2 * dt / 3.0
+        return math.sqrt(max(0.0, var) * max(1.0, self.nis))
 
     def innovation(self, z: float, lag: float = 0.0) -> float:
         """Measurement minus prediction, for a measurement taken ``lag`` seconds before the filter time."""
@@ -62,6 +79,7 @@ class KinematicAxis:
         s = a - lag * b + r
         if not s > 0.0:
             return
+        self.nis += _NIS_RATE * (min(innovation * innovation / s, _NIS_CAP) - self.nis)
         self.p += a / s * innovation
         self.v += b / s * innovation
         self.pp -= a * a / s
@@ -157,6 +175,13 @@ class RobotFilter:
         heading = self.heading
         heading.correct(wrap_angle(theta - (heading.p - lag * heading.v)), self.noise.heading_sigma**2, lag)
         heading.p = wrap_angle(heading.p)
+
+    def position_sigma_at(self, t: float) -> float:
+        """One axis' standard deviation of the position at ``t`` (the larger of x and y), m. It keeps growing
+        past the snapshot's prediction horizon: a robot unseen for long is where it was, give or take."""
+        dt = max(0.0, t - self.t)
+        q = self.noise.accel_density * self.adapt
+        return max(self.x.position_sigma(dt, q), self.y.position_sigma(dt, q))
 
     def state_at(
         self, t: float, horizon: float = math.inf

@@ -44,7 +44,8 @@ class KickEvent:
 
 @dataclass(frozen=True, slots=True)
 class TrackedRobot:
-    """A robot predicted to the snapshot time: m, rad, m/s, rad/s; ``confidence`` 0..1 fades while unseen."""
+    """A robot predicted to the snapshot time: m, rad, m/s, rad/s; ``confidence`` 0..1 fades while unseen;
+    ``position_sigma`` is the filter's standard deviation of x or y at that time (m, the larger of the two)."""
 
     color: TeamColor
     id: int
@@ -57,12 +58,14 @@ class TrackedRobot:
     confidence: float
     last_seen: float
     visible: bool
+    position_sigma: float = 0.0
 
 
 @dataclass(frozen=True, slots=True)
 class TrackedBall:
     """The ball predicted to the snapshot time (friction included); ``last_kick`` is the latest kick seen,
-    ``holder`` the robot at whose dribbler it is (while it is hidden, it is reported there)."""
+    ``holder`` the robot at whose dribbler it is (while it is hidden, it is reported there);
+    ``position_sigma`` as for :class:`TrackedRobot` (m)."""
 
     x: float
     y: float
@@ -74,6 +77,7 @@ class TrackedBall:
     visible: bool
     last_kick: KickEvent | None = None
     holder: RobotKey | None = None
+    position_sigma: float = 0.0
 
     @property
     def speed(self) -> float:

@@ -123,8 +123,9 @@ class Tracker:
             x, y, theta, vx, vy, omega = track.filter.state_at(now, self.config.robot_max_prediction)
             x, y, vx, vy = self._bounded(x, y, vx, vy, max_speed=self.config.robot_max_speed, now=now)
             confidence = track.confidence * max(0.0, 1.0 - max(0.0, age) / timeout)
+            visible, sigma = age < VISIBLE_WITHIN, track.filter.position_sigma_at(now)
             robots[key] = TrackedRobot(
-                key[0], key[1], x, y, theta, vx, vy, omega, confidence, track.last_seen, age < VISIBLE_WITHIN
+                key[0], key[1], x, y, theta, vx, vy, omega, confidence, track.last_seen, visible, sigma
             )
         ball = self._ball.snapshot(now, self)
         if ball is not None:

@@ -28,13 +28,13 @@ def _robot(robot: TrackedRobot, side: Side, positive: bool) -> Robot:
     x, y = to_our_point(robot.x, robot.y, positive)
     vx, vy = to_our_point(robot.vx, robot.vy, positive)
     theta = to_our_angle(robot.theta, positive)
-    return Robot(side, robot.id, x, y, theta, vx, vy, robot.omega, robot.confidence)
+    return Robot(side, robot.id, x, y, theta, vx, vy, robot.omega, robot.confidence, robot.position_sigma)
 
 
 def _ball(ball: TrackedBall, positive: bool) -> Ball:
     x, y = to_our_point(ball.x, ball.y, positive)
     vx, vy = to_our_point(ball.vx, ball.vy, positive)
-    return Ball(x, y, ball.z, vx, vy, 0.0, ball.confidence)
+    return Ball(x, y, ball.z, vx, vy, 0.0, ball.confidence, ball.position_sigma)
 
 
 def to_world(

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import random
 from dataclasses import replace
 
 import pytest
@@ -306,3 +307,29 @@ def test_a_hidden_ball_moves_with_the_robot_that_holds_it(tracker: Tracker) -> N
     assert back is not None and back.last_kick is None
     assert back.vy == pytest.approx(1.0, abs=0.15)
     assert tracker.stats.total == 0
+
+
+def test_the_position_uncertainty_follows_the_noise_and_grows_while_unseen() -> None:
+    """``position_sigma`` (m) is the filter's, scaled up when the camera is noisier than configured."""
+    rng = random.Random(1)
+
+    def sigmas(noise: float) -> tuple[float, float, float]:
+        tracker = Tracker(TrackerConfig(), FieldGeometry.division_a())
+        camera = Camera(tracker)
+        now = 0.0
+        for i in range(120):  # 2 s standing still at (1, 2), ball beside it
+            x, y = 1.0 + rng.gauss(0.0, noise), 2.0 + rng.gauss(0.0, noise)
+            now = camera.shoot(i / 60.0, (robot(x, y),), (ball(x + 0.5, y),))
+        seen = tracker.snapshot(now)
+        ball_sigma = seen.ball.position_sigma if seen.ball is not None else math.nan
+        return (
+            seen.robots[BLUE_3].position_sigma,
+            ball_sigma,
+            tracker.snapshot(now + 0.3).robots[BLUE_3].position_sigma,
+        )
+
+    quiet, quiet_ball, quiet_unseen = sigmas(0.003)  # the configured 3 mm
+    noisy, noisy_ball, _ = sigmas(0.010)  # a bad day's 10 mm
+    assert 0.001 < quiet < 0.005 and 0.001 < quiet_ball < 0.01  # a few mm, 35 ms of latency predicted over
+    assert noisy > 2.0 * quiet and noisy_ball > 2.0 * quiet_ball
+    assert quiet_unseen > 5.0 * quiet  # 0.3 s without a frame

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import pytest
 from hypothesis import given
@@ -110,3 +111,18 @@ def test_the_turn_keeps_distances(x1: float, y1: float, x2: float, y2: float, po
     world = to_world(state, our_color=TeamColor.BLUE, we_attack_positive_x=positive, geometry=GEOMETRY, t=0.0)
     us, them = world.ours[0], world.theirs[0]
     assert math.hypot(us.x - them.x, us.y - them.y) == pytest.approx(math.hypot(x1 - x2, y1 - y2))
+
+
+def test_the_trackers_uncertainty_reaches_the_model_unchanged_by_the_turn() -> None:
+    robot = replace(_robot(TeamColor.YELLOW, 2, 1.0, 2.0), position_sigma=0.04)
+    ball = TrackedBall(3.0, -1.0, 0.0, 0.0, 0.0, 0.8, 0.9, True, position_sigma=0.02)
+    for positive in (True, False):
+        world = to_world(
+            _state(robot, ball=ball),
+            our_color=TeamColor.YELLOW,
+            we_attack_positive_x=positive,
+            geometry=GEOMETRY,
+            t=1.0,
+        )
+        assert world.ours[0].position_sigma == 0.04
+        assert world.ball is not None and world.ball.position_sigma == 0.02
