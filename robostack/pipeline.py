@@ -42,7 +42,7 @@ from robostack.radio.link import RadioLink
 from robostack.radio.wire import WireConverter
 from robostack.referee.codec import decode_referee
 from robostack.referee.state_machine import GameStateConfig, GameStateMachine
-from robostack.safety import SafetyConfig, enforce
+from robostack.safety import SafetyConfig, enforce, exempt_robot
 from robostack.soccer.team import RobotDecision, Team, TeamDecision
 from robostack.vision.codec import decode_vision
 from robostack.vision.tracker import Tracker
@@ -168,6 +168,12 @@ class TeamPipeline:
             )
             self._known_ids.update(robot.id for robot in world.ours)
         decision = self.team.decide(world, game) if world is not None else TeamDecision(())
+        if decision.nominated and world is not None:  # the safety layer lets one through, at our set piece
+            refused = len(decision.nominated) - (exempt_robot(decision.nominated, world, game) is not None)
+            if refused:
+                self.stats.count(
+                    "nomination_refused", now, f"{refused} of robots {sorted(decision.nominated)}"
+                )
         vision_age = now - self.tracker.last_used
         self._watch(now, vision_age)
         commands = enforce(
@@ -176,7 +182,7 @@ class TeamPipeline:
             world,
             game,
             vision_age=vision_age,
-            exempt=decision.exempt,
+            nominated=decision.nominated,
             config=self.config.safety,
         )
         wire = tuple(self.wire(command) for command in commands)

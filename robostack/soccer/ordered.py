@@ -124,17 +124,17 @@ class OrderedTeam:
             groups[KEEPER if robot.id == keeper else key].append(Me(context, robot))
         commands: list[Command] = []
         decisions: list[RobotDecision] = []
-        exempt: set[int] = set()
+        nominated: set[int] = set()
         for group, states in groups.items():
             for me, command, decision in self._decide_group(self.policies[group], group, states, world.t):
                 commands.append(command)
                 decisions.append(decision)
                 if key != RUNNING and decision.active in setpieces.TAKERS and game.side is Side.US:
-                    exempt.add(me.id)
+                    nominated.add(me.id)
         order = sorted(range(len(commands)), key=lambda index: commands[index].robot_id)
         return TeamDecision(
             tuple(commands[index] for index in order),
-            frozenset(exempt),
+            frozenset(nominated),
             tuple(decisions[index] for index in order),
         )
 

@@ -3,7 +3,8 @@ placement. They are EAs like the nine (``f``, φ, ψ, p̂, Θ) and are picked by
 phase's ordering in the ordering file; p̂ and Θ are first guesses (docs/decisions.md).
 
 The taker of a set piece of ours is the best placed field robot (:attr:`Context.best_placed`), so the team
-agrees on it without talking; the team exempts it from the safety layer's ball distance.
+agrees on it without talking; the team nominates it, and the safety layer exempts it from its ball distance
+(at most one robot, while the set piece is ours).
 """
 
 from __future__ import annotations
@@ -22,7 +23,8 @@ from robostack.soccer.plays import wander_spot
 EA = ElementaryAction[Me, Command]
 
 TAKERS = frozenset({"kickoff_kick", "free_kick", "penalty_kick", "place_ball"})
-"""EAs whose robot may approach the ball at a set piece of ours (exempt from the safety layer's distance)."""
+"""EAs whose robot the team nominates to approach the ball at a set piece of ours (the safety layer's
+:func:`~robostack.safety.exempt_robot` lets at most one through)."""
 KEEP_DISTANCE = STOP_BALL_DISTANCE + 0.3
 """m from the ball kept at STOP and their set pieces: the rules' 0.5 m, the safety layer's 0.1 m, and slack."""
 

@@ -35,11 +35,13 @@ class RobotDecision:
 
 @dataclass(frozen=True, slots=True)
 class TeamDecision:
-    """What the team asks for this tick: one command per robot, who may approach the ball (set pieces), and,
-    for an order-based team, each robot's decision (empty for a team without EAs)."""
+    """What the team asks for this tick: one command per robot, whom it nominates to approach the ball at a set
+    piece of ours (the safety layer decides: at most one, only while the set piece is ours; see
+    :func:`robostack.safety.exempt_robot`), and, for an order-based team, each robot's decision (empty for a
+    team without EAs)."""
 
     commands: tuple[Command, ...]
-    exempt: frozenset[int] = frozenset()
+    nominated: frozenset[int] = frozenset()
     decisions: tuple[RobotDecision, ...] = ()
 
 

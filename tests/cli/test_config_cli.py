@@ -57,10 +57,13 @@ def test_the_example_checks_and_prints_every_default_as_json(capsys: pytest.Capt
     assert list(result["safety"]) == [
         "speed_margin",
         "distance_margin",
+        "uncertainty_sigmas",
+        "max_distance_margin",
         "stale_vision_s",
         "retreat_speed",
         "approach_deceleration",
         "reaction_time",
+        "path_horizon",
     ]
 
 

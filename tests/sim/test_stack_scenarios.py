@@ -122,21 +122,15 @@ def lineup(name: str) -> dict[TeamColor, Team] | None:
     return {YELLOW: OrderedTeam(), BLUE: BaselineTeam()} if name == "order" else None
 
 
-KEEPER_BACKED_INTO_ITS_GOAL = pytest.mark.xfail(
-    strict=True,
-    reason="STOP while the order-based team's shot rolls at blue's keeper: the safety layer backs the keeper away "
-    "from the rolling ball, along its path, into its own goal (x 0.09 m behind the line); the ball comes to rest "
-    "0.1 m in front of it with the goal's back wall behind, and it needs > 2 s to get out sideways (issue 10)",
-)
-
-
 @pytest.mark.parametrize(
     ("seed", "teams", "checked"),
     [
         *((seed, "baseline", None) for seed in SEEDS),
-        # The order-based lineup checks the team under test; the blue baseline's keeper fails it (below).
+        # The order-based lineup, each team on its own: the order-based team shoots at blue's keeper when STOP
+        # comes, and the safety layer steps the keeper out of the ball's path rather than backing it along the
+        # path into its goal, where it could not get 0.5 m off the ball in time (issue 10).
         *((seed, "order", YELLOW) for seed in SEEDS),
-        *(pytest.param(seed, "order", BLUE, marks=KEEPER_BACKED_INTO_ITS_GOAL) for seed in SEEDS),
+        *((seed, "order", BLUE) for seed in SEEDS),
     ],
 )
 def test_from_2_s_after_stop_every_robot_keeps_below_1_5_m_s_and_0_5_m_from_the_ball(

@@ -94,7 +94,7 @@ def test_our_kicker_coming_from_their_half_to_our_kickoff_goes_round_the_ball() 
     vx, vy = field_velocity(scene, kicker)
     miss = abs(vx * 0.0 - vy * -0.75) / math.hypot(vx, vy)  # how far its heading passes the ball, m
     assert miss > 0.09 + 0.0215 + 0.05 and kicker.kick is KickKind.NONE
-    assert decision.exempt == frozenset({1})
+    assert decision.nominated == frozenset({1})
 
 
 def test_the_keeper_is_the_referees_goalkeeper_and_stays_between_ball_and_goal() -> None:
@@ -109,7 +109,7 @@ def test_the_keeper_is_the_referees_goalkeeper_and_stays_between_ball_and_goal()
 def test_at_their_kickoff_nobody_goes_for_the_ball_or_leaves_our_half() -> None:
     scene = world((0.0, 0.0), (0, -4.3, 0.0, 0.0), (1, -0.7, 0.0, 0.0), (2, -0.9, 0.9, 0.0))
     decision = BaselineTeam().decide(scene, state(GamePhase.PREPARE_KICKOFF, Side.THEM))
-    assert decision.exempt == frozenset()
+    assert decision.nominated == frozenset()
     for command in decision.commands:
         vx, vy = field_velocity(scene, command)
         robot = next(r for r in scene.ours if r.id == command.robot_id)
@@ -121,16 +121,16 @@ def test_at_their_kickoff_nobody_goes_for_the_ball_or_leaves_our_half() -> None:
 def test_at_stop_everyone_is_slow_and_backs_off_the_ball() -> None:
     scene = world((0.5, 0.0), (0, -4.3, 0.0, 0.0), (1, 0.3, 0.0, 0.0), (2, -3.0, 1.0, 0.0))
     decision = BaselineTeam().decide(scene, state(GamePhase.STOP))
-    assert decision.exempt == frozenset()
+    assert decision.nominated == frozenset()
     assert all(c.speed <= 1.2 + 1e-9 and c.kick is KickKind.NONE for c in decision.commands)
     near = next(c for c in decision.commands if c.robot_id == 1)
     assert field_velocity(scene, near)[0] < 0.0  # away from the ball, on its line to our goal
 
 
-def test_our_free_kick_exempts_only_the_kicker() -> None:
+def test_our_free_kick_nominates_only_the_kicker() -> None:
     scene = world((1.0, 0.0), (0, -4.3, 0.0, 0.0), (1, 0.7, 0.0, 0.0), (2, -1.0, 1.0, 0.0))
     decision = BaselineTeam().decide(scene, state(GamePhase.FREE_KICK, Side.US))
-    assert decision.exempt == frozenset({1})
+    assert decision.nominated == frozenset({1})
 
 
 def test_halt_means_stop() -> None:
@@ -211,7 +211,7 @@ def test_at_their_penalty_the_field_robots_go_1_m_behind_the_ball_and_the_keeper
     # Their penalty on our goal: "behind the ball" is upfield of it, away from our goal.
     scene = world((-2.0, 0.0), (0, -3.0, 0.0, 0.0), (1, -2.5, 0.5, 0.0), (2, -2.2, -0.5, 0.0))
     decision = BaselineTeam().decide(scene, state(GamePhase.PREPARE_PENALTY, Side.THEM))
-    assert decision.exempt == frozenset()
+    assert decision.nominated == frozenset()
     for command in decision.commands:
         vx, _ = field_velocity(scene, command)
         assert vx < 0.0 if command.robot_id == 0 else vx > 0.0
@@ -224,5 +224,5 @@ def test_our_placement_sends_the_placer_to_the_ball_with_the_dribbler_on() -> No
                      ball_placement_target=(2.0, 0.0))  # fmt: skip
     decision = BaselineTeam().decide(scene, game)
     placer = next(c for c in decision.commands if c.robot_id == 1)
-    assert decision.exempt == frozenset({1}) and placer.dribbler == 1.0
+    assert decision.nominated == frozenset({1}) and placer.dribbler == 1.0
     assert field_velocity(scene, placer)[0] > 0.0

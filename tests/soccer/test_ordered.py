@@ -143,16 +143,16 @@ def test_a_blocked_goal_leaves_the_ball_carrier_to_maneuver_or_pass() -> None:
     assert mine.active == "maneuver" and "shoot" not in mine.admissible
 
 
-def test_each_game_phase_has_its_ordering_and_a_set_piece_taker_is_exempt() -> None:
+def test_each_game_phase_has_its_ordering_and_a_set_piece_taker_is_nominated() -> None:
     assert phase_key(game(GamePhase.FREE_KICK, Side.US)) == "free_kick_ours"
     assert phase_key(game(GamePhase.FREE_KICK, None)) == "free_kick_theirs"
     assert phase_key(game(GamePhase.STOP)) == "stop"
     scene = world((1.0, 0.0), [(0, -4.3, 0.0, 0.0), (1, 0.5, 0.0, 0.0), (2, -2.0, 1.0, 0.0)])
     ours = OrderedTeam().decide(scene, game(GamePhase.FREE_KICK, Side.US))
-    assert ours.exempt == frozenset({1})
+    assert ours.nominated == frozenset({1})
     assert {d.robot_id: d.active for d in ours.decisions} == {0: "goalkeeper", 1: "free_kick", 2: "wander"}
     stop = OrderedTeam().decide(scene, game(GamePhase.STOP))
-    assert stop.exempt == frozenset() and {d.active for d in stop.decisions} == {
+    assert stop.nominated == frozenset() and {d.active for d in stop.decisions} == {
         "goalkeeper",
         "keep_distance",
     }

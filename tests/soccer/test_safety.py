@@ -3,15 +3,17 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
+from robostack.errors import ConfigError
 from robostack.model import Command, KickKind, robot_velocity_to_field
 from robostack.model.game import GamePhase, GameState, safety_limits
 from robostack.model.world import Ball, FieldGeometry, Robot, Side, WorldState
-from robostack.safety import SafetyConfig, enforce
+from robostack.safety import SafetyConfig, distance_margin, enforce, exempt_robot
 
 GEOMETRY = FieldGeometry.division_b()
 
@@ -77,14 +79,70 @@ def test_a_robot_told_to_stand_inside_the_distance_backs_away() -> None:
     assert enforce([Command(1)], [1], world(far), game(GamePhase.STOP), vision_age=0) == [Command(1)]
 
 
-def test_our_kicker_is_exempt_from_the_distance_at_our_free_kick() -> None:
+def test_our_kicker_may_approach_the_ball_at_our_kickoff_and_nobody_at_theirs() -> None:
     robot = Robot(Side.US, 1, -0.3, 0.0, 0.0)
     command = Command(1, vx=1.0, kick=KickKind.FLAT, kick_speed=4.0)
-    phase = game(GamePhase.FREE_KICK, Side.THEM)
-    (kept,) = enforce([command], [1], world(robot), phase, vision_age=0, exempt=frozenset({1}))
-    (held,) = enforce([command], [1], world(robot), phase, vision_age=0)
-    assert kept.vx == 1.0 and kept.kick is KickKind.FLAT
-    assert held.vx == pytest.approx(-SafetyConfig().retreat_speed) and held.kick is KickKind.NONE
+    for phase in (GamePhase.PREPARE_KICKOFF, GamePhase.KICKOFF):  # the centre circle applies to both sides
+        (kept,) = enforce([command], [1], world(robot), game(phase, Side.US), vision_age=0, nominated={1})
+        assert kept == command
+        (held,) = enforce([command], [1], world(robot), game(phase, Side.THEM), vision_age=0, nominated={1})
+        assert held.vx == pytest.approx(-SafetyConfig().retreat_speed) and held.kick is KickKind.NONE
+
+
+def test_of_two_nominees_only_the_one_nearest_the_ball_may_approach_it() -> None:
+    near, far = Robot(Side.US, 2, -0.3, 0.0, 0.0), Robot(Side.US, 1, -0.4, 0.0, 0.0)
+    commands = [Command(1, vx=1.0), Command(2, vx=1.0)]
+    out = enforce(
+        commands, [1, 2], world(near, far), game(GamePhase.KICKOFF, Side.US), vision_age=0, nominated={1, 2}
+    )
+    assert [c.vx for c in out] == [pytest.approx(-SafetyConfig().retreat_speed), 1.0]
+    assert exempt_robot({1, 2}, world(near, far), game(GamePhase.KICKOFF, Side.US)) == 2
+
+
+@pytest.mark.parametrize(
+    ("phase", "side", "granted"),
+    [
+        (GamePhase.FREE_KICK, Side.US, 1),
+        (GamePhase.PENALTY, Side.US, 1),
+        (GamePhase.BALL_PLACEMENT, Side.US, 1),
+        (GamePhase.FREE_KICK, Side.THEM, None),
+        (GamePhase.FREE_KICK, None, None),  # whose is unknown: theirs
+        (GamePhase.KICKOFF, Side.THEM, None),
+        (GamePhase.STOP, None, None),
+        (GamePhase.HALT, None, None),
+        (GamePhase.TIMEOUT, Side.US, None),
+        (GamePhase.RUNNING, None, None),
+    ],
+)
+def test_the_safety_layer_grants_a_nomination_only_at_a_set_piece_of_ours(
+    phase: GamePhase, side: Side | None, granted: int | None
+) -> None:
+    scene = world(Robot(Side.US, 1, -0.3, 0.0, 0.0))
+    assert exempt_robot({1}, scene, game(phase, side)) == granted
+    assert exempt_robot({5}, scene, game(phase, side)) is None  # a robot vision does not see: nobody
+
+
+def test_the_margin_follows_the_trackers_uncertainty_over_a_floor_and_under_a_cap() -> None:
+    config = SafetyConfig()
+    sure, ball = Robot(Side.US, 1, 0.0, 0.0, 0.0, position_sigma=0.01), Ball(1.0, 0.0, position_sigma=0.01)
+    assert distance_margin(sure, ball, config) == config.distance_margin  # 3 × 14 mm < 0.1 m
+    unsure = replace(sure, position_sigma=0.04)
+    assert distance_margin(unsure, replace(ball, position_sigma=0.03), config) == pytest.approx(3 * 0.05)
+    assert distance_margin(unsure, replace(ball, position_sigma=1.0), config) == config.max_distance_margin
+    assert (
+        distance_margin(unsure, replace(ball, position_sigma=math.nan), config) == config.max_distance_margin
+    )
+    with pytest.raises(ConfigError, match="max_distance_margin"):
+        SafetyConfig(distance_margin=0.3, max_distance_margin=0.2)
+
+
+def test_an_unsure_tracker_keeps_a_robot_farther_off_the_ball() -> None:
+    # 0.62 m from the ball: outside 0.5 + 0.1 m, inside 0.5 + 3 × 0.05 m.
+    robot = Robot(Side.US, 1, -0.62, 0.0, 0.0)
+    (sure,) = enforce([Command(1)], [1], world(robot), game(GamePhase.STOP), vision_age=0)
+    unsure_ball = Ball(0.0, 0.0, position_sigma=0.05)
+    (unsure,) = enforce([Command(1)], [1], world(robot, ball=unsure_ball), game(GamePhase.STOP), vision_age=0)
+    assert sure == Command(1) and unsure.vx == pytest.approx(-SafetyConfig().retreat_speed)
 
 
 def test_a_robot_the_policy_forgot_is_stopped() -> None:
@@ -134,3 +192,39 @@ def test_a_ball_rolling_at_a_robot_inside_the_distance_makes_it_back_away_faster
     away = world(robot, ball=Ball(0.0, 0.0, vx=0.4))  # rolling away: no licence to follow
     (out,) = enforce([Command(1)], [1], away, game(GamePhase.STOP), vision_age=0)
     assert out.vx == pytest.approx(-SafetyConfig().retreat_speed)
+
+
+def test_a_ball_rolling_at_a_robot_makes_it_step_out_of_the_path_not_back_along_it() -> None:
+    robot = Robot(Side.US, 1, 1.0, 0.05, math.pi)  # 1 m ahead of a ball rolling at it at 3 m/s, a bit left
+    rolling = world(robot, ball=Ball(0.0, 0.0, vx=3.0))
+    (out,) = enforce([Command(1)], [1], rolling, game(GamePhase.STOP), vision_age=0)
+    vx, vy = robot_velocity_to_field(out.vx, out.vy, robot.theta)
+    # 0.55 m to clear in (1.0 - 0.6) / 3 s: at the limit, sideways, to the side it already is on.
+    assert vx == pytest.approx(0.0, abs=1e-9) and vy == pytest.approx(1.35)
+    told_to_meet_it = Command(1, vx=1.0)  # forward is -x: at the ball, along its path
+    (out,) = enforce([told_to_meet_it], [1], rolling, game(GamePhase.STOP), vision_age=0)
+    assert robot_velocity_to_field(out.vx, out.vy, robot.theta) == pytest.approx((0.0, 1.35))
+
+
+def test_a_keeper_on_its_line_steps_aside_from_a_ball_rolling_at_its_goal_not_into_it() -> None:
+    half = GEOMETRY.half_length
+    keeper = Robot(Side.US, 0, -half + 0.1, 0.0, 0.0)  # on the path, in front of our goal
+    shot = world(keeper, ball=Ball(-half + 2.0, 0.0, vx=-3.0))
+    (out,) = enforce([Command(0)], [0], shot, game(GamePhase.STOP), vision_age=0)
+    vx, vy = robot_velocity_to_field(out.vx, out.vy, keeper.theta)
+    assert vx >= 0.0 and abs(vy) > 1.0  # sideways, never back towards the goal
+    ball = Ball(-half + 0.4, 0.0)  # at rest 0.3 m in front of the keeper: backing straight is blocked
+    (out,) = enforce([Command(0)], [0], world(keeper, ball=ball), game(GamePhase.STOP), vision_age=0)
+    vx, vy = robot_velocity_to_field(out.vx, out.vy, keeper.theta)
+    assert vx >= 0.0 and abs(vy) == pytest.approx(
+        SafetyConfig().retreat_speed
+    )  # along the line, out of the mouth
+
+
+def test_a_robot_backed_against_the_touch_line_wall_turns_along_it() -> None:
+    wall = GEOMETRY.half_width + GEOMETRY.boundary_width - GEOMETRY.max_robot_radius
+    robot = Robot(Side.US, 1, 0.0, wall - 0.02, 0.0)
+    ball = Ball(0.0, wall - 0.32)  # below it, 0.3 m: straight away is into the wall
+    (out,) = enforce([Command(1)], [1], world(robot, ball=ball), game(GamePhase.STOP), vision_age=0)
+    vx, vy = robot_velocity_to_field(out.vx, out.vy, robot.theta)
+    assert abs(vx) > 0.2 and vy < 0.5 * abs(vx)

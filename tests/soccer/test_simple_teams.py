@@ -22,7 +22,7 @@ RUNNING = GameState(phase=GamePhase.RUNNING, max_speed=math.inf)
 
 def test_the_idle_team_commands_every_robot_to_stand_still() -> None:
     decision = IdleTeam().decide(SCENE, RUNNING)
-    assert decision.commands == (Command(0), Command(1), Command(2)) and decision.exempt == frozenset()
+    assert decision.commands == (Command(0), Command(1), Command(2)) and decision.nominated == frozenset()
 
 
 def run(team: RandomTeam, ticks: int) -> list[tuple[Command, ...]]:

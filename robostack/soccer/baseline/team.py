@@ -60,10 +60,10 @@ class BaselineTeam:
         commands += [assigned[robot.id].act(robot) for robot in field if robot.id in assigned]
         commands.sort(key=lambda command: command.robot_id)
         ours_set_piece = game.side is Side.US and game.phase is not GamePhase.RUNNING
-        exempt = (
+        nominated = (
             frozenset(i for i, role in assigned.items() if role.exempt) if ours_set_piece else frozenset()
         )
-        return TeamDecision(tuple(commands), exempt)
+        return TeamDecision(tuple(commands), nominated)
 
 
 def _keeper(robots: list[Robot], game: GameState) -> Robot | None:
