@@ -49,9 +49,11 @@ class StackField(Resource):
         teams: Mapping[TeamColor, Team] | None = None,
         *,
         faults: Iterable[InjectedFault] = (),
+        camera: str = "realistic",
     ) -> StackField:
-        """The 2v2 Division B match the scenarios use: halves long enough that no scenario meets the clock."""
-        return cls.division_b(2, seed, teams, faults=faults)
+        """The 2v2 Division B match the scenarios use: halves long enough that no scenario meets the clock;
+        ``camera`` names the camera profile (``sim.camera.PROFILES``)."""
+        return cls.division_b(2, seed, teams, faults=faults, camera=camera)
 
     @classmethod
     def division_b(
@@ -61,10 +63,11 @@ class StackField(Resource):
         teams: Mapping[TeamColor, Team] | None = None,
         *,
         faults: Iterable[InjectedFault] = (),
+        camera: str = "realistic",
     ) -> StackField:
         """A Division B match of ``robots`` a side (a keeper and field players) with the 2v2's long halves: a
         3v3 has two field players, for a pass; ``faults`` are injected at their times."""
-        options = MatchOptions(MatchKind(Division.B, robots), duration_s=120.0, seed=seed)
+        options = MatchOptions(MatchKind(Division.B, robots), duration_s=120.0, seed=seed, camera=camera)
         return cls(dataclasses.replace(options, inject=tuple(faults)), teams)
 
     def inject(self, fault: InjectedFault) -> None:

@@ -123,18 +123,22 @@ def lineup(name: str) -> dict[TeamColor, Team] | None:
 
 
 @pytest.mark.parametrize(
-    ("seed", "teams", "checked"),
+    ("seed", "teams", "checked", "camera"),
     [
-        *((seed, "baseline", None) for seed in SEEDS),
+        *((seed, "baseline", None, "realistic") for seed in SEEDS),
         # The order-based lineup, each team on its own: the order-based team shoots at blue's keeper when STOP
         # comes, and the safety layer steps the keeper out of the ball's path rather than backing it along the
         # path into its goal, where it could not get 0.5 m off the ball in time (issue 10).
-        *((seed, "order", YELLOW) for seed in SEEDS),
-        *((seed, "order", BLUE) for seed in SEEDS),
+        *((seed, "order", YELLOW, "realistic") for seed in SEEDS),
+        *((seed, "order", BLUE, "realistic") for seed in SEEDS),
+        # Under the harsh camera (10 mm noise, 60 ms, a fifth of the detections lost) the safety layer's ball
+        # distance grows with the tracker's uncertainty (issue 10).
+        (3, "baseline", None, "harsh"),
+        (1, "order", None, "harsh"),
     ],
 )
 def test_from_2_s_after_stop_every_robot_keeps_below_1_5_m_s_and_0_5_m_from_the_ball(
-    seed: int, teams: str, checked: TeamColor | None
+    seed: int, teams: str, checked: TeamColor | None, camera: str
 ) -> None:
     keeping = keeping_stop_of(checked)
     scenario: Scenario[StackField] = Scenario(
@@ -152,7 +156,7 @@ def test_from_2_s_after_stop_every_robot_keeps_below_1_5_m_s_and_0_5_m_from_the_
         always=[during(STOP, keeping, from_s=2.0)],
         timeout=10.0,
     )
-    with StackField.two_v_two(seed, lineup(teams)) as field:
+    with StackField.two_v_two(seed, lineup(teams), camera=camera) as field:
         result = run(scenario, field)
         counted = (
             field.match.result().rule_violations
