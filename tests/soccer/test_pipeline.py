@@ -7,15 +7,16 @@ from dataclasses import replace
 
 import pytest
 
-from robostack.model import KickKind, robot_velocity_to_field
-from robostack.model.game import GamePhase
+from robostack.model import Command, KickKind, robot_velocity_to_field
+from robostack.model.game import GamePhase, GameState
 from robostack.model.health import Alert, AlertKind
-from robostack.model.world import FieldGeometry, TeamColor
+from robostack.model.world import FieldGeometry, TeamColor, WorldState
 from robostack.pipeline import PipelineConfig, TeamPipeline
 from robostack.referee.codec import encode_referee
 from robostack.referee.messages import RefereeCommand, RefereeMessage, Stage, TeamInfo
 from robostack.referee.state_machine import GameStateConfig
 from robostack.soccer.baseline import BaselineTeam
+from robostack.soccer.team import TeamDecision
 from robostack.vision.codec import encode_detection, encode_geometry
 from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection
 
@@ -144,3 +145,29 @@ def test_garbage_is_counted_by_kind_and_does_not_stop_the_loop() -> None:
     tick = stack.tick(now)
     assert tick.game.phase is GamePhase.STOP
     assert all(c.speed <= 1.5 for c in tick.commands)
+
+
+class NominatingBoth:
+    """A team that drives both robots at the ball and nominates both to take the set piece."""
+
+    def decide(self, world: WorldState, game: GameState) -> TeamDecision:
+        return TeamDecision(tuple(Command(robot.id, vx=1.0) for robot in world.ours), frozenset({0, 1}))
+
+
+def test_the_safety_layer_not_the_team_picks_who_may_approach_the_ball_and_counts_the_rest() -> None:
+    config = PipelineConfig(GameStateConfig(our_color=TeamColor.YELLOW), geometry=FieldGeometry.division_b())
+    for command, granted in (
+        (RefereeCommand.PREPARE_KICKOFF_YELLOW, 1),
+        (RefereeCommand.PREPARE_KICKOFF_BLUE, None),
+    ):
+        stack, now = TeamPipeline(config, NominatingBoth()), 0.0
+        for k in range(20):  # the ball 0.2 m ahead of robot 1; robot 0 in its goal
+            now = k / 60.0
+            stack.vision(camera(k, ball=(0.2, 0.5)), now)
+            if k % 6 == 0:
+                stack.referee(referee(command, 1, now), now)
+        tick = stack.tick(now)
+        assert tick.game.phase is GamePhase.PREPARE_KICKOFF
+        assert stack.stats["nomination_refused"] == 1  # this tick's: robot 0 at our kickoff, both at theirs
+        vx = {c.robot_id: c.vx for c in tick.commands}[1]
+        assert vx == 1.0 if granted == 1 else vx < 0.0  # let through, or backing off the ball
