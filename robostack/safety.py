@@ -10,8 +10,9 @@ It sits between the policy and the radio:
   outside it, a robot closes on the ball no faster than it can still halt at the distance, reacting after
   ``reaction_time`` and braking at ``approach_deceleration`` — so it stops at the distance instead of
   braking through it. A ball rolling at the robot counts towards the closing speed; one rolling at it faster
-  than it backs away makes it step out of the ball's path instead (to the side with room on the field). A
-  robot never backs into a goal or off the field: it turns aside from such a direction.
+  than it backs away makes it step out of the ball's path instead (to the side with room on the field),
+  except once their kick may be taken (then a fast ball is their kick). A robot never backs into a goal or
+  off the field: it turns aside from such a direction.
 * The distance grows with the tracker's uncertainty (:func:`distance_margin`): the referee measures the truth,
   we measure with noise.
 * At a set piece of ours one robot may approach the ball (:func:`exempt_robot`): the team *nominates* it, this
@@ -155,6 +156,7 @@ def enforce(
                     limit=speed_limit,
                     config=config,
                     geometry=world.geometry,
+                    step_aside=not game.ready,
                 )
             command = _cap_speed(command, speed_limit)
         safe.append(command)
@@ -178,11 +180,15 @@ def _keep_off_ball(
     limit: float,
     config: SafetyConfig,
     geometry: FieldGeometry,
+    step_aside: bool,
 ) -> Command:
     """Inside ``distance`` of the ball: no motion towards it, backing away at ``retreat_speed`` or more (within
     the speed ``limit``: the sideways part gives way first), no kicking and no dribbling. Outside it: closing
-    on it no faster than :func:`_closing_limit` allows. Both count a ball rolling at the robot; a ball rolling
-    at it faster than ``retreat_speed`` is stepped aside from instead (:func:`_step_aside`)."""
+    on it no faster than :func:`_closing_limit` allows. Both count a ball rolling at the robot; with
+    ``step_aside``, a ball rolling at it faster than ``retreat_speed`` is stepped aside from instead
+    (:func:`_step_aside`). Not at their kickoff, free kick or penalty once given (``GameState.ready``): a
+    ball rolling fast then is their kick, taken, and play runs as soon as the game state sees it move — a
+    defender must not dodge it."""
     dx, dy = ball.x - robot.x, ball.y - robot.y
     gap = math.hypot(dx, dy)
     inside = gap < distance
@@ -190,7 +196,11 @@ def _keep_off_ball(
         command = replace(command, kick=KickKind.NONE, kick_speed=0.0, dribbler=0.0)
     if gap == 0.0:
         return command
-    aside = _step_aside(robot, ball, distance=distance, limit=limit, config=config, geometry=geometry)
+    aside = (
+        _step_aside(robot, ball, distance=distance, limit=limit, config=config, geometry=geometry)
+        if step_aside
+        else None
+    )
     if aside is not None:
         (nx, ny), least = aside
         return _at_least(command, robot, (nx, ny), least, limit, strict=True, keep_rest=(ball.vx, ball.vy))

@@ -206,6 +206,14 @@ def test_a_ball_rolling_at_a_robot_makes_it_step_out_of_the_path_not_back_along_
     assert robot_velocity_to_field(out.vx, out.vy, robot.theta) == pytest.approx((0.0, 1.35))
 
 
+def test_at_their_free_kick_a_fast_ball_is_their_kick_taken_and_a_defender_does_not_dodge_it() -> None:
+    robot = Robot(Side.US, 1, 1.0, 0.05, math.pi)
+    kicked = world(robot, ball=Ball(0.0, 0.0, vx=3.0))
+    (out,) = enforce([Command(1)], [1], kicked, game(GamePhase.FREE_KICK, Side.THEM), vision_age=0)
+    vx, vy = robot_velocity_to_field(out.vx, out.vy, robot.theta)
+    assert vx > 0.0 and abs(vy) < 0.5 * vx  # backs off along the path as before, in the ball's way
+
+
 def test_a_keeper_on_its_line_steps_aside_from_a_ball_rolling_at_its_goal_not_into_it() -> None:
     half = GEOMETRY.half_length
     keeper = Robot(Side.US, 0, -half + 0.1, 0.0, 0.0)  # on the path, in front of our goal
