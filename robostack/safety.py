@@ -32,6 +32,7 @@ from robostack.config import check, setting
 from robostack.errors import ConfigError
 from robostack.model import Command, KickKind, field_velocity_to_robot, robot_velocity_to_field
 from robostack.model.game import GamePhase, GameState
+from robostack.model.rules import STOP_MAX_SPEED
 from robostack.model.world import Ball, FieldGeometry, Robot, Side, WorldState
 
 SET_PIECES = frozenset(
@@ -253,7 +254,8 @@ def _step_aside(
     over the next ``path_horizon``: (the unit sideways out of the path, the speed that clears it before the
     ball arrives, within ``limit``). Backing away along the path would only run from the ball — into a goal or
     a wall, as a keeper did. The side is the robot's own unless it lacks the room there; on the path itself,
-    the side with more room (left on a tie). ``None`` when the robot is not in the way."""
+    the side with more room (left on a tie); never faster than STOP's 1.5 m/s, even where no speed limit
+    applies. ``None`` when the robot is not in the way."""
     speed = ball.speed
     if speed <= config.retreat_speed or not math.isfinite(speed):
         return None
@@ -273,7 +275,8 @@ def _step_aside(
     else:
         side = right if room_right >= need or room_right >= room_left else left
     arrives_in = max(0.0, ahead - distance) / speed
-    least = limit if arrives_in == 0.0 else min(limit, max(config.retreat_speed, need / arrives_in))
+    fastest = min(limit, STOP_MAX_SPEED)  # motion safety adds is never faster than STOP allows, limit or none
+    least = fastest if arrives_in == 0.0 else min(fastest, max(config.retreat_speed, need / arrives_in))
     return side, least
 
 

@@ -206,6 +206,16 @@ def test_a_ball_rolling_at_a_robot_makes_it_step_out_of_the_path_not_back_along_
     assert robot_velocity_to_field(out.vx, out.vy, robot.theta) == pytest.approx((0.0, 1.35))
 
 
+def test_where_no_speed_limit_applies_a_robot_steps_aside_no_faster_than_stop_allows() -> None:
+    robot = Robot(
+        Side.US, 1, 0.7, 0.0, math.pi
+    )  # their kickoff being prepared, a ball rolling at it at 4 m/s
+    rolling = world(robot, ball=Ball(0.0, 0.0, vx=4.0))
+    (out,) = enforce([Command(1)], [1], rolling, game(GamePhase.PREPARE_KICKOFF, Side.THEM), vision_age=0)
+    vx, vy = robot_velocity_to_field(out.vx, out.vy, robot.theta)
+    assert vx == pytest.approx(0.0, abs=1e-9) and abs(vy) == pytest.approx(1.5)
+
+
 def test_at_their_free_kick_a_fast_ball_is_their_kick_taken_and_a_defender_does_not_dodge_it() -> None:
     robot = Robot(Side.US, 1, 1.0, 0.05, math.pi)
     kicked = world(robot, ball=Ball(0.0, 0.0, vx=3.0))
