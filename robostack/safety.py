@@ -48,6 +48,9 @@ SET_PIECES = frozenset(
 """Phases whose taker (``side`` ours) may approach the ball; never STOP, HALT, a timeout or running play."""
 
 _TURNS = tuple(math.radians(degrees) for degrees in (30.0, 60.0))  # tried off a blocked retreat, each way
+_SLIDE_TOWARDS = math.sin(
+    math.radians(15.0)
+)  # a wall may be slid along if it leads at most this much ballwards
 
 
 @dataclass(frozen=True, slots=True)
@@ -211,7 +214,16 @@ def _keep_off_ball(
     away = (-ux, -uy)
     if least_away > 0.0:  # motion away is forced: not into a goal or off the field
         need = max(0.1, distance - gap)
-        away, least_away = _clear_retreat(robot, away, least_away, need=need, limit=limit, geometry=geometry)
+        turned, least_away, room = _clear_retreat(
+            robot, away, least_away, need=need, limit=limit, geometry=geometry
+        )
+        if (
+            turned != away or not room
+        ):  # the rest of the motion may not close on the ball (nor slide, boxed in)
+            if least_away == 0.0:
+                command = replace(command, vx=0.0, vy=0.0)
+            rest = away if room else (0.0, 0.0)
+            return _at_least(command, robot, turned, least_away, limit, strict=True, keep_rest=rest)
     return _at_least(command, robot, away, least_away, limit, strict=inside)
 
 
@@ -227,15 +239,16 @@ def _at_least(
 ) -> Command:
     """The command with at least ``least`` m/s along the field-frame unit ``direction`` (negative: at most
     that much against it), the rest of its motion giving way to stay within ``limit``; unchanged when it
-    already complies (and, ``strict``, is within the limit). ``keep_rest``: keep of the rest only the part
-    along this vector (a rolling ball's velocity: never meet the ball along its path)."""
+    already complies (and, ``strict``, is within the limit). ``keep_rest``: keep the rest only if it goes
+    along this vector (a rolling ball's velocity: never meet the ball along its path; away from the ball; the
+    zero vector: none of it)."""
     ax, ay = direction
     vx, vy = robot_velocity_to_field(command.vx, command.vy, robot.theta)
     along = vx * ax + vy * ay
     if keep_rest is None and along >= least and (not strict or math.hypot(vx, vy) <= limit):
         return command  # moving away fast enough, or approaching slowly enough (the cap comes after)
     rest_x, rest_y = vx - along * ax, vy - along * ay
-    if keep_rest is not None and rest_x * keep_rest[0] + rest_y * keep_rest[1] < 0.0:
+    if keep_rest is not None and rest_x * keep_rest[0] + rest_y * keep_rest[1] <= 0.0:
         rest_x = rest_y = 0.0
     along = min(max(along, least), limit)
     rest = math.hypot(rest_x, rest_y)
@@ -288,21 +301,48 @@ def _clear_retreat(
     need: float,
     limit: float,
     geometry: FieldGeometry,
-) -> tuple[tuple[float, float], float]:
+) -> tuple[tuple[float, float], float, bool]:
     """The retreat straight ``away`` at ``least`` m/s unless it has less than ``need`` m of room (a goal, the
     field's wall behind the robot); then the first direction turned 30° or 60° off it that has the room, at
     ``least / cos`` so that the gap still grows as fast (within ``limit``); else straight sideways, the way
-    with more room, at ``least`` (along a goal line out of the goal's mouth, along a wall)."""
+    with more room, if that has the room (along a goal line out of the goal's mouth, along a wall); else the
+    direction of those that gains the most before the wall, and none at all (hold, speed 0) when nothing
+    gains a centimetre. The flag: whether a way with the room was found; without one, the robot must not
+    slide along a wall either (in a corner that only leads past the ball)."""
     if _room(robot, away, geometry) >= need:
-        return away, least
+        return away, least, True
+    best, best_gain = (away, least), _room(robot, away, geometry)
     for turn in _TURNS:
         cos, sin = math.cos(turn), math.sin(turn)
         turned = [(away[0] * cos - s * away[1] * sin, s * away[0] * sin + away[1] * cos) for s in (1.0, -1.0)]
         direction, room = max(((d, _room(robot, d, geometry)) for d in turned), key=lambda pair: pair[1])
+        speed = min(least / cos, max(least, limit))
         if room * cos >= need:
-            return direction, min(least / cos, max(least, limit))
+            return direction, speed, True
+        if room * cos > best_gain:
+            best, best_gain = (direction, speed), room * cos
     sideways = [(-away[1], away[0]), (away[1], -away[0])]
-    return max(sideways, key=lambda direction: _room(robot, direction, geometry)), least
+    direction, room = max(
+        ((d, _sliding_room(robot, d, away, geometry)) for d in sideways), key=lambda pair: pair[1]
+    )
+    if room >= need:
+        return direction, least, True
+    return (*best, False) if best_gain >= 0.01 else (best[0], 0.0, False)
+
+
+def _sliding_room(
+    robot: Robot, direction: tuple[float, float], away: tuple[float, float], geometry: FieldGeometry
+) -> float:
+    """:func:`_room`, or more if the robot can slide along a wall: along the direction's main axis, unless that
+    axis leads more than 15° towards the ball (``away`` is the unit from the ball to the robot: in a corner,
+    sliding leads past the ball). Against a wall a sideways direction a hair into it has almost no room of
+    its own, yet the robot slides on."""
+    dx, dy = direction
+    axis = (math.copysign(1.0, dx), 0.0) if abs(dx) >= abs(dy) else (0.0, math.copysign(1.0, dy))
+    own = _room(robot, direction, geometry)
+    if -(axis[0] * away[0] + axis[1] * away[1]) > _SLIDE_TOWARDS:
+        return own
+    return max(own, _room(robot, axis, geometry))
 
 
 def _room(robot: Robot, direction: tuple[float, float], geometry: FieldGeometry) -> float:

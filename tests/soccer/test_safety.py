@@ -246,3 +246,27 @@ def test_a_robot_backed_against_the_touch_line_wall_turns_along_it() -> None:
     (out,) = enforce([Command(1)], [1], world(robot, ball=ball), game(GamePhase.STOP), vision_age=0)
     vx, vy = robot_velocity_to_field(out.vx, out.vy, robot.theta)
     assert abs(vx) > 0.2 and vy < 0.5 * abs(vx)
+
+
+def test_a_robot_boxed_in_a_corner_by_the_ball_holds_rather_than_slide_along_a_wall_past_it() -> None:
+    x_wall = GEOMETRY.half_length + GEOMETRY.boundary_width_goal_line - GEOMETRY.max_robot_radius
+    y_wall = GEOMETRY.half_width + GEOMETRY.boundary_width - GEOMETRY.max_robot_radius
+    robot = Robot(Side.US, 1, x_wall - 0.01, -(y_wall - 0.01), 0.0)
+    ball = Ball(robot.x - 0.25, robot.y + 0.38)  # 0.45 m off, every way out passes nearer the ball
+    gap = math.hypot(ball.x - robot.x, ball.y - robot.y)
+    ux, uy = (ball.x - robot.x) / gap, (ball.y - robot.y) / gap
+    for told in (Command(1), Command(1, vx=0.0, vy=1.0), Command(1, vx=-1.0, vy=0.0)):
+        (out,) = enforce([told], [1], world(robot, ball=ball), game(GamePhase.STOP), vision_age=0)
+        vx, vy = robot_velocity_to_field(out.vx, out.vy, robot.theta)
+        assert vx * ux + vy * uy <= 1e-9  # never towards the ball
+        assert abs(vx * uy - vy * ux) < 1e-9  # and no sliding along a wall: it backs into its corner
+
+
+def test_against_the_touch_line_wall_a_robot_goes_round_the_ball_the_long_way_not_into_the_corner() -> None:
+    x_wall = GEOMETRY.half_length + GEOMETRY.boundary_width_goal_line - GEOMETRY.max_robot_radius
+    y_wall = GEOMETRY.half_width + GEOMETRY.boundary_width - GEOMETRY.max_robot_radius
+    robot = Robot(Side.US, 1, x_wall - 0.46, -(y_wall - 0.01), 0.0)  # the ball 0.4 m above, nearly straight
+    ball = Ball(robot.x - 0.01, robot.y + 0.4)
+    (out,) = enforce([Command(1)], [1], world(robot, ball=ball), game(GamePhase.STOP), vision_age=0)
+    vx, _ = robot_velocity_to_field(out.vx, out.vy, robot.theta)
+    assert vx < -0.4  # along the wall towards the field's length, not the 0.46 m to the corner
