@@ -39,6 +39,7 @@ class GameSpec:
     match: str
     duration_s: float
     seed: int
+    camera: str = "realistic"
 
     @property
     def home_color(self) -> TeamColor:
@@ -62,17 +63,26 @@ class GameRecord:
 
 
 def schedule(
-    home: TeamSpec, away: TeamSpec, *, match: str, games: int, duration_s: float, seed: int
+    home: TeamSpec,
+    away: TeamSpec,
+    *,
+    match: str,
+    games: int,
+    duration_s: float,
+    seed: int,
+    camera: str = "realistic",
 ) -> list[GameSpec]:
     """The games of a tournament, in order: game ``i`` has seed ``seed + i``."""
-    return [GameSpec(index, home, away, match, duration_s, seed + index) for index in range(games)]
+    return [GameSpec(index, home, away, match, duration_s, seed + index, camera) for index in range(games)]
 
 
 def play_game(spec: GameSpec) -> GameRecord:
     """Play one game in this process and count it (a module-level function, so a process pool can call it)."""
     home_color = spec.home_color
     away_color = other(home_color)
-    options = MatchOptions(MATCHES[spec.match], duration_s=spec.duration_s, seed=spec.seed)
+    options = MatchOptions(
+        MATCHES[spec.match], duration_s=spec.duration_s, seed=spec.seed, camera=spec.camera
+    )
     teams = {
         home_color: spec.home.make(home_color, spec.seed),
         away_color: spec.away.make(away_color, spec.seed),

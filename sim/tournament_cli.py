@@ -17,6 +17,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from robostack.cli._common import Parser, print_json, print_table
+from sim.camera import PROFILES
 from sim.runner import MATCHES
 from sim.teams import described, parse_team
 from sim.tournament import play, schedule, summarise
@@ -44,6 +45,9 @@ def _parser(prog: str) -> Parser:
     )
     parser.add_argument("--seed", type=int, default=0, help="seed of the first game, S0 (default 0)")
     parser.add_argument(
+        "--camera", choices=sorted(PROFILES), default="realistic", help="camera profile (default realistic)"
+    )
+    parser.add_argument(
         "--jobs", type=int, default=os.cpu_count() or 1, help="games played at once (default: CPU count)"
     )
     parser.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
@@ -68,7 +72,15 @@ def main(argv: Sequence[str], prog: str) -> int:
     _check(args, parser)
     home, away = parse_team(args.home, "--home"), parse_team(args.away, "--away")  # ConfigError: exit 2
     logging.basicConfig(level=logging.ERROR, format=f"{prog}: %(message)s")
-    specs = schedule(home, away, match=args.match, games=args.games, duration_s=args.duration, seed=args.seed)
+    specs = schedule(
+        home,
+        away,
+        match=args.match,
+        games=args.games,
+        duration_s=args.duration,
+        seed=args.seed,
+        camera=args.camera,
+    )
     from tqdm import tqdm
 
     start = time.perf_counter()
@@ -82,6 +94,7 @@ def main(argv: Sequence[str], prog: str) -> int:
         "match": args.match,
         "duration_s": args.duration,
         "seed": args.seed,
+        "camera": args.camera,
         "wall_time_s": round(time.perf_counter() - start, 3),
     }
     if args.json:
