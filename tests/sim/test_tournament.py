@@ -303,16 +303,15 @@ def test_a_game_that_fails_fails_the_tournament_without_playing_the_rest(
 
 
 def test_a_tournament_plays_with_the_camera_it_names(monkeypatch: pytest.MonkeyPatch) -> None:
-    import sim.tournament
+    from sim.runner import InProcessMatch as real
 
     cameras: list[str] = []
-    real = sim.tournament.InProcessMatch
 
     def spy(options: Any, *args: Any, **kwargs: Any) -> Any:
         cameras.append(options.camera)
         return real(options, *args, **kwargs)
 
-    monkeypatch.setattr(sim.tournament, "InProcessMatch", spy)
+    monkeypatch.setattr("sim.tournament.InProcessMatch", spy)
     specs = schedule(parse_team("idle"), parse_team("idle"), match="2v2", games=2, duration_s=0.1, seed=1)
     harsh = schedule(
         parse_team("idle"), parse_team("idle"), match="2v2", games=1, duration_s=0.1, seed=1, camera="harsh"
