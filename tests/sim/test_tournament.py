@@ -303,13 +303,13 @@ def test_a_game_that_fails_fails_the_tournament_without_playing_the_rest(
 
 
 def test_a_tournament_plays_with_the_camera_it_names(monkeypatch: pytest.MonkeyPatch) -> None:
-    from sim.runner import InProcessMatch as real
+    from sim.runner import InProcessMatch
 
     cameras: list[str] = []
 
     def spy(options: Any, *args: Any, **kwargs: Any) -> Any:
         cameras.append(options.camera)
-        return real(options, *args, **kwargs)
+        return InProcessMatch(options, *args, **kwargs)
 
     monkeypatch.setattr("sim.tournament.InProcessMatch", spy)
     specs = schedule(parse_team("idle"), parse_team("idle"), match="2v2", games=2, duration_s=0.1, seed=1)
