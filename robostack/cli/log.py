@@ -9,7 +9,7 @@ from collections.abc import Sequence
 from robostack.cli._common import Parser, print_json, print_table, stderr
 
 # The line `robostack --help` shows; read from this source without importing it (robostack/cli).
-SUMMARY = "official SSL log files and MCAP recordings: info"
+SUMMARY = "official SSL log files and MCAP recordings: info, recover"
 
 
 def _info(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
@@ -73,6 +73,31 @@ def _mcap_info(args: argparse.Namespace) -> int:
     return 0
 
 
+def _recover(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
+    from robostack.recording.recover import recover
+
+    recovery = recover(args.file, args.output)
+    end = recovery.end
+    if args.json:
+        print_json(recovery.as_json())
+        return 0
+    if end.finished:
+        print(f"{args.file}: finished (read to its footer): rewrote all {end.size} bytes")
+    else:
+        print(
+            f"{args.file}: cut at byte {end.size}: salvaged the records before byte {end.whole_until}, "
+            f"lost the {end.lost_bytes} bytes after it ({end.reason or 'the end of the data'})"
+        )
+    print(
+        f"{args.output}: {recovery.total} messages on {recovery.channels} channels, "
+        f"{recovery.as_json()['duration_s']:.3f} s, finished and indexed"
+    )
+    print_table(sorted(recovery.messages.items()), header=("topic", "count"))
+    if recovery.orphans:
+        print(f"{recovery.orphans} messages dropped: their channel was not in the file")
+    return 0
+
+
 def main(argv: Sequence[str], prog: str) -> int:
     parser = Parser(prog=prog, description=__doc__)
     commands = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
@@ -87,6 +112,20 @@ def main(argv: Sequence[str], prog: str) -> int:
         "duration_s, start_s, messages, channels",
     )
     info.set_defaults(run=_info, parser=info)
+    recover = commands.add_parser(
+        "recover",
+        help="rewrite an MCAP recording cut by a kill (no summary) as a finished, indexed file: every "
+        "schema, channel and message before the cut",
+    )
+    recover.add_argument("file", metavar="BROKEN.mcap", help="the cut recording")
+    recover.add_argument("-o", "--output", required=True, metavar="FIXED.mcap", help="the file to write")
+    recover.add_argument(
+        "--json",
+        action="store_true",
+        help="print JSON: source, output, finished, size, salvaged_bytes, lost_bytes, cut, messages, "
+        "topics (messages per topic), duration_s",
+    )
+    recover.set_defaults(run=_recover, parser=recover)
     args = parser.parse_args(list(argv))
     code: int = args.run(args, args.parser)
     return code

@@ -18,9 +18,9 @@ from typing import IO, Any
 from mcap.exceptions import McapError
 from mcap.reader import make_reader
 from mcap.records import Channel, Message, Schema
-from mcap.stream_reader import StreamReader
 
 from robostack.errors import ConfigError
+from robostack.recording.salvage import StreamEnd, records_until_cut
 
 MAGIC = b"\x89MCAP0\r\n"
 
@@ -130,17 +130,14 @@ def _by_reading(file: IO[bytes]) -> RecordingSummary:
     channels: dict[int, Channel] = {}
     counts: Counter[int] = Counter()
     start = end = None
-    try:
-        for record in StreamReader(file, skip_magic=False).records:
-            if isinstance(record, Message):
-                counts[record.channel_id] += 1
-                start = record.log_time if start is None else min(start, record.log_time)
-                end = record.log_time if end is None else max(end, record.log_time)
-            elif isinstance(record, Schema):
-                schemas[record.id] = record
-            elif isinstance(record, Channel):
-                channels[record.id] = record
-    except (McapError, struct.error):  # the cut
-        pass
+    for record in records_until_cut(file, StreamEnd()):
+        if isinstance(record, Message):
+            counts[record.channel_id] += 1
+            start = record.log_time if start is None else min(start, record.log_time)
+            end = record.log_time if end is None else max(end, record.log_time)
+        elif isinstance(record, Schema):
+            schemas[record.id] = record
+        elif isinstance(record, Channel):
+            channels[record.id] = record
     infos = (_info(channel, schemas, counts[channel_id]) for channel_id, channel in channels.items())
     return RecordingSummary(sum(counts.values()), start or 0, end or 0, _by_topic(infos), False)
