@@ -5,7 +5,8 @@ and imports nothing else; the error root and the configuration mechanism (``robo
 imports only the error root) sit beneath every other layer; the model imports nothing but the error root; the
 decision layers (``soccer``, ``safety``) see only the core and the model; adapters turn wire formats into model
 types and never see a policy, the pipeline or the CLI; the recorder (``recording``) is an adapter that may
-also take the pipeline's tick (it is the pipeline's tap), never a policy, safety, another adapter or the CLI;
+also take the pipeline's tick (it is the pipeline's tap) and read the official log format (``ssllog``, the
+adapters' shared part, for ``log convert``), never a policy, safety, another adapter or the CLI;
 the composers (``pipeline``, ``team_config``, ``daemon``, ``replay``) may use any part of the stack but the
 CLI; the CLI may use everything. Nothing under
 ``robostack/`` names ``sim``, not even in a string. ``firmware_proto`` is the robots' wire format and imports
@@ -73,7 +74,8 @@ LAYERS: dict[str, Rule] = {
     "radio": Rule((*ADAPTER, "firmware_proto")),
     # The recorder: like an adapter it knows wire schemas (the SSL datagrams' descriptors) and the model; like
     # a composer it takes the pipeline's tick (and is the pipeline's tap) — but never a policy, safety or the CLI.
-    "recording": Rule((*ADAPTER, *WIRE, "robostack.pipeline")),
+    # It reads the official log format (``ssllog``, the adapters' shared part) to convert competition logs.
+    "recording": Rule((*ADAPTER, *WIRE, "robostack.pipeline", "robostack.ssllog")),
     # Composers: any part of the stack but the CLI; the wire schemas stay behind the adapters.
     "pipeline": COMPOSER,
     "daemon": COMPOSER,
@@ -173,6 +175,7 @@ def test_the_table_keeps_the_design_rules() -> None:
         "robostack.cli",
         "robostack.radio",
         "robostack.vision",
+        "robostack.referee",
     ):
         assert not recording.permits(other), f"recording may import {other}"
     for area, rule in LAYERS.items():

@@ -9,7 +9,7 @@ from collections.abc import Sequence
 from robostack.cli._common import Parser, print_json, print_table, stderr
 
 # The line `robostack --help` shows; read from this source without importing it (robostack/cli).
-SUMMARY = "official SSL log files and MCAP recordings: info, recover"
+SUMMARY = "official SSL log files and MCAP recordings: info, recover, convert"
 
 
 def _info(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
@@ -98,6 +98,37 @@ def _recover(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     return 0
 
 
+def _convert(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
+    from robostack.recording.convert import convert
+
+    conversion = convert(args.file, args.output)
+    if conversion.truncated_at is not None:
+        stderr(
+            f"{args.file}: truncated at byte {conversion.truncated_at}; converted the records before the cut"
+        )
+    if conversion.gaps:
+        stderr(
+            f"{args.file}: corrupt: skipped {conversion.skipped_bytes} bytes in {conversion.gaps} stretches "
+            "(resynchronised on the next record header)"
+        )
+    if args.json:
+        print_json(conversion.as_json())
+        return 0
+    print(
+        f"{args.output}: {conversion.total} messages of {conversion.records} records, "
+        f"{conversion.duration_s:.3f} s"
+    )
+    print_table(sorted(conversion.messages.items()), header=("topic", "count"))
+    if conversion.without_channel:
+        kinds = ", ".join(f"{count} {kind}" for kind, count in sorted(conversion.without_channel.items()))
+        print(f"not converted (no channel): {kinds}")
+    if conversion.guessed:
+        print(f"{conversion.guessed} records of unknown type settled by parsing")
+    if conversion.gaps:
+        print(f"corrupt: {conversion.skipped_bytes} bytes skipped in {conversion.gaps} stretches")
+    return 0
+
+
 def main(argv: Sequence[str], prog: str) -> int:
     parser = Parser(prog=prog, description=__doc__)
     commands = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
@@ -126,6 +157,20 @@ def main(argv: Sequence[str], prog: str) -> int:
         "topics (messages per topic), duration_s",
     )
     recover.set_defaults(run=_recover, parser=recover)
+    convert = commands.add_parser(
+        "convert",
+        help="an official SSL log into MCAP with our recorder's channels (/vision/wrapper, /referee) and "
+        "schemas, log time = each record's timestamp",
+    )
+    convert.add_argument("file", metavar="FILE.log", help="an SSL log file (.log or .log.gz)")
+    convert.add_argument("-o", "--output", required=True, metavar="FILE.mcap", help="the file to write")
+    convert.add_argument(
+        "--json",
+        action="store_true",
+        help="print JSON: source, output, records, messages, duration_s, topics, without_channel (records "
+        "per kind), guessed, skipped (gaps, bytes), truncated_at",
+    )
+    convert.set_defaults(run=_convert, parser=convert)
     args = parser.parse_args(list(argv))
     code: int = args.run(args, args.parser)
     return code

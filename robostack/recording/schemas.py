@@ -23,7 +23,7 @@ from typing import Any
 from google.protobuf import descriptor_pb2
 from google.protobuf.descriptor import FileDescriptor
 
-from robostack.proto import ssl_gc_referee_message_pb2, ssl_vision_wrapper_pb2
+from robostack.proto import ssl_gc_referee_message_pb2, ssl_vision_wrapper_legacy_pb2, ssl_vision_wrapper_pb2
 
 JSON_SCHEMA_DIALECT = "https://json-schema.org/draft/2020-12/schema"
 
@@ -175,6 +175,16 @@ def channels() -> dict[str, ChannelSpec]:
     return {spec.topic: spec for spec in specs}
 
 
+@cache
+def legacy_vision() -> ChannelSpec:
+    """``/vision/legacy``: a 2010/2014 legacy SSL-Vision datagram that carries a geometry (its field numbers
+    differ from the modern ones), exactly as logged. Only a converted SSL log has this channel: the stack
+    receives the modern datagram, and a legacy one without geometry *is* a modern one (the same detection
+    frame at field 1), so it goes to ``/vision/wrapper``."""
+    return _protobuf(VISION_LEGACY, ssl_vision_wrapper_legacy_pb2.DESCRIPTOR, "SSL_WrapperPacket")
+
+
+VISION_LEGACY = "/vision/legacy"
 VISION, REFEREE, RADIO_TX, RADIO_RX, WORLD, DECISIONS, DIAGNOSTICS, CONFIG = (
     "/vision/wrapper",
     "/referee",
