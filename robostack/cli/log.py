@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 from collections.abc import Sequence
+from typing import Any
 
 from robostack.cli._common import Parser, print_json, print_table, stderr
 
@@ -23,16 +24,9 @@ def _info(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     with LogReader(args.file) as reader:
         summary = summarize(reader)
         indexed = reader.index() is not None
-    if summary.truncated:
-        stderr(
-            f"{args.file}: truncated at byte {summary.truncated_at}; "
-            f"read the {summary.records} whole records before the cut"
-        )
-    if summary.gaps:
-        stderr(
-            f"{args.file}: corrupt: skipped {summary.skipped_bytes} bytes in {summary.gaps} stretches "
-            "(resynchronised on the next record header)"
-        )
+    cut = summary.truncated_at if summary.truncated else None
+    read = f"read the {summary.records} whole records before the cut"
+    _damage(args.file, cut, summary.gaps, summary.skipped_bytes, read)
     if args.json:
         print_json(summary.as_json())
         return 0
@@ -48,6 +42,17 @@ def _info(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     if summary.undecodable_referee:
         print(f"{summary.undecodable_referee} Referee records could not be parsed")
     return 0
+
+
+def _damage(file: str, cut: int | None, gaps: int, skipped: int, kept: str) -> None:
+    """What an SSL log's damage cost, on stderr: a cut (``kept`` says what was kept), corrupt stretches."""
+    if cut is not None:
+        stderr(f"{file}: truncated at byte {cut}; {kept}")
+    if gaps:
+        stderr(
+            f"{file}: corrupt: skipped {skipped} bytes in {gaps} stretches "
+            "(resynchronised on the next record header)"
+        )
 
 
 def _mcap_info(args: argparse.Namespace) -> int:
@@ -102,15 +107,8 @@ def _convert(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     from robostack.recording.convert import convert
 
     conversion = convert(args.file, args.output)
-    if conversion.truncated_at is not None:
-        stderr(
-            f"{args.file}: truncated at byte {conversion.truncated_at}; converted the records before the cut"
-        )
-    if conversion.gaps:
-        stderr(
-            f"{args.file}: corrupt: skipped {conversion.skipped_bytes} bytes in {conversion.gaps} stretches "
-            "(resynchronised on the next record header)"
-        )
+    converted = "converted the records before the cut"
+    _damage(args.file, conversion.truncated_at, conversion.gaps, conversion.skipped_bytes, converted)
     if args.json:
         print_json(conversion.as_json())
         return 0
@@ -129,6 +127,18 @@ def _convert(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     return 0
 
 
+def _rewriting(
+    commands: Any, name: str, help: str, *, source: tuple[str, str], output: str, json_keys: str
+) -> argparse.ArgumentParser:
+    """A command that reads one file and writes another (``FILE -o OUTPUT [--json]``)."""
+    command: argparse.ArgumentParser = commands.add_parser(name, help=help)
+    command.add_argument("file", metavar=source[0], help=source[1])
+    command.add_argument("-o", "--output", required=True, metavar=output, help="the file to write")
+    command.add_argument("--json", action="store_true", help=f"print JSON: {json_keys}")
+    command.set_defaults(parser=command)
+    return command
+
+
 def main(argv: Sequence[str], prog: str) -> int:
     parser = Parser(prog=prog, description=__doc__)
     commands = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
@@ -143,34 +153,26 @@ def main(argv: Sequence[str], prog: str) -> int:
         "duration_s, start_s, messages, channels",
     )
     info.set_defaults(run=_info, parser=info)
-    recover = commands.add_parser(
+    _rewriting(
+        commands,
         "recover",
-        help="rewrite an MCAP recording cut by a kill (no summary) as a finished, indexed file: every "
+        "rewrite an MCAP recording cut by a kill (no summary) as a finished, indexed file: every "
         "schema, channel and message before the cut",
-    )
-    recover.add_argument("file", metavar="BROKEN.mcap", help="the cut recording")
-    recover.add_argument("-o", "--output", required=True, metavar="FIXED.mcap", help="the file to write")
-    recover.add_argument(
-        "--json",
-        action="store_true",
-        help="print JSON: source, output, finished, size, salvaged_bytes, lost_bytes, cut, messages, "
-        "topics (messages per topic), duration_s",
-    )
-    recover.set_defaults(run=_recover, parser=recover)
-    convert = commands.add_parser(
+        source=("BROKEN.mcap", "the cut recording"),
+        output="FIXED.mcap",
+        json_keys="source, output, finished, size, salvaged_bytes, lost_bytes, cut, messages, topics (messages "
+        "per topic), duration_s",
+    ).set_defaults(run=_recover)
+    _rewriting(
+        commands,
         "convert",
-        help="an official SSL log into MCAP with our recorder's channels (/vision/wrapper, /referee) and "
+        "an official SSL log into MCAP with our recorder's channels (/vision/wrapper, /referee) and "
         "schemas, log time = each record's timestamp",
-    )
-    convert.add_argument("file", metavar="FILE.log", help="an SSL log file (.log or .log.gz)")
-    convert.add_argument("-o", "--output", required=True, metavar="FILE.mcap", help="the file to write")
-    convert.add_argument(
-        "--json",
-        action="store_true",
-        help="print JSON: source, output, records, messages, duration_s, topics, without_channel (records "
-        "per kind), guessed, skipped (gaps, bytes), truncated_at",
-    )
-    convert.set_defaults(run=_convert, parser=convert)
+        source=("FILE.log", "an SSL log file (.log or .log.gz)"),
+        output="FILE.mcap",
+        json_keys="source, output, records, messages, duration_s, topics, without_channel (records per kind), "
+        "guessed, skipped (gaps, bytes), truncated_at",
+    ).set_defaults(run=_convert)
     args = parser.parse_args(list(argv))
     code: int = args.run(args, args.parser)
     return code

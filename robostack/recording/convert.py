@@ -28,9 +28,9 @@ from typing import IO, Any
 from google.protobuf.message import DecodeError
 from mcap.writer import CompressionType, Writer
 
-from robostack.errors import ConfigError
 from robostack.proto import ssl_vision_wrapper_legacy_pb2 as legacy_wrapper_pb2
 from robostack.recording import schemas
+from robostack.recording.output import write_output
 from robostack.recording.recorder import CHUNK_SIZE, PROFILE
 from robostack.recording.schemas import ChannelSpec
 from robostack.ssllog import LogReader, LogRecord, MessageType
@@ -86,18 +86,8 @@ def convert(source: str | Path, output: str | Path) -> Conversion:
     cannot be used (not an SSL log, not readable, ``output`` not writable)."""
     source, output = str(source), str(output)
     with LogReader(source) as reader:  # LogFormatError (a ConfigError) names the file
-        if os.path.exists(output) and os.path.samefile(source, output):
-            raise ConfigError(output, "-o", "a file other than the log converted")
-        try:
-            out = open(output, "wb")  # noqa: SIM115
-        except OSError as error:
-            raise ConfigError(output, "-o", "a writable file", error.strerror or str(error)) from error
         conversion = Conversion(source, output)
-        try:
-            with out:
-                _write(reader, out, conversion)
-        except OSError as error:  # a full disk while writing
-            raise ConfigError(output, "-o", "a writable file", error.strerror or str(error)) from error
+        write_output(source, output, lambda out: _write(reader, out, conversion), "the log converted")
     return conversion
 
 

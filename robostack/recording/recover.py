@@ -10,7 +10,6 @@ unchanged. The same input gives the same bytes.
 
 from __future__ import annotations
 
-import os
 from collections import Counter
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -20,6 +19,7 @@ from mcap.records import Attachment, Channel, Header, Message, Metadata, Schema
 from mcap.writer import CompressionType, Writer
 
 from robostack.errors import ConfigError
+from robostack.recording.output import write_output
 from robostack.recording.recorder import CHUNK_SIZE, PROFILE
 from robostack.recording.salvage import StreamEnd, records_until_cut
 from robostack.recording.summary import MAGIC
@@ -81,18 +81,8 @@ def recover(source: str | Path, output: str | Path) -> Recovery:
     with file:
         if file.read(len(MAGIC)) != MAGIC:
             raise ConfigError(source, "format", "an MCAP file (magic \\x89MCAP0)", "other bytes")
-        if os.path.exists(output) and os.path.samefile(source, output):
-            raise ConfigError(output, "-o", "a file other than the one recovered")
-        try:
-            out = open(output, "wb")  # noqa: SIM115
-        except OSError as error:
-            raise ConfigError(output, "-o", "a writable file", error.strerror or str(error)) from error
         recovery = Recovery(source, output)
-        try:
-            with out:
-                _rewrite(file, out, recovery)
-        except OSError as error:  # a full disk while writing
-            raise ConfigError(output, "-o", "a writable file", error.strerror or str(error)) from error
+        write_output(source, output, lambda out: _rewrite(file, out, recovery), "the one recovered")
     return recovery
 
 

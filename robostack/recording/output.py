@@ -1,0 +1,21 @@
+"""The new file that ``log recover`` and ``log convert`` write: refused when it is the input itself (opening it
+would truncate what is to be read), and a failure to open or write it is one ``ConfigError`` naming it."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable
+from typing import IO
+
+from robostack.errors import ConfigError
+
+
+def write_output(source: str, output: str, write: Callable[[IO[bytes]], None], what: str) -> None:
+    """Open ``output``, call ``write`` with it, close it; ``what`` names ``source`` in the refusal."""
+    if os.path.exists(output) and os.path.samefile(source, output):
+        raise ConfigError(output, "-o", f"a file other than {what}")
+    try:
+        with open(output, "wb") as out:
+            write(out)
+    except OSError as error:  # cannot be created, or a full disk while writing
+        raise ConfigError(output, "-o", "a writable file", error.strerror or str(error)) from error
