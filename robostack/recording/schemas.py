@@ -7,7 +7,8 @@ Two kinds of channel:
   file it imports), as the MCAP well-known encodings ask;
 - everything the stack made of them (``/radio/tx``, ``/radio/rx``, ``/world``, ``/decisions``,
   ``/diagnostics``, ``/config``): message encoding ``json``, schema encoding ``jsonschema`` with a real JSON
-  schema per channel. The radio frames are the wire bytes in base64 (``contentEncoding``), so they stay exact.
+  schema per channel. The radio frames are the wire bytes in base64 (``contentEncoding``), so they stay exact;
+- ``/foxglove/scene``: ``foxglove.SceneUpdate`` (protobuf, foxglove-schemas-protobuf), for Foxglove's 3D panel.
 
 A :class:`ChannelSpec` names a channel by its topic *suffix*; a recorder of one team puts it under the team's
 prefix (``/yellow`` + ``/world``).
@@ -20,6 +21,7 @@ from dataclasses import dataclass
 from functools import cache
 from typing import Any
 
+from foxglove_schemas_protobuf import SceneUpdate_pb2
 from google.protobuf import descriptor_pb2
 from google.protobuf.descriptor import FileDescriptor
 
@@ -171,6 +173,7 @@ def channels() -> dict[str, ChannelSpec]:
         _json("/decisions", "robostack.Decisions", DECISIONS_SCHEMA),
         _json("/diagnostics", "robostack.Diagnostics", DIAGNOSTICS_SCHEMA),
         _json("/config", "robostack.Config", CONFIG_SCHEMA),
+        _protobuf("/foxglove/scene", SceneUpdate_pb2.DESCRIPTOR, "SceneUpdate"),
     )
     return {spec.topic: spec for spec in specs}
 
@@ -185,7 +188,7 @@ def legacy_vision() -> ChannelSpec:
 
 
 VISION_LEGACY = "/vision/legacy"
-VISION, REFEREE, RADIO_TX, RADIO_RX, WORLD, DECISIONS, DIAGNOSTICS, CONFIG = (
+VISION, REFEREE, RADIO_TX, RADIO_RX, WORLD, DECISIONS, DIAGNOSTICS, CONFIG, SCENE = (
     "/vision/wrapper",
     "/referee",
     "/radio/tx",
@@ -194,4 +197,5 @@ VISION, REFEREE, RADIO_TX, RADIO_RX, WORLD, DECISIONS, DIAGNOSTICS, CONFIG = (
     "/decisions",
     "/diagnostics",
     "/config",
+    "/foxglove/scene",
 )

@@ -8,7 +8,7 @@ daemon's one team, ``/yellow`` and ``/blue`` for both teams of an in-process mat
 
 - ``/vision/wrapper``, ``/referee``: every datagram exactly as received, at its receive time ``now``;
 - ``/radio/tx``, ``/radio/rx``: every frame sent and received, at the stack's clock when it went or came;
-- ``/world``, ``/decisions``: every tick, at the tick's ``now``;
+- ``/world``, ``/decisions``, ``/foxglove/scene``: every tick, at the tick's ``now``;
 - ``/diagnostics``: every ``diagnostics_interval`` s of the tick clock, and at once on a new alert or a
   changed link state;
 - ``/config``: once, when attached.
@@ -23,7 +23,7 @@ from collections.abc import Mapping
 from functools import partial
 
 from robostack.pipeline import TeamPipeline, Tick
-from robostack.recording import messages, schemas
+from robostack.recording import messages, scene, schemas
 from robostack.recording.recorder import Clock, MessageSink
 
 DIAGNOSTICS_INTERVAL = 1.0  # s of the tick clock between two diagnostics without news
@@ -67,6 +67,7 @@ class TeamRecorder:
         self._decisions = handle[schemas.DECISIONS]
         self._diagnostics = handle[schemas.DIAGNOSTICS]
         self._config = handle[schemas.CONFIG]
+        self._scene = handle[schemas.SCENE]
         self._link_url = pipeline.link.url if pipeline.link is not None else ""
         self._last_diagnostics = -math.inf
         self._alerts_seen = 0
@@ -103,6 +104,9 @@ class TeamRecorder:
         t = log_time_ns(tick.t)
         self.recorder.record(self._world, t, partial(messages.world_message, tick.t, tick.world, tick.game))
         self.recorder.record(self._decisions, t, partial(messages.decisions_message, tick.t, tick.decisions))
+        self.recorder.record(
+            self._scene, t, partial(scene.scene_message, tick.t, tick.world, tick.game, tick.decisions)
+        )
         news = len(pipeline.alerts) > self._alerts_seen or pipeline.link_state is not self._link_state
         if news or not tick.t - self._last_diagnostics < self._interval:
             self._record_diagnostics(pipeline, tick.t)

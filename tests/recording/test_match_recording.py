@@ -69,7 +69,9 @@ def test_a_recorded_match_has_every_topic_and_plays_the_same(tmp_path: Path) -> 
         expected = {f"/{team}{topic}" for team in ("yellow", "blue") for topic in channels()}
         assert set(counts) == expected
         assert all(count > 0 for count in counts.values()), counts
-        assert counts["/yellow/world"] == counts["/yellow/decisions"] == 200  # one per tick
+        assert (
+            counts["/yellow/world"] == counts["/yellow/decisions"] == counts["/yellow/foxglove/scene"] == 200
+        )
         file.seek(0)
         by_topic: dict[str, list[bytes]] = {}
         for _, channel, message in make_reader(file).iter_messages(log_time_order=False):

@@ -27,7 +27,7 @@ from robostack.model.health import Alert, AlertKind
 from robostack.model.world import Ball, FieldGeometry, Robot, Side, WorldState
 from robostack.proto import ssl_gc_referee_message_pb2 as referee_pb2
 from robostack.proto import ssl_vision_wrapper_pb2 as wrapper_pb2
-from robostack.recording import Recorder, channels
+from robostack.recording import Recorder, channels, scene
 from robostack.recording import messages as m
 from robostack.recording.schemas import ChannelSpec
 from tests.recording.jsonshape import violations
@@ -103,6 +103,7 @@ def sample_messages() -> dict[str, bytes]:
         "/config": m.config_message(
             FieldGeometry.division_b(), {"type": "a.Team", "orderings": {"x": ("a",)}}
         ),
+        "/foxglove/scene": scene.scene_message(2.0, world, game, (decision,)),
     }
 
 
@@ -128,7 +129,7 @@ def test_every_channel_round_trips(tmp_path: Path) -> None:
             channel.topic: (schema, channel, message)
             for schema, channel, message in make_reader(file).iter_messages()
         }
-    assert set(got) == set(sent)
+    assert set(got) == set(sent) == set(channels())
     for topic, (schema, channel, message) in got.items():
         assert message.data == sent[topic], topic  # exactly the bytes given
         assert schema is not None
