@@ -2,7 +2,9 @@
 
 :class:`Recorder` writes the file on a thread of its own (it never blocks or raises into the control loop);
 :class:`TeamRecorder` records one ``TeamPipeline`` into it; :mod:`.schemas` names the channels and their
-schemas; :mod:`.summary` reads a file's summary (``robostack log info``). docs/decisions.md, "Recording".
+schemas, :mod:`.scene` draws ``/foxglove/scene``; :mod:`.summary` reads a file's summary (``robostack log
+info``), :mod:`.salvage` a cut file up to the cut, :mod:`.recover` rewrites it finished (``log recover``),
+:mod:`.convert` turns an SSL log into a recording (``log convert``). docs/decisions.md, "Recording".
 """
 
 from robostack.recording.recorder import Recorder
