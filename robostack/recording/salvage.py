@@ -12,10 +12,12 @@ A file read to its footer was not cut at all.
 from __future__ import annotations
 
 import os
+import struct
 from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import IO
 
+from mcap.exceptions import EndOfFile
 from mcap.records import Chunk, Footer, McapRecord
 from mcap.stream_reader import StreamReader, breakup_chunk
 
@@ -57,9 +59,18 @@ def records_until_cut(file: IO[bytes], end: StreamEnd) -> Iterator[McapRecord]:
             end.whole_until = file.tell()
             return
         except Exception as error:  # whatever the reader fails on is unreadable from there: the cut
-            end.reason = f"{type(error).__name__}: {error}" if str(error) else type(error).__name__
+            end.reason = _reason(error)
             return
         end.whole_until = file.tell()
         yield from inner
         if isinstance(record, Footer):
             end.finished = True
+
+
+def _reason(error: Exception) -> str:
+    """Why reading stopped, for a person: the usual cuts in words, anything else as the reader said it."""
+    if isinstance(error, EndOfFile):
+        return "the file ends inside a record"
+    if isinstance(error, struct.error):
+        return "the file ends inside a record's header"
+    return f"{type(error).__name__}: {error}" if str(error) else type(error).__name__

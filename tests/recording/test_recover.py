@@ -166,7 +166,11 @@ def test_log_recover_reports_what_it_salvaged(
     expected = _flushed_before(chunks, cut)
     assert main(["log", "recover", str(broken), "-o", str(fixed), "--json"]) == 0
     report = json.loads(capsys.readouterr().out)
-    assert report["finished"] is False and report["size"] == cut
+    assert (
+        report["finished"] is False
+        and report["size"] == cut
+        and report["cut"] == "the file ends inside a record"
+    )
     assert report["salvaged_bytes"] == chunks[5][0] and report["lost_bytes"] == cut - chunks[5][0]
     assert report["messages"] == len(expected)
     counts: dict[str, int] = {}
