@@ -7,7 +7,8 @@ Two kinds of channel:
   file it imports), as the MCAP well-known encodings ask;
 - everything the stack made of them (``/radio/tx``, ``/radio/rx``, ``/world``, ``/decisions``,
   ``/diagnostics``, ``/config``): message encoding ``json``, schema encoding ``jsonschema`` with a real JSON
-  schema per channel. The radio frames are the wire bytes in base64 (``contentEncoding``), so they stay exact.
+  schema per channel. The radio frames are the wire bytes in base64 (``contentEncoding``), so they stay exact;
+- ``/foxglove/scene``: ``foxglove.SceneUpdate`` (protobuf, foxglove-schemas-protobuf), for Foxglove's 3D panel.
 
 A :class:`ChannelSpec` names a channel by its topic *suffix*; a recorder of one team puts it under the team's
 prefix (``/yellow`` + ``/world``).
@@ -20,10 +21,11 @@ from dataclasses import dataclass
 from functools import cache
 from typing import Any
 
+from foxglove_schemas_protobuf import SceneUpdate_pb2
 from google.protobuf import descriptor_pb2
 from google.protobuf.descriptor import FileDescriptor
 
-from robostack.proto import ssl_gc_referee_message_pb2, ssl_vision_wrapper_pb2
+from robostack.proto import ssl_gc_referee_message_pb2, ssl_vision_wrapper_legacy_pb2, ssl_vision_wrapper_pb2
 
 JSON_SCHEMA_DIALECT = "https://json-schema.org/draft/2020-12/schema"
 
@@ -171,11 +173,22 @@ def channels() -> dict[str, ChannelSpec]:
         _json("/decisions", "robostack.Decisions", DECISIONS_SCHEMA),
         _json("/diagnostics", "robostack.Diagnostics", DIAGNOSTICS_SCHEMA),
         _json("/config", "robostack.Config", CONFIG_SCHEMA),
+        _protobuf("/foxglove/scene", SceneUpdate_pb2.DESCRIPTOR, "SceneUpdate"),
     )
     return {spec.topic: spec for spec in specs}
 
 
-VISION, REFEREE, RADIO_TX, RADIO_RX, WORLD, DECISIONS, DIAGNOSTICS, CONFIG = (
+@cache
+def legacy_vision() -> ChannelSpec:
+    """``/vision/legacy``: a 2010/2014 legacy SSL-Vision datagram that carries a geometry (its field numbers
+    differ from the modern ones), exactly as logged. Only a converted SSL log has this channel: the stack
+    receives the modern datagram, and a legacy one without geometry *is* a modern one (the same detection
+    frame at field 1), so it goes to ``/vision/wrapper``."""
+    return _protobuf(VISION_LEGACY, ssl_vision_wrapper_legacy_pb2.DESCRIPTOR, "SSL_WrapperPacket")
+
+
+VISION_LEGACY = "/vision/legacy"
+VISION, REFEREE, RADIO_TX, RADIO_RX, WORLD, DECISIONS, DIAGNOSTICS, CONFIG, SCENE = (
     "/vision/wrapper",
     "/referee",
     "/radio/tx",
@@ -184,4 +197,5 @@ VISION, REFEREE, RADIO_TX, RADIO_RX, WORLD, DECISIONS, DIAGNOSTICS, CONFIG = (
     "/decisions",
     "/diagnostics",
     "/config",
+    "/foxglove/scene",
 )
