@@ -13,7 +13,7 @@ from the world's clock: the decisions are a function of the inputs.
 from __future__ import annotations
 
 from collections import defaultdict
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from itertools import compress
 from pathlib import Path
 
@@ -83,8 +83,20 @@ class OrderedTeam:
     """
 
     def __init__(self, ordering: str | Path = PAPER_ORDERING) -> None:
-        source = str(ordering)
         order, phases = load_phase_orderings(ordering)
+        self._build(str(ordering), order, phases)
+
+    @classmethod
+    def from_orderings(
+        cls, order: Sequence[str], phases: Mapping[str, Sequence[str]], source: str
+    ) -> OrderedTeam:
+        """The team of an ordering file's contents, given as ``order`` and the ``[phases]`` tables (a
+        recording's ``/config`` holds them): checked as the file is, ``source`` names them in an error."""
+        team = cls.__new__(cls)
+        team._build(source, tuple(order), {key: tuple(names) for key, names in phases.items()})
+        return team
+
+    def _build(self, source: str, order: tuple[str, ...], phases: Mapping[str, tuple[str, ...]]) -> None:
         known = available_actions()
         tables = {RUNNING: ("order", order)} | {
             key: (f"phases.{key}", names) for key, names in phases.items()

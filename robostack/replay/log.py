@@ -1,0 +1,160 @@
+"""A recording read back for a replay: per team (topic prefix) its configuration and its messages in file order.
+
+The file is read record by record (``mcap``'s ``StreamReader``), so the messages come in the order they were
+written — the order the stack saw them; messages with equal log times keep it, which sorting by log time
+would not promise — and a file that was never finished (killed) is read up to its cut. A team is a prefix
+under which a robostack channel was recorded: ``/yellow`` and ``/blue`` for an in-process match, ``""`` for
+the field daemon's one team (``robostack.recording.TeamRecorder``).
+
+Only what a replay feeds or compares is kept: the datagrams, the radio frames (their bytes, base64 undone),
+and the tick marks (``/world``, or ``/decisions`` in a file without ``/world``) with their exact times.
+"""
+
+from __future__ import annotations
+
+import base64
+import binascii
+import json
+import struct
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from mcap.exceptions import McapError
+from mcap.records import Channel, Footer, Message
+from mcap.stream_reader import StreamReader
+
+from robostack.errors import ConfigError
+from robostack.recording import schemas
+from robostack.recording.summary import MAGIC
+
+FED = (schemas.VISION, schemas.REFEREE, schemas.RADIO_RX)
+"""What the replay hands the pipeline and its link, as the stack received it."""
+MARKS = (schemas.WORLD, schemas.DECISIONS)
+"""Topics one of which is recorded once per tick, at the tick's time (``/world`` preferred)."""
+SUFFIXES = (*FED, schemas.RADIO_TX, *MARKS, schemas.DIAGNOSTICS, schemas.CONFIG)
+
+
+@dataclass(frozen=True, slots=True)
+class Event:
+    """One recorded message: its topic without the team prefix, its log time (ns) and its payload.
+
+    ``t`` is the exact time of a tick mark (its JSON ``t``, full precision), else ``None``; ``data`` is the
+    radio frame's bytes for ``/radio/tx`` and ``/radio/rx``.
+    """
+
+    topic: str
+    log_time: int
+    data: bytes
+    t: float | None = None
+
+
+@dataclass
+class TeamLog:
+    """One team's part of a recording: its ``/config`` document and every other message, in file order."""
+
+    prefix: str
+    config: Mapping[str, Any] | None = None
+    link_url: str = ""
+    events: list[Event] = field(default_factory=list)
+    marks: dict[str, int] = field(default_factory=dict)  # tick-mark topic -> messages
+
+    @property
+    def mark(self) -> str | None:
+        """The topic whose messages are this team's ticks: ``/world``, else ``/decisions``, else none."""
+        return next((topic for topic in MARKS if self.marks.get(topic)), None)
+
+
+@dataclass(frozen=True)
+class RecordingLog:
+    """The teams of one file (sorted by prefix), and whether the file was finished (has its summary end)."""
+
+    source: str
+    teams: tuple[TeamLog, ...]
+    finished: bool
+
+
+def read_log(path: str | Path) -> RecordingLog:
+    """Read the recording at ``path``; ``ConfigError`` naming the file when it is missing, no MCAP file, or
+    holds no team with its ``/config``."""
+    source = str(path)
+    try:
+        with open(path, "rb") as file:
+            if file.read(len(MAGIC)) != MAGIC:
+                raise ConfigError(source, "format", "an MCAP file (magic \\x89MCAP0)", "other bytes")
+            file.seek(0)
+            teams, finished = _read(file, source)
+    except OSError as error:
+        raise ConfigError(source, "file", "a readable MCAP file", error.strerror or str(error)) from None
+    if not teams:
+        raise ConfigError(source, "/config", "a robostack recording (no team's /config in the file)")
+    for team in teams.values():
+        if team.config is None:
+            raise ConfigError(source, f"{team.prefix}/config", "the team's recorded configuration (missing)")
+    return RecordingLog(source, tuple(teams[prefix] for prefix in sorted(teams)), finished)
+
+
+def _split(topic: str) -> tuple[str, str] | None:
+    for suffix in SUFFIXES:
+        if topic.endswith(suffix):
+            return topic[: -len(suffix)], suffix
+    return None
+
+
+def _read(file: Any, source: str) -> tuple[dict[str, TeamLog], bool]:
+    channels: dict[int, tuple[TeamLog, str] | None] = {}
+    teams: dict[str, TeamLog] = {}
+    finished = False
+    try:
+        for record in StreamReader(file, skip_magic=False).records:
+            if isinstance(record, Channel):
+                split = _split(record.topic)
+                if split is None:
+                    channels[record.id] = None
+                    continue
+                prefix, suffix = split
+                team = teams.setdefault(prefix, TeamLog(prefix))
+                channels[record.id] = (team, suffix)
+            elif isinstance(record, Message):
+                known = channels.get(record.channel_id)
+                if known is not None:
+                    _add(*known, record, source)
+            elif isinstance(record, Footer):
+                finished = True
+    except (McapError, struct.error, EOFError):  # the cut of a killed recording: keep what came before
+        pass
+    return teams, finished
+
+
+def _add(team: TeamLog, suffix: str, message: Message, source: str) -> None:
+    where = f"{team.prefix}{suffix} at {message.log_time} ns"
+    if suffix == schemas.CONFIG:
+        if team.config is None:
+            team.config = _json(message.data, source, where)
+        return
+    if suffix in (schemas.RADIO_TX, schemas.RADIO_RX):
+        document = _json(message.data, source, where)
+        try:
+            data = base64.b64decode(str(document["data"]), validate=True)
+        except (KeyError, binascii.Error):
+            raise ConfigError(source, where, "a radio frame {link, data: base64}", message.data) from None
+        team.link_url = team.link_url or str(document.get("link", ""))
+        team.events.append(Event(suffix, message.log_time, data))
+    elif suffix in MARKS:
+        t = _json(message.data, source, where).get("t")
+        team.marks[suffix] = team.marks.get(suffix, 0) + 1
+        exact = float(t) if isinstance(t, int | float) and not isinstance(t, bool) else None
+        team.events.append(Event(suffix, message.log_time, b"", exact))
+    elif suffix in FED:
+        team.events.append(Event(suffix, message.log_time, bytes(message.data)))
+
+
+def _json(data: bytes, source: str, where: str) -> Any:
+    try:
+        document = json.loads(data)
+    except (UnicodeDecodeError, json.JSONDecodeError):
+        raise ConfigError(source, where, "a JSON message", bytes(data[:40])) from None
+    if not isinstance(document, dict):
+        raise ConfigError(source, where, "a JSON object", document)
+    return document

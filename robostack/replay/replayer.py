@@ -1,0 +1,177 @@
+"""Re-run a recorded team on its recorded inputs and recorded clock, and compare every radio frame it sends.
+
+Per team of a recording (:mod:`.log`): a fresh ``TeamPipeline`` of the recorded configuration and team
+(:mod:`.config`) with a :class:`~robostack.replay.link.ReplayLink`, then every message in file order, at its
+recorded time:
+
+- ``/vision/wrapper``, ``/referee``: handed to the pipeline, as the stack received them;
+- ``/radio/rx``: handed to the link, which decodes it at the next ``recv`` (the link's health follows);
+- ``/radio/tx``: kept as the recorded frames of the next tick (a tick's frames are written before its
+  ``/world`` and ``/decisions``, in the same call);
+- the tick mark (``/world``, or ``/decisions``): ``tick(t)`` at the mark's exact ``t``; the frames the link
+  sent in it are compared with the recorded ones.
+
+After the last tick the pipeline is closed and the link's stop frames are compared with the frames recorded
+after the last tick — when the recording has any (a killed recording has none, and then the close is not
+compared).
+
+The recorded clock: a tick's time is its mark's JSON ``t`` (full precision). A datagram's is its log time
+(ns); when that log time is a tick's too, the tick's exact ``t`` is used (the in-process match hands the
+datagrams over at the float time the next tick then runs at, which ns do not always round-trip), otherwise
+ns / 10⁹. Nothing reads the wall clock; the caller times the replay if it wants its speed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from robostack.errors import ConfigError
+from robostack.pipeline import TeamPipeline
+from robostack.radio.link import ALL_ROBOTS
+from robostack.recording import schemas
+from robostack.replay import config as recorded
+from robostack.replay.compare import first_difference
+from robostack.replay.link import ReplayLink
+from robostack.replay.log import Event, RecordingLog, TeamLog
+
+
+@dataclass(frozen=True)
+class Difference:
+    """The first tick (or the close) whose frames differ: when, and what (:func:`.compare.first_difference`)."""
+
+    t: float
+    what: str
+    tick: int | None  # 1-based; None: the close
+
+
+@dataclass(frozen=True)
+class TeamReplay:
+    """One team's replay: ``identical`` of ``ticks`` ticks sent the recorded frames; the close's stop frames
+    were ``close`` (``"identical"``, ``"different"`` or ``"not recorded"``); the first difference, if any."""
+
+    prefix: str
+    ticks: int
+    identical: int
+    close: str
+    first: Difference | None
+    start_s: float
+    end_s: float
+
+    @property
+    def ok(self) -> bool:
+        return self.identical == self.ticks and self.close != "different"
+
+    @property
+    def team(self) -> str:
+        return self.prefix.lstrip("/") or "team"
+
+
+class _Clock:
+    """The recorded clock: set to each message's time before it is handed over."""
+
+    def __init__(self) -> None:
+        self.now = 0.0
+
+    def __call__(self) -> float:
+        return self.now
+
+
+def replay_team(team: TeamLog, source: str) -> TeamReplay:
+    """Replay one team of the recording ``source`` (see the module docstring)."""
+    replayer = _Replayer(team, source)
+    try:
+        for event in team.events:
+            replayer.handle(event)
+    finally:
+        replayer.close()
+    return replayer.result()
+
+
+class _Replayer:
+    """One team's pipeline on the recording, and the tally of its ticks."""
+
+    def __init__(self, team: TeamLog, source: str) -> None:
+        document = team.config or {}
+        where = f"{source} {team.prefix or '(no prefix)'}/config"
+        config = recorded.pipeline_config(document, where)
+        policy = recorded.team(document, where)
+        mark = team.mark
+        if mark is None:
+            expected = "the ticks' marks (no /world or /decisions recorded)"
+            raise ConfigError(source, f"{team.prefix}/world", expected)
+        self.prefix = team.prefix
+        self.mark = mark
+        self.exact = {event.log_time: event.t for event in team.events if event.topic == mark}
+        self.clock = _Clock()
+        self.link = ReplayLink(team.link_url, clock=self.clock, stop_robots=config.robot_ids or ALL_ROBOTS)
+        self.sent: list[bytes] = []
+        self.link.tap = self._tapped
+        self.pipeline = TeamPipeline(config, policy, self.link)
+        self.pending: list[bytes] = []  # recorded frames since the last tick
+        self.ticks = self.identical = 0
+        self.first: Difference | None = None
+        self.start: float | None = None
+        self.end = 0.0
+        self.close_state = "not recorded"
+
+    def _tapped(self, direction: str, data: bytes) -> None:
+        if direction == "tx":
+            self.sent.append(data)
+
+    def _time(self, event: Event) -> float:
+        if event.topic == self.mark and event.t is not None:
+            return event.t
+        exact = self.exact.get(event.log_time)
+        return exact if exact is not None else event.log_time / 1e9
+
+    def handle(self, event: Event) -> None:
+        """One recorded message, at its recorded time (the module docstring says what each topic does)."""
+        self.clock.now = now = self._time(event)
+        topic = event.topic
+        if topic == schemas.VISION:
+            self.pipeline.vision(event.data, now)
+        elif topic == schemas.REFEREE:
+            self.pipeline.referee(event.data, now)
+        elif topic == schemas.RADIO_RX:
+            self.link.hear(event.data)
+            while self.link.recv(0.0) is not None:
+                pass
+        elif topic == schemas.RADIO_TX:
+            self.pending.append(event.data)
+        elif topic == self.mark:
+            self._tick(now)
+
+    def _tick(self, now: float) -> None:
+        self.sent.clear()
+        self.pipeline.tick(now)
+        self.ticks += 1
+        self.start = now if self.start is None else self.start
+        self.end = now
+        what = first_difference(self.pending, self.sent)
+        self.pending = []
+        if what is None:
+            self.identical += 1
+        elif self.first is None:
+            self.first = Difference(now, what, self.ticks)
+
+    def close(self) -> None:
+        """Close the pipeline (its link sends the stop frames) and compare them with the recorded close."""
+        self.sent.clear()
+        self.pipeline.close()
+        if not self.pending:
+            return
+        what = first_difference(self.pending, self.sent)
+        self.close_state = "identical" if what is None else "different"
+        if what is not None and self.first is None:
+            self.first = Difference(self.clock.now, what, None)
+
+    def result(self) -> TeamReplay:
+        start = self.start if self.start is not None else 0.0
+        return TeamReplay(
+            self.prefix, self.ticks, self.identical, self.close_state, self.first, start, self.end
+        )
+
+
+def replay_log(log: RecordingLog) -> list[TeamReplay]:
+    """Every team of the recording, replayed one after the other."""
+    return [replay_team(team, log.source) for team in log.teams]
