@@ -103,23 +103,18 @@ def _split(topic: str) -> tuple[str, str] | None:
 
 
 def _read(file: Any, source: str) -> tuple[dict[str, TeamLog], bool]:
-    channels: dict[int, tuple[TeamLog, str] | None] = {}
-    teams: dict[str, TeamLog] = {}
+    channels: dict[int, tuple[str, str] | None] = {}
+    teams: dict[str, TeamLog] = {}  # a team is a prefix with a message (a channel alone is none)
     finished = False
     try:
         for record in StreamReader(file, skip_magic=False).records:
             if isinstance(record, Channel):
-                split = _split(record.topic)
-                if split is None:
-                    channels[record.id] = None
-                    continue
-                prefix, suffix = split
-                team = teams.setdefault(prefix, TeamLog(prefix))
-                channels[record.id] = (team, suffix)
+                channels[record.id] = _split(record.topic)
             elif isinstance(record, Message):
                 known = channels.get(record.channel_id)
                 if known is not None:
-                    _add(*known, record, source)
+                    prefix, suffix = known
+                    _add(teams.setdefault(prefix, TeamLog(prefix)), suffix, record, source)
             elif isinstance(record, Footer):
                 finished = True
     except (McapError, struct.error, EOFError):  # the cut of a killed recording: keep what came before

@@ -1,0 +1,174 @@
+"""``robostack replay FILE.mcap --check`` on a recorded in-process match: identical tick for tick; a damaged or
+incomplete recording is a named difference (exit 1), never a crash; a file that is no recording is exit 2."""
+
+from __future__ import annotations
+
+import base64
+import json
+from collections.abc import Callable
+from pathlib import Path
+
+import pytest
+from mcap.records import Channel, Message, Schema
+from mcap.stream_reader import StreamReader
+from mcap.writer import Writer
+
+from robostack.cli import main
+from robostack.model.world import TeamColor
+from robostack.soccer.baseline import BaselineTeam
+from robostack.soccer.ordered import OrderedTeam
+from sim.runner import MATCHES, InProcessMatch, MatchOptions
+
+OPTIONS = MatchOptions(MATCHES["2v2"], duration_s=5.0, seed=1)
+TICKS = 500  # 5 s at 100 Hz
+
+# (topic, index of the message on its topic, payload) -> the payload to write, or None to leave it out
+Edit = Callable[[str, int, bytes], bytes | None]
+
+
+@pytest.fixture(scope="module")
+def recording(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """5 s of 2v2, the order-based team (yellow) against the baseline (blue), both recorded."""
+    path = tmp_path_factory.mktemp("replay") / "match.mcap"
+    teams = {TeamColor.YELLOW: OrderedTeam(), TeamColor.BLUE: BaselineTeam()}
+    with InProcessMatch(OPTIONS, teams, record=str(path)) as match:
+        match.run()
+    return path
+
+
+def rewrite(source: Path, target: Path, edit: Edit, rename: Callable[[str], str] = str) -> Path:
+    """A copy of ``source`` written with the mcap writer, each message passed through ``edit`` in file order,
+    each topic through ``rename``."""
+    counts: dict[str, int] = {}
+    with open(source, "rb") as file_in, open(target, "wb") as file_out:
+        writer = Writer(file_out)
+        writer.start()
+        schemas: dict[int, int] = {}
+        channels: dict[int, tuple[int, str]] = {}
+        for record in StreamReader(file_in, skip_magic=False).records:
+            if isinstance(record, Schema):
+                schemas[record.id] = writer.register_schema(record.name, record.encoding, record.data)
+            elif isinstance(record, Channel):
+                channel = writer.register_channel(
+                    rename(record.topic), record.message_encoding, schemas.get(record.schema_id, 0)
+                )
+                channels[record.id] = (channel, record.topic)
+            elif isinstance(record, Message):
+                channel, topic = channels[record.channel_id]
+                index = counts[topic] = counts.get(topic, -1) + 1
+                data = edit(topic, index, record.data)
+                if data is not None:
+                    writer.add_message(channel, record.log_time, data, record.publish_time)
+        writer.finish()
+    return target
+
+
+def yellow_only(edit: Edit | None = None) -> Edit:
+    """Blue's topics left out (its replay costs most of the time), the rest through ``edit``."""
+
+    def only(topic: str, index: int, data: bytes) -> bytes | None:
+        if topic.startswith("/blue/"):
+            return None
+        return data if edit is None else edit(topic, index, data)
+
+    return only
+
+
+def run(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
+    code = main(["replay", *argv])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_a_recorded_match_replays_identically(recording: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = run(capsys, str(recording), "--check")
+    assert code == 0, out
+    assert f"yellow: identical {TICKS}/{TICKS} ticks, close identical" in out
+    assert f"blue: identical {TICKS}/{TICKS} ticks, close identical" in out
+    assert "recorded s per wall s" in out
+
+
+def test_json_says_the_same(recording: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    copy = rewrite(recording, tmp_path / "yellow.mcap", yellow_only())
+    code, out, _ = run(capsys, str(copy), "--check", "--json")
+    report = json.loads(out)
+    assert code == 0
+    assert report["identical"] is True
+    assert [(team["team"], team["identical_ticks"], team["ticks"]) for team in report["teams"]] == [
+        ("yellow", TICKS, TICKS)
+    ]
+    assert report["speed"] > 0
+
+
+def test_a_flipped_byte_names_its_tick(
+    recording: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    def flip(topic: str, index: int, data: bytes) -> bytes:
+        if topic != "/yellow/radio/tx" or index != 199:  # the frame of tick 200, t = 1.99 s
+            return data
+        message = json.loads(data)
+        frame = bytearray(base64.b64decode(message["data"]))
+        frame[6] ^= 0x01
+        message["data"] = base64.b64encode(bytes(frame)).decode()
+        return json.dumps(message).encode()
+
+    damaged = rewrite(recording, tmp_path / "flipped.mcap", yellow_only(flip))
+    code, out, _ = run(capsys, str(damaged), "--check")
+    assert code == 1, out
+    assert f"yellow: identical {TICKS - 1}/{TICKS} ticks, close identical" in out
+    assert "yellow: first difference at tick 200 (t = 1.990 s): byte 6:" in out
+    assert "recorded frame: does not decode" in out
+
+
+def test_a_one_team_file_under_no_prefix(
+    recording: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The field daemon's file: one team, the issue's bare topics."""
+    bare = rewrite(
+        recording, tmp_path / "bare.mcap", yellow_only(), rename=lambda t: t.removeprefix("/yellow")
+    )
+    code, out, _ = run(capsys, str(bare), "--check")
+    assert code == 0, out
+    assert f"team: identical {TICKS}/{TICKS} ticks, close identical" in out
+
+
+@pytest.mark.parametrize("removed", ["/yellow/referee", "/yellow/vision/wrapper"])
+def test_a_missing_input_is_a_difference_not_a_crash(
+    recording: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str], removed: str
+) -> None:
+    def without(topic: str, index: int, data: bytes) -> bytes | None:
+        return None if topic == removed else data
+
+    incomplete = rewrite(recording, tmp_path / "incomplete.mcap", yellow_only(without))
+    code, out, err = run(capsys, str(incomplete), "--check")
+    assert code == 1, out + err
+    assert "yellow: first difference at tick " in out
+    assert "Traceback" not in err
+
+
+def test_a_file_that_is_no_recording_is_one_line_and_exit_2(
+    recording: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    (tmp_path / "text.mcap").write_text("not mcap\n")
+    no_config = rewrite(recording, tmp_path / "no_config.mcap", yellow_only(_without_config))
+    for path, expected in [
+        (tmp_path / "missing.mcap", "file: expected a readable MCAP file"),
+        (tmp_path / "text.mcap", "format: expected an MCAP file"),
+        (no_config, "/yellow/config: expected the team's recorded configuration"),
+    ]:
+        code, out, err = run(capsys, str(path), "--check")
+        assert code == 2, (path, out, err)
+        assert out == ""
+        assert len(err.strip().splitlines()) == 1, err
+        assert str(path) in err and expected in err, err
+
+
+def _without_config(topic: str, index: int, data: bytes) -> bytes | None:
+    return None if topic.endswith("/config") else data
+
+
+def test_without_check_there_is_nothing_to_do(capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit) as exit_:
+        run(capsys, "some.mcap")
+    assert exit_.value.code == 2
+    assert "--check" in capsys.readouterr().err
