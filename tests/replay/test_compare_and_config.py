@@ -45,7 +45,8 @@ def test_a_difference_is_named_as_the_robot_and_field() -> None:
 def test_frames_missing_or_extra_are_counted() -> None:
     frame = wire(1, RobotCommand(0))
     assert first_difference([frame], []) == "recorded 1 frame, replayed 0 frames"
-    assert first_difference([frame, frame], [frame, wire(2, RobotCommand(0))]).startswith("frame 2 of 2: seq")
+    said = first_difference([frame, frame], [frame, wire(2, RobotCommand(0))])
+    assert said is not None and said.startswith("frame 2 of 2: seq")
 
 
 def test_a_frame_that_does_not_decode_is_said_to_with_the_byte() -> None:

@@ -17,6 +17,7 @@ from robostack.cli import main
 from robostack.model.world import TeamColor
 from robostack.soccer.baseline import BaselineTeam
 from robostack.soccer.ordered import OrderedTeam
+from robostack.soccer.team import Team
 from sim.runner import MATCHES, InProcessMatch, MatchOptions
 
 OPTIONS = MatchOptions(MATCHES["2v2"], duration_s=5.0, seed=1)
@@ -30,7 +31,7 @@ Edit = Callable[[str, int, bytes], bytes | None]
 def recording(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """5 s of 2v2, the order-based team (yellow) against the baseline (blue), both recorded."""
     path = tmp_path_factory.mktemp("replay") / "match.mcap"
-    teams = {TeamColor.YELLOW: OrderedTeam(), TeamColor.BLUE: BaselineTeam()}
+    teams: dict[TeamColor, Team] = {TeamColor.YELLOW: OrderedTeam(), TeamColor.BLUE: BaselineTeam()}
     with InProcessMatch(OPTIONS, teams, record=str(path)) as match:
         match.run()
     return path
