@@ -1,17 +1,18 @@
 """``robostack replay FILE.mcap --check``: re-run each recorded team on its recorded inputs and clock, and
 compare every radio frame it sends with the recorded one, byte for byte.
 
-Exit 0 and ``identical N/N ticks`` per team when every tick (and the close's stop frames, when recorded) sent
-the recorded bytes; exit 1 and each team's first difference (tick, time, robot, field, recorded vs replayed)
-otherwise. A file that is missing, is no MCAP file or holds no team's ``/config`` is one line and exit 2. The
-replay does not sleep: its speed (recorded seconds per wall second) is printed. The wall clock is read here,
-around the replay, never inside it.
+Exit 0 and ``identical N/N ticks`` per team when every tick (``--from``/``--to``: every tick in that
+window) and the close's stop frames, when recorded, sent the recorded bytes; exit 1 and each team's first
+difference (tick, time, robot, field, recorded vs replayed) otherwise. A file that is missing, is no MCAP
+file or holds no team's ``/config`` is one line and exit 2. The replay does not sleep: its speed (recorded
+seconds per wall second) is printed. The wall clock is read here, around the replay, never inside it.
 """
 
 from __future__ import annotations
 
 import argparse
 import logging
+import math
 import time
 from collections.abc import Sequence
 
@@ -29,7 +30,7 @@ def _check(args: argparse.Namespace) -> int:
     results, walls = [], []
     for team in log.teams:
         before = time.perf_counter()
-        results.append(replay_team(team, log.source))
+        results.append(replay_team(team, log.source, from_s=args.from_s, to_s=args.to_s))
         walls.append(time.perf_counter() - before)
     wall = time.perf_counter() - started
     span = max((result.end_s - result.start_s for result in results), default=0.0)
@@ -80,11 +81,37 @@ def _check(args: argparse.Namespace) -> int:
     return 0 if all(result.ok for result in results) else 1
 
 
+def _seconds(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected seconds >= 0, got {text!r}") from None
+    if not (math.isfinite(value) and value >= 0):
+        raise argparse.ArgumentTypeError(f"expected seconds >= 0, got {text!r}")
+    return value
+
+
 def main(argv: Sequence[str], prog: str) -> int:
     parser = Parser(prog=prog, description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("file", metavar="FILE.mcap", help="a recording (robostack sim --record)")
     parser.add_argument(
         "--check", action="store_true", required=True, help="compare every radio frame with the recorded one"
+    )
+    parser.add_argument(
+        "--from",
+        dest="from_s",
+        type=_seconds,
+        default=0.0,
+        metavar="S",
+        help="compare from S s after the first tick (the ticks before still run: the stack needs its history)",
+    )
+    parser.add_argument(
+        "--to",
+        dest="to_s",
+        type=_seconds,
+        default=math.inf,
+        metavar="S",
+        help="stop S s after the first tick",
     )
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
     parser.add_argument(

@@ -23,6 +23,7 @@ ns / 10⁹. Nothing reads the wall clock; the caller times the replay if it want
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from robostack.errors import ConfigError
@@ -47,7 +48,8 @@ class Difference:
 @dataclass(frozen=True)
 class TeamReplay:
     """One team's replay: ``identical`` of ``ticks`` ticks sent the recorded frames; the close's stop frames
-    were ``close`` (``"identical"``, ``"different"`` or ``"not recorded"``); the first difference, if any."""
+    were ``close`` (``"identical"``, ``"different"``, ``"not recorded"`` or not compared); the first difference,
+    if any; ``start_s``, ``end_s``: the first and the last tick run (compared or not), on the recorded clock."""
 
     prefix: str
     ticks: int
@@ -76,11 +78,20 @@ class _Clock:
         return self.now
 
 
-def replay_team(team: TeamLog, source: str) -> TeamReplay:
-    """Replay one team of the recording ``source`` (see the module docstring)."""
-    replayer = _Replayer(team, source)
+def replay_team(team: TeamLog, source: str, *, from_s: float = 0.0, to_s: float = math.inf) -> TeamReplay:
+    """Replay one team of the recording ``source`` (see the module docstring).
+
+    Only the ticks from ``from_s`` to ``to_s`` seconds after the team's first tick are compared and counted;
+    the ticks before ``from_s`` run all the same (the tracker and the game state need their history), the
+    replay stops after ``to_s``, and then the close is not compared.
+    """
+    replayer = _Replayer(team, source, from_s)
     try:
         for event in team.events:
+            if event.topic == replayer.mark and replayer.since_first(event) > to_s:
+                replayer.close_state = "not compared (--to)"
+                replayer.pending = []
+                break
             replayer.handle(event)
     finally:
         replayer.close()
@@ -90,7 +101,7 @@ def replay_team(team: TeamLog, source: str) -> TeamReplay:
 class _Replayer:
     """One team's pipeline on the recording, and the tally of its ticks."""
 
-    def __init__(self, team: TeamLog, source: str) -> None:
+    def __init__(self, team: TeamLog, source: str, from_s: float = 0.0) -> None:
         document = team.config or {}
         where = f"{source} {team.prefix or '(no prefix)'}/config"
         config = recorded.pipeline_config(document, where)
@@ -102,6 +113,9 @@ class _Replayer:
         self.prefix = team.prefix
         self.mark = mark
         self.exact = {event.log_time: event.t for event in team.events if event.topic == mark}
+        first = next((event for event in team.events if event.topic == mark), None)
+        self.first_tick = 0.0 if first is None else self._time(first)
+        self.from_s = from_s
         self.clock = _Clock()
         self.link = ReplayLink(team.link_url, clock=self.clock, stop_robots=config.robot_ids or ALL_ROBOTS)
         self.sent: list[bytes] = []
@@ -117,6 +131,10 @@ class _Replayer:
     def _tapped(self, direction: str, data: bytes) -> None:
         if direction == "tx":
             self.sent.append(data)
+
+    def since_first(self, event: Event) -> float:
+        """Seconds from the team's first tick to ``event``."""
+        return self._time(event) - self.first_tick
 
     def _time(self, event: Event) -> float:
         if event.topic == self.mark and event.t is not None:
@@ -144,11 +162,13 @@ class _Replayer:
     def _tick(self, now: float) -> None:
         self.sent.clear()
         self.pipeline.tick(now)
-        self.ticks += 1
+        recorded_frames, self.pending = self.pending, []
         self.start = now if self.start is None else self.start
         self.end = now
-        what = first_difference(self.pending, self.sent)
-        self.pending = []
+        if now - self.first_tick < self.from_s:  # run, not compared (--from)
+            return
+        self.ticks += 1
+        what = first_difference(recorded_frames, self.sent)
         if what is None:
             self.identical += 1
         elif self.first is None:

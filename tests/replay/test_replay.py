@@ -173,3 +173,12 @@ def test_without_check_there_is_nothing_to_do(capsys: pytest.CaptureFixture[str]
         run(capsys, "some.mcap")
     assert exit_.value.code == 2
     assert "--check" in capsys.readouterr().err
+
+
+def test_from_and_to_compare_a_window(
+    recording: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    copy = rewrite(recording, tmp_path / "yellow.mcap", yellow_only())
+    code, out, _ = run(capsys, str(copy), "--check", "--from", "1.005", "--to", "2.005")
+    assert code == 0, out
+    assert "yellow: identical 100/100 ticks, close not compared (--to)" in out
