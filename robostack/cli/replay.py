@@ -30,7 +30,9 @@ def _check(args: argparse.Namespace) -> int:
     results, walls = [], []
     for team in log.teams:
         before = time.perf_counter()
-        results.append(replay_team(team, log.source, from_s=args.from_s, to_s=args.to_s))
+        results.append(
+            replay_team(team, log.source, from_s=args.from_s, to_s=args.to_s, finished=log.finished)
+        )
         walls.append(time.perf_counter() - before)
     wall = time.perf_counter() - started
     span = max((result.end_s - result.start_s for result in results), default=0.0)

@@ -78,12 +78,15 @@ class _Clock:
         return self.now
 
 
-def replay_team(team: TeamLog, source: str, *, from_s: float = 0.0, to_s: float = math.inf) -> TeamReplay:
+def replay_team(
+    team: TeamLog, source: str, *, from_s: float = 0.0, to_s: float = math.inf, finished: bool = True
+) -> TeamReplay:
     """Replay one team of the recording ``source`` (see the module docstring).
 
     Only the ticks from ``from_s`` to ``to_s`` seconds after the team's first tick are compared and counted;
     the ticks before ``from_s`` run all the same (the tracker and the game state need their history), the
-    replay stops after ``to_s``, and then the close is not compared.
+    replay stops after ``to_s``, and then the close is not compared. Nor is it in a file that was not
+    ``finished``: what it holds after the last tick may be the start of a tick the cut took the rest of.
     """
     replayer = _Replayer(team, source, from_s)
     try:
@@ -93,6 +96,9 @@ def replay_team(team: TeamLog, source: str, *, from_s: float = 0.0, to_s: float 
                 replayer.pending = []
                 break
             replayer.handle(event)
+        if not finished:
+            replayer.close_state = "not recorded (file not finished)"
+            replayer.pending = []
     finally:
         replayer.close()
     return replayer.result()
@@ -194,4 +200,4 @@ class _Replayer:
 
 def replay_log(log: RecordingLog) -> list[TeamReplay]:
     """Every team of the recording, replayed one after the other."""
-    return [replay_team(team, log.source) for team in log.teams]
+    return [replay_team(team, log.source, finished=log.finished) for team in log.teams]

@@ -42,7 +42,7 @@ def rewrite(source: Path, target: Path, edit: Edit, rename: Callable[[str], str]
     each topic through ``rename``."""
     counts: dict[str, int] = {}
     with open(source, "rb") as file_in, open(target, "wb") as file_out:
-        writer = Writer(file_out)
+        writer = Writer(file_out, chunk_size=32_768)  # many chunks, as the recorder writes: a cut keeps most
         writer.start()
         schemas: dict[int, int] = {}
         channels: dict[int, tuple[int, str]] = {}
@@ -182,3 +182,30 @@ def test_from_and_to_compare_a_window(
     code, out, _ = run(capsys, str(copy), "--check", "--from", "1.005", "--to", "2.005")
     assert code == 0, out
     assert "yellow: identical 100/100 ticks, close not compared (--to)" in out
+
+
+def test_a_missing_stop_frame_is_a_difference_at_the_close(
+    recording: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    def without_last_stop(topic: str, index: int, data: bytes) -> bytes | None:
+        return None if topic == "/yellow/radio/tx" and index == TICKS + 2 else data  # the third stop frame
+
+    damaged = rewrite(recording, tmp_path / "two_stops.mcap", yellow_only(without_last_stop))
+    code, out, _ = run(capsys, str(damaged), "--check")
+    assert code == 1, out
+    assert f"yellow: identical {TICKS}/{TICKS} ticks, close different" in out
+    assert "yellow: first difference at the close (t = 5.000 s): recorded 2 frames, replayed 3 frames" in out
+
+
+def test_a_killed_recording_replays_up_to_its_cut(
+    recording: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    whole = rewrite(recording, tmp_path / "yellow.mcap", yellow_only()).read_bytes()
+    cut = tmp_path / "cut.mcap"
+    cut.write_bytes(whole[: len(whole) // 2])
+    code, out, _ = run(capsys, str(cut), "--check")
+    assert code == 0, out
+    assert "not finished (killed?)" in out
+    assert "close not recorded (file not finished)" in out
+    ticks = int(out.split("yellow: identical ")[1].split("/")[0])
+    assert 0 < ticks < TICKS
