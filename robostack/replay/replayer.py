@@ -96,9 +96,10 @@ def replay_team(
                 replayer.pending = []
                 break
             replayer.handle(event)
-        if not finished:
-            replayer.close_state = "not recorded (file not finished)"
-            replayer.pending = []
+        else:
+            if not finished:
+                replayer.close_state = "not recorded (file not finished)"
+                replayer.pending = []
     finally:
         replayer.close()
     return replayer.result()
