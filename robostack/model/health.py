@@ -1,9 +1,9 @@
 """The stack's own health: what it noticed about its inputs and its link, in one vocabulary.
 
 The pipeline raises an :class:`Alert` when a fault begins (stale vision, a lost link, a silent robot) and
-clears it when the fault ends; one-off refusals (a geometry packet far from the configured field, a camera
-clock jump) are raised and cleared at once. The log of alerts is what a daemon prints, a recording keeps and a
-fault-injection run measures its ``reported_after_s`` from.
+clears it when the fault ends; a one-off refusal (a geometry packet far from the configured field, a camera
+clock jump) is a raised alert with no clear, at most one of each kind a while. The log of alerts is what a
+daemon prints, a recording keeps and a fault-injection run measures its ``reported_after_s`` from.
 """
 
 from __future__ import annotations
