@@ -1,8 +1,8 @@
 """A recording read back for a replay: per team (topic prefix) its configuration and its messages in file order.
 
-The file is read record by record (``mcap``'s ``StreamReader``), so the messages come in the order they were
-written — the order the stack saw them; messages with equal log times keep it, which sorting by log time
-would not promise — and a file that was never finished (killed) is read up to its cut. A team is a prefix
+The file is read record by record (:func:`robostack.recording.salvage.records_until_cut`, as ``log info``
+and ``log recover`` read it), so the messages come in the order they were written — the order the stack saw
+them; messages with equal log times keep it, which sorting by log time would not promise — and a file that was never finished (killed) is read up to its cut. A team is a prefix
 under which a robostack channel was recorded: ``/yellow`` and ``/blue`` for an in-process match, ``""`` for
 the field daemon's one team (``robostack.recording.TeamRecorder``).
 
@@ -15,18 +15,16 @@ from __future__ import annotations
 import base64
 import binascii
 import json
-import struct
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from mcap.exceptions import McapError
-from mcap.records import Channel, Footer, Message
-from mcap.stream_reader import StreamReader
+from mcap.records import Channel, Message
 
 from robostack.errors import ConfigError
 from robostack.recording import schemas
+from robostack.recording.salvage import StreamEnd, records_until_cut
 from robostack.recording.summary import MAGIC
 
 FED = (schemas.VISION, schemas.REFEREE, schemas.RADIO_RX)
@@ -105,21 +103,16 @@ def _split(topic: str) -> tuple[str, str] | None:
 def _read(file: Any, source: str) -> tuple[dict[str, TeamLog], bool]:
     channels: dict[int, tuple[str, str] | None] = {}
     teams: dict[str, TeamLog] = {}  # a team is a prefix with a message (a channel alone is none)
-    finished = False
-    try:
-        for record in StreamReader(file, skip_magic=False).records:
-            if isinstance(record, Channel):
-                channels[record.id] = _split(record.topic)
-            elif isinstance(record, Message):
-                known = channels.get(record.channel_id)
-                if known is not None:
-                    prefix, suffix = known
-                    _add(teams.setdefault(prefix, TeamLog(prefix)), suffix, record, source)
-            elif isinstance(record, Footer):
-                finished = True
-    except (McapError, struct.error, EOFError):  # the cut of a killed recording: keep what came before
-        pass
-    return teams, finished
+    end = StreamEnd()
+    for record in records_until_cut(file, end):  # a killed recording: what came before its cut
+        if isinstance(record, Channel):
+            channels[record.id] = _split(record.topic)
+        elif isinstance(record, Message):
+            known = channels.get(record.channel_id)
+            if known is not None:
+                prefix, suffix = known
+                _add(teams.setdefault(prefix, TeamLog(prefix)), suffix, record, source)
+    return teams, end.finished
 
 
 def _add(team: TeamLog, suffix: str, message: Message, source: str) -> None:
