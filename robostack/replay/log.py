@@ -2,9 +2,10 @@
 
 The file is read record by record (:func:`robostack.recording.salvage.records_until_cut`, as ``log info``
 and ``log recover`` read it), so the messages come in the order they were written — the order the stack saw
-them; messages with equal log times keep it, which sorting by log time would not promise — and a file that was never finished (killed) is read up to its cut. A team is a prefix
-under which a robostack channel was recorded: ``/yellow`` and ``/blue`` for an in-process match, ``""`` for
-the field daemon's one team (``robostack.recording.TeamRecorder``).
+them; messages with equal log times keep it, which sorting by log time would not promise — and a file that
+was never finished (killed) is read up to its cut. A team is a prefix under which a robostack channel was
+recorded: ``/yellow`` and ``/blue`` for an in-process match, ``""`` for the field daemon's one team
+(``robostack.recording.TeamRecorder``).
 
 Only what a replay feeds or compares is kept: the datagrams, the radio frames (their bytes, base64 undone),
 and the tick marks (``/world``, or ``/decisions`` in a file without ``/world``) with their exact times.
