@@ -6,7 +6,7 @@ STAMP  := $(VENV)/.installed-stamp
 
 MCAP_CHECK := tools/mcap-check
 
-.PHONY: venv test test-slow lint typecheck sim live theory bench clean
+.PHONY: venv test test-slow lint typecheck sim live theory bench profile clean
 
 # Re-install only when the project metadata changed; otherwise this is a no-op.
 $(STAMP): pyproject.toml
@@ -59,6 +59,18 @@ theory: venv
 # QUICK=1: the same keys with fewer samples and a 10 s serve window instead of 60 s.
 bench: venv
 	$(PY) -m tools.bench --out build/bench.json $(if $(QUICK),--quick)
+
+# Where a match's time goes: py-spy samples `robostack sim` (the order-based team against the baseline, 30 s of sim
+# time) 250 times a second and writes a flame graph, build/profile-2v2.svg (open it in a browser; MATCH=11v11 for the
+# large field, FORMAT=speedscope for https://www.speedscope.app). py-spy reads the process from outside, so it needs
+# ptrace permission (in Docker: --cap-add SYS_PTRACE); docs/flamegraphs/ keeps one per release.
+MATCH  ?= 2v2
+FORMAT ?= flamegraph
+profile: venv
+	@mkdir -p build
+	$(VENV)/bin/py-spy record --rate 250 --format $(FORMAT) \
+		--output build/profile-$(MATCH).$(if $(filter speedscope,$(FORMAT)),json,svg) -- \
+		$(VENV)/bin/robostack sim --match $(MATCH) --duration 30 --seed 1 --yellow order --blue baseline
 
 clean:
 	rm -rf $(VENV) build .pytest_cache .mypy_cache .ruff_cache .hypothesis
