@@ -11,8 +11,8 @@ The definitions (docs/decisions.md, "Tournaments (issue 9)"):
 - **possession**: of the control ticks in which some robot had touched the ball since it was last placed
   (``SimWorld.last_touch``), the share in which it was one of the team's.
 - **EA share**: per team, the control ticks × robots in which each elementary action was the active one, read
-  from the stack's :class:`~robostack.pipeline.Tick` (``decisions``: one per robot, empty for a team without
-  EAs; a robot whose mission held counts as ``(none)``).
+  from the stack's decisions (``Tick.decisions``, ``InProcessMatch.last_decisions``: one per robot, empty for a
+  team without EAs; a robot whose mission held counts as ``(none)``).
 
 Everything is per colour here; the tournament maps colours to home and away. :class:`GameStats` takes one
 call per control tick, so a test can feed it a hand-made event list.
@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 from robostack.model.world import FieldGeometry, RobotKey, TeamColor
-from robostack.pipeline import Tick
+from robostack.soccer.team import RobotDecision
 from sim.events import BallOut, Event, Goal, Kick, Touch
 from sim.truth import BallTruth
 
@@ -83,12 +83,12 @@ class GameStats:
 
     def observe(self, match: InProcessMatch) -> None:
         """One control tick of ``match`` (``InProcessMatch.run(observe=...)``): its game controller's events, the
-        ball as the cameras captured it this tick (no second ``truth()``), the last touch and both stacks' ticks."""
+        ball as the cameras captured it this tick (no second ``truth()``), the last touch and both stacks' decisions."""
         self.feed(
             match.game_controller.pop_events(),
             match.field.truth.ball,
             match.world.last_touch,
-            match.last_ticks,
+            match.last_decisions,
         )
 
     def feed(
@@ -96,9 +96,10 @@ class GameStats:
         events: Sequence[Event],
         ball: BallTruth | None,
         last_touch: RobotKey | None,
-        ticks: Mapping[TeamColor, Tick] | None = None,
+        decisions: Mapping[TeamColor, Sequence[RobotDecision]] | None = None,
     ) -> None:
-        """One control tick: the field's events of it, the ball at its end, who touched it last, the ticks."""
+        """One control tick: the field's events of it, the ball at its end, who touched it last, and each
+        team's decisions in it (``RobotDecision``; none for a team without EAs)."""
         for event in events:
             if isinstance(event, Kick):
                 self._kick(event, ball)
@@ -108,9 +109,9 @@ class GameStats:
                 self._pass = None
         if last_touch is not None:
             self.possession_s[last_touch[0]] += self.dt
-        for color, tick in (ticks or {}).items():
+        for color, robots in (decisions or {}).items():
             counts = self.ea_time_s.setdefault(color, defaultdict(float))
-            for decision in tick.decisions:
+            for decision in robots:
                 counts["(none)" if decision.active is None else decision.active] += self.dt
 
     def _kick(self, kick: Kick, ball: BallTruth | None) -> None:

@@ -19,6 +19,10 @@ channel per team). The same bytes go over each, and the hand-offs above make the
 gives the same match on all three; a hand-off that does not complete within ``HANDOFF_TIMEOUT`` seconds is
 counted as a radio error (``late``) rather than waited for forever.
 
+With ``parallel`` the blue team's stack runs in a worker process of its own, in lockstep with this one
+(:mod:`sim.lockstep`): the two stacks' halves of each tick run at once on two cores, and the match is the same
+byte for byte. Only on ``pair`` and with neither ``record`` nor ``live``.
+
 With ``record`` (a path or a binary stream) both stacks are recorded into one MCAP file, each team's topics
 under ``/yellow`` and ``/blue`` (:class:`robostack.recording.TeamRecorder`); the file is finished at
 ``close()``, after the stop frames. ``live`` is another sink the same channels go to (a
@@ -39,6 +43,7 @@ from typing import IO
 
 from firmware_proto import TelemetryFrame
 from robostack.errors import ConfigError
+from robostack.model.health import Alert
 from robostack.model.rules import Division
 from robostack.model.world import FieldGeometry, TeamColor
 from robostack.pipeline import PipelineConfig, TeamPipeline, Tick
@@ -46,13 +51,14 @@ from robostack.radio import RadioLink, open_link
 from robostack.recording import MessageSink, Recorder, TeamRecorder, Tee
 from robostack.referee.state_machine import GameStateConfig
 from robostack.soccer.baseline import BaselineTeam
-from robostack.soccer.team import Team
+from robostack.soccer.team import RobotDecision, Team
 from sim.camera import PROFILES, CameraSystem
 from sim.endpoints import open_endpoint
 from sim.fault_report import FaultMeter, FaultReport
 from sim.faults import LinkFaults
 from sim.game_controller import GameController
 from sim.injection import FaultSchedule, InjectedFault
+from sim.lockstep import RemoteTeam
 from sim.match import MatchConfig
 from sim.transceiver import Transceiver
 from sim.world import SimWorld
@@ -231,7 +237,8 @@ class SimulatedField:
 class InProcessMatch:
     """One match, stack and sim in one process; see the module docstring. A context manager.
 
-    ``radio`` is the transport between each stack and its base station, one of ``RADIOS``.
+    ``radio`` is the transport between each stack and its base station, one of ``RADIOS``; ``parallel`` puts
+    the blue team's stack in a worker process (:mod:`sim.lockstep`; ``pair`` only, no ``record`` or ``live``).
     """
 
     def __init__(
@@ -242,9 +249,14 @@ class InProcessMatch:
         radio: str = "pair",
         record: str | IO[bytes] | None = None,
         live: MessageSink | None = None,
+        parallel: bool = False,
     ) -> None:
         if radio not in RADIOS:
             raise ConfigError("InProcessMatch", "radio", " or ".join(RADIOS), radio)
+        if parallel and (radio != "pair" or record is not None or live is not None):
+            raise ConfigError(
+                "InProcessMatch", "parallel", "the pair radio, with no recording and no live view", radio
+            )
         self.options = options
         self.radio = radio
         self.field = SimulatedField(options, radio=RADIOS[radio])
@@ -252,30 +264,41 @@ class InProcessMatch:
         self.game_controller = self.field.game_controller
         kind = options.kind
         self.links: dict[TeamColor, RadioLink] = {}
-        self.pipelines: dict[TeamColor, TeamPipeline] = {}
+        self.pipelines: dict[TeamColor, TeamPipeline] = {}  # the stacks in this process
+        self.remotes: dict[TeamColor, RemoteTeam] = {}  # the stacks in a worker process (``parallel``)
         self._telemetry_heard = dict.fromkeys(COLORS, 0)
         self._late = 0
-        self.last_ticks: dict[
-            TeamColor, Tick
-        ] = {}  # what each stack decided in the latest step (tournaments)
+        # What each stack decided in the latest step: every team's decisions (the EA shares, tournaments' counts)
+        # and the whole Tick of each stack in this process (a worker's too with fault injection: its meter
+        # reads them; see sim.lockstep for why not always).
+        self.last_decisions: dict[TeamColor, tuple[RobotDecision, ...]] = {}
+        self.last_ticks: dict[TeamColor, Tick] = {}
         teams = teams or {color: BaselineTeam() for color in COLORS}
         ids = range(kind.robots)
         self.fault_meter = FaultMeter(options.inject, dict.fromkeys(COLORS, ids)) if options.inject else None
         try:
             for color in COLORS:
-                link = open_link(
-                    self.field.stations[color].stack_url, clock=self._clock, stop_robots=range(kind.robots)
-                )
-                self.links[color] = link
                 config = PipelineConfig(
                     GameStateConfig(our_color=color, division=kind.division),
                     geometry=kind.geometry,
                     robot_ids=tuple(range(kind.robots)),
                 )
+                if parallel and color is TeamColor.BLUE:
+                    url = self.field.stations[color].stack_url
+                    self.remotes[color] = RemoteTeam(
+                        color, config, teams[color], kind.robots, url, full_ticks=bool(options.inject)
+                    )
+                    continue
+                link = open_link(
+                    self.field.stations[color].stack_url, clock=self._clock, stop_robots=range(kind.robots)
+                )
+                self.links[color] = link
                 self.pipelines[color] = TeamPipeline(config, teams[color], link)
         except BaseException:
             for link in self.links.values():
                 link.close()
+            for remote in self.remotes.values():
+                remote.close()
             self.field.close()
             raise
         self.recorder: Recorder | None = None
@@ -304,27 +327,43 @@ class InProcessMatch:
         return self.world.time
 
     def step(self) -> None:
-        """One control tick (see the module docstring)."""
+        """One control tick (see the module docstring). A worker's stack ticks while this process's does."""
         now = self.world.time
-        for color in COLORS:
-            self.last_ticks[color] = self.pipelines[color].tick(now)
+        for remote in self.remotes.values():
+            remote.tick(now)
+        for color, pipeline in self.pipelines.items():
+            tick = self.last_ticks[color] = pipeline.tick(now)
+            self.last_decisions[color] = tick.decisions
             self._hand_over(color)
+        for color, remote in self.remotes.items():
+            self.last_decisions[color], remote_tick = remote.result()
+            if remote_tick is not None:
+                self.last_ticks[color] = remote_tick
+            self._handed_over(color, remote.frames_sent)
         vision, referee = self.field.advance()
         now = self.world.time
+        for color, remote in self.remotes.items():
+            remote.inputs(now, vision, referee, due=self.field.stations[color].telemetry_sent)
         for pipeline in self.pipelines.values():
             for datagram in vision:
                 pipeline.vision(datagram, now)
             for datagram in referee:
                 pipeline.referee(datagram, now)
-        for color in COLORS:
+        for color in self.pipelines:
             self._drain(color)
         if self.fault_meter is not None:
             self.fault_meter.observe(self.last_ticks, self.field.truth)
 
     def _hand_over(self, color: TeamColor) -> None:
         """The frames the stack sent are at its base station: written by the link, read by the station."""
-        link, station = self.links[color], self.field.stations[color]
-        if not (link.flush(HANDOFF_TIMEOUT) and station.await_frames(link.frames_sent, HANDOFF_TIMEOUT)):
+        link = self.links[color]
+        if not link.flush(HANDOFF_TIMEOUT):
+            self._late += 1
+            return
+        self._handed_over(color, link.frames_sent)
+
+    def _handed_over(self, color: TeamColor, frames_sent: int) -> None:
+        if not self.field.stations[color].await_frames(frames_sent, HANDOFF_TIMEOUT):
             self._late += 1
 
     def _drain(self, color: TeamColor) -> None:
@@ -357,24 +396,29 @@ class InProcessMatch:
 
     def result(self) -> MatchResult:
         score = self.game_controller.score
-        frames = sum(link.stats().frames_sent for link in self.links.values())
+        counts = {color: remote.counts() for color, remote in self.remotes.items()}
+        links = [link.stats() for link in self.links.values()] + [count.link for count in counts.values()]
         errors = (
             self.field.radio_errors()
-            + sum(sum(link.stats().errors.values()) for link in self.links.values())
+            + sum(sum(stats.errors.values()) for stats in links)
             + self._late
+            + sum(count.late for count in counts.values())
         )
         rejected: dict[str, int] = {}
-        for color, pipeline in self.pipelines.items():
-            for kind, count in {**pipeline.stats.as_dict(), **pipeline.tracker.stats.as_dict()}.items():
+        alerts: dict[TeamColor, list[Alert]] = {}
+        for color in COLORS:
+            pipeline = self.pipelines.get(color)
+            layers = pipeline.rejected() if pipeline is not None else counts[color].rejected
+            alerts[color] = list(pipeline.alerts if pipeline is not None else counts[color].alerts)
+            for kind, count in {**layers["pipeline"], **layers["tracker"]}.items():
                 rejected[f"{color.name.lower()}.{kind}"] = count
         reports: tuple[FaultReport, ...] = ()
         if self.fault_meter is not None:
-            alerts = {color: pipeline.alerts for color, pipeline in self.pipelines.items()}
             reports = tuple(self.fault_meter.figures(alerts, self.world.time))
         return MatchResult(
             score={"yellow": score[TeamColor.YELLOW], "blue": score[TeamColor.BLUE]},
             sim_time_s=self.world.time,
-            radio={"frames": frames, "errors": errors},
+            radio={"frames": sum(stats.frames_sent for stats in links), "errors": errors},
             rule_violations=dict(self.game_controller.rule_violations),
             input_rejected=rejected,
             watchdog_stops=self.field.watchdog_stops(),
@@ -385,12 +429,19 @@ class InProcessMatch:
         """Stop every robot over its link (the links send stop frames), then release the base stations.
 
         The stations read the stop frames first (bounded, as every tick), so they reach the robots on a pty too.
+        A worker's stack stops its robots the same way and its process ends.
         """
-        for color, pipeline in self.pipelines.items():
-            pipeline.close()
+        for color in COLORS:
             station = self.field.stations[color]
+            if color in self.remotes:
+                remote = self.remotes[color]
+                remote.close()
+                frames_sent = remote.frames_sent
+            else:
+                self.pipelines[color].close()
+                frames_sent = self.links[color].frames_sent
             if not station.closed:
-                station.await_frames(self.links[color].frames_sent, HANDOFF_TIMEOUT)
+                station.await_frames(frames_sent, HANDOFF_TIMEOUT)
         if self.recorder is not None:
             self.recorder.close()
         self.field.close()

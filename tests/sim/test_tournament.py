@@ -10,9 +10,8 @@ import pytest
 
 from robostack.cli import main
 from robostack.errors import ConfigError
-from robostack.model.game import GamePhase, GameState
+from robostack.model.game import GameState
 from robostack.model.world import FieldGeometry, TeamColor, WorldState
-from robostack.pipeline import Tick
 from robostack.soccer.simple_teams import IdleTeam
 from robostack.soccer.team import RobotDecision, TeamDecision
 from sim.events import BallOut, Event, Goal, GoalSide, Kick, OutLine, Touch
@@ -125,19 +124,17 @@ def test_possession_is_the_share_of_ticks_with_a_known_last_touch() -> None:
     assert GameStats(GEOMETRY).possession(Y) == 0.0
 
 
-def deciding_tick(*active: str | None) -> Tick:
-    decisions = tuple(
+def deciding(*active: str | None) -> tuple[RobotDecision, ...]:
+    return tuple(
         RobotDecision(number, (), name, 0.0, None if name is None else False, name is None)
         for number, name in enumerate(active)
     )
-    return Tick(0.0, None, GameState(GamePhase.RUNNING), (), (), decisions)
 
 
-def test_ea_time_comes_from_the_ticks_decisions() -> None:
+def test_ea_time_comes_from_the_decisions() -> None:
     stats = GameStats(GEOMETRY, dt=0.01)
-    without_eas = Tick(0.0, None, GameState(GamePhase.RUNNING), (), ())
-    stats.feed([], None, None, {Y: deciding_tick("shoot", "defense"), B: without_eas})
-    stats.feed([], None, None, {Y: deciding_tick("shoot", None)})
+    stats.feed([], None, None, {Y: deciding("shoot", "defense"), B: ()})
+    stats.feed([], None, None, {Y: deciding("shoot", None)})
     assert stats.ea_time_s[Y] == pytest.approx({"shoot": 0.02, "defense": 0.01, "(none)": 0.01})
     assert not stats.ea_time_s[B]  # a team without EAs has no share
 
