@@ -7,11 +7,16 @@ no commands (physics only), so the ratio is what the stack and the sim's sensors
 real-time factors are 1 s / median (``build/bench.json``'s summary: ``sim_2v2_realtime_factor``,
 ``sim_2v2_physics_realtime_factor``, ``sim_11v11_realtime_factor``); ``extra`` gives the subject's factor over
 its first second (kick-off: the robots still stand).
+
+The lockstep rows (``sim_2v2_lockstep_realtime_factor``, ``sim_11v11_lockstep_realtime_factor``) play the same
+matches with the blue stack in a worker process (:mod:`sim.lockstep`), beside the match in one process: the
+ratio is the speed-up two cores give, which only a machine with a core free for the worker shows.
 """
 
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 
 from sim.runner import MATCHES, InProcessMatch, MatchOptions, SimulatedField
 from tools.benchmarks.harness import Comparison
@@ -45,5 +50,30 @@ def _match(name: str) -> Comparison:
     )
 
 
+def _lockstep(name: str) -> Comparison:
+    """The same match with the blue stack in a worker process (``parallel``: sim.lockstep) against the match in
+    one process, timed alternately: the ratio is what the second core gives."""
+    options = MatchOptions(MATCHES[name], duration_s=3600.0, seed=1)
+    lockstep, in_process = InProcessMatch(options, parallel=True), InProcessMatch(options)
+    ticks = options.control_hz
+
+    def one_second(match: InProcessMatch) -> Callable[[], None]:
+        def play() -> None:
+            for _ in range(ticks):
+                match.step()
+
+        return play
+
+    return Comparison(
+        f"{name} match in lockstep, 1 s of sim time",
+        "the blue stack in a worker process (InProcessMatch(parallel=True))",
+        one_second(lockstep),
+        "the same match in one process",
+        one_second(in_process),
+        unit="sim second",
+        key=f"match_{name}_lockstep",
+    )
+
+
 def comparisons() -> list[Comparison]:
-    return [_match("2v2"), _match("11v11")]
+    return [_match("2v2"), _match("11v11"), _lockstep("2v2"), _lockstep("11v11")]

@@ -61,16 +61,18 @@ def _factor(result: Result) -> float:
     return 1.0 / result.median_s
 
 
-def _physics_factor(result: Result) -> float | None:
-    return None if result.reference_median_s is None else 1.0 / result.reference_median_s
-
-
 def _extra(name: str) -> Callable[[Result], float | None]:
     def read(result: Result) -> float | None:
         value = (result.extra or {}).get(name)
         return None if value is None else float(value)
 
     return read
+
+
+def _reference_factor(result: Result) -> float | None:
+    """Sim seconds per wall second of the reference (a row timed per sim second: the bare physics, the match
+    in one process)."""
+    return None if result.reference_median_s is None else 1.0 / result.reference_median_s
 
 
 def _reference_us(result: Result) -> float | None:
@@ -139,12 +141,12 @@ FIGURES: tuple[Figure, ...] = (
         _factor,
         ">= 25 and >= 0.5 x sim_2v2_physics_realtime_factor",
         _sim_2v2_met,
-        _reference(_physics_factor, unit="real-time factor"),
+        _reference(_reference_factor, unit="real-time factor"),
     ),
     Figure(
         "sim_2v2_physics_realtime_factor",
         "match_2v2",
-        _physics_factor,
+        _reference_factor,
         reference=_reference(_factor, "the whole match of the same world (real-time factor)"),
     ),
     Figure(
@@ -153,7 +155,23 @@ FIGURES: tuple[Figure, ...] = (
         _factor,
         ">= 10",
         _at_least(10.0),
-        _reference(_physics_factor, unit="real-time factor"),
+        _reference(_reference_factor, unit="real-time factor"),
+    ),
+    Figure(
+        "sim_2v2_lockstep_realtime_factor",
+        "match_2v2_lockstep",
+        _factor,
+        ">= 25",
+        _at_least(25.0),
+        _reference(_reference_factor, unit="real-time factor"),
+    ),
+    Figure(
+        "sim_11v11_lockstep_realtime_factor",
+        "match_11v11_lockstep",
+        _factor,
+        ">= 10",
+        _at_least(10.0),
+        _reference(_reference_factor, unit="real-time factor"),
     ),
     Figure(
         "serve_11v11_realtime_margin",
