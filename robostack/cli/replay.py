@@ -290,6 +290,16 @@ def _inputs(args: argparse.Namespace, log: Any) -> int:
 # ---- what the three share ----
 
 
+def _jobs(text: str) -> int:
+    try:
+        jobs = int(text)
+    except ValueError:
+        jobs = 0
+    if jobs < 1:
+        raise argparse.ArgumentTypeError(f"expected a number of processes >= 1, got {text!r}")
+    return jobs
+
+
 def _each(
     args: argparse.Namespace,
     teams: Sequence[Any],
@@ -300,16 +310,28 @@ def _each(
 ) -> tuple[list[Any], list[float], float, float, Any]:
     """``replay(team, recorder, progress)`` for each team, timed, under one progress bar and, with ``write``
     and ``-o``, into one recorder (closed on return): the results, each one's wall time, the recorded span
-    (the longest team's), the whole wall time since the start, the recorder (``None`` without ``-o``)."""
-    results, walls = [], []
+    (the longest team's), the whole wall time since the start, the recorder (``None`` without ``-o``).
+    Without a recorder the teams replay side by side, a process each (``--jobs``, :mod:`.replay.parallel`)."""
+    from robostack.replay.parallel import run_all
+
     with (
         _output(args) if write else contextlib.nullcontext() as recorder,
         _progress(args, teams, marks=marks) as bar,
     ):
-        for team in teams:
-            before = time.perf_counter()
-            results.append(replay(team, recorder, bar))
-            walls.append(time.perf_counter() - before)
+
+        def timed(team: Any) -> Callable[[Callable[[int], object] | None], tuple[Any, float]]:
+            def call(progress: Callable[[int], object] | None) -> tuple[Any, float]:
+                before = time.perf_counter()
+                result = replay(team, recorder, progress if progress is not None else bar)
+                return result, time.perf_counter() - before
+
+            return call
+
+        # One file, one writer: the teams of an -o replay one after the other; otherwise side by side.
+        jobs = 1 if recorder is not None else args.jobs
+        timed_results = run_all([timed(team) for team in teams], progress=bar, jobs=jobs)
+    results = [result for result, _ in timed_results]
+    walls = [team_wall for _, team_wall in timed_results]
     span = max((result.end_s - result.start_s for result in results), default=0.0)
     return results, walls, span, time.perf_counter() - args.started, recorder
 
@@ -477,6 +499,14 @@ def main(argv: Sequence[str], prog: str) -> int:
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
     parser.add_argument(
         "--no-progress", action="store_true", help="no progress bar (it shows on a terminal only)"
+    )
+    parser.add_argument(
+        "--jobs",
+        type=_jobs,
+        default=None,
+        metavar="N",
+        help="teams replayed at once, each in a process of its own (default: one per core; 1: one after the "
+        "other; always 1 with -o, whose file has one writer); the results are the same",
     )
     parser.add_argument(
         "--verbose", action="store_true", help="show the replayed stack's own log (its alerts)"
