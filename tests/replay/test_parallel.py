@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from robostack.cli import main
-from robostack.replay import read_log, replay_team
+from robostack.replay import TeamLog, TeamReplay, read_log, replay_team
 from robostack.replay.parallel import ReplayWorkerError, run_all
 
 
@@ -18,17 +18,15 @@ def test_side_by_side_gives_what_one_by_one_gives(recording: Path) -> None:
     assert len(log.teams) == 2
     told: dict[str, list[int]] = {"parallel": [], "one by one": []}
 
-    def calls() -> list[Callable[[Callable[[int], object] | None], object]]:
-        return [
-            lambda progress, team=team: replay_team(
-                team, log.source, finished=log.finished, progress=progress
-            )
-            for team in log.teams
-        ]
+    def calls() -> list[Callable[[Callable[[int], object] | None], TeamReplay]]:
+        def one(team: TeamLog) -> Callable[[Callable[[int], object] | None], TeamReplay]:
+            return lambda progress: replay_team(team, log.source, finished=log.finished, progress=progress)
+
+        return [one(team) for team in log.teams]
 
     parallel = run_all(calls(), progress=told["parallel"].append, jobs=2)
     one_by_one = run_all(calls(), progress=told["one by one"].append, jobs=1)
-    assert parallel == one_by_one and all(result.ok for result in parallel)  # type: ignore[attr-defined]
+    assert parallel == one_by_one and all(result.ok for result in parallel)
     assert sum(told["parallel"]) == sum(told["one by one"]) > 0  # every worker's progress reached the bar
 
 
