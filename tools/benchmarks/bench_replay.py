@@ -4,14 +4,16 @@ A 2v2 in-process match (the order-based team yellow against the baseline blue, s
 recording (a temporary file); then:
 
 - subject: ``robostack replay --check``'s work on it — the file read and decoded (:func:`read_log`) and both
-  teams replayed, one after the other (each a fresh pipeline on the recorded inputs and clock, every frame
+  teams replayed side by side, a forked process each, as the command does on a machine with two cores
+  (:mod:`robostack.replay.parallel`; each a fresh pipeline on the recorded inputs and clock, every frame
   compared);
 - reference: reading and decoding the file alone. The ratio is the stack's share: the file costs 1 / ratio of
   the replay.
 
 ``extra``: ``replay_realtime_factor`` (recorded seconds per wall second of the subject, the median of three
 runs before the samples), ``file_realtime_factor`` (the same for the reading alone: what the replay's own part
-would allow) and ``recorded_s``.
+would allow), ``one_by_one_realtime_factor`` (the teams one after the other in this process: ``--jobs 1``)
+and ``recorded_s``.
 """
 
 from __future__ import annotations
@@ -24,7 +26,8 @@ from collections.abc import Callable
 from pathlib import Path
 
 from robostack.model.world import TeamColor
-from robostack.replay import RecordingLog, TeamReplay, read_log, replay_team
+from robostack.replay import RecordingLog, TeamLog, TeamReplay, read_log, replay_team
+from robostack.replay.parallel import run_all
 from robostack.soccer.baseline import BaselineTeam
 from robostack.soccer.ordered import OrderedTeam
 from robostack.soccer.team import Team
@@ -61,17 +64,24 @@ def comparisons() -> list[Comparison]:
     def read() -> RecordingLog:
         return read_log(path)
 
-    def replay() -> list[TeamReplay]:
+    def replay(jobs: int | None = None) -> list[TeamReplay]:
         log = read()
-        return [replay_team(team, log.source, finished=log.finished) for team in log.teams]
+
+        def one(team: TeamLog) -> Callable[[object], TeamReplay]:
+            return lambda progress: replay_team(team, log.source, finished=log.finished)
+
+        return run_all([one(team) for team in log.teams], jobs=jobs)
 
     results = replay()
+    if results != replay(jobs=1):
+        raise RuntimeError("bench_replay: the teams side by side did not replay as one by one")
     recorded = max(result.end_s - result.start_s for result in results)
     replay_s, read_s = _median_s(replay), _median_s(read)
+    one_by_one_s = _median_s(lambda: replay(jobs=1))
     return [
         Comparison(
             f"2v2 replay --check, {SECONDS:g} s recording",
-            "read the file + replay both teams",
+            "read the file + replay both teams side by side",
             replay,
             "read and decode the file alone",
             read,
@@ -79,6 +89,7 @@ def comparisons() -> list[Comparison]:
             extra={
                 "replay_realtime_factor": round(recorded / replay_s, 2),
                 "file_realtime_factor": round(recorded / read_s, 2),
+                "one_by_one_realtime_factor": round(recorded / one_by_one_s, 2),
                 "recorded_s": round(recorded, 3),
             },
             key="replay_2v2",
