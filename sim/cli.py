@@ -10,10 +10,13 @@ to pace it (``--speed``, and real time with ``--foxglove``, so that a person wat
 from __future__ import annotations
 
 import argparse
+import contextlib
 import logging
 import math
+import signal
+import threading
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from typing import TYPE_CHECKING, Any, Literal
 
 from robostack.cli._common import Parser, add_foxglove_option, print_json, seed
@@ -68,10 +71,14 @@ def _match(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
             observe: Callable[[InProcessMatch], None] = stats.observe
             if not math.isinf(speed):
                 observe = _paced(stats.observe, Pacer(speed, match.time))
-            try:
-                result = match.run(observe=observe)
-            except KeyboardInterrupt:  # watching live and seen enough: the match so far, closed as usual
-                result = match.result()
+            # Watching live and seen enough: Ctrl-C ends the match after the tick it came in, and the match so
+            # far is reported and closed as usual (the signal only sets a flag: an exception raised wherever
+            # the main thread happened to be could leave a lock of the recorder or the live view held).
+            with _interrupt_between_ticks() as interrupted:
+                try:
+                    result = match.run(observe=_until(interrupted, observe))
+                except (_CtrlCError, KeyboardInterrupt):
+                    result = match.result()
     finally:
         if live is not None:
             live.close()
@@ -154,6 +161,36 @@ def _live(port: int | None, prog: str, speed: float, *, verbose: bool) -> LiveVi
     except LiveViewError as error:
         stderr(f"{prog}: {error}")
         return False
+
+
+class _CtrlCError(Exception):
+    """Ctrl-C (SIGINT) came during the last tick."""
+
+
+@contextlib.contextmanager
+def _interrupt_between_ticks() -> Iterator[threading.Event]:
+    """While the match runs, SIGINT sets the event instead of raising ``KeyboardInterrupt`` (main thread only;
+    elsewhere the event never sets and Ctrl-C raises as usual)."""
+    interrupted = threading.Event()
+    if threading.current_thread() is not threading.main_thread():
+        yield interrupted
+        return
+    previous = signal.signal(signal.SIGINT, lambda signum, frame: interrupted.set())
+    try:
+        yield interrupted
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def _until(
+    interrupted: threading.Event, observe: Callable[[InProcessMatch], None]
+) -> Callable[[InProcessMatch], None]:
+    def checked(match: InProcessMatch) -> None:
+        observe(match)
+        if interrupted.is_set():
+            raise _CtrlCError
+
+    return checked
 
 
 def _paced(observe: Callable[[InProcessMatch], None], pacer: Pacer) -> Callable[[InProcessMatch], None]:
