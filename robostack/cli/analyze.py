@@ -1,4 +1,5 @@
-"""``robostack analyze``: Theorem 1's bounds, coding complexity and a Monte-Carlo of the worst-case chain."""
+"""``robostack analyze``: Theorem 1's bounds, coding complexity, a Monte-Carlo of the worst-case chain, and
+p̂ and Θ measured from recordings (``analyze log``)."""
 
 from __future__ import annotations
 
@@ -13,7 +14,7 @@ from robostack.core import analysis
 from robostack.errors import ConfigError
 
 # The line `robostack --help` shows; read from this source without importing it (robostack/cli).
-SUMMARY = "Theorem 1 bounds, coding complexity, Monte-Carlo of the chain"
+SUMMARY = "Theorem 1 bounds, coding complexity, Monte-Carlo of the chain, p̂ and Θ measured from recordings"
 MAX_TRIALS = 10_000_000
 """The most runs ``analyze simulate`` holds in memory at once (about 60 bytes each: 0.6 GB)."""
 
@@ -180,6 +181,103 @@ def _plot(
         plt.close(figure)
 
 
+def _probability_level(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not 0.0 < value < 1.0:
+        raise argparse.ArgumentTypeError(f"expected a level in (0, 1), got {text!r}")
+    return value
+
+
+def _log(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
+    from robostack.core.estimate import chain
+    from robostack.replay.measure import measure
+
+    measured = measure(args.files, team=args.team)
+    confidence, quantile = args.confidence, args.quantile
+    actions = {}
+    for name in sorted(measured.counts, key=lambda name: (-measured.counts[name].activations, name)):
+        counts = measured.counts[name]
+        actions[name] = {
+            "activations": counts.activations,
+            "successes": counts.successes,
+            "failures": counts.failures,
+            "censored": counts.censored,
+            "p_hat": counts.p_hat(confidence),
+            "p_hat_point": counts.p_hat_point(),
+            "theta_s": counts.theta(quantile),
+        }
+    running = measured.orderings.get("running", ())
+    p = chain(measured.counts, running, confidence)
+    violations = {name: len(c.violations) for name, c in sorted(measured.counts.items()) if c.violations}
+    by_ordering: dict[str, dict[str, int]] = {}
+    for name, counts in sorted(measured.counts.items()):
+        for _, _, ordering in counts.violations:
+            table = by_ordering.setdefault(ordering, {})
+            table[name] = table.get(name, 0) + 1
+    first = {
+        name: [{"t": t, "agent": str(agent), "ordering": ordering} for t, agent, ordering in c.violations[:3]]
+        for name, c in sorted(measured.counts.items())
+        if c.violations
+    }
+    report = {
+        "files": list(args.files),
+        "teams": list(measured.teams),
+        "skipped": [{"team": where, "why": why} for where, why in measured.skipped],
+        "robot_ticks": measured.robot_ticks,
+        "confidence": confidence,
+        "theta_quantile": quantile,
+        "actions": actions,
+        "running_order": list(running),
+        "r": None if p is None else analysis.rate(p),
+        "violations": violations,
+        "violations_by_ordering": dict(sorted(by_ordering.items())),
+        "violations_first": first,
+    }
+    if args.json:
+        print_json(report)
+        return 0
+    print(
+        f"{len(measured.teams)} order-based team(s), {measured.robot_ticks} robot-ticks: {', '.join(measured.teams)}"
+    )
+    for where, why in measured.skipped:
+        print(f"{where}: skipped, {why}")
+    rows = [
+        [
+            name,
+            row["activations"],
+            row["successes"],
+            row["failures"],
+            row["censored"],
+            "-" if row["p_hat_point"] is None else f"{row['p_hat_point']:.3f}",
+            "-" if row["p_hat"] is None else f"{row['p_hat']:.3f}",
+            "-" if row["theta_s"] is None else f"{row['theta_s']:.2f}",
+            violations.get(name, 0),
+        ]
+        for name, row in actions.items()
+    ]
+    header = ["EA", "activations", "successes", "failures", "censored", "p̂ point", f"p̂ ≥ ({confidence:g})"]
+    print_table(rows, [*header, f"Θ s (q{quantile:g})", "ψ without higher φ"])
+    if p is None:
+        print("r: not measured (an EA of the running ordering has no outcome or a p̂ bound of 0)")
+    else:
+        print(f"r (running ordering, measured p̂ bounds): {report['r']:.6g}")
+    for name, examples in first.items():
+        where = ", ".join(
+            f"{ordering} {count}"
+            for ordering, table in by_ordering.items()
+            for n, count in table.items()
+            if n == name
+        )
+        shown = ", ".join(f"t = {example['t']:.2f} s {example['agent']}" for example in examples)
+        print(
+            f"{name}: ψ held with no higher φ nor the mission {violations[name]} times ({where}); first {shown}"
+        )
+    return 0
+
+
 def main(argv: Sequence[str], prog: str) -> int:
     parser = Parser(prog=prog, description=__doc__)
     commands = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
@@ -209,6 +307,30 @@ def main(argv: Sequence[str], prog: str) -> int:
     )
     simulate.add_argument("--plot", metavar="PNG", help="also draw survival and bounds (needs matplotlib)")
     simulate.set_defaults(run=_simulate, parser=simulate)
+
+    log = commands.add_parser(
+        "log",
+        help="p̂ and Θ of every EA measured from recordings, and Theorem 1's hypothesis checked on them",
+        description="Read the order-based teams' /decisions of each FILE: per EA its activations, their "
+        "outcomes (success: handed on to a higher EA or the mission; failure: fell to a lower one; censored: "
+        "the game phase changed the ordering, or the record ended), p̂ as a point estimate and a one-sided "
+        "Clopper-Pearson lower bound, Θ as a high quantile of the successes' durations; r of the running "
+        "ordering from the bounds; and every tick where an EA's ψ held while no higher EA's φ nor the mission "
+        "did (Theorem 1's hypothesis broken), with times to open in Foxglove.",
+    )
+    log.add_argument("files", nargs="+", metavar="FILE.mcap", help="recordings (robostack sim/run --record)")
+    log.add_argument("--team", help="only this team of each file: yellow, blue, or team (the field daemon's)")
+    log.add_argument(
+        "--confidence", type=_probability_level, default=0.95, help="level of p̂'s lower bound (default 0.95)"
+    )
+    log.add_argument(
+        "--quantile",
+        type=_probability_level,
+        default=0.95,
+        help="quantile of the durations for Θ (default 0.95)",
+    )
+    log.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    log.set_defaults(run=_log, parser=log)
 
     args = parser.parse_args(argv)
     code: int = args.run(args, args.parser)

@@ -1,0 +1,169 @@
+"""p̂ and Θ measured from what an order-based policy decided, and Theorem 1's hypothesis checked against it.
+
+The paper could not measure its transition probabilities (its Section 5 leaves it to future work). A run of
+Algorithm 1 that records, every tick and for every agent, the ordering it played, the EA it applied and whether
+that EA's ψ held (:class:`Step`) holds what they need:
+
+- **An activation** of EA *A* is a maximal run of consecutive steps of one agent applying *A* under one ordering.
+  Its outcome is read at the step after it. The ordering there is the same and the mission holds, or an EA
+  above *A* in the ordering is applied: a **success** — the state reached a higher EA's φ, which Theorem 1's
+  chain counts as progress, *A*'s ψ being what is designed to bring that about (ψ_A ⇒ φ_higher). An EA below *A*
+  is applied, or none: a **failure** — *A*'s φ stopped holding first. The ordering changed (the game's phase
+  switched orderings), the record ends or has a gap (:data:`MAX_GAP_S`): **censored**, neither; censored runs
+  are counted, never guessed.
+- **p̂** of *A* is then a binomial proportion: successes of successes + failures. Reported as the point
+  estimate and as a one-sided lower confidence bound (Clopper–Pearson, exact for a binomial: the bound a
+  minimum success probability calls for); **Θ** as a high quantile of the successes' durations (first step to
+  the step after the last).
+- **Theorem 1's hypothesis** says ψ_A implies the φ of some higher EA or the mission. Algorithm 1 applies *A*
+  only while no higher EA's φ holds and the mission does not; so a step that applied *A* and found ψ_A true is
+  a counterexample by itself, with its time (:attr:`Counts.violations`).
+
+Domain-free, as the rest of :mod:`robostack.core`: agents, EA names and orderings are whatever the caller's
+policy has (a robot of an SSL team; the ordering by game phase).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Hashable, Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import TypeVar
+
+import numpy as np
+from scipy.stats import beta
+
+Agent = TypeVar("Agent", bound=Hashable)
+
+MAX_GAP_S = 0.5
+"""s between two steps of an agent beyond which the record has a gap: an activation across it is censored."""
+
+
+@dataclass(frozen=True, slots=True)
+class Step:
+    """One agent's decision at one tick: the ordering it played, the EA applied (``None``: none, the mission
+    held or no φ did), whether that EA's ψ held, whether the mission φ* held."""
+
+    t: float
+    ordering: str
+    active: str | None
+    postcondition: bool | None
+    mission: bool
+
+
+@dataclass
+class Counts:
+    """What one EA's activations came to (see the module docstring)."""
+
+    activations: int = 0
+    successes: int = 0
+    failures: int = 0
+    censored: int = 0
+    durations: list[float] = field(default_factory=list)
+    """s, the successes' durations."""
+    violations: list[tuple[float, Hashable, str]] = field(default_factory=list)
+    """(t, agent, ordering) of each step that applied the EA with its ψ true and the mission false."""
+
+    @property
+    def decided(self) -> int:
+        """Activations with an outcome: successes + failures."""
+        return self.successes + self.failures
+
+    def p_hat_point(self) -> float | None:
+        return self.successes / self.decided if self.decided else None
+
+    def p_hat(self, confidence: float = 0.95) -> float | None:
+        """The one-sided lower ``confidence`` bound on p (Clopper–Pearson); ``None`` without an outcome."""
+        return lower_bound(self.successes, self.decided, confidence) if self.decided else None
+
+    def theta(self, quantile: float = 0.95) -> float | None:
+        """The ``quantile`` of the successes' durations (s); ``None`` without a success."""
+        if not self.durations:
+            return None
+        return float(np.quantile(np.asarray(self.durations), quantile, method="higher"))
+
+
+def lower_bound(successes: int, trials: int, confidence: float = 0.95) -> float:
+    """The exact (Clopper–Pearson) one-sided lower ``confidence`` bound on a binomial p: the p whose chance of
+    ``successes`` or more in ``trials`` is ``1 − confidence``; 0 with no success."""
+    if not 0 <= successes <= trials or trials < 1:
+        raise ValueError(f"expected 0 <= successes <= trials, trials >= 1; got {successes} of {trials}")
+    if not 0.0 < confidence < 1.0:
+        raise ValueError(f"confidence: expected a level in (0, 1), got {confidence!r}")
+    if successes == 0:
+        return 0.0
+    return float(beta.ppf(1.0 - confidence, successes, trials - successes + 1))
+
+
+def tally(steps: Mapping[Agent, Sequence[Step]], orderings: Mapping[str, Sequence[str]]) -> dict[str, Counts]:
+    """Every EA's activations, outcomes and violations over the agents' ``steps`` (each agent's in time order).
+
+    ``orderings`` gives each ordering's EA names, lowest priority first; an EA's counts add up over every
+    ordering it plays in (an EA is the same 5-tuple wherever it is placed).
+    """
+    rank = {name: {action: index for index, action in enumerate(order)} for name, order in orderings.items()}
+    counts: dict[str, Counts] = {}
+    for agent, agent_steps in steps.items():
+        run_start: Step | None = None
+        for index, step in enumerate(agent_steps):
+            if step.active is None:
+                continue
+            tally_of = counts.setdefault(step.active, Counts())
+            if step.postcondition and not step.mission:
+                tally_of.violations.append((step.t, agent, step.ordering))
+            previous = agent_steps[index - 1] if index else None
+            if run_start is None or not _continues(previous, step):
+                run_start = step
+                tally_of.activations += 1
+            following = agent_steps[index + 1] if index + 1 < len(agent_steps) else None
+            if following is not None and _continues(step, following):
+                continue
+            outcome = _outcome(step, following, rank.get(step.ordering, {}))
+            if outcome is None:
+                tally_of.censored += 1
+            elif outcome:
+                tally_of.successes += 1
+                assert following is not None
+                tally_of.durations.append(following.t - run_start.t)
+            else:
+                tally_of.failures += 1
+            run_start = None
+    return counts
+
+
+def _continues(before: Step | None, after: Step) -> bool:
+    """``after`` goes on applying what ``before`` applied: same EA, same ordering, no gap."""
+    return (
+        before is not None
+        and before.active == after.active
+        and before.ordering == after.ordering
+        and 0.0 <= after.t - before.t <= MAX_GAP_S
+    )
+
+
+def _outcome(last: Step, following: Step | None, rank: Mapping[str, int]) -> bool | None:
+    """Success, failure, or ``None`` (censored) for an activation whose last step is ``last``."""
+    if following is None or following.ordering != last.ordering:
+        return None
+    if not 0.0 <= following.t - last.t <= MAX_GAP_S:
+        return None
+    if following.mission:
+        return True
+    if following.active is None:  # no φ held: the stop a hole in the preconditions gets
+        return False
+    here, there = rank.get(last.active or ""), rank.get(following.active)
+    if here is None or there is None:  # an EA the ordering does not name: nothing to compare
+        return None
+    return there > here
+
+
+def chain(counts: Mapping[str, Counts], order: Iterable[str], confidence: float = 0.95) -> list[float] | None:
+    """The measured p̂ (lower bounds) of ``order``'s EAs, lowest priority first, for Theorem 1's r; ``None``
+    when one of them has no outcome or a bound of 0 (the chain's P̂ needs every p̂ in (0, 1])."""
+    values = []
+    for name in order:
+        measured = counts.get(name)
+        value = None if measured is None else measured.p_hat(confidence)
+        if value is None or value <= 0.0:
+            return None
+        values.append(value)
+    return values
