@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 import math
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 
@@ -191,6 +192,38 @@ def _probability_level(text: str) -> float:
     return value
 
 
+def _write_p_file(
+    path: str, names: Sequence[str], actions: dict[str, dict[str, Any]], args: argparse.Namespace
+) -> None:
+    """``name = p̂`` lines for ``names`` (the running ordering's EAs: the plans' chain), as ``plan merge
+    --p-file`` reads them: each measured lower bound, rounded down to 6 digits (never above the bound); an EA
+    without a positive bound as a comment saying why (``plan merge`` then says it has none); Θ beside."""
+    confidence, quantile, files = args.confidence, args.quantile, args.files
+    lines = [
+        f"# p̂ measured by robostack analyze log: one-sided {confidence:g} Clopper-Pearson lower bounds,",
+        f"# Θ the {quantile:g} quantile of the successes' durations; from {', '.join(files)}",
+    ]
+    for name in names:
+        row = actions.get(name)
+        if row is None or row["p_hat"] is None:
+            lines.append(f"# {name}: no outcome measured (never applied, or every activation censored)")
+            continue
+        tally = f"{row['successes']}/{row['successes'] + row['failures']}"
+        theta = "" if row["theta_s"] is None else f", Θ {row['theta_s']:.3g} s"
+        bound = math.floor(row["p_hat"] * 1e6) / 1e6
+        if bound <= 0.0:
+            lines.append(f"# {name}: {tally} succeeded, a bound of 0 (not a p̂ in (0, 1]){theta}")
+        else:
+            lines.append(f"{name} = {bound}  # {tally} succeeded, point {row['p_hat_point']:.3g}{theta}")
+    try:
+        with open(path, "w", encoding="utf-8") as out:
+            out.write("\n".join(lines) + "\n")
+    except OSError as error:
+        raise ConfigError(
+            path, "--p-file-out", "a file that can be written", error.strerror or str(error)
+        ) from None
+
+
 def _log(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     from robostack.core.estimate import chain
     from robostack.replay.measure import measure
@@ -236,9 +269,14 @@ def _log(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         "violations_by_ordering": dict(sorted(by_ordering.items())),
         "violations_first": first,
     }
+    if args.p_file_out is not None:
+        _write_p_file(args.p_file_out, running, actions, args)
+        report["p_file_out"] = args.p_file_out
     if args.json:
         print_json(report)
         return 0
+    if args.p_file_out is not None:
+        print(f"wrote the measured p̂ to {args.p_file_out} (robostack plan merge --p-file reads it)")
     print(
         f"{len(measured.teams)} order-based team(s), {measured.robot_ticks} robot-ticks: {', '.join(measured.teams)}"
     )
@@ -328,6 +366,12 @@ def main(argv: Sequence[str], prog: str) -> int:
         type=_probability_level,
         default=0.95,
         help="quantile of the durations for Θ (default 0.95)",
+    )
+    log.add_argument(
+        "--p-file-out",
+        metavar="PHAT.toml",
+        help="write the running ordering's measured p̂ (lower bounds) as `plan merge --p-file` reads them, "
+        "Θ in comments",
     )
     log.add_argument("--json", action="store_true", help="print JSON instead of a table")
     log.set_defaults(run=_log, parser=log)

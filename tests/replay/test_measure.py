@@ -91,3 +91,26 @@ def test_analyze_log_text_and_mistakes(
     with pytest.raises(SystemExit):
         main(["analyze", "log", str(recording), "--confidence", "1.5"])
     assert "expected a level in (0, 1)" in capsys.readouterr().err
+
+
+def test_the_p_file_holds_the_running_orderings_bounds_for_plan_merge(
+    recording: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from robostack.core.planfile import load_p_hat
+
+    out = tmp_path / "measured.toml"
+    assert main(["analyze", "log", str(recording), "--json", "--p-file-out", str(out)]) == 0
+    report = json.loads(capsys.readouterr().out)
+    written = load_p_hat(out)
+    assert set(written) <= set(report["running_order"])
+    for name in report["running_order"]:
+        bound = report["actions"].get(name, {}).get("p_hat")
+        if bound:  # a positive bound: written, rounded down, never above it
+            assert 0.0 < written[name] <= bound < written[name] + 1e-6
+        else:  # none, or 0: a comment, so that plan merge says which EA has no p̂
+            assert name not in written and f"# {name}:" in out.read_text()
+    assert (
+        main(["analyze", "log", str(recording), "--p-file-out", str(tmp_path / "no" / "such" / "dir.toml")])
+        == 2
+    )
+    assert "--p-file-out" in capsys.readouterr().err
