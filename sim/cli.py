@@ -10,10 +10,13 @@ to pace it (``--speed``, and real time with ``--foxglove``, so that a person wat
 from __future__ import annotations
 
 import argparse
+import contextlib
 import logging
 import math
+import signal
+import threading
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from typing import TYPE_CHECKING, Any, Literal
 
 from robostack.cli._common import Parser, add_foxglove_option, print_json, seed
@@ -35,6 +38,12 @@ YELLOW, BLUE = TeamColor.YELLOW, TeamColor.BLUE
 SUMMARY = "the simulated field: play an in-process match, or serve it to another process"
 
 
+def _check_parallel(args: argparse.Namespace, parser: argparse.ArgumentParser) -> None:
+    """--parallel plays the same match only where the worker's stack needs nothing of this process."""
+    if args.parallel and (args.record is not None or args.foxglove is not None or args.radio != "pair"):
+        parser.error("--parallel: the worker's stack has no recording, live view or radio but pair; drop one")
+
+
 def _match(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     if not args.duration > 0:
         parser.error(f"--duration: expected seconds of sim time > 0, got {args.duration:g}")
@@ -42,6 +51,7 @@ def _match(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     logging.basicConfig(
         level=logging.WARNING if args.verbose else logging.ERROR, format=f"{parser.prog}: %(message)s"
     )
+    _check_parallel(args, parser)
     faults = _faults(args, parser)
     options = MatchOptions(
         MATCHES[args.match], duration_s=args.duration, seed=args.seed, camera=args.camera, inject=faults
@@ -54,15 +64,21 @@ def _match(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         return 2
     start = time.perf_counter()
     try:
-        with InProcessMatch(options, teams, radio=args.radio, record=args.record, live=live) as match:
+        with InProcessMatch(
+            options, teams, radio=args.radio, record=args.record, live=live, parallel=args.parallel
+        ) as match:
             stats = GameStats.of(match)
             observe: Callable[[InProcessMatch], None] = stats.observe
             if not math.isinf(speed):
                 observe = _paced(stats.observe, Pacer(speed, match.time))
-            try:
-                result = match.run(observe=observe)
-            except KeyboardInterrupt:  # watching live and seen enough: the match so far, closed as usual
-                result = match.result()
+            # Watching live and seen enough: Ctrl-C ends the match after the tick it came in, and the match so
+            # far is reported and closed as usual (the signal only sets a flag: an exception raised wherever
+            # the main thread happened to be could leave a lock of the recorder or the live view held).
+            with _interrupt_between_ticks() as interrupted:
+                try:
+                    result = match.run(observe=_until(interrupted, observe))
+                except (_CtrlCError, KeyboardInterrupt):
+                    result = match.result()
     finally:
         if live is not None:
             live.close()
@@ -145,6 +161,36 @@ def _live(port: int | None, prog: str, speed: float, *, verbose: bool) -> LiveVi
     except LiveViewError as error:
         stderr(f"{prog}: {error}")
         return False
+
+
+class _CtrlCError(Exception):
+    """Ctrl-C (SIGINT) came during the last tick."""
+
+
+@contextlib.contextmanager
+def _interrupt_between_ticks() -> Iterator[threading.Event]:
+    """While the match runs, SIGINT sets the event instead of raising ``KeyboardInterrupt`` (main thread only;
+    elsewhere the event never sets and Ctrl-C raises as usual)."""
+    interrupted = threading.Event()
+    if threading.current_thread() is not threading.main_thread():
+        yield interrupted
+        return
+    previous = signal.signal(signal.SIGINT, lambda signum, frame: interrupted.set())
+    try:
+        yield interrupted
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def _until(
+    interrupted: threading.Event, observe: Callable[[InProcessMatch], None]
+) -> Callable[[InProcessMatch], None]:
+    def checked(match: InProcessMatch) -> None:
+        observe(match)
+        if interrupted.is_set():
+            raise _CtrlCError
+
+    return checked
 
 
 def _paced(observe: Callable[[InProcessMatch], None], pacer: Pacer) -> Callable[[InProcessMatch], None]:
@@ -278,6 +324,12 @@ def main(argv: Sequence[str], prog: str) -> int:
         "--speed",
         type=float,
         help="sim seconds per wall second (inf: as fast as the CPU allows); default inf, or 1 with --foxglove",
+    )
+    parser.add_argument(
+        "--parallel",
+        action="store_true",
+        help="the blue team's stack in a second process, stepped in lockstep with this one: both cores, the "
+        "same match byte for byte (not with --record, --foxglove or a --radio other than pair)",
     )
     parser.add_argument("--json", action="store_true", help="print JSON instead of text")
     parser.add_argument("--verbose", action="store_true", help="show the adapters' rate-limited warnings")
