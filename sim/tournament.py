@@ -20,6 +20,7 @@ from collections import Counter, defaultdict
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 from robostack.model.world import TeamColor
@@ -40,6 +41,8 @@ class GameSpec:
     duration_s: float
     seed: int
     camera: str = "realistic"
+    record: str | None = None
+    """Where this game's recording goes (both stacks, ``InProcessMatch(record=...)``); ``None``: not recorded."""
 
     @property
     def home_color(self) -> TeamColor:
@@ -71,9 +74,25 @@ def schedule(
     duration_s: float,
     seed: int,
     camera: str = "realistic",
+    record_dir: str | None = None,
 ) -> list[GameSpec]:
-    """The games of a tournament, in order: game ``i`` has seed ``seed + i``."""
-    return [GameSpec(index, home, away, match, duration_s, seed + index, camera) for index in range(games)]
+    """The games of a tournament, in order: game ``i`` has seed ``seed + i``; with ``record_dir`` each is
+    recorded there as ``game-III-seed-S.mcap`` (what ``robostack analyze log DIR/*.mcap`` reads)."""
+    return [
+        GameSpec(
+            index,
+            home,
+            away,
+            match,
+            duration_s,
+            seed + index,
+            camera,
+            None
+            if record_dir is None
+            else str(Path(record_dir) / f"game-{index:03d}-seed-{seed + index}.mcap"),
+        )
+        for index in range(games)
+    ]
 
 
 def play_game(spec: GameSpec) -> GameRecord:
@@ -87,7 +106,7 @@ def play_game(spec: GameSpec) -> GameRecord:
         home_color: spec.home.make(home_color, spec.seed),
         away_color: spec.away.make(away_color, spec.seed),
     }
-    with InProcessMatch(options, teams) as match:
+    with InProcessMatch(options, teams, record=spec.record) as match:
         stats = GameStats.of(match)
         match.run(observe=stats.observe)
         score = match.game_controller.score

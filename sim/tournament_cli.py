@@ -14,9 +14,11 @@ import os
 import sys
 import time
 from collections.abc import Sequence
+from pathlib import Path
 from typing import Any
 
 from robostack.cli._common import Parser, print_json, print_table
+from robostack.errors import ConfigError
 from sim.camera import PROFILES
 from sim.runner import MATCHES
 from sim.teams import described, parse_team
@@ -50,6 +52,11 @@ def _parser(prog: str) -> Parser:
     parser.add_argument(
         "--jobs", type=int, default=os.cpu_count() or 1, help="games played at once (default: CPU count)"
     )
+    parser.add_argument(
+        "--record",
+        metavar="DIR",
+        help="record every game (both stacks) into DIR as game-III-seed-S.mcap: robostack analyze log reads them",
+    )
     parser.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
     return parser
@@ -66,6 +73,19 @@ def _check(args: argparse.Namespace, parser: Parser) -> None:
         parser.error(f"--jobs: expected at least 1, got {args.jobs}")
 
 
+def _record_dir(path: str | None) -> str | None:
+    """``--record DIR``, made if missing; a path that is a file or cannot be made is the user's mistake."""
+    if path is None:
+        return None
+    try:
+        Path(path).mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise ConfigError(
+            path, "--record", "a directory for the games' recordings", error.strerror or str(error)
+        ) from None
+    return path
+
+
 def main(argv: Sequence[str], prog: str) -> int:
     parser = _parser(prog)
     args = parser.parse_args(list(argv))
@@ -80,6 +100,7 @@ def main(argv: Sequence[str], prog: str) -> int:
         duration_s=args.duration,
         seed=args.seed,
         camera=args.camera,
+        record_dir=_record_dir(args.record),
     )
     from tqdm import tqdm
 
@@ -97,10 +118,16 @@ def main(argv: Sequence[str], prog: str) -> int:
         "camera": args.camera,
         "wall_time_s": round(time.perf_counter() - start, 3),
     }
+    if args.record is not None:
+        report["recordings"] = [spec.record for spec in specs]
     if args.json:
         print_json(report)
     else:
         _print_text(report)
+        if args.record is not None:
+            print(
+                f"recorded {len(specs)} games into {args.record} (robostack analyze log {args.record}/*.mcap)"
+            )
     return 0
 
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+from pathlib import Path
 from typing import Any
 
 import pytest
@@ -315,3 +316,25 @@ def test_a_tournament_plays_with_the_camera_it_names(monkeypatch: pytest.MonkeyP
     )
     play([*specs, *harsh], jobs=1)
     assert cameras == ["realistic", "realistic", "harsh"]
+
+
+def test_record_writes_one_file_per_game_that_analyze_log_reads(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    folder = tmp_path / "games"
+    argv = ["tournament", "--home", "order", "--away", "baseline", "--games", "2", "--duration", "2"]
+    assert main([*argv, "--jobs", "2", "--record", str(folder), "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    files = sorted(str(path) for path in folder.glob("*.mcap"))
+    assert (
+        report["recordings"]
+        == files
+        == [str(folder / "game-000-seed-0.mcap"), str(folder / "game-001-seed-1.mcap")]
+    )
+    assert main(["analyze", "log", *files, "--json"]) == 0
+    measured = json.loads(capsys.readouterr().out)
+    # home plays yellow in game 0 and blue in game 1: the order-based team is measured in both
+    assert measured["teams"] == [f"{files[0]}:yellow", f"{files[1]}:blue"]
+    inside_a_file = folder / "game-000-seed-0.mcap" / "x"
+    assert main([*argv, "--record", str(inside_a_file)]) == 2
+    assert f"{inside_a_file}: --record: expected a directory" in capsys.readouterr().err
