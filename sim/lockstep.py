@@ -121,13 +121,22 @@ class _Worker:
         return self.radio.read(self.radio.in_waiting)
 
 
-Decision = tuple[int, tuple[str, ...], str | None, float, bool | None, bool, str]
+Decision = tuple[int, tuple[str, ...], str | None, float, bool | None, bool, str, bool | None]
 """A ``RobotDecision``'s fields in order: what pickles in one C call (a dataclass pickles field by field)."""
 
 
 def _plain(decisions: tuple[RobotDecision, ...]) -> tuple[Decision, ...]:
     return tuple(
-        (d.robot_id, d.admissible, d.active, d.active_for, d.postcondition, d.mission, d.ordering)
+        (
+            d.robot_id,
+            d.admissible,
+            d.active,
+            d.active_for,
+            d.postcondition,
+            d.mission,
+            d.ordering,
+            d.handed_over,
+        )
         for d in decisions
     )
 

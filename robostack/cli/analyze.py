@@ -241,6 +241,7 @@ def _log(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
             "p_hat": counts.p_hat(confidence),
             "p_hat_point": counts.p_hat_point(),
             "theta_s": counts.theta(quantile),
+            "judged_by_order": counts.by_order,
         }
     running = measured.orderings.get("running", ())
     p = chain(measured.counts, running, confidence)
@@ -298,6 +299,11 @@ def _log(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     ]
     header = ["EA", "activations", "successes", "failures", "censored", "p̂ point", f"p̂ ≥ ({confidence:g})"]
     print_table(rows, [*header, f"Θ s (q{quantile:g})", "ψ without higher φ"])
+    by_order = sum(counts.by_order for counts in measured.counts.values())
+    if by_order:
+        print(
+            f"{by_order} outcomes judged by the ordering (up: success): the recording has no ψ at the hand-over"
+        )
     if p is None:
         print("r: not measured (an EA of the running ordering has no outcome or a p̂ bound of 0)")
     else:

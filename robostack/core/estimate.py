@@ -5,12 +5,14 @@ Algorithm 1 that records, every tick and for every agent, the ordering it played
 that EA's ψ held (:class:`Step`) holds what they need:
 
 - **An activation** of EA *A* is a maximal run of consecutive steps of one agent applying *A* under one ordering.
-  Its outcome is read at the step after it. The ordering there is the same and the mission holds, or an EA
-  above *A* in the ordering is applied: a **success** — the state reached a higher EA's φ, which Theorem 1's
-  chain counts as progress, *A*'s ψ being what is designed to bring that about (ψ_A ⇒ φ_higher). An EA below *A*
-  is applied, or none: a **failure** — *A*'s φ stopped holding first. The ordering changed (the game's phase
-  switched orderings), the record ends or has a gap (:data:`MAX_GAP_S`): **censored**, neither; censored runs
-  are counted, never guessed.
+  Its outcome is read at the step after it, where the policy recorded *A*'s ψ in that state
+  (``Step.handed_over``): the mission holds, or ψ_A holds — *A* reached its nominal result, the paper's eq. 2 —
+  a **success**; otherwise a **failure**: *A*'s φ stopped holding before ψ_A did, or a higher EA's φ came
+  true for another reason. The ordering changed (the game's phase switched orderings), the record ends or has
+  a gap (:data:`MAX_GAP_S`): **censored**, neither; censored runs are counted, never guessed. A record without
+  ψ at the hand-over (made before it was recorded) is judged by the ordering instead: an EA above *A* applied
+  next is a success (the state reached a higher φ, which ψ_A is designed to bring about), one below or none a
+  failure (:attr:`Counts.by_order` counts those).
 - **p̂** of *A* is then a binomial proportion: successes of successes + failures. Reported as the point
   estimate and as a one-sided lower confidence bound (Clopper–Pearson, exact for a binomial: the bound a
   minimum success probability calls for); **Θ** as a high quantile of the successes' durations (first step to
@@ -48,6 +50,9 @@ class Step:
     active: str | None
     postcondition: bool | None
     mission: bool
+    handed_over: bool | None = None
+    """On the step after an activation ended: the ended EA's ψ in this step's state (``None`` elsewhere, or
+    when not recorded)."""
 
 
 @dataclass
@@ -58,6 +63,8 @@ class Counts:
     successes: int = 0
     failures: int = 0
     censored: int = 0
+    by_order: int = 0
+    """Outcomes judged by the ordering, for want of ψ at the hand-over (see the module docstring)."""
     durations: list[float] = field(default_factory=list)
     """s, the successes' durations."""
     violations: list[tuple[float, Hashable, str]] = field(default_factory=list)
@@ -117,7 +124,8 @@ def tally(steps: Mapping[Agent, Sequence[Step]], orderings: Mapping[str, Sequenc
             following = agent_steps[index + 1] if index + 1 < len(agent_steps) else None
             if following is not None and _continues(step, following):
                 continue
-            outcome = _outcome(step, following, rank.get(step.ordering, {}))
+            outcome, by_order = _outcome(step, following, rank.get(step.ordering, {}))
+            tally_of.by_order += by_order
             if outcome is None:
                 tally_of.censored += 1
             elif outcome:
@@ -140,20 +148,23 @@ def _continues(before: Step | None, after: Step) -> bool:
     )
 
 
-def _outcome(last: Step, following: Step | None, rank: Mapping[str, int]) -> bool | None:
-    """Success, failure, or ``None`` (censored) for an activation whose last step is ``last``."""
-    if following is None or following.ordering != last.ordering:
-        return None
-    if not 0.0 <= following.t - last.t <= MAX_GAP_S:
-        return None
-    if following.mission:
-        return True
+def _outcome(last: Step, following: Step | None, rank: Mapping[str, int]) -> tuple[bool | None, bool]:
+    """Success, failure, or ``None`` (censored) for an activation whose last step is ``last``; and whether the
+    ordering judged it (no ψ at the hand-over in the record)."""
+    if (
+        following is None
+        or following.ordering != last.ordering
+        or not 0.0 <= following.t - last.t <= MAX_GAP_S
+    ):
+        return None, False
+    if following.mission or following.handed_over is not None:
+        return following.mission or bool(following.handed_over), False
     if following.active is None:  # no φ held: the stop a hole in the preconditions gets
-        return False
+        return False, True
     here, there = rank.get(last.active or ""), rank.get(following.active)
     if here is None or there is None:  # an EA the ordering does not name: nothing to compare
-        return None
-    return there > here
+        return None, False
+    return there > here, True
 
 
 def chain(counts: Mapping[str, Counts], order: Iterable[str], confidence: float = 0.95) -> list[float] | None:

@@ -98,6 +98,11 @@ class OrderedPolicy(Generic[S, C]):
     def names(self) -> tuple[str, ...]:
         return tuple(action.name for action in self.actions)
 
+    def action(self, name: str) -> ElementaryAction[S, C] | None:
+        """The EA of this ordering called ``name``, or ``None``."""
+        position = self._index.get(name)
+        return None if position is None else self.actions[position]
+
     def index(self, name: str) -> int:
         """Position of the EA called ``name`` in the ordering (0 = lowest priority)."""
         return self._index[name]

@@ -90,7 +90,8 @@ def _world(
 
 
 def decisions_message(t: float, robots: Iterable[Any]) -> bytes:
-    """``/decisions``: per robot the admissible EAs, the active one, for how long, and its ψ.
+    """``/decisions``: per robot the admissible EAs, the active one, for how long, its ψ, and on the tick an EA
+    stopped being applied that EA's ψ (``handed_over``).
 
     ``robots`` are the pipeline's per-robot decision records (read by attribute name, so that this adapter
     does not import the decision layer).
@@ -107,6 +108,7 @@ def decisions_message(t: float, robots: Iterable[Any]) -> bytes:
                     "postcondition": robot.postcondition,
                     "mission": robot.mission,
                     "ordering": robot.ordering,
+                    "handed_over": getattr(robot, "handed_over", None),  # a record without it: not known
                 }
                 for robot in robots
             ],

@@ -117,7 +117,12 @@ DECISION = _object(
         "postcondition": {"type": ["boolean", "null"], "description": "psi of the active EA"},
         "mission": {"type": "boolean"},
         "ordering": STRING,
-    }
+        "handed_over": {
+            "type": ["boolean", "null"],
+            "description": "psi, now, of the EA applied until the tick before (only on the tick it stopped)",
+        },
+    },
+    optional=("handed_over",),  # recordings from before it was recorded
 )
 DECISIONS_SCHEMA = _object({"t": NUMBER_OR_NULL, "robots": {"type": "array", "items": DECISION}})
 COUNTS = {"type": "object", "additionalProperties": INTEGER}

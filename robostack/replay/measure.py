@@ -101,6 +101,7 @@ def _steps(team: TeamLog, source: str) -> dict[int, list[Step]]:
                         robot["active"],
                         robot["postcondition"],
                         bool(robot["mission"]),
+                        robot.get("handed_over"),  # not in recordings made before it was recorded
                     )
                 )
         except (ValueError, KeyError, TypeError) as error:

@@ -176,6 +176,10 @@ class OrderedTeam:
             previous = self._since.get(me.id)
             since = previous[1] if previous is not None and previous[0] == name else now
             self._since[me.id] = (name, since)
+            handed_over = None
+            if previous is not None and previous[0] is not None and previous[0] != name:
+                left = policy.action(previous[0])  # None: not of this ordering (the game phase switched it)
+                handed_over = None if left is None else bool(left.postcondition(me))
             admissible = tuple(compress(names, admissible_row))
             decision = RobotDecision(
                 me.id,
@@ -185,6 +189,7 @@ class OrderedTeam:
                 psi,
                 in_mission,
                 group,
+                handed_over,
             )
             out.append((me, command, decision))
         return out

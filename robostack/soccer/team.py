@@ -22,6 +22,10 @@ class RobotDecision:
         postcondition: ψ of the active EA now; ``None`` when the mission held.
         mission: whether φ* held (nothing is applied then).
         ordering: name of the ordering that decided (e.g. ``running``, ``stop``, ``keeper``).
+        handed_over: on the tick an EA stops being applied to this robot (another one, or none, is applied
+            now), that EA's ψ in this tick's state: whether its activation ended with its postcondition reached
+            (the success of the paper's eq. 2, what ``robostack analyze log`` measures p̂ by); ``None`` on every
+            other tick, and when the previous EA is not in this tick's ordering (the phase changed).
     """
 
     robot_id: int
@@ -31,6 +35,7 @@ class RobotDecision:
     postcondition: bool | None
     mission: bool
     ordering: str = ""
+    handed_over: bool | None = None
 
 
 @dataclass(frozen=True, slots=True)

@@ -36,6 +36,21 @@ def test_up_is_a_success_down_a_failure_and_the_duration_runs_to_the_hand_over()
     assert (counts["shoot"].successes, counts["shoot"].failures) == (0, 1)  # fell back to acquire
 
 
+def test_psi_at_the_hand_over_decides_where_it_was_recorded() -> None:
+    def ended(psi: bool, then: str) -> list[Step]:
+        steps = run(("acquire", 3))
+        return [*steps, Step(0.03, "running", then, False, False, handed_over=psi)]
+
+    counts = tally(
+        {"kicked, then lower": ended(True, "wander"), "higher, psi not reached": ended(False, "shoot")}, ORDER
+    )
+    acquire = counts["acquire"]
+    assert (acquire.successes, acquire.failures, acquire.by_order) == (1, 1, 0)  # ψ, not the ordering, judged
+    assert acquire.durations == [pytest.approx(0.03)]
+    old_record = tally({"a": run(("acquire", 3), ("shoot", 1))}, ORDER)["acquire"]
+    assert (old_record.successes, old_record.by_order) == (1, 1)  # no ψ recorded: up the ordering
+
+
 def test_the_mission_is_a_success_and_no_ea_a_failure() -> None:
     steps = run(("acquire", 2))
     steps.append(Step(0.02, "running", None, None, True))  # scored

@@ -73,7 +73,9 @@ def test_analyze_log_json_has_the_issue_keys(recording: Path, capsys: pytest.Cap
             "p_hat",
             "p_hat_point",
             "theta_s",
+            "judged_by_order",
         }
+        assert row["judged_by_order"] == 0  # this recording has ψ at every hand-over
         if row["p_hat"] is not None:
             assert 0.0 <= row["p_hat"] <= row["p_hat_point"] <= 1.0
     assert report["running_order"][0] == "wander"
