@@ -21,10 +21,16 @@ per :data:`ONE_OFF_INTERVAL` s of each kind.
 
 A :class:`PipelineTap` (a recorder, :mod:`robostack.recording`) set as :attr:`TeamPipeline.tap` sees every
 datagram as received and every tick as decided; with none set nothing changes.
+
+Pipelines that receive the same vision datagrams at the same times — both stacks of an in-process match — may
+share one decode and one tracker (:class:`SharedVision`): the shared part is only what their equal tracker
+configs and fields would compute alike; the game state, the geometry each team believes, the refusals, the
+counts of ``stats``, the alerts and the tap stay each pipeline's own.
 """
 
 from __future__ import annotations
 
+import copy
 import logging
 import math
 from dataclasses import dataclass, field
@@ -44,7 +50,8 @@ from robostack.referee.codec import decode_referee
 from robostack.referee.state_machine import GameStateConfig, GameStateMachine
 from robostack.safety import SafetyConfig, enforce, exempt_robot
 from robostack.soccer.team import RobotDecision, Team, TeamDecision
-from robostack.vision.codec import decode_vision
+from robostack.vision.codec import VisionPacket, decode_vision
+from robostack.vision.tracked import TrackedState
 from robostack.vision.tracker import Tracker
 from robostack.vision.tracker_config import TrackerConfig
 from robostack.vision.world_view import to_world
@@ -96,14 +103,74 @@ class PipelineTap(Protocol):
     def ticked(self, pipeline: TeamPipeline, tick: Tick) -> None: ...
 
 
-class TeamPipeline:
-    """Decode, track, decide, make safe, serialise — for one team. ``close()`` stops every robot."""
+class SharedVision:
+    """One decode and one tracker for pipelines that receive the same vision datagrams at the same times.
 
-    def __init__(self, config: PipelineConfig, team: Team, link: RadioLink | None = None) -> None:
+    Both stacks of an in-process match (``robostack sim``) get every camera datagram at the same sim time and
+    tick at the same sim time; with equal tracker configs and fields, their two trackers would take the same
+    frames to the same tracks. Here it is done once: :meth:`decode` decodes a datagram and feeds the one
+    tracker with it (the geometry it accepts first, as :meth:`TeamPipeline.vision` does), then the caller hands
+    the result to each pipeline built with ``shared=`` this (``pipeline.vision(datagram, now, decoded)``);
+    :meth:`snapshot` predicts to a tick's ``now`` once for all of them. The tracker's ``stats`` and
+    ``last_used`` are then the ones each pipeline's own tracker would have had; the snapshot's side effects
+    (the ``output_bounded`` count) happen once per ``now``, as they did once per pipeline.
+    """
+
+    def __init__(self, tracker: TrackerConfig, geometry: FieldGeometry) -> None:
+        self.tracker = Tracker(tracker, geometry)
+        self.geometry = geometry  # the configured field: a geometry packet far from it is refused
+        self._snapshot: TrackedState | None = None  # the latest snapshot, until the tracker takes a frame
+
+    def decode(self, datagram: bytes, now: float) -> VisionPacket | DecodeError:
+        """``datagram`` decoded (or why it could not be), with the tracker fed once for every sharer."""
+        try:
+            packet = decode_vision(datagram)
+        except DecodeError as error:
+            return error
+        if packet.geometry is not None and _far_from(packet.geometry, self.geometry) is None:
+            self.tracker.set_geometry(packet.geometry)
+            self._snapshot = None
+        if packet.detection is not None:
+            self.tracker.update(packet.detection, now)
+            self._snapshot = None
+        return packet
+
+    def snapshot(self, now: float) -> TrackedState:
+        """The tracker's snapshot at ``now``, made once for every sharer that ticks at that ``now``."""
+        snapshot = self._snapshot
+        if snapshot is None or snapshot.t != now:
+            snapshot = self._snapshot = self.tracker.snapshot(now)
+        return snapshot
+
+
+class TeamPipeline:
+    """Decode, track, decide, make safe, serialise — for one team. ``close()`` stops every robot.
+
+    With ``shared`` (a :class:`SharedVision` whose tracker config and field are this config's) the pipeline
+    reads that tracker and leaves feeding it to the caller: every datagram must then come with what
+    :meth:`SharedVision.decode` made of it.
+    """
+
+    def __init__(
+        self,
+        config: PipelineConfig,
+        team: Team,
+        link: RadioLink | None = None,
+        *,
+        shared: SharedVision | None = None,
+    ) -> None:
         self.config = config
         self.team = team
         self.link = link
-        self.tracker = Tracker(config.tracker, config.geometry)
+        if shared is not None and (shared.tracker.config, shared.geometry) != (
+            config.tracker,
+            config.geometry,
+        ):
+            raise ValueError(
+                "TeamPipeline: a SharedVision serves pipelines of its tracker config and field only"
+            )
+        self.shared = shared
+        self.tracker = Tracker(config.tracker, config.geometry) if shared is None else shared.tracker
         self.game = GameStateMachine(config.game)
         self.stats = InputStats(log)
         self.wire = WireConverter()
@@ -116,16 +183,29 @@ class TeamPipeline:
         self.link_state = LinkState.UNKNOWN
         self.tap: PipelineTap | None = None
 
-    def vision(self, datagram: bytes, now: float) -> bool:
+    def vision(self, datagram: bytes, now: float, decoded: VisionPacket | DecodeError | None = None) -> bool:
         """One SSL-Vision datagram received at ``now``; True when it carried a detection frame for the tracker
-        (the field daemon ticks on those, not on a geometry packet or a datagram it could not decode)."""
+        (the field daemon ticks on those, not on a geometry packet or a datagram it could not decode).
+
+        ``decoded`` is the caller's decode of ``datagram`` (the packet, or the error that refused it), which
+        this pipeline then takes instead of decoding again; a pipeline with a :class:`SharedVision` needs the
+        one its :meth:`~SharedVision.decode` returned, which has fed the shared tracker already.
+        """
         if self.tap is not None:
             self.tap.vision(datagram, now)
-        try:
-            packet = decode_vision(datagram)
-        except DecodeError as error:
-            self.stats.count(f"vision_{error.kind}", now, str(error))
+        if decoded is None:
+            if self.shared is not None:
+                raise ValueError(
+                    "TeamPipeline.vision: a shared tracker's datagrams come with SharedVision.decode's"
+                )
+            try:
+                decoded = decode_vision(datagram)
+            except DecodeError as error:
+                decoded = error
+        if isinstance(decoded, DecodeError):
+            self.stats.count(f"vision_{decoded.kind}", now, str(decoded))
             return False
+        packet = decoded
         for kind, detail in packet.dropped:  # one detection left out, the rest of the frame kept
             self.stats.count(f"vision_{kind}", now, detail)
         if packet.geometry is not None:
@@ -135,11 +215,20 @@ class TeamPipeline:
                 self._one_off(AlertKind.GEOMETRY_REFUSED, now, refusal)
             else:
                 self.geometry = packet.geometry
-                self.tracker.set_geometry(packet.geometry)
+                if self.shared is None:
+                    self.tracker.set_geometry(packet.geometry)
         if packet.detection is None:
             return False
-        self.tracker.update(packet.detection, now)
+        if self.shared is None:
+            self.tracker.update(packet.detection, now)
         return True
+
+    def leave_shared(self) -> None:
+        """Go on with a tracker of its own, a copy of the shared one as it is now: from here this pipeline's
+        vision datagrams may differ from the other sharers' (in a match, a fault on one team's vision)."""
+        if self.shared is not None:
+            self.tracker = copy.deepcopy(self.tracker)
+            self.shared = None
 
     def referee(self, datagram: bytes, now: float) -> None:
         """One Referee datagram received at ``now``."""
@@ -156,7 +245,7 @@ class TeamPipeline:
 
     def tick(self, now: float) -> Tick:
         """Decide for every robot at ``now`` and, with a link, send the frame."""
-        tracked = self.tracker.snapshot(now)
+        tracked = self.tracker.snapshot(now) if self.shared is None else self.shared.snapshot(now)
         if tracked.ball is not None:
             self.game.observe_ball(tracked.ball.x, tracked.ball.y, now)
         game = self.game.state(now)

@@ -21,6 +21,9 @@ The kinds (docs/decisions.md, "Fault injection (issue 10)"):
 - ``robot-dead@T:ID``: robot ID of one team stops answering for the rest of the match (``RobotFirmware.kill``).
 
 Radio and robot faults hit one team, yellow unless ``/blue`` follows; the rest hit the field both teams share.
+So every vision fault (``FaultKind.vision``) strikes the cameras both teams watch: both stacks still receive the
+same datagrams at the same times, which is what lets an in-process match share one decode and one tracker
+between them (``InjectedFault.splits_vision``, ``sim.runner.vision_sharing_off``).
 """
 
 from __future__ import annotations
@@ -73,6 +76,11 @@ class FaultKind(StrEnum):
         """Does this kind hit one team's radio or robot (``/yellow``, ``/blue``) rather than the shared field?"""
         return self in (FaultKind.RADIO_DOWNLINK, FaultKind.RADIO_OUTAGE, FaultKind.ROBOT_DEAD)
 
+    @property
+    def vision(self) -> bool:
+        """Does this kind change the vision datagrams (rather than the referee's, a radio or a robot)?"""
+        return self in (FaultKind.VISION_OUTAGE, FaultKind.CLOCK_SPOOF, FaultKind.TINY_GEOMETRY)
+
 
 FAULT_FORMAT = "KIND@T[:D][/TEAM]"
 _FORMS = {
@@ -117,6 +125,12 @@ class InjectedFault:
     def teams(self) -> tuple[TeamColor, ...]:
         """The teams whose stacks meet the fault."""
         return (self.team,) if self.team is not None else (TeamColor.YELLOW, TeamColor.BLUE)
+
+    @property
+    def splits_vision(self) -> bool:
+        """Does the fault change one team's vision datagrams and not the other's? No kind does today: the vision
+        kinds strike the field's cameras, the one-team kinds a radio or a robot."""
+        return self.team is not None and self.kind.vision
 
     def __str__(self) -> str:
         """The fault as ``--fault`` takes it (``parse_fault(str(fault)) == fault``)."""

@@ -19,6 +19,14 @@ channel per team). The same bytes go over each, and the hand-offs above make the
 gives the same match on all three; a hand-off that does not complete within ``HANDOFF_TIMEOUT`` seconds is
 counted as a radio error (``late``) rather than waited for forever.
 
+When both stacks' tracker configs and fields are equal (and no fault gives one team other vision datagrams
+than the other: none does, ``sim.injection``), they share one decode and one tracker
+(``robostack.pipeline.SharedVision``): step 5 decodes each SSL-Vision datagram once, feeds the one tracker with it
+and hands the decoded packet to both pipelines, and the tracker predicts to each tick's time once for both. The
+per-team parts stay per team (game state, geometry refusals, counts, alerts, the recorder's tap), and a match
+plays the same with ``share_vision=False`` as with it, byte for byte: the sharing only saves the second copy of
+the same work. :func:`vision_sharing_off` says when it is off.
+
 With ``record`` (a path or a binary stream) both stacks are recorded into one MCAP file, each team's topics
 under ``/yellow`` and ``/blue`` (:class:`robostack.recording.TeamRecorder`); the file is finished at
 ``close()``, after the stop frames. ``live`` is another sink the same channels go to (a
@@ -33,7 +41,7 @@ around ``run``.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import IO
 
@@ -41,7 +49,7 @@ from firmware_proto import TelemetryFrame
 from robostack.errors import ConfigError
 from robostack.model.rules import Division
 from robostack.model.world import FieldGeometry, TeamColor
-from robostack.pipeline import PipelineConfig, TeamPipeline, Tick
+from robostack.pipeline import PipelineConfig, SharedVision, TeamPipeline, Tick
 from robostack.radio import RadioLink, open_link
 from robostack.recording import MessageSink, Recorder, TeamRecorder, Tee
 from robostack.referee.state_machine import GameStateConfig
@@ -228,10 +236,28 @@ class SimulatedField:
                 station.close()
 
 
+def vision_sharing_off(
+    configs: Mapping[TeamColor, PipelineConfig], faults: Iterable[InjectedFault]
+) -> str | None:
+    """Why the two stacks of a match cannot share one decode and one tracker, or ``None`` when they can: their
+    trackers would differ if their configs or fields did, or if a fault gave one team other datagrams."""
+    yellow, blue = configs[TeamColor.YELLOW], configs[TeamColor.BLUE]
+    if yellow.tracker != blue.tracker:
+        return "the teams' tracker configs differ"
+    if yellow.geometry != blue.geometry:
+        return "the teams' fields differ"
+    for fault in faults:
+        if fault.splits_vision:
+            return f"{fault} changes one team's vision only"
+    return None
+
+
 class InProcessMatch:
     """One match, stack and sim in one process; see the module docstring. A context manager.
 
-    ``radio`` is the transport between each stack and its base station, one of ``RADIOS``.
+    ``radio`` is the transport between each stack and its base station, one of ``RADIOS``. ``share_vision``
+    False keeps a decode and a tracker per stack even where they could be shared (the tests compare the two);
+    :attr:`vision_shared` says whether they are, :attr:`vision_sharing` why not.
     """
 
     def __init__(
@@ -242,6 +268,7 @@ class InProcessMatch:
         radio: str = "pair",
         record: str | IO[bytes] | None = None,
         live: MessageSink | None = None,
+        share_vision: bool = True,
     ) -> None:
         if radio not in RADIOS:
             raise ConfigError("InProcessMatch", "radio", " or ".join(RADIOS), radio)
@@ -261,18 +288,29 @@ class InProcessMatch:
         teams = teams or {color: BaselineTeam() for color in COLORS}
         ids = range(kind.robots)
         self.fault_meter = FaultMeter(options.inject, dict.fromkeys(COLORS, ids)) if options.inject else None
+        configs = {
+            color: PipelineConfig(
+                GameStateConfig(our_color=color, division=kind.division),
+                geometry=kind.geometry,
+                robot_ids=tuple(range(kind.robots)),
+            )
+            for color in COLORS
+        }
+        off = vision_sharing_off(configs, options.inject)
+        self.vision_sharing = "off by share_vision=False" if not share_vision else off or "on"
+        self.shared_vision: SharedVision | None = None
+        if share_vision and off is None:
+            first = configs[COLORS[0]]
+            self.shared_vision = SharedVision(first.tracker, first.geometry)
         try:
             for color in COLORS:
                 link = open_link(
                     self.field.stations[color].stack_url, clock=self._clock, stop_robots=range(kind.robots)
                 )
                 self.links[color] = link
-                config = PipelineConfig(
-                    GameStateConfig(our_color=color, division=kind.division),
-                    geometry=kind.geometry,
-                    robot_ids=tuple(range(kind.robots)),
+                self.pipelines[color] = TeamPipeline(
+                    configs[color], teams[color], link, shared=self.shared_vision
                 )
-                self.pipelines[color] = TeamPipeline(config, teams[color], link)
         except BaseException:
             for link in self.links.values():
                 link.close()
@@ -291,8 +329,25 @@ class InProcessMatch:
     def _clock(self) -> float:
         return self.world.time
 
+    @property
+    def vision_shared(self) -> bool:
+        """Do the two stacks share one decode and one tracker now?"""
+        return self.shared_vision is not None
+
+    def stop_sharing_vision(self, why: str) -> None:
+        """Give each stack a tracker of its own from here, a copy of the shared one (a fault is about to give
+        one team other vision datagrams than the other); the match plays on as if they had never shared."""
+        if self.shared_vision is None:
+            return
+        for pipeline in self.pipelines.values():
+            pipeline.leave_shared()
+        self.shared_vision = None
+        self.vision_sharing = why
+
     def inject(self, fault: InjectedFault) -> None:
         """One more fault, mid-match: armed on the field and measured with the others (``MatchResult.faults``)."""
+        if fault.splits_vision:
+            self.stop_sharing_vision(f"{fault} changes one team's vision only")
         self.field.inject(fault)
         if self.fault_meter is None:
             ids = range(self.options.kind.robots)
@@ -311,9 +366,11 @@ class InProcessMatch:
             self._hand_over(color)
         vision, referee = self.field.advance()
         now = self.world.time
+        shared = self.shared_vision
+        decoded = [shared.decode(datagram, now) for datagram in vision] if shared is not None else None
         for pipeline in self.pipelines.values():
-            for datagram in vision:
-                pipeline.vision(datagram, now)
+            for index, datagram in enumerate(vision):
+                pipeline.vision(datagram, now, decoded[index] if decoded is not None else None)
             for datagram in referee:
                 pipeline.referee(datagram, now)
         for color in COLORS:

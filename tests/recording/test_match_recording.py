@@ -12,10 +12,12 @@ from pathlib import Path
 from mcap.reader import make_reader
 
 from firmware_proto import RadioFrame, frames
+from robostack.errors import DecodeError
 from robostack.model.world import TeamColor
 from robostack.recording import Recorder, TeamRecorder, channels
 from robostack.soccer.ordered import OrderedTeam
 from robostack.soccer.team import Team
+from robostack.vision.codec import VisionPacket
 from sim.injection import parse_fault
 from sim.runner import MATCHES, InProcessMatch, MatchOptions
 from sim.teams import parse_team
@@ -38,9 +40,9 @@ def _play(record: Path | None) -> tuple[str, dict[str, int], list[bytes]]:
         pipeline = match.pipelines[TeamColor.YELLOW]
         received = pipeline.vision
 
-        def vision(datagram: bytes, now: float) -> bool:
+        def vision(datagram: bytes, now: float, decoded: VisionPacket | DecodeError | None = None) -> bool:
             seen.append(datagram)
-            return received(datagram, now)
+            return received(datagram, now, decoded)
 
         pipeline.vision = vision  # type: ignore[method-assign]
 
