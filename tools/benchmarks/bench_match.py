@@ -7,6 +7,10 @@ no commands (physics only), so the ratio is what the stack and the sim's sensors
 real-time factors are 1 s / median (``build/bench.json``'s summary: ``sim_2v2_realtime_factor``,
 ``sim_2v2_physics_realtime_factor``, ``sim_11v11_realtime_factor``); ``extra`` gives the subject's factor over
 its first second (kick-off: the robots still stand).
+
+The vision rows (``match_2v2_shared_vision``, ``match_11v11_shared_vision``) time the same match twice, side by
+side: with the two stacks sharing one decode and one tracker (``InProcessMatch``'s default) and with one each
+(``share_vision=False``); both play the same game, so the ratio is what the sharing saves.
 """
 
 from __future__ import annotations
@@ -45,5 +49,25 @@ def _match(name: str) -> Comparison:
     )
 
 
+def _shared_vision(name: str) -> Comparison:
+    options = MatchOptions(MATCHES[name], duration_s=3600.0, seed=1)
+    shared, alone = InProcessMatch(options), InProcessMatch(options, share_vision=False)
+    ticks = options.control_hz
+
+    def second(match: InProcessMatch) -> None:
+        for _ in range(ticks):
+            match.step()
+
+    return Comparison(
+        f"{name} match, 1 s of sim time, vision",
+        "one decode and tracker for both stacks",
+        lambda: second(shared),
+        "one each (share_vision=False)",
+        lambda: second(alone),
+        unit="sim second",
+        key=f"match_{name}_shared_vision",
+    )
+
+
 def comparisons() -> list[Comparison]:
-    return [_match("2v2"), _match("11v11")]
+    return [_match("2v2"), _match("11v11"), _shared_vision("2v2"), _shared_vision("11v11")]
