@@ -47,7 +47,10 @@ class KinematicAxis:
     def predict(self, dt: float, q: float) -> None:
         """Advance by ``dt`` seconds under white-noise acceleration of spectral density ``q`` (units²/s³)."""
         self.p += self.v * dt
-        self.predict_covariance(dt, q)
+        dt2 = dt * dt  # predict_covariance, written out: the hot path pays no second call
+        self.pp += 2.0 * dt * self.pv + dt2 * self.vv + q * dt2 * dt / 3.0
+        self.pv += dt * self.vv + q * dt2 / 2.0
+        self.vv += q * dt
 
     def predict_covariance(self, dt: float, q: float) -> None:
         """Only the covariance part of :meth:`predict` (the ball moves its mean itself, with friction)."""
@@ -158,15 +161,18 @@ class RobotFilter:
         return math.hypot(self.x.innovation(x, lag), self.y.innovation(y, lag))
 
     def correct(self, x: float, y: float, theta: float | None, lag: float) -> None:
-        noise = self.noise
+        noise, ax, ay = self.noise, self.x, self.y
         r = noise.position_sigma**2
-        ix, iy = self.x.innovation(x, lag), self.y.innovation(y, lag)
+        # The axes' innovation and innovation_var, written out (the same operations in the same order).
+        ix, iy = x - (ax.p - lag * ax.v), y - (ay.p - lag * ay.v)
+        var_x = ax.pp - 2.0 * lag * ax.pv + lag * lag * ax.vv + r
+        var_y = ay.pp - 2.0 * lag * ay.pv + lag * lag * ay.vv + r
         # Normalised innovation squared, per axis: 1 on average when the process noise fits the motion.
-        nis = (ix * ix / self.x.innovation_var(r, lag) + iy * iy / self.y.innovation_var(r, lag)) / 2.0
+        nis = (ix * ix / var_x + iy * iy / var_y) / 2.0
         adapt = self.adapt * (1.0 + noise.adapt_rate * (min(nis, 100.0) - 1.0))
         self.adapt = min(noise.adapt_max, max(noise.adapt_min, adapt))
-        self.x.correct(ix, r, lag)
-        self.y.correct(iy, r, lag)
+        ax.correct(ix, r, lag)
+        ay.correct(iy, r, lag)
         if theta is None:
             return
         if self.heading is None:
@@ -181,7 +187,12 @@ class RobotFilter:
         past the snapshot's prediction horizon: a robot unseen for long is where it was, give or take."""
         dt = max(0.0, t - self.t)
         q = self.noise.accel_density * self.adapt
-        return max(self.x.position_sigma(dt, q), self.y.position_sigma(dt, q))
+        # KinematicAxis.position_sigma of both axes, written out (the same operations in the same order).
+        x, y, dt2 = self.x, self.y, dt * dt
+        var_x = x.pp + 2.0 * dt * x.pv + dt2 * x.vv + q * dt2 * dt / 3.0
+        var_y = y.pp + 2.0 * dt * y.pv + dt2 * y.vv + q * dt2 * dt / 3.0
+        sqrt = math.sqrt
+        return max(sqrt(max(0.0, var_x) * max(1.0, x.nis)), sqrt(max(0.0, var_y) * max(1.0, y.nis)))
 
     def state_at(
         self, t: float, horizon: float = math.inf
