@@ -13,6 +13,8 @@ import math
 from dataclasses import dataclass, field
 from enum import Enum, IntEnum
 
+from robostack.model.records import fast_init
+
 
 def wrap_angle(angle: float) -> float:
     """The angle in (−π, π]: headings everywhere in the stack (and the sim) use this one convention."""
@@ -164,6 +166,7 @@ class FieldGeometry:
         )
 
 
+@fast_init
 @dataclass(frozen=True, slots=True)
 class Robot:
     """A tracked robot in our frame: position (m), heading θ (rad, CCW from +x), velocities (m/s, rad/s);
@@ -185,6 +188,7 @@ class Robot:
         return math.hypot(self.x - x, self.y - y)
 
 
+@fast_init
 @dataclass(frozen=True, slots=True)
 class Ball:
     """The tracked ball in our frame; z is the height above the carpet (0 while it rolls); ``position_sigma``

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from robostack.model.records import fast_init
 from robostack.model.world import TeamColor
 
 ABSURD_TIME_S = 1e11
@@ -18,6 +19,7 @@ better than 10 µs, and filters predicting across such gaps lose every digit. Th
 stamped beyond it; the tracker refuses such a frame, or such a caller clock."""
 
 
+@fast_init
 @dataclass(frozen=True, slots=True)
 class BallDetection:
     """One ball blob seen by one camera: position in metres (vision frame), confidence 0..1."""
@@ -29,6 +31,7 @@ class BallDetection:
     area: int | None = None
 
 
+@fast_init
 @dataclass(frozen=True, slots=True)
 class RobotDetection:
     """One robot pattern seen by one camera.
@@ -46,6 +49,7 @@ class RobotDetection:
     height: float | None = None
 
 
+@fast_init
 @dataclass(frozen=True, slots=True)
 class DetectionFrame:
     """One camera's frame (``SSL_DetectionFrame``), times in seconds on the vision computer's clock."""

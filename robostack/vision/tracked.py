@@ -11,6 +11,7 @@ import math
 from dataclasses import dataclass, field
 from enum import Enum
 
+from robostack.model.records import fast_init
 from robostack.model.world import RobotKey, TeamColor
 
 
@@ -42,6 +43,7 @@ class KickEvent:
     kicker: RobotKey | None
 
 
+@fast_init
 @dataclass(frozen=True, slots=True)
 class TrackedRobot:
     """A robot predicted to the snapshot time: m, rad, m/s, rad/s; ``confidence`` 0..1 fades while unseen;
@@ -61,6 +63,7 @@ class TrackedRobot:
     position_sigma: float = 0.0
 
 
+@fast_init
 @dataclass(frozen=True, slots=True)
 class TrackedBall:
     """The ball predicted to the snapshot time (friction included); ``last_kick`` is the latest kick seen,
