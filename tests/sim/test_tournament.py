@@ -4,15 +4,15 @@ from __future__ import annotations
 
 import json
 import math
+from pathlib import Path
 from typing import Any
 
 import pytest
 
 from robostack.cli import main
 from robostack.errors import ConfigError
-from robostack.model.game import GamePhase, GameState
+from robostack.model.game import GameState
 from robostack.model.world import FieldGeometry, TeamColor, WorldState
-from robostack.pipeline import Tick
 from robostack.soccer.simple_teams import IdleTeam
 from robostack.soccer.team import RobotDecision, TeamDecision
 from sim.events import BallOut, Event, Goal, GoalSide, Kick, OutLine, Touch
@@ -125,19 +125,17 @@ def test_possession_is_the_share_of_ticks_with_a_known_last_touch() -> None:
     assert GameStats(GEOMETRY).possession(Y) == 0.0
 
 
-def deciding_tick(*active: str | None) -> Tick:
-    decisions = tuple(
+def deciding(*active: str | None) -> tuple[RobotDecision, ...]:
+    return tuple(
         RobotDecision(number, (), name, 0.0, None if name is None else False, name is None)
         for number, name in enumerate(active)
     )
-    return Tick(0.0, None, GameState(GamePhase.RUNNING), (), (), decisions)
 
 
-def test_ea_time_comes_from_the_ticks_decisions() -> None:
+def test_ea_time_comes_from_the_decisions() -> None:
     stats = GameStats(GEOMETRY, dt=0.01)
-    without_eas = Tick(0.0, None, GameState(GamePhase.RUNNING), (), ())
-    stats.feed([], None, None, {Y: deciding_tick("shoot", "defense"), B: without_eas})
-    stats.feed([], None, None, {Y: deciding_tick("shoot", None)})
+    stats.feed([], None, None, {Y: deciding("shoot", "defense"), B: ()})
+    stats.feed([], None, None, {Y: deciding("shoot", None)})
     assert stats.ea_time_s[Y] == pytest.approx({"shoot": 0.02, "defense": 0.01, "(none)": 0.01})
     assert not stats.ea_time_s[B]  # a team without EAs has no share
 
@@ -318,3 +316,25 @@ def test_a_tournament_plays_with_the_camera_it_names(monkeypatch: pytest.MonkeyP
     )
     play([*specs, *harsh], jobs=1)
     assert cameras == ["realistic", "realistic", "harsh"]
+
+
+def test_record_writes_one_file_per_game_that_analyze_log_reads(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    folder = tmp_path / "games"
+    argv = ["tournament", "--home", "order", "--away", "baseline", "--games", "2", "--duration", "2"]
+    assert main([*argv, "--jobs", "2", "--record", str(folder), "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    files = sorted(str(path) for path in folder.glob("*.mcap"))
+    assert (
+        report["recordings"]
+        == files
+        == [str(folder / "game-000-seed-0.mcap"), str(folder / "game-001-seed-1.mcap")]
+    )
+    assert main(["analyze", "log", *files, "--json"]) == 0
+    measured = json.loads(capsys.readouterr().out)
+    # home plays yellow in game 0 and blue in game 1: the order-based team is measured in both
+    assert measured["teams"] == [f"{files[0]}:yellow", f"{files[1]}:blue"]
+    inside_a_file = folder / "game-000-seed-0.mcap" / "x"
+    assert main([*argv, "--record", str(inside_a_file)]) == 2
+    assert f"{inside_a_file}: --record: expected a directory" in capsys.readouterr().err
