@@ -121,6 +121,10 @@ class SharedVision:
         self.geometry = geometry  # the configured field: a geometry packet far from it is refused
         self._snapshot: TrackedState | None = None  # the latest snapshot, until the tracker takes a frame
 
+    def serves(self, config: PipelineConfig) -> bool:
+        """Would a pipeline of ``config`` have built this tracker (the same tracker config and field)?"""
+        return self.tracker.config == config.tracker and self.geometry == config.geometry
+
     def decode(self, datagram: bytes, now: float) -> VisionPacket | DecodeError:
         """``datagram`` decoded (or why it could not be), with the tracker fed once for every sharer."""
         try:
@@ -162,13 +166,8 @@ class TeamPipeline:
         self.config = config
         self.team = team
         self.link = link
-        if shared is not None and (shared.tracker.config, shared.geometry) != (
-            config.tracker,
-            config.geometry,
-        ):
-            raise ValueError(
-                "TeamPipeline: a SharedVision serves pipelines of its tracker config and field only"
-            )
+        if shared is not None and not shared.serves(config):
+            raise ValueError("TeamPipeline: a SharedVision of another tracker config or field")
         self.shared = shared
         self.tracker = Tracker(config.tracker, config.geometry) if shared is None else shared.tracker
         self.game = GameStateMachine(config.game)

@@ -217,7 +217,7 @@ def test_a_sharing_pipeline_refuses_an_undecoded_datagram_and_a_stranger_tracker
     with pytest.raises(ValueError, match=r"SharedVision\.decode"):
         pipeline.vision(datagram, now)
     stranger = SharedVision(TrackerConfig(min_confidence=0.5), config.geometry)
-    with pytest.raises(ValueError, match="tracker config and field"):
+    with pytest.raises(ValueError, match="another tracker config or field"):
         TeamPipeline(config, BaselineTeam(), shared=stranger)
 
 
