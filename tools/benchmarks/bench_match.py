@@ -11,6 +11,10 @@ its first second (kick-off: the robots still stand).
 The lockstep rows (``sim_2v2_lockstep_realtime_factor``, ``sim_11v11_lockstep_realtime_factor``) play the same
 matches with the blue stack in a worker process (:mod:`sim.lockstep`), beside the match in one process: the
 ratio is the speed-up two cores give, which only a machine with a core free for the worker shows.
+
+The vision rows (``match_2v2_shared_vision``, ``match_11v11_shared_vision``) time the same match twice, side by
+side: with the two stacks sharing one decode and one tracker (``InProcessMatch``'s default) and with one each
+(``share_vision=False``); both play the same game, so the ratio is what the sharing saves.
 """
 
 from __future__ import annotations
@@ -75,5 +79,32 @@ def _lockstep(name: str) -> Comparison:
     )
 
 
+def _shared_vision(name: str) -> Comparison:
+    options = MatchOptions(MATCHES[name], duration_s=3600.0, seed=1)
+    shared, alone = InProcessMatch(options), InProcessMatch(options, share_vision=False)
+    ticks = options.control_hz
+
+    def second(match: InProcessMatch) -> None:
+        for _ in range(ticks):
+            match.step()
+
+    return Comparison(
+        f"{name} match, 1 s of sim time, vision",
+        "one decode and tracker for both stacks",
+        lambda: second(shared),
+        "one each (share_vision=False)",
+        lambda: second(alone),
+        unit="sim second",
+        key=f"match_{name}_shared_vision",
+    )
+
+
 def comparisons() -> list[Comparison]:
-    return [_match("2v2"), _match("11v11"), _lockstep("2v2"), _lockstep("11v11")]
+    return [
+        _match("2v2"),
+        _match("11v11"),
+        _lockstep("2v2"),
+        _lockstep("11v11"),
+        _shared_vision("2v2"),
+        _shared_vision("11v11"),
+    ]
