@@ -55,15 +55,18 @@ def assign(
     wanted = list(roles[: len(ordered)])
     if not ordered or not wanted:
         return {}
-    cost = np.empty((len(ordered), len(wanted)))
-    for i, robot in enumerate(ordered):
-        for j, role in enumerate(wanted):
+    table = []  # rows of Python floats, one array at the end (a numpy item write per cell costs more)
+    for robot in ordered:
+        held = previous.get(robot.id)
+        row = []
+        for role in wanted:
             if role.cost is not None:
                 value = role.cost(robot)
             else:
                 value = math.hypot(role.target[0] - robot.x, role.target[1] - robot.y) / speed
-            if previous.get(robot.id) == role.name:
+            if held == role.name:
                 value -= hysteresis
-            cost[i, j] = value
-    rows, cols = linear_sum_assignment(cost)
+            row.append(value)
+        table.append(row)
+    rows, cols = linear_sum_assignment(np.array(table, dtype=float))
     return {ordered[int(i)].id: wanted[int(j)] for i, j in zip(rows, cols, strict=True)}

@@ -4,12 +4,14 @@ supporting receiver stands; whom a marker takes; when the keeper leaves its line
 
 from __future__ import annotations
 
+import collections
+import heapq
 import math
 from collections.abc import Sequence
 
 from robostack.model.command import Command, KickKind
 from robostack.model.world import Robot
-from robostack.soccer.baseline.geometry import Point, lane_clear, outside_defense_areas
+from robostack.soccer.baseline.geometry import Point, goal_view_bound, lane_clear, outside_defense_areas
 from robostack.soccer.baseline.situation import Situation
 from robostack.soccer.baseline.skills import (
     face_ball,
@@ -97,23 +99,59 @@ def best_receiver(s: Situation, passer: Robot, teammates: Sequence[Robot]) -> Ro
 
 def support_spots(s: Situation, count: int) -> list[Point]:
     """``count`` spots for receivers: in front of the ball, open to it, with a view of their goal, and apart
-    from each other (a coarse grid scored by open lane, goal view and room from the opponents)."""
+    from each other (a coarse grid scored by open lane, goal view and room from the opponents).
+
+    The spots are taken best score first, each more than 1.5 m from those taken before. Most of a score's cost
+    is the goal view (``shot``: 25 lanes from the spot), so it is computed only for a spot that may be the next
+    one taken: the spots are looked at in the order of a bound of their score (their lane and room, and the
+    whole goal mouth in view, :func:`goal_view_bound`), and the best scored one is taken once no spot left
+    unscored can reach its score (ties go to the grid's order, as in a sort by score); a spot within 1.5 m of
+    one taken is never scored. The same spots as scoring all 25 and sorting them, to the last bit."""
     geometry = s.geometry
     ball = (s.ball.x, s.ball.y) if s.ball is not None else (0.0, 0.0)
     hx, hy = geometry.half_length, geometry.half_width
     low_x = max(-hx * 0.5, ball[0] - 1.0)
     high_x = hx - geometry.penalty_area_depth - 0.4
     low_x = min(low_x, high_x - 0.5)
-    candidates = [
-        outside_defense_areas((low_x + (high_x - low_x) * i / 4, -hy * 0.8 + hy * 1.6 * j / 4), geometry)
-        for i in range(5)
-        for j in range(5)
-    ]
-    scores = [(_spot_value(s, ball, point), point) for point in candidates]
+    # outside_defense_areas' own test, so that it is called only for the grid points it moves
+    inner = hx - geometry.penalty_area_depth - 0.15
+    beside = geometry.penalty_area_width / 2.0 + 0.15
+    candidates = []
+    for i in range(5):
+        x = low_x + (high_x - low_x) * i / 4
+        for j in range(5):
+            y = -hy * 0.8 + hy * 1.6 * j / 4
+            inside = abs(x) > inner and abs(y) < beside
+            candidates.append(outside_defense_areas((x, y), geometry) if inside else (x, y))
+    queue: list[tuple[float, int]] = []  # (-score, index) of the scored spots: the sort's order
+    bounds: list[tuple[float, int, float, float]] = []  # (bound, index, room, lane) of the others
+    opponents = [(r.x, r.y) for r in s.opponents]
+    for index, point in enumerate(candidates):
+        distance = math.hypot(point[0] - ball[0], point[1] - ball[1])
+        if distance < 1.2 or distance > 4.0:  # no pass there: the score is the distance's alone
+            queue.append((-(-10.0 + (-abs(distance - 2.5))), index))
+            continue
+        room = 2.0  # min(..., default=2.0): the first of the nearest
+        for number, (ox, oy) in enumerate(opponents):
+            gap = math.hypot(ox - point[0], oy - point[1])
+            if number == 0 or gap < room:
+                room = gap
+        lane = 1.0 if lane_clear(ball, point, s.opponents, clearance=0.25) else 0.0
+        bound = lane + 5.0 * goal_view_bound(point, geometry) + 0.3 * (1.5 if room > 1.5 else room)
+        bounds.append((bound + 0.1 * point[0] / geometry.half_length, index, room, lane))
+    heapq.heapify(queue)
+    bounds.sort(key=lambda item: -item[0])
+    unscored = collections.deque(bounds)
     chosen: list[Point] = []
-    for _, point in sorted(scores, key=lambda item: -item[0]):
-        if len(chosen) == count:
-            break
+    while len(chosen) < count and (queue or unscored):
+        if unscored and (not queue or unscored[0][0] >= -queue[0][0]):
+            _, index, room, lane = unscored.popleft()
+            point = candidates[index]
+            if all(math.hypot(point[0] - c[0], point[1] - c[1]) > 1.5 for c in chosen):
+                heapq.heappush(queue, (-_spot_value(s, point, room, lane), index))
+            continue  # a spot within 1.5 m of one taken is never taken: no need to score it
+        _, index = heapq.heappop(queue)
+        point = candidates[index]
         if all(math.hypot(point[0] - c[0], point[1] - c[1]) > 1.5 for c in chosen):
             chosen.append(point)
     while len(chosen) < count:
@@ -121,12 +159,9 @@ def support_spots(s: Situation, count: int) -> list[Point]:
     return chosen
 
 
-def _spot_value(s: Situation, ball: Point, point: Point) -> float:
-    distance = math.hypot(point[0] - ball[0], point[1] - ball[1])
-    if distance < 1.2 or distance > 4.0:
-        return -10.0 + (-abs(distance - 2.5))
-    room = min((math.hypot(r.x - point[0], r.y - point[1]) for r in s.opponents), default=2.0)
-    lane = 1.0 if lane_clear(ball, point, s.opponents, clearance=0.25) else 0.0
+def _spot_value(s: Situation, point: Point, room: float, lane: float) -> float:
+    """The score of a spot within passing range: ``lane`` 1 when the lane from the ball is open, ``room`` the
+    distance to the nearest opponent."""
     _, angle = shot(s, point)
     return lane + 5.0 * angle + 0.3 * min(room, 1.5) + 0.1 * point[0] / s.geometry.half_length
 
