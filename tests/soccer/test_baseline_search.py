@@ -21,6 +21,7 @@ from robostack.soccer.baseline.geometry import (
     ball_at,
     intercept,
     lane_clear,
+    lanes_clear,
     open_goal_target,
     segment_distance,
 )
@@ -190,6 +191,7 @@ def test_the_goal_search_gives_the_plain_lanes_verdicts_at_its_interval_bounds(
         expected = [plain_lane_clear(source, (x, y), robots, clearance) for y in ys]
         assert _open_samples(source, x, ys, robots, clearance) == expected, (source, robots, clearance)
         assert [lane_clear(source, (x, y), robots, clearance) for y in ys] == expected
+        assert lanes_clear(source, [(x, y) for y in ys], robots, clearance) == expected
         for flag in expected:
             verdicts[flag] += 1
     assert calls["interval"] > 2000 and calls["lane"] > 1000, calls
@@ -251,5 +253,7 @@ def test_the_interception_is_the_plain_one() -> None:
         robots = [Robot(Side.US, i, rng.uniform(-6, 6), rng.uniform(-4.5, 4.5), 0.0) for i in range(6)]
         robots.append(Robot(Side.US, 9, ball.x, ball.y, 0.0))
         drive = rng.choice((1.6, 2.4, rng.uniform(0.5, 4.0)))
+        path = geometry._BallPath(ball, 3.0, 0.05)
+        assert path.points == [ball_at(ball, t) for t in path.times] and path.end == ball_at(ball, 3.0)
         for robot in robots + robots:
             assert intercept(robot, ball, drive) == plain_intercept(robot, ball, drive)

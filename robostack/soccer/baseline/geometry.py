@@ -19,6 +19,9 @@ ROLLING_DECELERATION = 0.5
 """m/s²: the deceleration a prediction assumes for a loose ball (between the SSL model's rolling 0.26 and its
 sliding 3.0; a pass or shot slides only its first few tenths of a second)."""
 
+_NEAR = ROBOT_RADIUS * 1.5
+"""m: a robot this near a lane's source or end stands on it (the kicker, the receiver) and blocks nothing."""
+
 
 def segment_distance(p: Point, a: Point, b: Point) -> float:
     """Distance from ``p`` to the segment ``a``–``b``."""
@@ -57,6 +60,36 @@ def lane_clear(
         if segment_distance((rx, ry), a, b) < clearance:
             return False
     return True
+
+
+def lanes_clear(
+    a: Point, ends: list[Point], obstacles: Iterable[Robot], clearance: float = ROBOT_RADIUS + 0.05
+) -> list[bool]:
+    """``lane_clear(a, b, obstacles, clearance)`` for each ``b`` of ``ends``, to the last bit: the test of a
+    robot beside ``a``, the same for every lane, is made once per robot."""
+    ax, ay = a
+    robots = [
+        (rx, ry)
+        for rx, ry in ((robot.x, robot.y) for robot in obstacles)
+        if not math.hypot(rx - ax, ry - ay) < _NEAR
+    ]
+    margin = clearance + 1e-9
+    clear = []
+    for b in ends:
+        bx, by = b
+        low_x, high_x = (ax - margin, bx + margin) if ax <= bx else (bx - margin, ax + margin)
+        low_y, high_y = (ay - margin, by + margin) if ay <= by else (by - margin, ay + margin)
+        free = True
+        for rx, ry in robots:
+            if not (low_x <= rx <= high_x and low_y <= ry <= high_y):
+                continue  # farther than clearance from the segment, as in lane_clear
+            if math.hypot(rx - bx, ry - by) < _NEAR and math.hypot(bx - ax, by - ay) > 0.0:
+                continue
+            if segment_distance((rx, ry), a, b) < clearance:
+                free = False
+                break
+        clear.append(free)
+    return clear
 
 
 def open_goal_target(
@@ -103,28 +136,20 @@ def open_goal_target(
     return (x, (ys[best[0]] + ys[best[1]]) / 2.0), span
 
 
-def goal_view_bound(source: Point, geometry: FieldGeometry, samples: int = 25) -> float:
-    """An upper bound of the angle :func:`open_goal_target` returns from ``source``: the angle of the whole
-    sampled mouth (every sample open, the widest part there is) plus 1e-9 rad for rounding; infinite on or
-    beyond their goal line, where the lanes' angles do not grow with their y."""
-    x = geometry.half_length
-    ax, ay = source
-    if not ax < x:
-        return math.inf
+def goal_mouth(geometry: FieldGeometry, samples: int = 25) -> tuple[float, float, float]:
+    """Their goal line's x and the ys of the ends of the widest part :func:`open_goal_target` can find (a
+    sample step beyond the first and the last sample). From a source before the goal line, the angle between
+    the lines to those two ends bounds the angle it returns: the lines' angles grow with y there."""
     half = geometry.goal_width / 2.0 - geometry.ball_radius * 2.0
-    low, high = _MOUTHS.get((half, samples)) or _mouth(half, samples)
-    return math.atan2(high - ay, x - ax) - math.atan2(low - ay, x - ax) + 1e-9
+    mouth = _MOUTHS.get((half, samples))
+    if mouth is None:
+        ys = _goal_samples(half, samples)
+        step = half / (samples - 1)
+        mouth = _MOUTHS[half, samples] = (ys[0] - step, ys[-1] + step)
+    return geometry.half_length, mouth[0], mouth[1]
 
 
 _MOUTHS: dict[tuple[float, int], tuple[float, float]] = {}
-
-
-def _mouth(half: float, samples: int) -> tuple[float, float]:
-    """The ends of the widest part ``open_goal_target`` can find: a sample step beyond the first and last."""
-    ys = _goal_samples(half, samples)
-    step = half / (samples - 1)
-    mouth = _MOUTHS[half, samples] = (ys[0] - step, ys[-1] + step)
-    return mouth
 
 
 _SAMPLES: dict[tuple[float, int], list[float]] = {}
@@ -176,9 +201,6 @@ def _open_samples(
         _mark_lanewise(open_, source, x, ys, others, clearance=clearance)
     return open_
 
-
-_NEAR = ROBOT_RADIUS * 1.5
-"""m: a robot this near a lane's source or end stands on it (the kicker, the receiver) and blocks nothing."""
 
 _Obstacle = tuple[float, float, float, float]
 """A robot's x and y, and the same less the source's."""
@@ -331,10 +353,20 @@ class _BallPath:
 
     def __init__(self, ball: Ball, horizon: float, step: float) -> None:
         self.ball, self.horizon, self.step = ball, horizon, step
-        self.times = [index * step for index in range(round(horizon / step) + 1)]
-        self.points = [ball_at(ball, t) for t in self.times]
+        self.times = times = [index * step for index in range(round(horizon / step) + 1)]
         speed = ball.speed
-        self.rest = 0 if speed < 1e-6 else bisect.bisect_left(self.times, speed / ROLLING_DECELERATION)
+        if speed < 1e-6:
+            self.rest = 0
+            self.points = [(ball.x, ball.y)] * len(times)
+        else:  # ball_at's arithmetic, its per-ball parts once
+            stop = speed / ROLLING_DECELERATION
+            self.rest = rest = bisect.bisect_left(times, stop)
+            ux, uy, half = ball.vx / speed, ball.vy / speed, 0.5 * ROLLING_DECELERATION
+            self.points = [
+                (ball.x + ux * travelled, ball.y + uy * travelled)
+                for travelled in (speed * t - half * t * t for t in [*times[:rest], stop])
+            ]
+            self.points[rest:] = [self.points[rest]] * (len(times) - rest)  # at rest: ball_at(stop) alone
         self.end = ball_at(ball, horizon)
         self.speed = speed
         self.met: dict[tuple[float, float, float], tuple[Point, float]] = {}

@@ -10,8 +10,14 @@ import math
 from collections.abc import Sequence
 
 from robostack.model.command import Command, KickKind
-from robostack.model.world import Robot
-from robostack.soccer.baseline.geometry import Point, goal_view_bound, lane_clear, outside_defense_areas
+from robostack.model.world import FieldGeometry, Robot
+from robostack.soccer.baseline.geometry import (
+    Point,
+    goal_mouth,
+    lane_clear,
+    lanes_clear,
+    outside_defense_areas,
+)
 from robostack.soccer.baseline.situation import Situation
 from robostack.soccer.baseline.skills import (
     face_ball,
@@ -104,41 +110,12 @@ def support_spots(s: Situation, count: int) -> list[Point]:
     The spots are taken best score first, each more than 1.5 m from those taken before. Most of a score's cost
     is the goal view (``shot``: 25 lanes from the spot), so it is computed only for a spot that may be the next
     one taken: the spots are looked at in the order of a bound of their score (their lane and room, and the
-    whole goal mouth in view, :func:`goal_view_bound`), and the best scored one is taken once no spot left
+    whole goal mouth in view, :func:`goal_mouth`), and the best scored one is taken once no spot left
     unscored can reach its score (ties go to the grid's order, as in a sort by score); a spot within 1.5 m of
     one taken is never scored. The same spots as scoring all 25 and sorting them, to the last bit."""
-    geometry = s.geometry
     ball = (s.ball.x, s.ball.y) if s.ball is not None else (0.0, 0.0)
-    hx, hy = geometry.half_length, geometry.half_width
-    low_x = max(-hx * 0.5, ball[0] - 1.0)
-    high_x = hx - geometry.penalty_area_depth - 0.4
-    low_x = min(low_x, high_x - 0.5)
-    # outside_defense_areas' own test, so that it is called only for the grid points it moves
-    inner = hx - geometry.penalty_area_depth - 0.15
-    beside = geometry.penalty_area_width / 2.0 + 0.15
-    candidates = []
-    for i in range(5):
-        x = low_x + (high_x - low_x) * i / 4
-        for j in range(5):
-            y = -hy * 0.8 + hy * 1.6 * j / 4
-            inside = abs(x) > inner and abs(y) < beside
-            candidates.append(outside_defense_areas((x, y), geometry) if inside else (x, y))
-    queue: list[tuple[float, int]] = []  # (-score, index) of the scored spots: the sort's order
-    bounds: list[tuple[float, int, float, float]] = []  # (bound, index, room, lane) of the others
-    opponents = [(r.x, r.y) for r in s.opponents]
-    for index, point in enumerate(candidates):
-        distance = math.hypot(point[0] - ball[0], point[1] - ball[1])
-        if distance < 1.2 or distance > 4.0:  # no pass there: the score is the distance's alone
-            queue.append((-(-10.0 + (-abs(distance - 2.5))), index))
-            continue
-        room = 2.0  # min(..., default=2.0): the first of the nearest
-        for number, (ox, oy) in enumerate(opponents):
-            gap = math.hypot(ox - point[0], oy - point[1])
-            if number == 0 or gap < room:
-                room = gap
-        lane = 1.0 if lane_clear(ball, point, s.opponents, clearance=0.25) else 0.0
-        bound = lane + 5.0 * goal_view_bound(point, geometry) + 0.3 * (1.5 if room > 1.5 else room)
-        bounds.append((bound + 0.1 * point[0] / geometry.half_length, index, room, lane))
+    candidates = _support_grid(s.geometry, ball)
+    queue, bounds = _first_scores(s, ball, candidates)
     heapq.heapify(queue)
     bounds.sort(key=lambda item: -item[0])
     unscored = collections.deque(bounds)
@@ -155,8 +132,63 @@ def support_spots(s: Situation, count: int) -> list[Point]:
         if all(math.hypot(point[0] - c[0], point[1] - c[1]) > 1.5 for c in chosen):
             chosen.append(point)
     while len(chosen) < count:
-        chosen.append((min(-0.5, ball[0] - 1.0), (-1.0) ** len(chosen) * hy * 0.5))
+        chosen.append((min(-0.5, ball[0] - 1.0), (-1.0) ** len(chosen) * s.geometry.half_width * 0.5))
     return chosen
+
+
+def _support_grid(geometry: FieldGeometry, ball: Point) -> list[Point]:
+    """The 5 × 5 grid of candidate spots ahead of the ball, out of the defense areas."""
+    hx, hy = geometry.half_length, geometry.half_width
+    low_x = max(-hx * 0.5, ball[0] - 1.0)
+    high_x = hx - geometry.penalty_area_depth - 0.4
+    low_x = min(low_x, high_x - 0.5)
+    # outside_defense_areas' own test, so that it is called only for the grid points it moves
+    inner = hx - geometry.penalty_area_depth - 0.15
+    beside = geometry.penalty_area_width / 2.0 + 0.15
+    candidates = []
+    for i in range(5):
+        x = low_x + (high_x - low_x) * i / 4
+        for j in range(5):
+            y = -hy * 0.8 + hy * 1.6 * j / 4
+            inside = abs(x) > inner and abs(y) < beside
+            candidates.append(outside_defense_areas((x, y), geometry) if inside else (x, y))
+    return candidates
+
+
+def _first_scores(
+    s: Situation, ball: Point, candidates: list[Point]
+) -> tuple[list[tuple[float, int]], list[tuple[float, int, float, float]]]:
+    """The scores of the spots out of passing range, as (-score, index); for the others (bound, index, room,
+    lane): a bound of the score, the distance to the nearest opponent and 1 for an open lane from the ball."""
+    geometry = s.geometry
+    queue: list[tuple[float, int]] = []  # (-score, index) of the scored spots: the sort's order
+    near: list[int] = []  # the spots within passing range: their score needs the goal view
+    for index, point in enumerate(candidates):
+        distance = math.hypot(point[0] - ball[0], point[1] - ball[1])
+        if distance < 1.2 or distance > 4.0:  # no pass there: the score is the distance's alone
+            queue.append((-(-10.0 + (-abs(distance - 2.5))), index))
+        else:
+            near.append(index)
+    lanes = lanes_clear(ball, [candidates[index] for index in near], s.opponents, clearance=0.25)
+    opponents = [(r.x, r.y) for r in s.opponents]
+    goal_x, mouth_low, mouth_high = goal_mouth(geometry)
+    bounds: list[tuple[float, int, float, float]] = []  # (bound, index, room, lane) of the others
+    for index, clear in zip(near, lanes, strict=True):
+        px, py = candidates[index]
+        room = 2.0  # min(..., default=2.0): the first of the nearest
+        for number, (ox, oy) in enumerate(opponents):
+            gap = math.hypot(ox - px, oy - py)
+            if number == 0 or gap < room:
+                room = gap
+        lane = 1.0 if clear else 0.0
+        view = (  # goal_mouth: the widest view there is, plus 1e-9 rad for rounding
+            math.atan2(mouth_high - py, goal_x - px) - math.atan2(mouth_low - py, goal_x - px) + 1e-9
+            if px < goal_x
+            else math.inf
+        )
+        bound = lane + 5.0 * view + 0.3 * (1.5 if room > 1.5 else room)
+        bounds.append((bound + 0.1 * px / geometry.half_length, index, room, lane))
+    return queue, bounds
 
 
 def _spot_value(s: Situation, point: Point, room: float, lane: float) -> float:
