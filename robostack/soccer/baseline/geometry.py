@@ -284,8 +284,8 @@ def _blocked_interval(px: float, py: float, depth: float, clearance: float) -> t
     Why the lanes more than 1e-6·depth from a root get ``lane_clear``'s verdict, for px ≥ 1.01·clearance,
     the robot more than ``clearance`` before the end, every lane within 79° (|u| ≤ 5·depth) and
     clearance ≥ 1 cm: the robot's projection then falls inside any lane passing within ``clearance`` of it
-    (behind the source it would be more than ``clearance`` from it in x, beyond the end less than
-    ``clearance`` from the goal line), so the segment's distance is the line's there and more than
+    (were it behind the source, the robot would be less than ``clearance`` ahead of it; beyond the end,
+    less than ``clearance`` from the goal line), so the segment's distance is the line's there and more than
     ``clearance`` elsewhere. 1e-6·depth in u is ≥ 3.8e-8 rad of the lane's angle (|du/dθ| ≤ 26·depth),
     which moves the distance by ≥ 5e-11 m inside (its slope there is ≥ √(r² − clearance²) ≥ 0.14·clearance)
     and ≥ 2e-12 m outside (the chord of r·sin from the boundary to 90°); ``lane_clear``'s arithmetic on
