@@ -38,12 +38,6 @@ YELLOW, BLUE = TeamColor.YELLOW, TeamColor.BLUE
 SUMMARY = "the simulated field: play an in-process match, or serve it to another process"
 
 
-def _check_parallel(args: argparse.Namespace, parser: argparse.ArgumentParser) -> None:
-    """--parallel plays the same match only where the worker's stack needs nothing of this process."""
-    if args.parallel and (args.record is not None or args.foxglove is not None or args.radio != "pair"):
-        parser.error("--parallel: the worker's stack has no recording, live view or radio but pair; drop one")
-
-
 def _match(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     if not args.duration > 0:
         parser.error(f"--duration: expected seconds of sim time > 0, got {args.duration:g}")
@@ -51,7 +45,6 @@ def _match(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     logging.basicConfig(
         level=logging.WARNING if args.verbose else logging.ERROR, format=f"{parser.prog}: %(message)s"
     )
-    _check_parallel(args, parser)
     faults = _faults(args, parser)
     options = MatchOptions(
         MATCHES[args.match], duration_s=args.duration, seed=args.seed, camera=args.camera, inject=faults
@@ -64,9 +57,7 @@ def _match(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         return 2
     start = time.perf_counter()
     try:
-        with InProcessMatch(
-            options, teams, radio=args.radio, record=args.record, live=live, parallel=args.parallel
-        ) as match:
+        with InProcessMatch(options, teams, radio=args.radio, record=args.record, live=live) as match:
             stats = GameStats.of(match)
             observe: Callable[[InProcessMatch], None] = stats.observe
             if not math.isinf(speed):
@@ -324,12 +315,6 @@ def main(argv: Sequence[str], prog: str) -> int:
         "--speed",
         type=float,
         help="sim seconds per wall second (inf: as fast as the CPU allows); default inf, or 1 with --foxglove",
-    )
-    parser.add_argument(
-        "--parallel",
-        action="store_true",
-        help="the blue team's stack in a second process, stepped in lockstep with this one: both cores, the "
-        "same match byte for byte (not with --record, --foxglove or a --radio other than pair)",
     )
     parser.add_argument("--json", action="store_true", help="print JSON instead of text")
     parser.add_argument("--verbose", action="store_true", help="show the adapters' rate-limited warnings")

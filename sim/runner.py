@@ -19,12 +19,8 @@ channel per team). The same bytes go over each, and the hand-offs above make the
 gives the same match on all three; a hand-off that does not complete within ``HANDOFF_TIMEOUT`` seconds is
 counted as a radio error (``late``) rather than waited for forever.
 
-With ``parallel`` the blue team's stack runs in a worker process of its own, in lockstep with this one
-(:mod:`sim.lockstep`): the two stacks' halves of each tick run at once on two cores, and the match is the same
-byte for byte. Only on ``pair`` and with neither ``record`` nor ``live``.
-
-When both stacks run here, with equal tracker configs and fields (and no fault gives one team other vision
-datagrams than the other: none does, ``sim.injection``), they share one decode and one tracker
+When both stacks' tracker configs and fields are equal (and no fault gives one team other vision datagrams than
+the other: none does, ``sim.injection``), they share one decode and one tracker
 (``robostack.pipeline.SharedVision``): step 5 decodes each SSL-Vision datagram once, feeds the one tracker with it
 and hands the decoded packet to both pipelines, and the tracker predicts to each tick's time once for both. The
 per-team parts stay per team (game state, geometry refusals, counts, alerts, the recorder's tap), and a match
@@ -51,7 +47,6 @@ from typing import IO
 
 from firmware_proto import TelemetryFrame
 from robostack.errors import ConfigError
-from robostack.model.health import Alert
 from robostack.model.rules import Division
 from robostack.model.world import FieldGeometry, TeamColor
 from robostack.pipeline import PipelineConfig, SharedVision, TeamPipeline, Tick
@@ -59,14 +54,13 @@ from robostack.radio import RadioLink, open_link
 from robostack.recording import MessageSink, Recorder, TeamRecorder, Tee
 from robostack.referee.state_machine import GameStateConfig
 from robostack.soccer.baseline import BaselineTeam
-from robostack.soccer.team import RobotDecision, Team
+from robostack.soccer.team import Team
 from sim.camera import PROFILES, CameraSystem
 from sim.endpoints import open_endpoint
 from sim.fault_report import FaultMeter, FaultReport
 from sim.faults import LinkFaults
 from sim.game_controller import GameController
 from sim.injection import FaultSchedule, InjectedFault
-from sim.lockstep import RemoteTeam
 from sim.match import MatchConfig
 from sim.transceiver import Transceiver
 from sim.world import SimWorld
@@ -261,10 +255,9 @@ def vision_sharing_off(
 class InProcessMatch:
     """One match, stack and sim in one process; see the module docstring. A context manager.
 
-    ``radio`` is the transport between each stack and its base station, one of ``RADIOS``; ``parallel`` puts
-    the blue team's stack in a worker process (:mod:`sim.lockstep`; ``pair`` only, no ``record`` or ``live``).
-    ``share_vision`` False keeps a decode and a tracker per stack even where they could be shared (the tests
-    compare the two); :attr:`vision_shared` says whether they are, :attr:`vision_sharing` why not.
+    ``radio`` is the transport between each stack and its base station, one of ``RADIOS``. ``share_vision``
+    False keeps a decode and a tracker per stack even where they could be shared (the tests compare the two);
+    :attr:`vision_shared` says whether they are, :attr:`vision_sharing` why not.
     """
 
     def __init__(
@@ -276,14 +269,9 @@ class InProcessMatch:
         record: str | IO[bytes] | None = None,
         live: MessageSink | None = None,
         share_vision: bool = True,
-        parallel: bool = False,
     ) -> None:
         if radio not in RADIOS:
             raise ConfigError("InProcessMatch", "radio", " or ".join(RADIOS), radio)
-        if parallel and (radio != "pair" or record is not None or live is not None):
-            raise ConfigError(
-                "InProcessMatch", "parallel", "the pair radio, with no recording and no live view", radio
-            )
         self.options = options
         self.radio = radio
         self.field = SimulatedField(options, radio=RADIOS[radio])
@@ -291,15 +279,12 @@ class InProcessMatch:
         self.game_controller = self.field.game_controller
         kind = options.kind
         self.links: dict[TeamColor, RadioLink] = {}
-        self.pipelines: dict[TeamColor, TeamPipeline] = {}  # the stacks in this process
-        self.remotes: dict[TeamColor, RemoteTeam] = {}  # the stacks in a worker process (``parallel``)
+        self.pipelines: dict[TeamColor, TeamPipeline] = {}
         self._telemetry_heard = dict.fromkeys(COLORS, 0)
         self._late = 0
-        # What each stack decided in the latest step: every team's decisions (the EA shares, tournaments' counts)
-        # and the whole Tick of each stack in this process (a worker's too with fault injection: its meter
-        # reads them; see sim.lockstep for why not always).
-        self.last_decisions: dict[TeamColor, tuple[RobotDecision, ...]] = {}
-        self.last_ticks: dict[TeamColor, Tick] = {}
+        self.last_ticks: dict[
+            TeamColor, Tick
+        ] = {}  # what each stack decided in the latest step (tournaments)
         teams = teams or {color: BaselineTeam() for color in COLORS}
         ids = range(kind.robots)
         self.fault_meter = FaultMeter(options.inject, dict.fromkeys(COLORS, ids)) if options.inject else None
@@ -311,8 +296,7 @@ class InProcessMatch:
             )
             for color in COLORS
         }
-        off = "off: blue's stack is in a worker process (parallel)" if parallel else None
-        off = off or vision_sharing_off(configs, options.inject)
+        off = vision_sharing_off(configs, options.inject)
         self.vision_sharing = "off by share_vision=False" if not share_vision else off or "on"
         self.shared_vision: SharedVision | None = None
         if share_vision and off is None:
@@ -320,12 +304,6 @@ class InProcessMatch:
             self.shared_vision = SharedVision(first.tracker, first.geometry)
         try:
             for color in COLORS:
-                if parallel and color is TeamColor.BLUE:
-                    url = self.field.stations[color].stack_url
-                    self.remotes[color] = RemoteTeam(
-                        color, configs[color], teams[color], kind.robots, url, full_ticks=bool(options.inject)
-                    )
-                    continue
                 link = open_link(
                     self.field.stations[color].stack_url, clock=self._clock, stop_robots=range(kind.robots)
                 )
@@ -336,8 +314,6 @@ class InProcessMatch:
         except BaseException:
             for link in self.links.values():
                 link.close()
-            for remote in self.remotes.values():
-                remote.close()
             self.field.close()
             raise
         self.recorder: Recorder | None = None
@@ -383,23 +359,13 @@ class InProcessMatch:
         return self.world.time
 
     def step(self) -> None:
-        """One control tick (see the module docstring). A worker's stack ticks while this process's does."""
+        """One control tick (see the module docstring)."""
         now = self.world.time
-        for remote in self.remotes.values():
-            remote.tick(now)
         for color, pipeline in self.pipelines.items():
-            tick = self.last_ticks[color] = pipeline.tick(now)
-            self.last_decisions[color] = tick.decisions
+            self.last_ticks[color] = pipeline.tick(now)
             self._hand_over(color)
-        for color, remote in self.remotes.items():
-            self.last_decisions[color], remote_tick = remote.result()
-            if remote_tick is not None:
-                self.last_ticks[color] = remote_tick
-            self._handed_over(color, remote.frames_sent)
         vision, referee = self.field.advance()
         now = self.world.time
-        for color, remote in self.remotes.items():
-            remote.inputs(now, vision, referee, due=self.field.stations[color].telemetry_sent)
         shared = self.shared_vision
         decoded = [shared.decode(datagram, now) for datagram in vision] if shared is not None else None
         for pipeline in self.pipelines.values():
@@ -407,21 +373,15 @@ class InProcessMatch:
                 pipeline.vision(datagram, now, decoded[index] if decoded is not None else None)
             for datagram in referee:
                 pipeline.referee(datagram, now)
-        for color in self.pipelines:
+        for color in COLORS:
             self._drain(color)
         if self.fault_meter is not None:
             self.fault_meter.observe(self.last_ticks, self.field.truth)
 
     def _hand_over(self, color: TeamColor) -> None:
         """The frames the stack sent are at its base station: written by the link, read by the station."""
-        link = self.links[color]
-        if not link.flush(HANDOFF_TIMEOUT):
-            self._late += 1
-            return
-        self._handed_over(color, link.frames_sent)
-
-    def _handed_over(self, color: TeamColor, frames_sent: int) -> None:
-        if not self.field.stations[color].await_frames(frames_sent, HANDOFF_TIMEOUT):
+        link, station = self.links[color], self.field.stations[color]
+        if not (link.flush(HANDOFF_TIMEOUT) and station.await_frames(link.frames_sent, HANDOFF_TIMEOUT)):
             self._late += 1
 
     def _drain(self, color: TeamColor) -> None:
@@ -454,24 +414,16 @@ class InProcessMatch:
 
     def result(self) -> MatchResult:
         score = self.game_controller.score
-        counts = {color: remote.counts() for color, remote in self.remotes.items()}
-        links = [link.stats() for link in self.links.values()] + [count.link for count in counts.values()]
-        errors = (
-            self.field.radio_errors()
-            + sum(sum(stats.errors.values()) for stats in links)
-            + self._late
-            + sum(count.late for count in counts.values())
-        )
+        links = [link.stats() for link in self.links.values()]
+        errors = self.field.radio_errors() + sum(sum(stats.errors.values()) for stats in links) + self._late
         rejected: dict[str, int] = {}
-        alerts: dict[TeamColor, list[Alert]] = {}
-        for color in COLORS:
-            pipeline = self.pipelines.get(color)
-            layers = pipeline.rejected() if pipeline is not None else counts[color].rejected
-            alerts[color] = list(pipeline.alerts if pipeline is not None else counts[color].alerts)
+        for color, pipeline in self.pipelines.items():
+            layers = pipeline.rejected()
             for kind, count in {**layers["pipeline"], **layers["tracker"]}.items():
                 rejected[f"{color.name.lower()}.{kind}"] = count
         reports: tuple[FaultReport, ...] = ()
         if self.fault_meter is not None:
+            alerts = {color: pipeline.alerts for color, pipeline in self.pipelines.items()}
             reports = tuple(self.fault_meter.figures(alerts, self.world.time))
         return MatchResult(
             score={"yellow": score[TeamColor.YELLOW], "blue": score[TeamColor.BLUE]},
@@ -487,19 +439,12 @@ class InProcessMatch:
         """Stop every robot over its link (the links send stop frames), then release the base stations.
 
         The stations read the stop frames first (bounded, as every tick), so they reach the robots on a pty too.
-        A worker's stack stops its robots the same way and its process ends.
         """
-        for color in COLORS:
+        for color, pipeline in self.pipelines.items():
+            pipeline.close()
             station = self.field.stations[color]
-            if color in self.remotes:
-                remote = self.remotes[color]
-                remote.close()
-                frames_sent = remote.frames_sent
-            else:
-                self.pipelines[color].close()
-                frames_sent = self.links[color].frames_sent
             if not station.closed:
-                station.await_frames(frames_sent, HANDOFF_TIMEOUT)
+                station.await_frames(self.links[color].frames_sent, HANDOFF_TIMEOUT)
         if self.recorder is not None:
             self.recorder.close()
         self.field.close()

@@ -118,15 +118,6 @@ def test_forced_off_does_not_share() -> None:
         assert yellow.tracker is not blue.tracker
 
 
-def test_a_stack_in_a_worker_process_does_not_share() -> None:
-    with InProcessMatch(dataclasses.replace(OPTIONS, inject=()), _teams(), parallel=True) as match:
-        assert not match.vision_shared and "worker process" in match.vision_sharing
-        assert (
-            list(match.pipelines) == [TeamColor.YELLOW] and match.pipelines[TeamColor.YELLOW].shared is None
-        )
-        match.step()
-
-
 def test_no_fault_gives_one_team_other_vision_datagrams_today() -> None:
     # The premise of the sharing (sim.injection): the vision kinds hit the field, the one-team kinds a radio or a
     # robot. A kind that is both must make splits_vision true, and then the sharing goes off (the next test).

@@ -14,8 +14,6 @@ TARGETS = {
     "sim_2v2_realtime_factor": ">= 25 and >= 0.5 x sim_2v2_physics_realtime_factor",
     "sim_2v2_physics_realtime_factor": None,
     "sim_11v11_realtime_factor": ">= 10",
-    "sim_2v2_lockstep_realtime_factor": ">= 25",  # the same matches, the blue stack in a second process
-    "sim_11v11_lockstep_realtime_factor": ">= 10",
     "serve_11v11_realtime_margin": ">= 1.0, no late frames",
     "recording_overhead_pct": "<= 5",
     "replay_realtime_factor": ">= 100",
@@ -49,8 +47,6 @@ def rows() -> list[Result]:
         row("arbitration_batch", 2e-6, 200e-6),
         row("match_2v2", 1 / 30, 1 / 50),
         row("match_11v11", 1 / 12, 1 / 40),
-        row("match_2v2_lockstep", 1 / 40, 1 / 30),
-        row("match_11v11_lockstep", 1 / 15, 1 / 12),
         row("serve_11v11", 2e-3, realtime_margin=3.0, late_frames=0),
         row("recording_loop_11v11", 10e-6, 500e-6),
         row("replay_2v2", 0.02, 0.001, replay_realtime_factor=150.0, file_realtime_factor=900.0),

@@ -8,10 +8,6 @@ real-time factors are 1 s / median (``build/bench.json``'s summary: ``sim_2v2_re
 ``sim_2v2_physics_realtime_factor``, ``sim_11v11_realtime_factor``); ``extra`` gives the subject's factor over
 its first second (kick-off: the robots still stand).
 
-The lockstep rows (``sim_2v2_lockstep_realtime_factor``, ``sim_11v11_lockstep_realtime_factor``) play the same
-matches with the blue stack in a worker process (:mod:`sim.lockstep`), beside the match in one process: the
-ratio is the speed-up two cores give, which only a machine with a core free for the worker shows.
-
 The vision rows (``match_2v2_shared_vision``, ``match_11v11_shared_vision``) time the same match twice, side by
 side: with the two stacks sharing one decode and one tracker (``InProcessMatch``'s default) and with one each
 (``share_vision=False``); both play the same game, so the ratio is what the sharing saves.
@@ -20,7 +16,6 @@ side: with the two stacks sharing one decode and one tracker (``InProcessMatch``
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
 
 from sim.runner import MATCHES, InProcessMatch, MatchOptions, SimulatedField
 from tools.benchmarks.harness import Comparison
@@ -54,31 +49,6 @@ def _match(name: str) -> Comparison:
     )
 
 
-def _lockstep(name: str) -> Comparison:
-    """The same match with the blue stack in a worker process (``parallel``: sim.lockstep) against the match in
-    one process, timed alternately: the ratio is what the second core gives."""
-    options = MatchOptions(MATCHES[name], duration_s=3600.0, seed=1)
-    lockstep, in_process = InProcessMatch(options, parallel=True), InProcessMatch(options)
-    ticks = options.control_hz
-
-    def one_second(match: InProcessMatch) -> Callable[[], None]:
-        def play() -> None:
-            for _ in range(ticks):
-                match.step()
-
-        return play
-
-    return Comparison(
-        f"{name} match in lockstep, 1 s of sim time",
-        "the blue stack in a worker process (InProcessMatch(parallel=True))",
-        one_second(lockstep),
-        "the same match in one process",
-        one_second(in_process),
-        unit="sim second",
-        key=f"match_{name}_lockstep",
-    )
-
-
 def _shared_vision(name: str) -> Comparison:
     options = MatchOptions(MATCHES[name], duration_s=3600.0, seed=1)
     shared, alone = InProcessMatch(options), InProcessMatch(options, share_vision=False)
@@ -103,8 +73,6 @@ def comparisons() -> list[Comparison]:
     return [
         _match("2v2"),
         _match("11v11"),
-        _lockstep("2v2"),
-        _lockstep("11v11"),
         _shared_vision("2v2"),
         _shared_vision("11v11"),
     ]

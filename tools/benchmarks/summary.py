@@ -158,22 +158,6 @@ FIGURES: tuple[Figure, ...] = (
         _reference(_reference_factor, unit="real-time factor"),
     ),
     Figure(
-        "sim_2v2_lockstep_realtime_factor",
-        "match_2v2_lockstep",
-        _factor,
-        ">= 25",
-        _at_least(25.0),
-        _reference(_reference_factor, unit="real-time factor"),
-    ),
-    Figure(
-        "sim_11v11_lockstep_realtime_factor",
-        "match_11v11_lockstep",
-        _factor,
-        ">= 10",
-        _at_least(10.0),
-        _reference(_reference_factor, unit="real-time factor"),
-    ),
-    Figure(
         "serve_11v11_realtime_margin",
         "serve_11v11",
         _extra("realtime_margin"),
