@@ -96,7 +96,7 @@ def _inputs() -> tuple[TeamPipeline, list[Step]]:
     kind = MATCHES["11v11"]
     options = MatchOptions(kind, duration_s=3600.0, seed=1)
     tap = _RefereeTap()
-    with InProcessMatch(options, teams) as match:
+    with InProcessMatch(options, teams, share_vision=False) as match:  # a pipeline that stands alone
         for _ in range(round(WARM_UP_S * options.control_hz)):
             match.step()
         pipeline = match.pipelines[TeamColor.YELLOW]
