@@ -356,8 +356,9 @@ def main(argv: Sequence[str], prog: str) -> int:
         "log",
         help="p̂ and Θ of every EA measured from recordings, and Theorem 1's hypothesis checked on them",
         description="Read the order-based teams' /decisions of each FILE: per EA its activations, their "
-        "outcomes (success: handed on to a higher EA or the mission; failure: fell to a lower one; censored: "
-        "the game phase changed the ordering, or the record ended), p̂ as a point estimate and a one-sided "
+        "outcomes (success: its ψ held when it stopped being applied, or the mission did — the paper's eq. 2; "
+        "failure: otherwise; censored: the game phase changed the ordering, or the record ended; a recording "
+        "without ψ at the hand-over is judged by the ordering, up or down), p̂ as a point estimate and a one-sided "
         "Clopper-Pearson lower bound, Θ as a high quantile of the successes' durations; r of the running "
         "ordering from the bounds; and every tick where an EA's ψ held while no higher EA's φ nor the mission "
         "did (Theorem 1's hypothesis broken), with times to open in Foxglove.",
