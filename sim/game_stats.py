@@ -11,8 +11,8 @@ The definitions (docs/decisions.md, "Tournaments (issue 9)"):
 - **possession**: of the control ticks in which some robot had touched the ball since it was last placed
   (``SimWorld.last_touch``), the share in which it was one of the team's.
 - **EA share**: per team, the control ticks × robots in which each elementary action was the active one, read
-  from the stack's decisions (``Tick.decisions``, one per robot, empty for a
-  team without EAs; a robot whose mission held counts as ``(none)``).
+  from the stack's decisions (``Tick.decisions``: one per robot, empty for a team without EAs; a robot whose
+  mission held counts as ``(none)``).
 
 Everything is per colour here; the tournament maps colours to home and away. :class:`GameStats` takes one
 call per control tick, so a test can feed it a hand-made event list.
