@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 import math
 from collections.abc import Sequence
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -182,6 +183,93 @@ def _plot(
         plt.close(figure)
 
 
+def _pyplot() -> Any:
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        raise ConfigError("--plot", "", "matplotlib installed (pip install 'robostack[plot]')") from None
+    return plt
+
+
+def _save(plt: Any, figure: Any, path: Path) -> str:
+    try:
+        figure.savefig(path, dpi=110)
+    except OSError as error:
+        raise ConfigError(str(path), "--plot", f"a writable path for the plot ({error.strerror})") from None
+    finally:
+        plt.close(figure)
+    return str(path)
+
+
+def _plot_log(folder: str, measured: Any, quantile: float) -> list[str]:
+    """durations.png and timeline.png in ``folder`` (made if missing); their paths."""
+    plt = _pyplot()
+    out = Path(folder)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise ConfigError(
+            folder, "--plot", "a directory for the plots", error.strerror or str(error)
+        ) from None
+    timed = [(name, counts) for name, counts in sorted(measured.counts.items()) if counts.durations]
+    columns = 3
+    rows = max(1, math.ceil(len(timed) / columns))
+    figure, axes = plt.subplots(rows, columns, figsize=(4 * columns, 2.6 * rows), squeeze=False)
+    for index, panel in enumerate(axes.flat):
+        if index >= len(timed):
+            panel.axis("off")
+            continue
+        name, counts = timed[index]
+        panel.hist(counts.durations, bins=min(30, max(5, len(counts.durations) // 3)))
+        theta = counts.theta(quantile)
+        panel.axvline(theta, color="black", linestyle="--", label=f"Θ = {theta:.2f} s (q{quantile:g})")
+        panel.set_title(f"{name}: {counts.successes}/{counts.decided} succeeded", fontsize=9)
+        panel.set_xlabel("s to the hand-over", fontsize=8)
+        panel.legend(fontsize=7)
+    figure.suptitle("Success durations per EA")
+    figure.tight_layout()
+    paths = [_save(plt, figure, out / "durations.png")]
+    order = list(measured.orderings.get("running", ()))
+    team = measured.teams[0]
+    robots = [  # the robots that played the running ordering (the keeper plays its own)
+        (agent, steps)
+        for agent, steps in measured.steps.items()
+        if agent.startswith(f"{team} robot ") and any(step.ordering == "running" for step in steps)
+    ]
+    if not robots:  # nothing to draw but the fact
+        figure, panel = plt.subplots(figsize=(6, 1.5))
+        panel.axis("off")
+        panel.text(0.5, 0.5, f"{team}: no robot played the running ordering", ha="center", va="center")
+        paths.append(_save(plt, figure, out / "timeline.png"))
+        return paths
+    figure, axes = plt.subplots(
+        len(robots), 1, figsize=(11, 1.8 + 1.6 * len(robots)), squeeze=False, sharex=True
+    )
+    for panel, (agent, steps) in zip(axes.flat, robots, strict=True):
+        running = [step for step in steps if step.ordering == "running" and step.active in order]
+        panel.scatter(
+            [step.t for step in running], [order.index(step.active) for step in running], s=2, label="applied"
+        )
+        broken = [step for step in running if step.postcondition and not step.mission]
+        panel.scatter(
+            [step.t for step in broken],
+            [order.index(step.active) for step in broken],
+            s=6,
+            color="red",
+            label="ψ held, no higher φ",
+        )
+        panel.set_yticks(range(len(order)), order, fontsize=7)
+        panel.set_title(agent, fontsize=9)
+        panel.legend(fontsize=7, loc="upper right")
+    axes.flat[-1].set_xlabel("t [s] (running play only)")
+    figure.tight_layout()
+    paths.append(_save(plt, figure, out / "timeline.png"))
+    return paths
+
+
 def _probability_level(text: str) -> float:
     try:
         value = float(text)
@@ -273,6 +361,8 @@ def _log(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     if args.p_file_out is not None:
         _write_p_file(args.p_file_out, running, actions, args)
         report["p_file_out"] = args.p_file_out
+    if args.plot is not None:
+        report["plots"] = _plot_log(args.plot, measured, quantile)
     if args.json:
         print_json(report)
         return 0
@@ -379,6 +469,12 @@ def main(argv: Sequence[str], prog: str) -> int:
         metavar="PHAT.toml",
         help="write the running ordering's measured p̂ (lower bounds) as `plan merge --p-file` reads them, "
         "Θ in comments",
+    )
+    log.add_argument(
+        "--plot",
+        metavar="DIR",
+        help="draw PNGs into DIR: each EA's success durations with its Θ (durations.png), and the first team's "
+        "decision timeline per robot in running play, Theorem 1's counterexamples marked (timeline.png)",
     )
     log.add_argument("--json", action="store_true", help="print JSON instead of a table")
     log.set_defaults(run=_log, parser=log)

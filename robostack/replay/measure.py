@@ -31,6 +31,8 @@ class Measured:
     teams: tuple[str, ...]
     skipped: tuple[tuple[str, str], ...]
     robot_ticks: int
+    steps: Mapping[str, Sequence[Step]]
+    """Each robot's steps (``"FILE:TEAM robot N"``), in the order measured: what a timeline draws."""
 
 
 def measure(paths: Sequence[str], team: str | None = None) -> Measured:
@@ -66,6 +68,7 @@ def measure(paths: Sequence[str], team: str | None = None) -> Measured:
         tuple(measured),
         tuple(skipped),
         sum(len(robot) for robot in steps.values()),
+        steps,
     )
 
 

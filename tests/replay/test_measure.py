@@ -116,3 +116,15 @@ def test_the_p_file_holds_the_running_orderings_bounds_for_plan_merge(
         == 2
     )
     assert "--p-file-out" in capsys.readouterr().err
+
+
+def test_plot_draws_the_durations_and_the_timeline(
+    recording: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    pytest.importorskip("matplotlib")
+    folder = tmp_path / "plots"
+    assert main(["analyze", "log", str(recording), "--plot", str(folder), "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["plots"] == [str(folder / "durations.png"), str(folder / "timeline.png")]
+    for path in report["plots"]:
+        assert Path(path).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
