@@ -156,13 +156,7 @@ def _round_grid(horizon: float, steps: int) -> list[float]:
 def _plot(
     path: str, sample: analysis.ChainSample, p: list[float], theta: list[float], horizon: float
 ) -> None:
-    try:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        raise ConfigError("--plot", "", "matplotlib installed (pip install 'robostack[plot]')") from None
+    plt = _pyplot()
     grid = np.linspace(0.0, max(horizon, 1e-9), 400)
     measured = [sample.survival(float(t)) for t in grid]
     figure, axes = plt.subplots(figsize=(7, 4.5))
@@ -175,12 +169,7 @@ def _plot(
     axes.set_title("Theorem 1 on the worst-case chain")
     axes.legend()
     figure.tight_layout()
-    try:
-        figure.savefig(path, dpi=120)
-    except OSError as error:
-        raise ConfigError(path, "", f"a writable path for the plot ({error.strerror})") from None
-    finally:
-        plt.close(figure)
+    _save(plt, figure, path, dpi=120, key="")
 
 
 def _pyplot() -> Any:
@@ -194,11 +183,12 @@ def _pyplot() -> Any:
     return plt
 
 
-def _save(plt: Any, figure: Any, path: Path) -> str:
+def _save(plt: Any, figure: Any, path: str | Path, *, dpi: int = 110, key: str = "--plot") -> str:
+    """``figure`` written to ``path`` and closed; a path that cannot be written is the user's mistake."""
     try:
-        figure.savefig(path, dpi=110)
+        figure.savefig(path, dpi=dpi)
     except OSError as error:
-        raise ConfigError(str(path), "--plot", f"a writable path for the plot ({error.strerror})") from None
+        raise ConfigError(str(path), key, f"a writable path for the plot ({error.strerror})") from None
     finally:
         plt.close(figure)
     return str(path)
@@ -312,6 +302,25 @@ def _write_p_file(
         ) from None
 
 
+def _violations(
+    measured: Any,
+) -> tuple[dict[str, int], dict[str, dict[str, int]], dict[str, list[dict[str, object]]]]:
+    """Theorem 1's counterexamples: per EA the ticks its ψ held with no higher φ nor the mission, the same per
+    ordering, and the first three of each EA (to open in Foxglove)."""
+    violations: dict[str, int] = {}
+    by_ordering: dict[str, dict[str, int]] = {}
+    first: dict[str, list[dict[str, object]]] = {}
+    for name, counts in sorted(measured.counts.items()):
+        if not counts.violations:
+            continue
+        violations[name] = len(counts.violations)
+        first[name] = [{"t": t, "agent": str(agent), "ordering": o} for t, agent, o in counts.violations[:3]]
+        for _, _, ordering in counts.violations:
+            table = by_ordering.setdefault(ordering, {})
+            table[name] = table.get(name, 0) + 1
+    return violations, by_ordering, first
+
+
 def _log(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     from robostack.core.estimate import chain
     from robostack.replay.measure import measure
@@ -333,17 +342,7 @@ def _log(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         }
     running = measured.orderings.get("running", ())
     p = chain(measured.counts, running, confidence)
-    violations = {name: len(c.violations) for name, c in sorted(measured.counts.items()) if c.violations}
-    by_ordering: dict[str, dict[str, int]] = {}
-    for name, counts in sorted(measured.counts.items()):
-        for _, _, ordering in counts.violations:
-            table = by_ordering.setdefault(ordering, {})
-            table[name] = table.get(name, 0) + 1
-    first = {
-        name: [{"t": t, "agent": str(agent), "ordering": ordering} for t, agent, ordering in c.violations[:3]]
-        for name, c in sorted(measured.counts.items())
-        if c.violations
-    }
+    violations, by_ordering, first = _violations(measured)
     report = {
         "files": list(args.files),
         "teams": list(measured.teams),
@@ -400,10 +399,7 @@ def _log(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         print(f"r (running ordering, measured p̂ bounds): {report['r']:.6g}")
     for name, examples in first.items():
         where = ", ".join(
-            f"{ordering} {count}"
-            for ordering, table in by_ordering.items()
-            for n, count in table.items()
-            if n == name
+            f"{ordering} {table[name]}" for ordering, table in by_ordering.items() if name in table
         )
         shown = ", ".join(f"t = {example['t']:.2f} s {example['agent']}" for example in examples)
         print(

@@ -117,8 +117,7 @@ def tally(steps: Mapping[Agent, Sequence[Step]], orderings: Mapping[str, Sequenc
             tally_of = counts.setdefault(step.active, Counts())
             if step.postcondition and not step.mission:
                 tally_of.violations.append((step.t, agent, step.ordering))
-            previous = agent_steps[index - 1] if index else None
-            if run_start is None or not _continues(previous, step):
+            if run_start is None:  # the step before ended an activation, or applied none
                 run_start = step
                 tally_of.activations += 1
             following = agent_steps[index + 1] if index + 1 < len(agent_steps) else None
@@ -138,11 +137,10 @@ def tally(steps: Mapping[Agent, Sequence[Step]], orderings: Mapping[str, Sequenc
     return counts
 
 
-def _continues(before: Step | None, after: Step) -> bool:
+def _continues(before: Step, after: Step) -> bool:
     """``after`` goes on applying what ``before`` applied: same EA, same ordering, no gap."""
     return (
-        before is not None
-        and before.active == after.active
+        before.active == after.active
         and before.ordering == after.ordering
         and 0.0 <= after.t - before.t <= MAX_GAP_S
     )

@@ -12,6 +12,7 @@ skipped, with its type said. Several files add up: each (file, team, robot) is a
 from __future__ import annotations
 
 import json
+from collections import Counter
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
@@ -30,16 +31,19 @@ class Measured:
     orderings: Mapping[str, Sequence[str]]
     teams: tuple[str, ...]
     skipped: tuple[tuple[str, str], ...]
-    robot_ticks: int
     steps: Mapping[str, Sequence[Step]]
     """Each robot's steps (``"FILE:TEAM robot N"``), in the order measured: what a timeline draws."""
+
+    @property
+    def robot_ticks(self) -> int:
+        return sum(len(robot) for robot in self.steps.values())
 
 
 def measure(paths: Sequence[str], team: str | None = None) -> Measured:
     """Read ``paths`` and tally their order-based teams (``team``: only the one of that name, ``yellow``,
     ``blue`` or ``team`` for the field daemon's); ``ConfigError`` naming the file for a file that is not a
     recording, and when no order-based team is left to measure."""
-    repeated = sorted({path for path in paths if list(paths).count(path) > 1})
+    repeated = sorted(path for path, times in Counter(paths).items() if times > 1)
     if repeated:
         raise ConfigError(repeated[0], "files", "each recording once (named twice: it would count twice)")
     steps: dict[str, list[Step]] = {}  # "FILE:TEAM robot N" -> its steps
@@ -67,7 +71,6 @@ def measure(paths: Sequence[str], team: str | None = None) -> Measured:
         orderings,
         tuple(measured),
         tuple(skipped),
-        sum(len(robot) for robot in steps.values()),
         steps,
     )
 
