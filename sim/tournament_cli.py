@@ -126,7 +126,7 @@ def main(argv: Sequence[str], prog: str) -> int:
         _print_text(report)
         if args.record is not None:
             print(
-                f"recorded {len(specs)} games into {args.record} (robostack analyze log {args.record}/*.mcap)"
+                f"recorded {len(specs)} games into {args.record} (robostack analyze log {Path(args.record) / '*.mcap'})"
             )
     return 0
 
