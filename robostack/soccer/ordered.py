@@ -67,7 +67,9 @@ def phase_key(game: GameState) -> str:
 
 
 def _mission(me: Me) -> bool:
-    """φ*: we scored (our score went up since the previous tick). The game controller then stops play."""
+    """φ*: we scored (our score went up since the previous tick). The game controller sends the new score with
+    its STOP, so this is seen on the first tick of STOP: the robots brake for that tick (no EA: the mission is
+    done) and then play STOP's ordering."""
     return me.context.scored
 
 
@@ -127,7 +129,7 @@ class OrderedTeam:
     def decide(self, world: WorldState, game: GameState) -> TeamDecision:
         scored = self._score is not None and game.our_score > self._score
         self._score = game.our_score
-        context = Context(world, game, scored=scored and game.phase is GamePhase.RUNNING)
+        context = Context(world, game, scored=scored)
         key = phase_key(game)
         # In running play our goalkeeper plays an ordering of its own.
         keeper = context.keeper_id if key == RUNNING else None

@@ -4,9 +4,11 @@ from __future__ import annotations
 
 import itertools
 
+from robostack.model.game import GamePhase
 from robostack.model.world import TeamColor
 from robostack.soccer.baseline import BaselineTeam
 from robostack.soccer.ordered import OrderedTeam
+from robostack.soccer.simple_teams import IdleTeam
 from robostack.soccer.team import RobotDecision, Team
 from sim.runner import MATCHES, InProcessMatch, MatchOptions
 
@@ -34,3 +36,25 @@ def test_psi_of_the_ea_left_is_recorded_only_on_the_tick_it_is_left() -> None:
             elif not left:
                 assert now.handed_over is None
     assert changes >= 3
+
+
+def test_the_mission_holds_on_the_tick_our_goal_is_seen_and_no_ea_is_applied_then() -> None:
+    """The game controller sends a goal's score with its STOP: the mission φ* (we scored) is seen on STOP's
+    first tick — every robot's decision says so, and applies no EA in it (the mission is done)."""
+    teams: dict[TeamColor, Team] = {TeamColor.YELLOW: OrderedTeam(), TeamColor.BLUE: IdleTeam()}
+    seen: list[tuple[float, GamePhase, tuple[RobotDecision, ...]]] = []
+    score = 0
+    with InProcessMatch(MatchOptions(MATCHES["2v2"], duration_s=40.0, seed=0), teams) as match:
+
+        def observe(match: InProcessMatch) -> None:
+            nonlocal score
+            tick = match.last_ticks[TeamColor.YELLOW]
+            if tick.game.our_score > score or any(decision.mission for decision in tick.decisions):
+                seen.append((tick.t, tick.game.phase, tick.decisions))
+            score = tick.game.our_score
+
+        match.run(observe=observe)
+    assert seen, "no goal of ours in 40 s against an idle team"
+    for _, phase, decisions in seen:
+        assert phase is GamePhase.STOP
+        assert decisions and all(d.mission and d.active is None for d in decisions)
