@@ -194,8 +194,14 @@ def _save(plt: Any, figure: Any, path: str | Path, *, dpi: int = 110, key: str =
     return str(path)
 
 
-def _plot_log(folder: str, measured: Any, quantile: float) -> list[str]:
-    """durations.png and timeline.png in ``folder`` (made if missing); their paths."""
+def _plot_log(
+    folder: str,
+    measured: Any,
+    quantile: float,
+    report: dict[str, Any],
+    bound: tuple[Sequence[float], Sequence[float]] | None,
+) -> list[str]:
+    """durations.png, timeline.png and survival.png in ``folder`` (made if missing); their paths."""
     plt = _pyplot()
     out = Path(folder)
     try:
@@ -221,7 +227,10 @@ def _plot_log(folder: str, measured: Any, quantile: float) -> list[str]:
         panel.legend(fontsize=7)
     figure.suptitle("Success durations per EA")
     figure.tight_layout()
-    paths = [_save(plt, figure, out / "durations.png")]
+    paths = [
+        _save(plt, figure, out / "durations.png"),
+        _plot_survival(plt, out / "survival.png", measured, report, bound),
+    ]
     order = list(measured.orderings.get("running", ()))
     team = measured.teams[0]
     robots = [  # the robots that played the running ordering (the keeper plays its own)
@@ -260,6 +269,43 @@ def _plot_log(folder: str, measured: Any, quantile: float) -> list[str]:
     return paths
 
 
+def _plot_survival(
+    plt: Any,
+    path: Path,
+    measured: Any,
+    report: dict[str, Any],
+    bound: tuple[Sequence[float], Sequence[float]] | None,
+) -> str:
+    """The Kaplan–Meier curve of the time to our goal from possession starts, against both bounds from the
+    measured ``bound`` = (p̂, Θ) of the running ordering (``None``: not measured)."""
+    from robostack.core.estimate import kaplan_meier
+
+    to_goal = measured.to_goal
+    event_times, values = kaplan_meier(to_goal.times, to_goal.observed)
+    horizon = max([*to_goal.times, *(float(t) for t in report["measured_survival_at"])], default=1.0) or 1.0
+    figure, axes = plt.subplots(figsize=(7, 4.5))
+    axes.step(
+        [0.0, *event_times, horizon],
+        [1.0, *values, values[-1] if values else 1.0],
+        where="post",
+        label=f"measured ({len(to_goal.times)} possession starts, {sum(to_goal.observed)} to a goal)",
+    )
+    if bound is not None:
+        p, theta = bound
+        grid = [float(t) for t in np.linspace(0.0, horizon, 400)]
+        axes.plot(grid, [analysis.asymptotic_bound(p, theta, t) for t in grid], label="r^(t/Θ_M)")
+        axes.plot(grid, [analysis.finite_bound(p, theta, t) for t in grid], label="min(1, C r^⌊t/Θ_M⌋)")
+    else:
+        axes.text(0.5, 0.5, "no bound: r or a Θ not measured", transform=axes.transAxes, ha="center")
+    axes.set_ylim(0.0, 1.05)
+    axes.set_xlabel("t [s] of running play from a possession start")
+    axes.set_ylabel("P(no goal of ours by t)")
+    axes.set_title(f"Time to the mission against Theorem 1 (rule {report['rule']})")
+    axes.legend(fontsize=8)
+    figure.tight_layout()
+    return _save(plt, figure, path)
+
+
 def _probability_level(text: str) -> float:
     try:
         value = float(text)
@@ -271,18 +317,19 @@ def _probability_level(text: str) -> float:
 
 
 def _write_p_file(
-    path: str, names: Sequence[str], actions: dict[str, dict[str, Any]], args: argparse.Namespace
+    path: str, names: Sequence[str], rows: dict[str, dict[str, Any]], args: argparse.Namespace
 ) -> None:
     """``name = p̂`` lines for ``names`` (the running ordering's EAs: the plans' chain), as ``plan merge
-    --p-file`` reads them: each measured lower bound, rounded down to 6 digits (never above the bound); an EA
-    without a positive bound as a comment saying why (``plan merge`` then says it has none); Θ beside."""
+    --p-file`` reads them: each measured lower bound by ``--rule`` (``rows``: name -> that rule's outcome row),
+    rounded down to 6 digits (never above the bound); an EA without a positive bound as a comment saying why
+    (``plan merge`` then says it has none); Θ beside."""
     confidence, quantile, files = args.confidence, args.quantile, args.files
     lines = [
-        f"# p̂ measured by robostack analyze log: one-sided {confidence:g} Clopper-Pearson lower bounds,",
-        f"# Θ the {quantile:g} quantile of the successes' durations; from {', '.join(files)}",
+        f"# p̂ measured by robostack analyze log (rule {args.rule}): one-sided {confidence:g} Clopper-Pearson lower",
+        f"# bounds, Θ the {quantile:g} quantile of the durations; from {', '.join(files)}",
     ]
     for name in names:
-        row = actions.get(name)
+        row = rows.get(name)
         if row is None or row["p_hat"] is None:
             lines.append(f"# {name}: no outcome measured (never applied, or every activation censored)")
             continue
@@ -300,6 +347,46 @@ def _write_p_file(
         raise ConfigError(
             path, "--p-file-out", "a file that can be written", error.strerror or str(error)
         ) from None
+
+
+def _outcome_row(outcomes: Any, confidence: float, quantile: float) -> dict[str, Any]:
+    """One rule's outcomes of an EA as the report has them."""
+    return {
+        "successes": outcomes.successes,
+        "failures": outcomes.failures,
+        "p_hat": outcomes.p_hat(confidence),
+        "p_hat_point": outcomes.p_hat_point(),
+        "theta_s": outcomes.theta(quantile),
+    }
+
+
+def _time_to_mission(
+    measured: Any, p: Sequence[float] | None, theta: Sequence[float] | None, times: Sequence[float] | None
+) -> dict[str, Any]:
+    """The measured survival P(no goal of ours by t) from possession starts (Kaplan–Meier over the censored
+    samples) next to Theorem 1's two bounds from the measured p̂ and Θ, at ``times`` (default: 11 round steps
+    to the longest sample)."""
+    from robostack.core.estimate import kaplan_meier, survival_at
+
+    to_goal = measured.to_goal
+    curve = kaplan_meier(to_goal.times, to_goal.observed)
+    grid = list(times) if times is not None else _round_grid(max(to_goal.times, default=0.0), steps=10)
+    bounded = p is not None and theta is not None
+    return {
+        "possession_starts": len(to_goal.times),
+        "goals": to_goal.goals,
+        "goals_after_a_start": sum(to_goal.observed),
+        "theta_max_s": max(theta) if bounded and theta else None,
+        "measured_survival_at": {f"{t:g}": survival_at(curve, t) for t in grid},
+        "finite_bound_at": (
+            {f"{t:g}": analysis.finite_bound(p, theta, t) for t in grid} if bounded and p and theta else None
+        ),
+        "asymptotic_bound_at": (
+            {f"{t:g}": analysis.asymptotic_bound(p, theta, t) for t in grid}
+            if bounded and p and theta
+            else None
+        ),
+    }
 
 
 def _violations(
@@ -322,26 +409,32 @@ def _violations(
 
 
 def _log(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
-    from robostack.core.estimate import chain
+    from robostack.core.estimate import PROGRESS, PSI, chain
     from robostack.replay.measure import measure
 
+    if args.t is not None and any(not (math.isfinite(value) and value >= 0.0) for value in args.t):
+        parser.error("--t: expected times >= 0 s")
     measured = measure(args.files, team=args.team)
-    confidence, quantile = args.confidence, args.quantile
+    confidence, quantile, rule = args.confidence, args.quantile, args.rule
     actions = {}
     for name in sorted(measured.counts, key=lambda name: (-measured.counts[name].activations, name)):
         counts = measured.counts[name]
         actions[name] = {
             "activations": counts.activations,
-            "successes": counts.successes,
-            "failures": counts.failures,
+            **_outcome_row(counts.outcomes(PSI), confidence, quantile),
             "censored": counts.censored,
-            "p_hat": counts.p_hat(confidence),
-            "p_hat_point": counts.p_hat_point(),
-            "theta_s": counts.theta(quantile),
             "judged_by_order": counts.by_order,
+            PROGRESS: _outcome_row(counts.outcomes(PROGRESS), confidence, quantile),
         }
+    chosen = {name: row if rule == PSI else row[PROGRESS] for name, row in actions.items()}
     running = measured.orderings.get("running", ())
-    p = chain(measured.counts, running, confidence)
+    rates = {}
+    for each in (PSI, PROGRESS):
+        p_each = chain(measured.counts, running, confidence, each)
+        rates[each] = None if p_each is None else analysis.rate(p_each)
+    p = chain(measured.counts, running, confidence, rule)
+    thetas = [chosen[name]["theta_s"] for name in running] if p is not None else None
+    theta = thetas if thetas is not None and None not in thetas else None
     violations, by_ordering, first = _violations(measured)
     report = {
         "files": list(args.files),
@@ -350,53 +443,80 @@ def _log(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         "robot_ticks": measured.robot_ticks,
         "confidence": confidence,
         "theta_quantile": quantile,
+        "rule": rule,
         "actions": actions,
         "running_order": list(running),
-        "r": None if p is None else analysis.rate(p),
+        "r": rates[rule],
+        "r_by_rule": rates,
+        **_time_to_mission(measured, p, theta, args.t),
         "violations": violations,
         "violations_by_ordering": dict(sorted(by_ordering.items())),
         "violations_first": first,
     }
     if args.p_file_out is not None:
-        _write_p_file(args.p_file_out, running, actions, args)
+        _write_p_file(args.p_file_out, running, chosen, args)
         report["p_file_out"] = args.p_file_out
     if args.plot is not None:
-        report["plots"] = _plot_log(args.plot, measured, quantile)
+        bound = None if p is None or theta is None else (p, theta)
+        report["plots"] = _plot_log(args.plot, measured, quantile, report, bound)
     if args.json:
         print_json(report)
-        return 0
+    else:
+        _print_log(report, measured, args)
+    return 0
+
+
+def _print_log(report: dict[str, Any], measured: Any, args: argparse.Namespace) -> None:
+    """``analyze log``'s text: the table of EAs, r by each rule, the time to the mission, the counterexamples."""
+    from robostack.core.estimate import PROGRESS
+
+    rule, confidence, quantile = args.rule, args.confidence, args.quantile
+    actions, rates = report["actions"], report["r_by_rule"]
+    violations, by_ordering, first = (
+        report["violations"],
+        report["violations_by_ordering"],
+        report["violations_first"],
+    )
     if args.p_file_out is not None:
-        print(f"wrote the measured p̂ to {args.p_file_out} (robostack plan merge --p-file reads it)")
+        print(f"wrote the measured p̂ ({rule}) to {args.p_file_out} (robostack plan merge --p-file reads it)")
     print(
         f"{len(measured.teams)} order-based team(s), {measured.robot_ticks} robot-ticks: {', '.join(measured.teams)}"
     )
     for where, why in measured.skipped:
         print(f"{where}: skipped, {why}")
-    rows = [
-        [
-            name,
-            row["activations"],
-            row["successes"],
-            row["failures"],
-            row["censored"],
-            "-" if row["p_hat_point"] is None else f"{row['p_hat_point']:.3f}",
-            "-" if row["p_hat"] is None else f"{row['p_hat']:.3f}",
-            "-" if row["theta_s"] is None else f"{row['theta_s']:.2f}",
-            violations.get(name, 0),
-        ]
-        for name, row in actions.items()
-    ]
+    rows = []
+    for name, row in actions.items():
+        up = row[PROGRESS]
+        rows.append(
+            [
+                name,
+                row["activations"],
+                row["successes"],
+                row["failures"],
+                row["censored"],
+                _fixed(row["p_hat_point"], 3),
+                _fixed(row["p_hat"], 3),
+                _fixed(row["theta_s"], 2),
+                f"{up['successes']}/{up['successes'] + up['failures']}",
+                _fixed(up["p_hat"], 3),
+                violations.get(name, 0),
+            ]
+        )
     header = ["EA", "activations", "successes", "failures", "censored", "p̂ point", f"p̂ ≥ ({confidence:g})"]
-    print_table(rows, [*header, f"Θ s (q{quantile:g})", "ψ without higher φ"])
+    print_table(rows, [*header, f"Θ s (q{quantile:g})", "up", "p̂ ≥ up", "ψ without higher φ"])
     by_order = sum(counts.by_order for counts in measured.counts.values())
     if by_order:
         print(
             f"{by_order} outcomes judged by the ordering (up: success): the recording has no ψ at the hand-over"
         )
-    if p is None:
-        print("r: not measured (an EA of the running ordering has no outcome or a p̂ bound of 0)")
-    else:
-        print(f"r (running ordering, measured p̂ bounds): {report['r']:.6g}")
+    for each, value in rates.items():
+        if value is None:
+            print(
+                f"r ({each}): not measured (an EA of the running ordering has no outcome or a p̂ bound of 0)"
+            )
+        else:
+            print(f"r ({each}, running ordering, measured p̂ bounds): {value:.6g}")
+    _print_time_to_mission(report, rule)
     for name, examples in first.items():
         where = ", ".join(
             f"{ordering} {table[name]}" for ordering, table in by_ordering.items() if name in table
@@ -405,7 +525,36 @@ def _log(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         print(
             f"{name}: ψ held with no higher φ nor the mission {violations[name]} times ({where}); first {shown}"
         )
-    return 0
+
+
+def _fixed(value: float | None, digits: int) -> str:
+    return "-" if value is None else f"{value:.{digits}f}"
+
+
+def _print_time_to_mission(report: dict[str, Any], rule: str) -> None:
+    print(
+        f"time to our goal in running play from {report['possession_starts']} possession starts "
+        f"({report['goals_after_a_start']} reached a goal; {report['goals']} goals in all):"
+    )
+    finite, asymptotic = report["finite_bound_at"], report["asymptotic_bound_at"]
+    rows = [
+        [
+            t,
+            f"{survival:.3f}",
+            "-" if asymptotic is None else f"{asymptotic[t]:.3g}",
+            "-" if finite is None else f"{finite[t]:.3g}",
+        ]
+        for t, survival in report["measured_survival_at"].items()
+    ]
+    print_table(rows, ["t [s]", "measured P(no goal by t)", "r^(t/Θ_M)", "min(1, C r^⌊t/Θ_M⌋)"])
+    if finite is None:
+        print(f"  no bound: r or a Θ of the running ordering is not measured (rule {rule})")
+    else:
+        above = [t for t, survival in report["measured_survival_at"].items() if survival > finite[t]]
+        verdict = (
+            "holds at every t" if not above else f"is below the measured survival at t = {', '.join(above)} s"
+        )
+        print(f"  the finite bound ({rule}, Θ_M = {report['theta_max_s']:.3g} s) {verdict}")
 
 
 def main(argv: Sequence[str], prog: str) -> int:
@@ -461,6 +610,18 @@ def main(argv: Sequence[str], prog: str) -> int:
         help="quantile of the durations for Θ (default 0.95)",
     )
     log.add_argument(
+        "--rule",
+        choices=("psi", "progress"),
+        default="psi",
+        help="which outcome r, the bounds and --p-file-out use: psi (the paper's eq. 2: ψ reached; default) or "
+        "progress (a higher EA or the mission next: what Theorem 1's proof dominates)",
+    )
+    log.add_argument(
+        "--t",
+        type=float_list("--t"),
+        help="times to report the survival and the bounds at (default: 11 round steps to the longest sample)",
+    )
+    log.add_argument(
         "--p-file-out",
         metavar="PHAT.toml",
         help="write the running ordering's measured p̂ (lower bounds) as `plan merge --p-file` reads them, "
@@ -469,8 +630,9 @@ def main(argv: Sequence[str], prog: str) -> int:
     log.add_argument(
         "--plot",
         metavar="DIR",
-        help="draw PNGs into DIR: each EA's success durations with its Θ (durations.png), and the first team's "
-        "decision timeline per robot in running play, Theorem 1's counterexamples marked (timeline.png)",
+        help="draw PNGs into DIR: each EA's success durations with its Θ (durations.png), the first team's "
+        "decision timeline per robot in running play, Theorem 1's counterexamples marked (timeline.png), and the "
+        "measured time to our goal against both bounds (survival.png)",
     )
     log.add_argument("--json", action="store_true", help="print JSON instead of a table")
     log.set_defaults(run=_log, parser=log)

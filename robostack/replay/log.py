@@ -17,7 +17,7 @@ import base64
 import binascii
 import json
 import re
-from collections.abc import Mapping
+from collections.abc import Collection, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -88,16 +88,19 @@ class RecordingLog:
     log (:mod:`.inputs`); its teams are the prefixes with datagrams, their ``config`` ``None``."""
 
 
-def read_log(path: str | Path) -> RecordingLog:
+def read_log(path: str | Path, *, keep: Collection[str] = (schemas.DECISIONS,)) -> RecordingLog:
     """Read the recording at ``path``; ``ConfigError`` naming the file when it is missing, no MCAP file, or
-    holds no team with its ``/config`` (a file of datagrams alone is a log of inputs: ``inputs_only``)."""
+    holds no team with its ``/config`` (a file of datagrams alone is a log of inputs: ``inputs_only``).
+
+    Of the tick marks (:data:`MARKS`) only the topics in ``keep`` keep their bytes (``/decisions`` by default:
+    what a what-if compares; ``/world`` too for what reads the tracked ball); the others keep only their ``t``."""
     source = str(path)
     try:
         with open(path, "rb") as file:
             if file.read(len(MAGIC)) != MAGIC:
                 raise ConfigError(source, "format", "an MCAP file (magic \\x89MCAP0)", "other bytes")
             file.seek(0)
-            teams, finished = _read(file, source)
+            teams, finished = _read(file, source, frozenset(keep))
     except OSError as error:
         raise ConfigError(source, "file", "a readable MCAP file", error.strerror or str(error)) from None
     if teams and all(team.config is None and not team.marks and not team.link_url for team in teams.values()):
@@ -119,7 +122,7 @@ def _split(topic: str) -> tuple[str, str] | None:
     return None
 
 
-def _read(file: Any, source: str) -> tuple[dict[str, TeamLog], bool]:
+def _read(file: Any, source: str, keep: frozenset[str]) -> tuple[dict[str, TeamLog], bool]:
     channels: dict[int, tuple[str, str] | None] = {}
     teams: dict[str, TeamLog] = {}  # a team is a prefix with a message (a channel alone is none)
     end = StreamEnd()
@@ -130,11 +133,11 @@ def _read(file: Any, source: str) -> tuple[dict[str, TeamLog], bool]:
             known = channels.get(record.channel_id)
             if known is not None:
                 prefix, suffix = known
-                _add(teams.setdefault(prefix, TeamLog(prefix)), suffix, record, source)
+                _add(teams.setdefault(prefix, TeamLog(prefix)), suffix, record, source, keep)
     return teams, end.finished
 
 
-def _add(team: TeamLog, suffix: str, message: Message, source: str) -> None:
+def _add(team: TeamLog, suffix: str, message: Message, source: str, keep: frozenset[str]) -> None:
     where = f"{team.prefix}{suffix} at {message.log_time} ns"
     if suffix == schemas.CONFIG:
         if team.config is None:
@@ -146,7 +149,7 @@ def _add(team: TeamLog, suffix: str, message: Message, source: str) -> None:
         team.events.append(Event(suffix, message.log_time, data))
     elif suffix in MARKS:
         team.marks[suffix] = team.marks.get(suffix, 0) + 1
-        kept = bytes(message.data) if suffix == schemas.DECISIONS else b""  # what a what-if compares
+        kept = bytes(message.data) if suffix in keep else b""
         team.events.append(Event(suffix, message.log_time, kept, _mark_time(message.data, source, where)))
     elif suffix in FED:
         team.events.append(Event(suffix, message.log_time, bytes(message.data)))

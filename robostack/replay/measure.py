@@ -7,6 +7,15 @@ whether the mission held; :func:`robostack.recording.messages.decisions_message`
 
 A team that is not order-based (its ``/config`` names no orderings: the baseline) has no EAs to measure and is
 skipped, with its type said. Several files add up: each (file, team, robot) is an agent of its own.
+
+**Time to the mission** (:class:`ToGoal`), what Theorem 1 bounds: from every *possession start* of a measured
+team — the first tick of running play at which the ball is at one of its robots' dribblers (the tracker's hold
+test, :func:`robostack.vision.ball_holder.find_holder`, on ``/world``) after nobody or the other team held it
+since play resumed — the running-play seconds to its next goal (the mission flag in ``/decisions``), or to the
+end of the record (censored). The clock runs only while the recorded phase is running play: the bound speaks of
+the running ordering, and set pieces, which the game controller times, are not its symbols. Starts overlap (a
+possession lost and won back starts again); each is a sample, as a survival curve from "any possession start"
+needs.
 """
 
 from __future__ import annotations
@@ -15,11 +24,31 @@ import json
 from collections import Counter
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from typing import Any
 
-from robostack.core.estimate import Counts, Step, tally
+from robostack.core.estimate import MAX_GAP_S, Counts, Step, tally
 from robostack.errors import ConfigError
+from robostack.model.world import TeamColor
 from robostack.recording import schemas
 from robostack.replay.log import RecordingLog, TeamLog, read_log
+from robostack.vision.ball_holder import RobotPose, find_holder
+from robostack.vision.tracker_config import TrackerConfig
+
+RUNNING = "RUNNING"
+"""``/world``'s ``phase`` in running play (the name of :attr:`robostack.model.game.GamePhase.RUNNING`)."""
+
+
+@dataclass(frozen=True)
+class ToGoal:
+    """From each possession start (see the module docstring): running-play seconds to the team's next goal
+    (``observed``) or to the end of its record (censored); and the goals seen."""
+
+    times: tuple[float, ...] = ()
+    observed: tuple[bool, ...] = ()
+    goals: int = 0
+
+    def __add__(self, other: ToGoal) -> ToGoal:
+        return ToGoal(self.times + other.times, self.observed + other.observed, self.goals + other.goals)
 
 
 @dataclass(frozen=True)
@@ -33,6 +62,8 @@ class Measured:
     skipped: tuple[tuple[str, str], ...]
     steps: Mapping[str, Sequence[Step]]
     """Each robot's steps (``"FILE:TEAM robot N"``), in the order measured: what a timeline draws."""
+    to_goal: ToGoal = ToGoal()
+    """Every measured team's possession starts and their time to its next goal."""
 
     @property
     def robot_ticks(self) -> int:
@@ -49,8 +80,9 @@ def measure(paths: Sequence[str], team: str | None = None) -> Measured:
     steps: dict[str, list[Step]] = {}  # "FILE:TEAM robot N" -> its steps
     orderings: dict[str, Sequence[str]] = {}
     measured, skipped = [], []
+    to_goal = ToGoal()
     for path in paths:
-        log = read_log(path)
+        log = read_log(path, keep=(schemas.DECISIONS, schemas.WORLD))
         for team_log in _teams(log, team):
             where = f"{path}:{team_log.name}"
             found = _orderings(team_log)
@@ -62,6 +94,7 @@ def measure(paths: Sequence[str], team: str | None = None) -> Measured:
             measured.append(where)
             for robot_id, robot_steps in _steps(team_log, log.source).items():
                 steps[f"{where} robot {robot_id}"] = robot_steps
+            to_goal += _to_goal(team_log, log.source)
     if not measured:
         what = "an order-based team (its /config with orderings)" + (f" named {team!r}" if team else "")
         found_teams = ", ".join(f"{where}: {why}" for where, why in skipped) or "none"
@@ -72,6 +105,7 @@ def measure(paths: Sequence[str], team: str | None = None) -> Measured:
         tuple(measured),
         tuple(skipped),
         steps,
+        to_goal,
     )
 
 
@@ -113,3 +147,66 @@ def _steps(team: TeamLog, source: str) -> dict[int, list[Step]]:
         except (ValueError, KeyError, TypeError) as error:
             raise ConfigError(source, where, "a /decisions message {t, robots: [...]}", str(error)) from None
     return out
+
+
+def _to_goal(team: TeamLog, source: str) -> ToGoal:
+    """The team's possession starts and goals on its running-play clock (see the module docstring)."""
+    tracker = TrackerConfig()
+    clock, last_t, last_running = 0.0, None, False
+    holder: bool | None = None  # since play resumed: None nobody held the ball, True we did, False they did
+    starts: list[tuple[float, int]] = []  # (clock, how many goals came before it)
+    goals: list[float] = []
+    for event in team.events:
+        if event.topic == schemas.WORLD and event.data:
+            document = _document(event.data, source, f"{team.prefix}{schemas.WORLD} at {event.log_time} ns")
+            t = document.get("t")
+            if not isinstance(t, int | float):
+                continue
+            if last_t is not None and last_running and 0.0 <= t - last_t <= MAX_GAP_S:
+                clock += t - last_t
+            last_t, last_running = t, document.get("phase") == RUNNING
+            if not last_running:
+                holder = None
+                continue
+            held = _held_by_us(document, tracker)
+            if held is not None and held != holder:
+                holder = held
+                if held:
+                    starts.append((clock, len(goals)))
+        elif event.topic == schemas.DECISIONS:
+            where = f"{team.prefix}{schemas.DECISIONS} at {event.log_time} ns"
+            robots = _document(event.data, source, where).get("robots", ())
+            if any(isinstance(robot, Mapping) and robot.get("mission") is True for robot in robots):
+                goals.append(clock)  # the goal seen at this tick (its /world came just before: the same clock)
+    end = clock
+    times, observed = [], []
+    for start, before in starts:
+        reached = before < len(goals)  # the first goal after the start in the record's order
+        times.append((goals[before] if reached else end) - start)
+        observed.append(reached)
+    return ToGoal(tuple(times), tuple(observed), len(goals))
+
+
+def _held_by_us(document: Mapping[str, Any], tracker: TrackerConfig) -> bool | None:
+    """Whose robot holds the ``/world`` document's ball: ours (``True``), theirs (``False``), nobody's."""
+    ball = document.get("ball")
+    if not isinstance(ball, Mapping) or ball.get("x") is None or ball.get("y") is None:
+        return None
+    poses = [
+        RobotPose((color, int(robot["id"])), robot["x"], robot["y"], robot["theta"], 0.0, 0.0, True)
+        for color, side in ((TeamColor.YELLOW, "ours"), (TeamColor.BLUE, "theirs"))  # colours only tell apart
+        for robot in document.get(side, ())
+        if None not in (robot.get("x"), robot.get("y"), robot.get("theta"))
+    ]
+    held = find_holder(ball["x"], ball["y"], poses, tracker.dribbler_distance, tracker.hold_radius)
+    return None if held is None else held.key[0] is TeamColor.YELLOW
+
+
+def _document(data: bytes, source: str, where: str) -> Mapping[str, Any]:
+    try:
+        document = json.loads(data)
+    except (UnicodeDecodeError, ValueError):
+        raise ConfigError(source, where, "a JSON message", bytes(data[:40])) from None
+    if not isinstance(document, Mapping):
+        raise ConfigError(source, where, "a JSON object", document)
+    return document

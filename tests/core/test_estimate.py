@@ -9,7 +9,19 @@ from hypothesis import given
 from hypothesis import strategies as st
 from scipy.stats import binom
 
-from robostack.core.estimate import MAX_GAP_S, Counts, Step, chain, lower_bound, tally
+from robostack.core.estimate import (
+    MAX_GAP_S,
+    MISSION_LAG_S,
+    PROGRESS,
+    PSI,
+    Counts,
+    Step,
+    chain,
+    kaplan_meier,
+    lower_bound,
+    survival_at,
+    tally,
+)
 
 ORDER = {"running": ["wander", "acquire", "shoot"], "stop": ["keep_distance"]}
 DT = 0.01
@@ -122,3 +134,67 @@ def test_the_chain_needs_every_ea_with_an_outcome_and_a_positive_bound() -> None
     assert chain({**good, "shoot": Counts(failures=4)}, ORDER["running"]) is None
     assert chain({"wander": good["wander"]}, ORDER["running"]) is None
     assert math.isclose(p[0], lower_bound(9, 10))
+
+
+def test_progress_judges_by_the_next_ea_even_where_psi_was_recorded() -> None:
+    def ended(psi: bool, then: str) -> list[Step]:
+        return [*run(("acquire", 3)), Step(0.03, "running", then, False, False, handed_over=psi)]
+
+    counts = tally(
+        {
+            "ψ, then down": ended(True, "wander"),
+            "overtaken": ended(False, "shoot"),
+            "ψ, up": ended(True, "shoot"),
+        },
+        ORDER,
+    )["acquire"]
+    assert (counts.successes, counts.failures) == (2, 1)  # ψ: the two that reached it
+    assert (counts.advanced, counts.fell_back) == (2, 1)  # progress: the two that went up
+    psi, progress = counts.outcomes(PSI), counts.outcomes(PROGRESS)
+    assert (psi.successes, progress.successes, progress.decided) == (2, 2, 3)
+    assert list(progress.durations) == [pytest.approx(0.03)] * 3  # every decided activation's: what Θ_M must bound
+    assert chain({"acquire": counts}, ["acquire"], rule=PROGRESS) == [progress.p_hat()]
+    with pytest.raises(ValueError, match="rule"):
+        counts.outcomes("neither")
+
+
+def test_the_mission_ends_an_activation_even_as_the_phase_switches_and_a_moment_later() -> None:
+    goal_now = [*run(("shoot", 2)), Step(0.02, "stop", None, None, True)]  # the goal's STOP, seen at once
+    soon = [*run(("shoot", 2), ("wander", 30)), Step(0.32, "stop", None, None, True)]  # ball in flight 0.3 s
+    late = [*run(("shoot", 2), ("wander", 1)), *run(("wander", 1), start=0.03 + MISSION_LAG_S + 0.01)]
+    late.append(Step(late[-1].t + DT, "stop", None, None, True))
+    counts = tally({"now": goal_now, "soon": soon}, ORDER)
+    assert (counts["shoot"].successes, counts["shoot"].advanced, counts["shoot"].censored) == (2, 2, 0)
+    assert counts["wander"].successes == 1  # wander was applied when the goal was seen
+    far = tally({"late": late}, ORDER)["shoot"]
+    assert (far.successes, far.advanced) == (0, 0)  # the goal came too late to be the shot's
+
+
+def test_kaplan_meier_on_known_values() -> None:
+    # 5 samples: events at 1, 3 (two), censored at 2 and 4
+    times, values = kaplan_meier([1.0, 2.0, 3.0, 3.0, 4.0], [True, False, True, True, False])
+    assert times == [1.0, 3.0]
+    assert values == pytest.approx([4 / 5, 4 / 5 * (1 - 2 / 3)])  # at 3: 3 at risk, 2 events
+    assert survival_at((times, values), 0.5) == 1.0
+    assert survival_at((times, values), 1.0) == pytest.approx(0.8)
+    assert survival_at((times, values), 10.0) == pytest.approx(values[-1])
+    assert kaplan_meier([], []) == ([], [])
+    with pytest.raises(ValueError):
+        kaplan_meier([1.0], [True, False])
+    with pytest.raises(ValueError):
+        kaplan_meier([math.nan], [True])
+
+
+@given(st.lists(st.floats(0.0, 100.0), min_size=1, max_size=60))
+def test_kaplan_meier_without_censoring_is_the_empirical_survival(samples: list[float]) -> None:
+    curve = kaplan_meier(samples, [True] * len(samples))
+    for t in [*samples, 0.0, 50.0, 100.0]:
+        empirical = sum(sample > t for sample in samples) / len(samples)
+        assert survival_at(curve, t) == pytest.approx(empirical, abs=1e-12)
+
+
+@given(st.lists(st.tuples(st.floats(0.0, 50.0), st.booleans()), min_size=1, max_size=60))
+def test_kaplan_meier_is_a_non_increasing_step_in_zero_one(samples: list[tuple[float, bool]]) -> None:
+    times, values = kaplan_meier([t for t, _ in samples], [seen for _, seen in samples])
+    assert times == sorted(set(times)) and len(times) == len(values)
+    assert all(0.0 <= v <= 1.0 for v in values) and values == sorted(values, reverse=True)

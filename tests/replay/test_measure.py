@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 
 import pytest
@@ -10,6 +11,7 @@ import pytest
 from robostack.cli import main
 from robostack.errors import ConfigError
 from robostack.replay import read_log
+from robostack.replay.log import Event, TeamLog
 from robostack.replay.measure import measure
 
 
@@ -74,11 +76,23 @@ def test_analyze_log_json_has_the_issue_keys(recording: Path, capsys: pytest.Cap
             "p_hat_point",
             "theta_s",
             "judged_by_order",
+            "progress",
         }
+        assert set(row["progress"]) == {"successes", "failures", "p_hat", "p_hat_point", "theta_s"}
         assert row["judged_by_order"] == 0  # this recording has ψ at every hand-over
-        if row["p_hat"] is not None:
-            assert 0.0 <= row["p_hat"] <= row["p_hat_point"] <= 1.0
+        for judged in (row, row["progress"]):
+            if judged["p_hat"] is not None:
+                assert 0.0 <= judged["p_hat"] <= judged["p_hat_point"] <= 1.0
+        decided = row["successes"] + row["failures"]
+        assert row["progress"]["successes"] + row["progress"]["failures"] == decided  # the same activations
     assert report["running_order"][0] == "wander"
+    assert report["rule"] == "psi" and set(report["r_by_rule"]) == {"psi", "progress"}
+    assert report["r"] == report["r_by_rule"]["psi"]
+    survival = report["measured_survival_at"]
+    assert survival["0"] == 1.0 and list(survival.values()) == sorted(survival.values(), reverse=True)
+    assert report["possession_starts"] >= report["goals_after_a_start"] >= 0
+    for key in ("finite_bound_at", "asymptotic_bound_at"):  # a bound only with every p̂ and Θ measured
+        assert report[key] is None or set(report[key]) == set(survival)
 
 
 def test_analyze_log_text_and_mistakes(
@@ -118,13 +132,54 @@ def test_the_p_file_holds_the_running_orderings_bounds_for_plan_merge(
     assert "--p-file-out" in capsys.readouterr().err
 
 
-def test_plot_draws_the_durations_and_the_timeline(
+def test_plot_draws_the_durations_the_survival_and_the_timeline(
     recording: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     pytest.importorskip("matplotlib")
     folder = tmp_path / "plots"
     assert main(["analyze", "log", str(recording), "--plot", str(folder), "--json"]) == 0
     report = json.loads(capsys.readouterr().out)
-    assert report["plots"] == [str(folder / "durations.png"), str(folder / "timeline.png")]
+    assert report["plots"] == [str(folder / name) for name in ("durations.png", "survival.png", "timeline.png")]
     for path in report["plots"]:
         assert Path(path).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def _team(*messages: tuple[str, dict[str, object]]) -> TeamLog:
+    """A team's log made of ``(topic, document)`` messages, 10 ms apart."""
+    team = TeamLog("/yellow")
+    for index, (topic, document) in enumerate(messages):
+        team.events.append(Event(topic, index * 10_000_000, json.dumps(document).encode(), None))
+    return team
+
+
+def _world(t: float, phase: str, holder: str | None) -> tuple[str, dict[str, object]]:
+    """A /world tick with one robot a side; ``holder`` (ours, theirs, None) has the ball at its dribbler."""
+    ours = {"id": 0, "x": 0.0, "y": 0.0, "theta": 0.0}
+    theirs = {"id": 0, "x": 2.0, "y": 0.0, "theta": math.pi}
+    ball = {"ours": (0.095, 0.0), "theirs": (2.0 - 0.095, 0.0), None: (1.0, 1.0)}[holder]
+    return "/world", {"t": t, "phase": phase, "ours": [ours], "theirs": [theirs], "ball": dict(zip("xy", ball))}
+
+
+def _decided(t: float, mission: bool = False) -> tuple[str, dict[str, object]]:
+    return "/decisions", {"t": t, "robots": [{"robot_id": 0, "mission": mission}]}
+
+
+def test_time_to_goal_runs_on_the_running_clock_from_each_possession_start() -> None:
+    from robostack.replay.measure import _to_goal
+
+    messages = [
+        _world(0.0, "RUNNING", None),  # nobody holds it
+        _world(0.1, "RUNNING", "ours"),  # start 1, clock 0.1
+        _world(0.2, "RUNNING", "ours"),  # still ours: no new start
+        _world(0.3, "RUNNING", "theirs"),
+        _world(0.4, "STOP", None),  # clock 0.4; stops while not running
+        _world(5.0, "RUNNING", "ours"),  # clock still 0.4: start 2 (play resumed)
+        _world(5.3, "STOP", None),  # clock 0.7 ...
+        _decided(5.3, mission=True),  # ... our goal seen at it
+        _world(9.0, "RUNNING", "ours"),  # start 3 at 0.7
+        _world(9.2, "RUNNING", None),  # clock 0.9: the record ends, start 3 censored
+    ]
+    to_goal = _to_goal(_team(*messages), "test.mcap")
+    assert to_goal.goals == 1
+    assert to_goal.observed == (True, True, False)
+    assert to_goal.times == pytest.approx((0.6, 0.3, 0.2))
