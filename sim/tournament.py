@@ -17,12 +17,14 @@ from __future__ import annotations
 
 import math
 from collections import Counter, defaultdict
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from robostack.errors import ConfigError
 from robostack.model.world import TeamColor
 from sim.game_stats import GameStats, shares
 from sim.match import other
@@ -133,16 +135,31 @@ def play_game(spec: GameSpec) -> GameRecord:
     )
 
 
+EXECUTORS = ("local", "ray")
+"""Where the games run: ``local`` (this process, or a local process pool) or ``ray`` (Ray tasks)."""
+
+
 def play(
-    specs: Sequence[GameSpec], *, jobs: int = 1, done: Callable[[GameRecord], None] | None = None
+    specs: Sequence[GameSpec],
+    *,
+    jobs: int = 1,
+    done: Callable[[GameRecord], None] | None = None,
+    executor: str = "local",
+    address: str | None = None,
 ) -> list[GameRecord]:
     """Play every game, ``jobs`` at a time (1: in this process), and return the records in game order.
 
     ``done`` is called as each game ends (in the order they end: a progress bar); the result does not depend
-    on that order.
+    on that order, nor on the executor: a game is a pure function of its spec. ``executor="ray"`` runs each
+    game as a Ray task (:func:`_play_on_ray`; ``address`` a running cluster's, else a local instance of
+    ``jobs`` CPUs).
     """
     if jobs < 1:
         raise ValueError(f"jobs: expected at least 1, got {jobs}")
+    if executor not in EXECUTORS:
+        raise ValueError(f"executor: expected one of {', '.join(EXECUTORS)}, got {executor!r}")
+    if executor == "ray":
+        return _play_on_ray(specs, jobs, done, address)
     records: dict[int, GameRecord] = {}
     if jobs == 1 or len(specs) <= 1:
         for spec in specs:
@@ -162,6 +179,55 @@ def play(
                 pool.shutdown(wait=True, cancel_futures=True)
                 raise
     return [records[spec.index] for spec in specs]
+
+
+def _play_on_ray(
+    specs: Sequence[GameSpec], jobs: int, done: Callable[[GameRecord], None] | None, address: str | None
+) -> list[GameRecord]:
+    """Each game a Ray task of one CPU, in :func:`ray_session`. A game's recording (``GameSpec.record``) is
+    written where its task runs: on a cluster, a path every node can reach."""
+    records: dict[int, GameRecord] = {}
+    with ray_session(jobs, address) as ray:
+        task = ray.remote(num_cpus=1)(play_game)
+        pending = [task.remote(spec) for spec in specs]
+        try:
+            while pending:
+                finished, pending = ray.wait(pending, num_returns=1)
+                for record in ray.get(finished):
+                    records[record.index] = record
+                    if done is not None:
+                        done(record)
+        except BaseException:  # a game failed or Ctrl-C: cancel what is still queued
+            for ref in pending:
+                ray.cancel(ref, force=True)
+            raise
+    return [records[spec.index] for spec in specs]
+
+
+@contextmanager
+def ray_session(jobs: int, address: str | None = None) -> Iterator[Any]:
+    """Ray, connected for the block: to the cluster at ``address`` (``"auto"``: the one this machine belongs
+    to), else to a local instance of ``jobs`` CPUs started for the block and stopped after it. Inside a session
+    already open, that one (so that several tournaments share one instance). ``ConfigError`` when Ray is not
+    installed or the cluster cannot be reached."""
+    try:
+        import ray
+    except ImportError:
+        raise ConfigError("--executor", "ray", "Ray installed (pip install 'robostack[cluster]')") from None
+    if ray.is_initialized():
+        yield ray
+        return
+    try:
+        if address is None:
+            ray.init(num_cpus=jobs, include_dashboard=False, log_to_driver=False)
+        else:
+            ray.init(address=address, include_dashboard=False, log_to_driver=False)
+    except (ConnectionError, RuntimeError, ValueError) as error:
+        raise ConfigError("--address", address or "", "a reachable Ray cluster", str(error)) from None
+    try:
+        yield ray
+    finally:
+        ray.shutdown()
 
 
 def mean_ci95(values: Sequence[float]) -> tuple[float, tuple[float | None, float | None]]:

@@ -1,4 +1,4 @@
-"""``robostack tournament``: N seeded games between two named teams on a local process pool, and their summary.
+"""``robostack tournament``: N seeded games between two named teams on a local process pool or Ray, and their summary.
 
 A command group of its own, registered by the ``sim`` package (``tournament = "sim.tournament_cli"`` in
 pyproject.toml), for the reason ``robostack sim`` is: the stack never names the simulator. The progress bar is
@@ -22,7 +22,7 @@ from robostack.errors import ConfigError
 from sim.camera import PROFILES
 from sim.runner import MATCHES
 from sim.teams import described, parse_team
-from sim.tournament import play, schedule, summarise
+from sim.tournament import EXECUTORS, play, schedule, summarise
 
 # The line `robostack --help` shows; read from this source without importing it (robostack/cli).
 SUMMARY = "play N seeded games between two named teams and report goals, wins, the goal difference's CI"
@@ -33,9 +33,9 @@ def _parser(prog: str) -> Parser:
         prog=prog,
         description="Play N seeded in-process games between two teams (game i: seed S0+i; home plays yellow "
         "in even games and blue in odd ones, which also swaps the half it defends), several at a time on a "
-        "local process pool, and report goals, wins/draws/losses, the mean goal difference per game with a 95% "
-        "confidence interval, shots, passes completed, possession, rule violations and each EA's share of "
-        "robot-time. The same seeds give the same tournament for any --jobs.",
+        "local process pool (or as Ray tasks), and report goals, wins/draws/losses, the mean goal difference per "
+        "game with a 95% confidence interval, shots, passes completed, possession, rule violations and each EA's "
+        "share of robot-time. The same seeds give the same tournament for any --jobs and either --executor.",
         epilog=f"teams: {described()}",
     )
     parser.add_argument("--home", required=True, help="the home team, NAME[:ARG] (see below)")
@@ -51,6 +51,18 @@ def _parser(prog: str) -> Parser:
     )
     parser.add_argument(
         "--jobs", type=int, default=os.cpu_count() or 1, help="games played at once (default: CPU count)"
+    )
+    parser.add_argument(
+        "--executor",
+        choices=EXECUTORS,
+        default="local",
+        help="where the games run: local (a process pool of --jobs; default) or ray (Ray tasks; the cluster "
+        "extra: pip install 'robostack[cluster]'). The same seeds give the same results on either",
+    )
+    parser.add_argument(
+        "--address",
+        help="with --executor ray: the Ray cluster to use (auto: the one this machine is in); default a local "
+        "Ray instance of --jobs CPUs, started and stopped with the tournament",
     )
     parser.add_argument(
         "--record",
@@ -71,6 +83,8 @@ def _check(args: argparse.Namespace, parser: Parser) -> None:
         parser.error(f"--seed: expected a seed >= 0, got {args.seed}")
     if args.jobs < 1:
         parser.error(f"--jobs: expected at least 1, got {args.jobs}")
+    if args.address is not None and args.executor != "ray":
+        parser.error("--address: only with --executor ray")
 
 
 def _record_dir(path: str | None) -> str | None:
@@ -107,7 +121,13 @@ def main(argv: Sequence[str], prog: str) -> int:
     start = time.perf_counter()
     show = not args.no_progress and sys.stderr.isatty()
     with tqdm(total=len(specs), desc="games", unit="game", file=sys.stderr, disable=not show) as bar:
-        records = play(specs, jobs=args.jobs, done=lambda record: bar.update(1))
+        records = play(
+            specs,
+            jobs=args.jobs,
+            done=lambda record: bar.update(1),
+            executor=args.executor,
+            address=args.address,
+        )
     report: dict[str, Any] = {
         **summarise(records),
         "home": str(home),
@@ -116,6 +136,7 @@ def main(argv: Sequence[str], prog: str) -> int:
         "duration_s": args.duration,
         "seed": args.seed,
         "camera": args.camera,
+        "executor": args.executor,
         "wall_time_s": round(time.perf_counter() - start, 3),
     }
     if args.record is not None:

@@ -248,6 +248,7 @@ def test_the_same_seeds_give_the_same_tournament_for_any_jobs(capsys: pytest.Cap
         (["--home", "idle", "--away", "idle", "--duration", "-1"], "--duration"),
         (["--home", "idle", "--away", "idle", "--seed", "-3"], "--seed"),
         (["--home", "idle", "--away", "idle", "--jobs", "0"], "--jobs"),
+        (["--home", "idle", "--away", "idle", "--address", "auto"], "--address: only with --executor ray"),
     ],
 )
 def test_user_mistakes_are_one_line_and_exit_2(
@@ -338,3 +339,34 @@ def test_record_writes_one_file_per_game_that_analyze_log_reads(
     inside_a_file = folder / "game-000-seed-0.mcap" / "x"
     assert main([*argv, "--record", str(inside_a_file)]) == 2
     assert f"{inside_a_file}: --record: expected a directory" in capsys.readouterr().err
+
+
+def test_ray_plays_the_same_tournament_as_the_local_pool(
+    capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Two games as tasks on a local Ray instance (the cluster extra; make test installs it): the same report."""
+    pytest.importorskip("ray")
+    monkeypatch.setenv("RAY_AUTH_MODE", "disabled")  # a local test instance: no token warning
+    local = run_json(capsys, "--jobs", "2")
+    on_ray = run_json(capsys, "--jobs", "2", "--executor", "ray")
+    assert (local.pop("executor"), on_ray.pop("executor")) == ("local", "ray")
+    local.pop("wall_time_s"), on_ray.pop("wall_time_s")
+    assert on_ray == local
+
+
+def test_the_ray_executor_without_ray_is_a_user_mistake(monkeypatch: pytest.MonkeyPatch) -> None:
+    import builtins
+
+    real_import = builtins.__import__
+
+    def no_ray(name: str, *args: Any, **kwargs: Any) -> Any:
+        if name == "ray":
+            raise ImportError("no module named ray")
+        return real_import(name, *args, **kwargs)
+
+    monkeypatch.setattr(builtins, "__import__", no_ray)
+    specs = schedule(parse_team("idle"), parse_team("idle"), match="2v2", games=1, duration_s=1.0, seed=0)
+    with pytest.raises(ConfigError, match=r"robostack\[cluster\]"):
+        play(specs, executor="ray")
+    with pytest.raises(ValueError, match="executor"):
+        play(specs, executor="dask")
