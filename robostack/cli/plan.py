@@ -6,10 +6,9 @@ import argparse
 from collections.abc import Sequence
 
 from robostack.cli._common import Parser, print_json
-from robostack.core import analysis
 from robostack.core.errors import ConfigError
 from robostack.core.planfile import load_ordering, load_p_hat, load_plans
-from robostack.core.plans import MAX_ORDERINGS, MergeLimitError, check, enumerate_merges
+from robostack.core.plans import MAX_ORDERINGS, MergeLimitError, check, enumerate_merges, rank_merges
 
 # The line `robostack --help` shows; read from this source without importing it (robostack/cli).
 SUMMARY = "merge plans into orderings (Fig. 3) and check Theorem 1"
@@ -30,11 +29,7 @@ def _merge(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     result: dict[str, object] = {"count": len(orderings)}
     rates: list[float] | None = None
     if args.p_file:
-        p_hat = load_p_hat(args.p_file, plans.actions)
-        scored = sorted(
-            ((analysis.rate([p_hat[name] for name in order]), order) for order in orderings),
-            key=lambda item: (item[0], item[1]),
-        )
+        scored = rank_merges(orderings, load_p_hat(args.p_file, plans.actions))
         orderings = [order for _, order in scored]
         rates = [rate for rate, _ in scored]
     shown = orderings[: args.top] if args.top else orderings

@@ -160,6 +160,19 @@ def enumerate_merges(plans: Plans, limit: int | None = MAX_ORDERINGS) -> list[tu
     return sorted(found)
 
 
+def rank_merges(
+    orderings: Sequence[Sequence[str]], p_hat: Mapping[str, float]
+) -> list[tuple[float, tuple[str, ...]]]:
+    """``orderings`` with their rate r (Theorem 1, from ``p_hat`` per EA name), best first: the smallest r (the
+    fastest worst-case approach to the mission), ties in the orderings' order."""
+    from robostack.core.analysis import rate  # analysis imports numpy; plans stays light without it
+
+    return sorted(
+        ((rate([p_hat[name] for name in order]), tuple(order)) for order in orderings),
+        key=lambda item: (item[0], item[1]),
+    )
+
+
 @dataclass(frozen=True)
 class Violation:
     """An EA of an ordering for which Theorem 1's hypothesis is not known to hold, and why."""
