@@ -18,7 +18,6 @@ from __future__ import annotations
 import argparse
 import json
 import logging
-import os
 import sys
 import time
 from collections.abc import Iterator, Sequence
@@ -31,10 +30,9 @@ from robostack.core.planfile import load_p_hat, load_phase_orderings, load_plans
 from robostack.core.plans import MAX_ORDERINGS, MergeLimitError, enumerate_merges, rank_merges
 from robostack.errors import ConfigError
 from robostack.soccer.ordered import PAPER_ORDERING
-from sim.camera import PROFILES
-from sim.runner import MATCHES
 from sim.teams import parse_team
-from sim.tournament import EXECUTORS, GameRecord, mean_ci95, play, ray_session, schedule, summarise
+from sim.tournament import GameRecord, mean_ci95, play, ray_session, schedule, summarise
+from sim.tournament_cli import add_game_options, check_game_options
 
 # The line `robostack --help` shows; read from this source without importing it (robostack/cli).
 SUMMARY = "rank the merges of plans by r from measured p̂, play the best against an opponent, report"
@@ -58,42 +56,20 @@ def _parser(prog: str) -> Parser:
         help="an ordering file played beside the merges, and whose [phases] each merge gets (default the "
         "paper's, robostack/soccer/orderings/paper.toml)",
     )
-    parser.add_argument("--match", choices=sorted(MATCHES), default="2v2", help="match format (default 2v2)")
-    parser.add_argument(
-        "--duration", type=float, default=60.0, help="seconds of sim time a game (default 60)"
-    )
-    parser.add_argument(
-        "--seed", type=int, default=0, help="seed of every candidate's first game (default 0)"
-    )
-    parser.add_argument(
-        "--camera", choices=sorted(PROFILES), default="realistic", help="camera profile (default realistic)"
-    )
-    parser.add_argument(
-        "--jobs", type=int, default=os.cpu_count() or 1, help="games played at once (default: CPU count)"
-    )
-    parser.add_argument("--executor", choices=EXECUTORS, default="local", help="local (default) or ray")
-    parser.add_argument("--address", help="with --executor ray: the cluster (auto: this machine's)")
+    add_game_options(parser)
     parser.add_argument(
         "--out",
         default="build/search",
         metavar="DIR",
         help="where the merges' ordering files go (build/search)",
     )
-    parser.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
-    parser.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
     return parser
 
 
 def _check(args: argparse.Namespace, parser: Parser) -> None:
-    for flag, value in (("--top", args.top), ("--games", args.games), ("--jobs", args.jobs)):
-        if value < 1:
-            parser.error(f"{flag}: expected at least 1, got {value}")
-    if not args.duration > 0:
-        parser.error(f"--duration: expected seconds of sim time > 0, got {args.duration:g}")
-    if args.seed < 0:
-        parser.error(f"--seed: expected a seed >= 0, got {args.seed}")
-    if args.address is not None and args.executor != "ray":
-        parser.error("--address: only with --executor ray")
+    if args.top < 1:
+        parser.error(f"--top: expected at least 1, got {args.top}")
+    check_game_options(args, parser)
 
 
 def _write_ordering(path: Path, order: Sequence[str], phases: dict[str, tuple[str, ...]], note: str) -> str:

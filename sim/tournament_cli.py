@@ -40,8 +40,20 @@ def _parser(prog: str) -> Parser:
     )
     parser.add_argument("--home", required=True, help="the home team, NAME[:ARG] (see below)")
     parser.add_argument("--away", required=True, help="the away team, NAME[:ARG]")
-    parser.add_argument("--match", choices=sorted(MATCHES), default="2v2", help="match format (default 2v2)")
     parser.add_argument("--games", type=int, default=10, help="number of games (default 10)")
+    add_game_options(parser)
+    parser.add_argument(
+        "--record",
+        metavar="DIR",
+        help="record every game (both stacks) into DIR as game-III-seed-S.mcap: robostack analyze log reads them",
+    )
+    return parser
+
+
+def add_game_options(parser: Parser) -> None:
+    """The options of how games are played and reported, shared with ``robostack search``: match, duration,
+    seed, camera, jobs, executor, address, json, no-progress (:func:`check_game_options` checks them)."""
+    parser.add_argument("--match", choices=sorted(MATCHES), default="2v2", help="match format (default 2v2)")
     parser.add_argument(
         "--duration", type=float, default=60.0, help="seconds of sim time a game (default 60)"
     )
@@ -62,19 +74,14 @@ def _parser(prog: str) -> Parser:
     parser.add_argument(
         "--address",
         help="with --executor ray: the Ray cluster to use (auto: the one this machine is in); default a local "
-        "Ray instance of --jobs CPUs, started and stopped with the tournament",
-    )
-    parser.add_argument(
-        "--record",
-        metavar="DIR",
-        help="record every game (both stacks) into DIR as game-III-seed-S.mcap: robostack analyze log reads them",
+        "Ray instance of --jobs CPUs, started and stopped with the command",
     )
     parser.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
-    return parser
 
 
-def _check(args: argparse.Namespace, parser: Parser) -> None:
+def check_game_options(args: argparse.Namespace, parser: Parser) -> None:
+    """``parser.error`` (exit 2, one line) for a game count, duration, seed, job count or address that cannot be."""
     if args.games < 1:
         parser.error(f"--games: expected at least 1, got {args.games}")
     if not args.duration > 0:
@@ -103,7 +110,7 @@ def _record_dir(path: str | None) -> str | None:
 def main(argv: Sequence[str], prog: str) -> int:
     parser = _parser(prog)
     args = parser.parse_args(list(argv))
-    _check(args, parser)
+    check_game_options(args, parser)
     home, away = parse_team(args.home, "--home"), parse_team(args.away, "--away")  # ConfigError: exit 2
     logging.basicConfig(level=logging.ERROR, format=f"{prog}: %(message)s")
     specs = schedule(
