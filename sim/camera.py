@@ -28,7 +28,7 @@ import numpy as np
 
 from robostack.errors import ConfigError
 from robostack.model.world import FieldGeometry
-from robostack.vision.codec import VisionSource, encode_detection, encode_geometry
+from robostack.vision.codec import FieldLines, VisionSource, encode_detection, encode_geometry
 from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection
 from sim.camera_profiles import PROFILES, CameraProfile
 from sim.truth import BallTruth, RobotTruth, Truth
@@ -153,6 +153,7 @@ class CameraSystem:
         seed: int,
         cameras: int | None = None,
         vision_epoch: float = 1.7e9,
+        field_lines: FieldLines = FieldLines.GRSIM,
     ) -> None:
         count = cameras if cameras is not None else (4 if geometry.length >= 10.0 else 2)
         if not 1 <= count <= 8:
@@ -170,7 +171,8 @@ class CameraSystem:
         self._next_geometry = 0
         self._outbox: list[tuple[float, int, bytes]] = []
         self._sequence = 0
-        self._geometry_bytes = encode_geometry(geometry, VisionSource.OTHER)
+        self.field_lines = field_lines
+        self._geometry_bytes = encode_geometry(geometry, VisionSource.OTHER, field_lines=field_lines)
         self._silent: list[tuple[float, float]] = []  # [start, end) windows of sim time with nothing sent
         self._spoofs: list[tuple[int, float, float]] = []  # (camera, from sim time, t_sent offset s), pending
 
@@ -187,7 +189,7 @@ class CameraSystem:
 
     def announce(self, geometry: FieldGeometry, at: float) -> None:
         """Send one extra geometry packet announcing ``geometry`` at sim time ``at``."""
-        self._send(at, encode_geometry(geometry, VisionSource.OTHER))
+        self._send(at, encode_geometry(geometry, VisionSource.OTHER, field_lines=self.field_lines))
 
     def capture_time(self, camera: int, frame_number: int) -> float:
         """Sim time of a camera's frame: its phase plus whole frame periods (no drift)."""

@@ -232,6 +232,7 @@ def _add_fault_option(parser: argparse.ArgumentParser, what: str) -> None:
 def _serve(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     from robostack.cli._common import stderr
     from sim.serve import FieldServer
+    from sim.serve_options import serve_options
 
     for option in ("vision_port", "referee_port"):
         if not 1 <= getattr(args, option) <= 65_535:
@@ -242,6 +243,7 @@ def _serve(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         parser.error(f"--speed: expected a factor > 0, got {args.speed:g}")
     if args.duration is not None and not args.duration > 0:
         parser.error(f"--duration: expected seconds of sim time > 0, got {args.duration:g}")
+    serving = serve_options(args, parser)
     logging.basicConfig(level=logging.WARNING, format=f"{parser.prog}: %(message)s")
     options = MatchOptions(
         MATCHES[args.match],
@@ -249,6 +251,7 @@ def _serve(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         seed=args.seed,
         camera=args.camera,
         inject=_faults(args, parser),
+        field_lines=serving.field_lines,
     )
     simulation = None if args.no_simulation_protocol else args.simulation_port
     try:
@@ -258,6 +261,9 @@ def _serve(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
             referee_port=args.referee_port,
             radio=args.radio,
             simulation_port=simulation,
+            grsim_port=serving.grsim_port,
+            grsim_status_ports=serving.grsim_status_ports,
+            admission=serving.admission,
         )
     except OSError as error:
         stderr(f"{parser.prog}: cannot open the simulated field: {error}")
@@ -323,11 +329,13 @@ def main(argv: Sequence[str], prog: str) -> int:
 
 
 def _serve_main(argv: Sequence[str], prog: str) -> int:
+    from sim.serve_options import add_serve_options
+
     parser = Parser(
         prog=prog,
         description="Serve the simulated field in real time: SSL-Vision and Referee datagrams to 127.0.0.1, one "
-        "radio pty per team, the SSL simulation protocol on 10300-10302. Prints one JSON line with the ports "
-        "and the radio URLs, then runs until --duration or Ctrl-C.",
+        "radio pty per team, the SSL simulation protocol on 10300-10302, grSim's commands with --grsim-port. "
+        "Prints one JSON line with the ports and the radio URLs, then runs until --duration or Ctrl-C.",
     )
     parser.add_argument("--match", choices=sorted(MATCHES), default="2v2", help="match format (default 2v2)")
     parser.add_argument("--vision-port", type=int, default=10006, help="UDP port on 127.0.0.1 for SSL-Vision")
@@ -354,5 +362,6 @@ def _serve_main(argv: Sequence[str], prog: str) -> int:
         "--camera", choices=sorted(PROFILES), default="realistic", help="camera profile (default realistic)"
     )
     _add_fault_option(parser, " (the stack in the other process reports it; nothing is measured here)")
+    add_serve_options(parser)
     args = parser.parse_args(list(argv))
     return _serve(args, parser)

@@ -118,7 +118,8 @@ class BallHandling:
         robot.recharged_at = time + self._kicker.recharge_time
         self.last_touch = robot.key
         self._attentive = [other for other in self._attentive if other is not robot or command.dribbler > 0.0]
-        events.append(Kick(time, robot.key[0], robot.key[1], speed, chip))
+        robot.last_kick = Kick(time, robot.key[0], robot.key[1], speed, chip)
+        events.append(robot.last_kick)
 
     def _carry(self, robot: SimRobot) -> None:
         body, ball = robot.body, self._ball

@@ -10,12 +10,39 @@ bounded rate where it happens. A person running ``robostack sim serve`` for an h
 from __future__ import annotations
 
 import logging
+import math
+from collections import Counter
 from collections.abc import Callable, Mapping
 
 from robostack.resources import Resource
 
 SUMMARY_EVERY_S = 10.0
 """Seconds of sim time between two summary lines of one source."""
+LOG_EVERY_S = 1.0
+"""Seconds of sim time between two log lines of one kind where the bad input arrives (:class:`CountedLog`)."""
+
+
+class CountedLog:
+    """Where a port meets bad input: ``counts`` by kind, and a warning per kind at most once per ``every`` s of
+    ``clock``; :class:`InputSummary` reads the counts."""
+
+    def __init__(
+        self, name: str, logger: logging.Logger, clock: Callable[[], float], every: float = LOG_EVERY_S
+    ) -> None:
+        self.name = name
+        self.counts: Counter[str] = Counter()
+        self._logger = logger
+        self._clock = clock
+        self._every = every
+        self._logged_at: dict[str, float] = {}
+
+    def note(self, kind: str, detail: str, count: int = 1) -> None:
+        """Count ``count`` bad things of ``kind`` and log them, unless this kind was logged less than ``every`` ago."""
+        self.counts[kind] += count
+        now = self._clock()
+        if not now - self._logged_at.get(kind, -math.inf) < self._every:
+            self._logged_at[kind] = now
+            self._logger.warning("%s: %s (%d so far): %s", self.name, kind, self.counts[kind], detail)
 
 
 class InputSummary(Resource):

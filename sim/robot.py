@@ -14,6 +14,7 @@ import pymunk
 from robostack.model import field_velocity_to_robot
 from robostack.model.world import RobotKey
 from sim.config import RobotConfig, WorldConfig
+from sim.events import Kick
 from sim.field import ALL_CATEGORIES, ROBOT_CATEGORY, ROBOT_TYPE
 from sim.motor import Drive
 
@@ -59,6 +60,7 @@ class SimRobot:
         self.drive = Drive(space, self.body, world.motor, key[1], lead=1.0 / world.control_hz)
         self.recharged_at = 0.0  # sim time from which the kicker can fire again
         self.kick_spent = False  # the active command's kick has fired
+        self.last_kick: Kick | None = None  # the kicker's latest firing (grSim's robot status reports it)
 
     def remove(self, space: pymunk.Space) -> None:
         self.drive.remove(space)

@@ -55,6 +55,7 @@ from robostack.recording import MessageSink, Recorder, TeamRecorder, Tee
 from robostack.referee.state_machine import GameStateConfig
 from robostack.soccer.baseline import BaselineTeam
 from robostack.soccer.team import Team
+from robostack.vision.codec import FieldLines
 from sim.camera import PROFILES, CameraSystem
 from sim.endpoints import open_endpoint
 from sim.fault_report import FaultMeter, FaultReport
@@ -98,7 +99,8 @@ class MatchOptions:
     """What to play. ``duration_s`` of sim time is split into two halves with a short break between.
 
     ``faults`` is what goes wrong on both teams' radio links all match long; ``inject`` the faults injected at
-    set times (``sim.injection``), each measured in ``MatchResult.faults``.
+    set times (``sim.injection``), each measured in ``MatchResult.faults``. ``field_lines`` is whose names the
+    geometry packet gives the defense areas' side lines (``robostack.vision.codec.FieldLines``).
     """
 
     kind: MatchKind
@@ -110,6 +112,7 @@ class MatchOptions:
     half_time_s: float = 2.0
     faults: LinkFaults = field(default_factory=LinkFaults)
     inject: tuple[InjectedFault, ...] = ()
+    field_lines: FieldLines = FieldLines.GRSIM
 
 
 @dataclass(frozen=True)
@@ -166,7 +169,9 @@ class SimulatedField:
             for robot_id, x, y, heading in kickoff_positions(kind, positive_half=color is TeamColor.BLUE):
                 self.world.add_robot(color, robot_id, x, y, heading)
         self.world.set_ball(0.0, 0.0)
-        self.cameras = CameraSystem(geometry, PROFILES[options.camera], seed=options.seed + 1)
+        self.cameras = CameraSystem(
+            geometry, PROFILES[options.camera], seed=options.seed + 1, field_lines=options.field_lines
+        )
         half = max(1.0, (options.duration_s - options.half_time_s) / 2.0)
         self.game_controller = GameController(
             MatchConfig(

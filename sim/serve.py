@@ -3,7 +3,9 @@
 ``FieldServer`` wraps the same ``SimulatedField`` the in-process match uses. Each ``step`` runs one control
 period and sends what came due — SSL-Vision to the vision port, Referee to the referee port, both on
 127.0.0.1 only — and answers the SSL simulation protocol (robot control on 10301/10302, simulator control on
-10300) so another team's software can drive our robots. The base stations listen on one pty per team (the
+10300) and, when asked for, grSim's command port (20011, robot status to 30011/30012; ``sim.grsim_server``) so
+another team's software can drive our robots. A tournament's ``Admission`` (``sim.admission``) says which
+sender may control each team and the simulation on both. The base stations listen on one pty per team (the
 stack opens the printed path as its radio URL), or on a python-can virtual channel per team, which only
 reaches a stack in this same process. Pacing against the wall clock is the caller's (``robostack sim serve``).
 
@@ -17,7 +19,10 @@ from __future__ import annotations
 import logging
 import socket
 
+from robostack.model.world import TeamColor
 from robostack.resources import Resource
+from sim.admission import Admission
+from sim.grsim_server import GrsimPorts
 from sim.input_summary import InputSummary
 from sim.runner import COLORS, MatchOptions, SimulatedField
 from sim.simproto_server import SimProtocolPorts
@@ -43,6 +48,9 @@ class FieldServer(Resource):
         referee_port: int = 10003,
         radio: str = "pty",
         simulation_port: int | None = 10300,
+        grsim_port: int | None = None,
+        grsim_status_ports: dict[TeamColor, int] | None = None,
+        admission: Admission | None = None,
     ) -> None:
         self.vision_port = vision_port
         self.referee_port = referee_port
@@ -50,6 +58,8 @@ class FieldServer(Resource):
         self._sender = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         self.sent = {"vision": 0, "referee": 0}
         self.simulation: SimProtocolPorts | None = None
+        self.grsim: GrsimPorts | None = None
+        self.admission = admission
         self.summaries: list[InputSummary] = []
         try:
             # Bound before the first send, which would otherwise bind the wildcard address (0.0.0.0).
@@ -67,7 +77,10 @@ class FieldServer(Resource):
                     yellow_port=ports[2],
                     host=LOOPBACK,
                     clock=lambda: self.field.time,
+                    admission=admission,
                 )
+            if grsim_port is not None:
+                self._open_grsim(grsim_port, grsim_status_ports)
             self.summaries += [
                 InputSummary(
                     f"radio {color.name.lower()}",
@@ -91,6 +104,25 @@ class FieldServer(Resource):
             self.close()
             raise
 
+    def _open_grsim(self, port: int, status_ports: dict[TeamColor, int] | None) -> None:
+        """grSim's command port on 127.0.0.1 (0: any free one) and its bad-input summary."""
+        grsim = self.grsim = GrsimPorts(
+            self.field.world,
+            command_port=port,
+            status_ports=status_ports,
+            host=LOOPBACK,
+            clock=lambda: self.field.time,
+            admission=self.admission,
+        )
+        self.summaries.append(
+            InputSummary(
+                "grSim commands",
+                lambda: {k: n for k, n in grsim.counts.items() if k != "datagrams"},
+                lambda: self.field.time,
+                log,
+            )
+        )
+
     @property
     def time(self) -> float:
         return self.field.time
@@ -102,6 +134,8 @@ class FieldServer(Resource):
             "referee": {"address": LOOPBACK, "port": self.referee_port},
             "radio": {color.name.lower(): self.field.stations[color].stack_url for color in COLORS},
             "simulation": None if self.simulation is None else self.simulation.ports,
+            "grsim": None if self.grsim is None else self.grsim.ports,
+            "tournament": None if self.admission is None else {"control": self.admission.control},
             "control_hz": self.field.options.control_hz,
         }
 
@@ -118,6 +152,9 @@ class FieldServer(Resource):
         if self.simulation is not None:
             self.simulation.poll()
             speed = self.simulation.take_speed_request()
+        if self.grsim is not None:
+            self.grsim.poll()
+            self.grsim.send_status()
         for summary in self.summaries:
             summary.poll()
         return speed
@@ -129,4 +166,6 @@ class FieldServer(Resource):
         self._sender.close()
         if self.simulation is not None:
             self.simulation.close()
+        if self.grsim is not None:
+            self.grsim.close()
         self.field.close()

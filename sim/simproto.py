@@ -49,6 +49,7 @@ __all__ = [
     "ErrorCode",
     "apply_robot_control",
     "apply_simulator_command",
+    "world_kick",
 ]
 
 
@@ -156,6 +157,12 @@ def _motion(
 def _kick(wire: WireCommand, chip_angle: float) -> tuple[KickKind, float]:
     speed, angle = wire.kick_speed, wire.kick_angle  # unset: 0 and 0 (the schema's defaults)
     finite("kick_speed, kick_angle", speed, angle)
+    return world_kick(speed, angle, chip_angle)
+
+
+def world_kick(speed: float, angle: float, chip_angle: float) -> tuple[KickKind, float]:
+    """A kick at ``speed`` m/s (3-D) and elevation ``angle``° as the world's kicker fires it, whose chip has the one
+    elevation ``chip_angle`` rad (see the module docstring); grSim's kicks (``sim.grsim``) come here too."""
     if speed <= 0.0:
         return KickKind.NONE, 0.0
     if angle == 0.0:

@@ -75,7 +75,8 @@ def apply_simulator_command(
     return ControlOutcome(SimulatorResponse(errors=errors).SerializeToString(), speed)
 
 
-def _inside(world: SimWorld, x: float, y: float) -> None:
+def inside_walls(world: SimWorld, x: float, y: float) -> None:
+    """Refuse (``BAD_TELEPORT``) a place outside the field's walls: the walls keep everything in the sim."""
     g = world.geometry
     if abs(x) > g.length / 2 + g.boundary_width_goal_line or abs(y) > g.width / 2 + g.boundary_width:
         raise Refused(ErrorCode.BAD_TELEPORT, f"({x}, {y}) is outside the field's walls")
@@ -94,7 +95,7 @@ def _teleport_ball(world: SimWorld, wire: TeleportBall) -> None:
         getattr(wire, name) if wire.HasField(name) else getattr(now, name) for name in names
     )
     finite("the ball's state", x, y, z, vx, vy, vz)
-    _inside(world, x, y)
+    inside_walls(world, x, y)
     if z < 0.0:
         raise Refused(ErrorCode.BAD_TELEPORT, f"z {z} is below the carpet")
     world.set_ball(x, y, z, vx=vx, vy=vy, vz=vz)
@@ -123,7 +124,7 @@ def _teleport_robot(world: SimWorld, wire: TeleportRobot) -> None:
     y = wire.y if wire.HasField("y") or now is None else now.y
     theta = wire.orientation if wire.HasField("orientation") or now is None else now.theta
     finite("the robot's state", x, y, theta, wire.v_x, wire.v_y, wire.v_angular)
-    _inside(world, x, y)
+    inside_walls(world, x, y)
     if now is None:
         world.add_robot(color, robot_id, x, y, theta)
     world.set_robot(color, robot_id, x, y, theta, vx=wire.v_x, vy=wire.v_y, omega=wire.v_angular)

@@ -37,6 +37,10 @@ class ErrorCode(StrEnum):
     UNSUPPORTED_BY_FORCE = "UNSUPPORTED_BY_FORCE"
     UNSUPPORTED_TELEPORT_SAFELY = "UNSUPPORTED_TELEPORT_SAFELY"
     UNSUPPORTED_CONFIG = "UNSUPPORTED_CONFIG"
+    NOT_ADMITTED = "NOT_ADMITTED"
+    """Tournament mode: the sender's address may not control this team, or the simulation (``sim.admission``)."""
+    CLAMPED = "CLAMPED"
+    """grSim commands only (never sent: grSim has no reply): a speed past the robot model's limit, applied at it."""
 
 
 class Refused(Exception):  # noqa: N818  -- control flow inside sim.simproto*, never escapes it

@@ -7,22 +7,29 @@ per tick and never blocks. Only a loopback host is accepted: the protocol lets a
 stop the game, which is for programs on this machine, not for the network.
 
 Counts by kind (``counts``): datagrams received per port, each ``SimulatorError`` code, and socket failures;
-each kind is logged at most once per ``LOG_EVERY`` seconds of ``clock``.
+each kind is logged at most once per second of ``clock`` (``sim.input_summary.CountedLog``). In tournament mode
+an ``Admission`` (``sim.admission``) decides which sender may control each team and the simulation; a datagram
+it refuses is answered with one ``NOT_ADMITTED`` error and changes nothing.
 """
 
 from __future__ import annotations
 
 import ipaddress
 import logging
-import math
 import socket
 from collections import Counter
 from collections.abc import Callable
 
 from robostack.errors import ConfigError
 from robostack.model.world import TeamColor
+from robostack.proto.ssl_simulation_control_pb2 import SimulatorResponse
+from robostack.proto.ssl_simulation_error_pb2 import SimulatorError
+from robostack.proto.ssl_simulation_robot_feedback_pb2 import RobotControlResponse
 from robostack.resources import Resource
+from sim.admission import Admission
+from sim.input_summary import CountedLog
 from sim.simproto import DEFAULT_LIMITS, ControlLimits, apply_robot_control, apply_simulator_command
+from sim.simproto_errors import ErrorCode, refuse
 from sim.world import SimWorld
 
 _log = logging.getLogger(__name__)
@@ -31,8 +38,6 @@ MAX_DATAGRAM = 65_535
 """Bytes read per datagram: the largest a UDP datagram can be, so nothing is silently cut."""
 MAX_PER_POLL = 64
 """Datagrams handled per socket per poll, so a flooding client cannot starve the simulation loop."""
-LOG_EVERY = 1.0
-"""Seconds between two log lines of the same kind."""
 
 
 class SimProtocolPorts(Resource):
@@ -48,30 +53,25 @@ class SimProtocolPorts(Resource):
         host: str = "127.0.0.1",
         clock: Callable[[], float],
         limits: ControlLimits = DEFAULT_LIMITS,
+        admission: Admission | None = None,
     ) -> None:
-        try:
-            loopback = ipaddress.ip_address(host).is_loopback
-        except ValueError:
-            loopback = False
-        if not loopback:
-            raise ConfigError("SimProtocolPorts", "host", "a loopback address such as 127.0.0.1", host)
+        check_loopback("SimProtocolPorts", host)
         for name, port in (
             ("control_port", control_port),
             ("blue_port", blue_port),
             ("yellow_port", yellow_port),
         ):
-            if not isinstance(port, int) or not 0 <= port <= 65_535:
-                raise ConfigError("SimProtocolPorts", name, "a UDP port 0..65535 (0: any free one)", port)
+            check_port("SimProtocolPorts", name, port)
         self.world = world
         self.limits = limits
-        self.counts: Counter[str] = Counter()
-        self._clock = clock
-        self._logged_at: dict[str, float] = {}
+        self.admission = admission
+        self._log = CountedLog("simulation protocol", _log, clock)
+        self.counts: Counter[str] = self._log.counts
         self._speed: float | None = None
         self._sockets: list[tuple[str, socket.socket]] = []
         try:
             for kind, port in (("control", control_port), ("blue", blue_port), ("yellow", yellow_port)):
-                self._sockets.append((kind, _bind(host, port)))
+                self._sockets.append((kind, bind_udp(host, port)))
         except OSError:
             self.close()
             raise
@@ -96,15 +96,17 @@ class SimProtocolPorts(Resource):
                 except (BlockingIOError, InterruptedError):
                     break
                 except OSError as error:  # e.g. ICMP port unreachable from an earlier reply, on some systems
-                    self._note("receive_failed", f"{kind}: {error}")
+                    self._log.note("receive_failed", f"{kind}: {error}")
                     break
                 handled += 1
                 self.counts[f"{kind}_datagrams"] += 1
-                self._reply(sock, sender, self._answer(kind, datagram), kind)
+                self._reply(sock, sender, self._answer(kind, datagram, sender[0]), kind)
         return handled
 
-    def _answer(self, kind: str, datagram: bytes) -> bytes:
+    def _answer(self, kind: str, datagram: bytes, address: str) -> bytes:
         errors: Counter[str] = Counter()
+        if self.admission is not None and not self.admission.admit(kind, address):
+            return self._not_admitted(kind, address)
         if kind == "control":
             response, speed = apply_simulator_command(self.world, datagram, counts=errors)
             if speed is not None:
@@ -113,22 +115,24 @@ class SimProtocolPorts(Resource):
             color = TeamColor.BLUE if kind == "blue" else TeamColor.YELLOW
             response = apply_robot_control(self.world, color, datagram, limits=self.limits, counts=errors)
         for code, count in errors.items():
-            self._note(code, f"{kind}: {count} refused in one datagram", count)
+            self._log.note(code, f"{kind}: {count} refused in one datagram", count)
         return response
+
+    def _not_admitted(self, kind: str, address: str) -> bytes:
+        """Tournament mode refused the sender: one error in the reply kind of the port, nothing applied."""
+        errors: list[SimulatorError] = []
+        refuse(errors, None, ErrorCode.NOT_ADMITTED, f"{kind} is not controlled from {address} here")
+        response = (
+            SimulatorResponse(errors=errors) if kind == "control" else RobotControlResponse(errors=errors)
+        )
+        self._log.note(ErrorCode.NOT_ADMITTED.value, f"{kind} from {address}")
+        return response.SerializeToString()
 
     def _reply(self, sock: socket.socket, sender: tuple[str, int], response: bytes, kind: str) -> None:
         try:
             sock.sendto(response, sender)
         except OSError as error:  # the client's buffer is full or it is gone: drop the reply, keep running
-            self._note("send_failed", f"{kind} to {sender}: {error}")
-
-    def _note(self, kind: str, detail: str, count: int = 1) -> None:
-        """Count bad things of one kind and log them at a bounded rate per kind."""
-        self.counts[kind] += count
-        now = self._clock()
-        if not now - self._logged_at.get(kind, -math.inf) < LOG_EVERY:
-            self._logged_at[kind] = now
-            _log.warning("simulation protocol: %s (%d so far): %s", kind, self.counts[kind], detail)
+            self._log.note("send_failed", f"{kind} to {sender}: {error}")
 
     def _release(self) -> None:
         """Close the sockets (a poll after it handles nothing)."""
@@ -137,7 +141,23 @@ class SimProtocolPorts(Resource):
             sock.close()
 
 
-def _bind(host: str, port: int) -> socket.socket:
+def check_loopback(owner: str, host: str) -> None:
+    """Refuse a host that is not a loopback address: the ports teleport robots and stop the game."""
+    try:
+        loopback = ipaddress.ip_address(host).is_loopback
+    except ValueError:
+        loopback = False
+    if not loopback:
+        raise ConfigError(owner, "host", "a loopback address such as 127.0.0.1", host)
+
+
+def check_port(owner: str, name: str, port: object) -> None:
+    if not isinstance(port, int) or not 0 <= port <= 65_535:
+        raise ConfigError(owner, name, "a UDP port 0..65535 (0: any free one)", port)
+
+
+def bind_udp(host: str, port: int) -> socket.socket:
+    """A non-blocking UDP socket bound to ``host``:``port`` (0: any free port)."""
     family = socket.AF_INET6 if ":" in host else socket.AF_INET
     sock = socket.socket(family, socket.SOCK_DGRAM)
     try:

@@ -24,7 +24,7 @@ from sim.bodies import BodyReader, BodyState
 from sim.config import WorldConfig
 from sim.dribbling import BallHandling
 from sim.errors import DuplicateRobotError, StateError, StepError, UnknownRobotError
-from sim.events import Collision, Event, Touch
+from sim.events import Collision, Event, Kick, Touch
 from sim.field import BALL_TYPE, ROBOT_TYPE, WALL_TYPE, LineJudge, add_walls
 from sim.robot import SimRobot
 from sim.truth import BallTruth, RobotTruth, Truth
@@ -216,6 +216,11 @@ class SimWorld:
         x, y = states[-1][:2]
         pose = states[self._rows[robot.key]][:3]
         return robot.in_front(x, y, ball.radius, self.config.kicker.zone_tolerance, pose)
+
+    def last_kick(self, color: TeamColor, robot_id: int) -> Kick | None:
+        """The robot's latest kick (``None``: it never kicked): what grSim's robot status reports, without taking
+        the event from :meth:`pop_events`, which belongs to the game controller."""
+        return self._robot(color, robot_id).last_kick
 
     # -- what the rest of the sim reads --------------------------------------------------------------------
     def truth(self) -> Truth:

@@ -32,9 +32,10 @@ from robostack.proto.legacy import looks_legacy
 from robostack.proto.units import ABSURD_M, MM
 from robostack.vision.detections import ABSURD_TIME_S, BallDetection, DetectionFrame, RobotDetection
 from robostack.vision.errors import VisionDecodeError, finite, unit_interval
-from robostack.vision.geometry_codec import geometry_from_proto, geometry_to_proto
+from robostack.vision.geometry_codec import FieldLines, geometry_from_proto, geometry_to_proto
 
 __all__ = [
+    "FieldLines",
     "VisionDecodeError",
     "VisionPacket",
     "VisionSource",
@@ -101,10 +102,12 @@ def encode_geometry(
     geometry: FieldGeometry,
     source: VisionSource = VisionSource.UNKNOWN,
     goal_substitution_area_width: float | None = None,
+    field_lines: FieldLines = FieldLines.GRSIM,
 ) -> bytes:
-    """One ``SSL_WrapperPacket`` announcing ``geometry``, with the standard field lines and arcs."""
+    """One ``SSL_WrapperPacket`` announcing ``geometry``, with the standard field lines (the defense areas'
+    side lines named in ``field_lines``' convention) and arcs."""
     packet = wrapper_pb2.SSL_WrapperPacket()
-    geometry_to_proto(geometry, packet.geometry, goal_substitution_area_width)
+    geometry_to_proto(geometry, packet.geometry, goal_substitution_area_width, field_lines)
     if source is not VisionSource.UNKNOWN:
         packet.source = cast(wrapper_pb2.SSL_Source, int(source))
     return _serialize(packet)

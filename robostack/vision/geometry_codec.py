@@ -1,14 +1,22 @@
 """``SSL_GeometryData`` ⇄ ``FieldGeometry``: field parameters in millimetres on the wire, metres here.
 
 Only the field parameters cross the seam; the ``field_lines``/``field_arcs`` of a packet are drawings derived
-from them (ssl-vision generates them), so the decoder ignores them and the encoder regenerates the standard
-ones. Optional parameters that an old simulator leaves out take the rules' value for the division the field
-size suggests (≥ 10 m long: Division A).
+from them (ssl-vision generates them), so the decoder reads the parameters and the encoder regenerates the
+standard lines. Optional parameters that an old simulator leaves out take the rules' value for the division the
+field size suggests (≥ 10 m long: Division A) — except the defense area, which grSim never sends as parameters:
+without ``penalty_area_depth``/``width`` it is read from the penalty-stretch lines, in either convention.
+
+The two official programs disagree on which side of a defense area the four ``*Field*PenaltyStretch`` lines
+name (``FieldLines``): grSim (``src/sslworld.cpp``) calls the +y side of the left (−x) defense area
+``LeftFieldLeftPenaltyStretch`` (left as its keeper sees it, facing the field), ssl-vision
+(``src/shared/util/field.cpp``) calls the −y side so. Both draw ``LeftPenaltyStretch``/``RightPenaltyStretch``
+(the front lines) alike. The decoder reads lengths and |y|, which both conventions share.
 """
 
 from __future__ import annotations
 
 import math
+from enum import StrEnum
 
 from robostack.model.world import BallModels, FieldGeometry
 from robostack.proto import ssl_vision_geometry_pb2 as geometry_pb2
@@ -17,6 +25,21 @@ from robostack.vision.errors import VisionDecodeError
 
 _DIVISION_A_MIN_LENGTH_M = 10.0
 Shape = geometry_pb2.SSL_FieldShapeType
+
+
+class FieldLines(StrEnum):
+    """Whose names the encoder gives the defense areas' side lines (see the module docstring)."""
+
+    GRSIM = "grsim"
+    SSL_VISION = "ssl-vision"
+
+
+_SIDE_STRETCHES = (
+    "LeftFieldLeftPenaltyStretch",
+    "LeftFieldRightPenaltyStretch",
+    "RightFieldLeftPenaltyStretch",
+    "RightFieldRightPenaltyStretch",
+)
 
 
 def geometry_from_proto(message: geometry_pb2.SSL_GeometryData) -> FieldGeometry:
@@ -32,6 +55,11 @@ def geometry_from_proto(message: geometry_pb2.SSL_GeometryData) -> FieldGeometry
     def optional(name: str, default: float) -> float:
         return _length(getattr(size, name), name) if size.HasField(name) else default
 
+    depth, width_of_area = _penalty_area_from_lines(size) or (
+        division_a.penalty_area_depth,
+        division_a.penalty_area_width,
+    )
+
     return FieldGeometry(
         length=length,
         width=width,
@@ -39,8 +67,8 @@ def geometry_from_proto(message: geometry_pb2.SSL_GeometryData) -> FieldGeometry
         goal_depth=_length(size.goal_depth, "goal_depth"),
         boundary_width=boundary,
         boundary_width_goal_line=optional("boundary_width_goal_line", boundary),
-        penalty_area_depth=optional("penalty_area_depth", division_a.penalty_area_depth),
-        penalty_area_width=optional("penalty_area_width", division_a.penalty_area_width),
+        penalty_area_depth=optional("penalty_area_depth", depth),
+        penalty_area_width=optional("penalty_area_width", width_of_area),
         center_circle_radius=optional("center_circle_radius", division_a.center_circle_radius),
         line_thickness=optional("line_thickness", division_a.line_thickness),
         goal_center_to_penalty_mark=optional(
@@ -53,10 +81,28 @@ def geometry_from_proto(message: geometry_pb2.SSL_GeometryData) -> FieldGeometry
     )
 
 
+def _penalty_area_from_lines(size: geometry_pb2.SSL_GeometryFieldSize) -> tuple[float, float] | None:
+    """The defense area's (depth, width) in metres from a side stretch (its length, twice its |y|) or a front
+    stretch; ``None`` when the packet draws neither. Raises ``VisionDecodeError`` for absurd lines."""
+    lines = {line.name: line for line in size.field_lines}
+    for name in _SIDE_STRETCHES:
+        if name in lines:
+            line = lines[name]
+            depth = _length(abs(line.p2.x - line.p1.x), f"field_lines.{name}", positive=True)
+            return depth, _length(2.0 * abs(line.p1.y), f"field_lines.{name}", positive=True)
+    for name in ("LeftPenaltyStretch", "RightPenaltyStretch"):
+        if name in lines:
+            line = lines[name]
+            depth = _length(size.field_length / 2.0 - abs(line.p1.x), f"field_lines.{name}", positive=True)
+            return depth, _length(abs(line.p2.y - line.p1.y), f"field_lines.{name}", positive=True)
+    return None
+
+
 def geometry_to_proto(
     geometry: FieldGeometry,
     message: geometry_pb2.SSL_GeometryData,
     goal_substitution_area_width: float | None = None,
+    field_lines: FieldLines = FieldLines.GRSIM,
 ) -> None:
     """Fill ``message`` with ``geometry``, its standard lines and arcs, and its ball models."""
     size = message.field
@@ -76,7 +122,7 @@ def geometry_to_proto(
     size.max_robot_radius = geometry.max_robot_radius * MM
     if goal_substitution_area_width is not None:
         size.goal_substitution_area_width = _mm(goal_substitution_area_width)
-    _add_field_markings(geometry, size)
+    _add_field_markings(geometry, size, field_lines)
     models = geometry.ball_models
     message.models.straight_two_phase.acc_slide = models.acc_slide
     message.models.straight_two_phase.acc_roll = models.acc_roll
@@ -86,10 +132,14 @@ def geometry_to_proto(
     message.models.chip_fixed_loss.damping_z = models.chip_damping_z
 
 
-def _add_field_markings(geometry: FieldGeometry, size: geometry_pb2.SSL_GeometryFieldSize) -> None:
-    """The lines and the centre circle ssl-vision draws for a standard field, in millimetres, line centres."""
+def _add_field_markings(
+    geometry: FieldGeometry, size: geometry_pb2.SSL_GeometryFieldSize, field_lines: FieldLines
+) -> None:
+    """The lines and the centre circle of a standard field, in millimetres, line centres; the side stretches in
+    ``field_lines``' convention (grSim's left is +y on the left field, ssl-vision's −y)."""
     hl, hw = geometry.half_length * MM, geometry.half_width * MM
-    depth, half_pen = geometry.penalty_area_depth * MM, geometry.penalty_area_width * MM / 2
+    depth = geometry.penalty_area_depth * MM
+    half_pen = geometry.penalty_area_width * MM / 2 * (1.0 if field_lines is FieldLines.GRSIM else -1.0)
     thickness = geometry.line_thickness * MM
     lines = [
         ("TopTouchLine", (-hl, hw), (hl, hw), Shape.TopTouchLine),
@@ -98,9 +148,19 @@ def _add_field_markings(geometry: FieldGeometry, size: geometry_pb2.SSL_Geometry
         ("RightGoalLine", (hl, -hw), (hl, hw), Shape.RightGoalLine),
         ("HalfwayLine", (0.0, -hw), (0.0, hw), Shape.HalfwayLine),
         ("CenterLine", (-hl, 0.0), (hl, 0.0), Shape.CenterLine),
-        ("LeftPenaltyStretch", (-hl + depth, -half_pen), (-hl + depth, half_pen), Shape.LeftPenaltyStretch),
-        ("RightPenaltyStretch", (hl - depth, -half_pen), (hl - depth, half_pen), Shape.RightPenaltyStretch),
-        # "Left"/"Right" of a defense area as its keeper sees it, facing the field (grSim's generator)
+        (
+            "LeftPenaltyStretch",
+            (-hl + depth, -abs(half_pen)),
+            (-hl + depth, abs(half_pen)),
+            Shape.LeftPenaltyStretch,
+        ),
+        (
+            "RightPenaltyStretch",
+            (hl - depth, -abs(half_pen)),
+            (hl - depth, abs(half_pen)),
+            Shape.RightPenaltyStretch,
+        ),
+        # grSim: "Left"/"Right" of a defense area as its keeper sees it, facing the field; ssl-vision: mirrored
         (
             "LeftFieldLeftPenaltyStretch",
             (-hl, half_pen),

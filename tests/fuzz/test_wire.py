@@ -133,6 +133,40 @@ def test_the_simulation_protocol_never_raises_and_answers_every_datagram(budget:
 
 
 @FUZZ
+def test_the_grsim_port_never_raises_and_counts_every_refusal(budget: int) -> None:
+    """Random, truncated, flipped, spliced and foreign datagrams, NaN values and unknown ids on grSim's port."""
+    from google.protobuf.message import DecodeError as ProtobufDecodeError
+
+    from robostack.proto.grSim_Packet_pb2 import grSim_Packet
+    from sim.grsim import apply_grsim_packet
+    from tests.proto.test_grsim import commands, replace_ball, replace_robot, robot_command
+
+    world = world_with((BLUE, 0, 0.0, 0.0, 0.0), (BLUE, 1, 1.0, 0.0, 0.0))
+    valid = [
+        commands(robot_command(0, forward=1.0, x=2.0), robot_command(1, wheels=(10.0, -10.0, 10.0, -10.0))),
+        commands(robot_command(1, forward=math.nan, angular=1e30), robot_command(9, spinner=True)),
+        replace_robot(1, 0.5, -0.5, 45.0) + replace_ball(x=0.2, vy=1.0),
+        replace_robot(0, 0.0, 0.0, 0.0, turnon=False) + replace_robot(0, -1.0, 0.0, 90.0),
+    ]
+    others = [command(0, local(1.0, 0.0, 0.5)), teleport_ball(f32(1, -1.5)), *VISION[:1], *REFEREE[:1]]
+    kinds: Counter[str] = Counter()
+    for datagram in hostile(valid, others, budget, seed=14):
+        counts: Counter[str] = Counter()
+        errors = apply_grsim_packet(world, datagram, counts=counts)
+        assert sum(counts.values()) == len(errors)  # every refusal counted, each one recorded
+        kinds.update(counts)
+        try:
+            complete = grSim_Packet.FromString(datagram).IsInitialized()
+        except ProtobufDecodeError:  # not a grSim_Packet at all
+            complete = False
+        assert complete or errors or not datagram  # what is not a complete packet is refused
+        world.step(0.01)
+    assert {"DECODE_FAILED", "MISSING_FIELD", "NOT_FINITE", "UNKNOWN_ROBOT"} <= set(kinds), kinds
+    truth = world.truth()  # nothing absurd got into the physics
+    assert all(math.isfinite(v) for robot in truth.robots for v in (robot.x, robot.y, robot.vx, robot.vy))
+
+
+@FUZZ
 def test_the_stacks_radio_link_counts_hostile_bytes_and_never_raises(budget: int) -> None:
     """A base station (or a noisy cable) sending garbage, damaged and foreign frames back to the stack."""
     from robostack.radio import open_link

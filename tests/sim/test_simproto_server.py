@@ -146,3 +146,29 @@ def test_refusals_are_logged_at_most_once_per_second_per_kind(client, caplog):
             client.recv(65535)
     logged = [record for record in caplog.records if "DECODE_FAILED" in record.getMessage()]
     assert len(logged) == 2 and ports.counts["DECODE_FAILED"] == 3
+
+
+def test_tournament_mode_answers_a_second_address_not_admitted_and_changes_nothing(client):
+    from sim.admission import Admission
+    from tests.sim.test_simproto import command, local
+
+    world = SimWorld(FieldGeometry.division_b())
+    world.add_robot(TeamColor.BLUE, 1, 0.0, 0.0, 0.0)
+    with (
+        SimProtocolPorts(
+            world, control_port=0, blue_port=0, yellow_port=0, clock=lambda: 0.0, admission=Admission()
+        ) as ports,
+        socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as other,
+    ):
+        other.bind(("127.0.0.2", 0))
+        other.settimeout(2.0)
+        client.sendto(command(1, local(1.0, 0.0, 0.0)), (LOOPBACK, ports.ports["blue"]))
+        assert poll_until(ports, 1) == 1 and not RobotControlResponse.FromString(client.recv(65535)).errors
+        other.sendto(command(1, local(-1.0, 0.0, 0.0)), (LOOPBACK, ports.ports["blue"]))
+        other.sendto(b"", (LOOPBACK, ports.ports["control"]))
+        assert poll_until(ports, 2) == 2
+        codes = [
+            error.code for _ in range(2) for error in SimulatorResponse.FromString(other.recv(65535)).errors
+        ]
+        assert codes == ["NOT_ADMITTED", "NOT_ADMITTED"] and ports.counts["NOT_ADMITTED"] == 2
+        assert world.last_command(TeamColor.BLUE, 1).vx == 1.0
