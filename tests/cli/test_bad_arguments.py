@@ -130,3 +130,24 @@ def test_an_endless_or_huge_toml_file_is_refused_unread(
     for file in ("/dev/zero", str(huge)):
         _one_line(capsys, ["plan", "merge", file], file, "at most 4 MiB")
         _one_line(capsys, ["config", "check", file], file, "at most 4 MiB")
+
+
+@pytest.mark.parametrize(
+    ("flags", "expected"),
+    [
+        (["--grsim-port", "70000"], "--grsim-port: expected a UDP port 0..65535"),
+        (["--grsim-blue-status-port", "0"], "--grsim-blue-status-port: expected a UDP port 1..65535"),
+        (
+            ["--tournament", "--team-address", "red=127.0.0.2"],
+            "--team-address: expected blue=IP or yellow=IP",
+        ),
+        (["--tournament", "--team-address", "blue=nowhere"], "--team-address: expected an IP address"),
+        (["--tournament", "--control-address", "10.0.0.300"], "--control-address: expected an IP address"),
+        (["--team-address", "blue=127.0.0.2"], "only with --tournament"),
+        (["--field-lines", "rules"], "--field-lines"),
+    ],
+)
+def test_serving_options_name_the_flag(
+    capsys: pytest.CaptureFixture[str], flags: list[str], expected: str
+) -> None:
+    _one_line(capsys, ["sim", "serve", *flags], expected)

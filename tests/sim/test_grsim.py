@@ -9,8 +9,11 @@ from collections import Counter
 import pytest
 
 from robostack.proto.grSim_Robotstatus_pb2 import Robots_Status
+from robostack.proto.ssl_vision_wrapper_pb2 import SSL_WrapperPacket
+from robostack.vision.codec import FieldLines
 from sim import SimWorld
 from sim.grsim import CONTROL, RobotStatusWatch, apply_grsim_packet
+from sim.runner import MATCHES, MatchOptions, SimulatedField
 from tests.proto.test_grsim import commands, replace_ball, replace_robot, robot_command
 from tests.sim.test_simproto import BLUE, YELLOW, world_with
 from tests.wire import f32, nested
@@ -93,6 +96,7 @@ def test_speeds_past_the_robot_model_are_applied_at_its_limits_and_counted():
         (commands(robot_command(1, forward=math.nan)), "NOT_FINITE"),
         (commands(robot_command(1, wheels=(1.0, math.inf, 0.0, 0.0))), "NOT_FINITE"),
         (commands(robot_command(1, z=-math.inf)), "NOT_FINITE"),
+        (commands(robot_command(1, z=2.0)), "BAD_KICK_ANGLE"),  # straight up
         (commands(robot_command(1, wheels=(1.0, 2.0))), "MISSING_FIELD"),
         (commands(robot_command(7)), "UNKNOWN_ROBOT"),
         (commands(robot_command(1), yellow=True), "UNKNOWN_ROBOT"),
@@ -168,3 +172,18 @@ def test_robot_status_reports_the_ball_at_the_bar_and_a_kick_once_each_as_they_c
     run(world, 0.01)
     (after,) = Robots_Status.FromString(watch.changes(world)[BLUE]).robots_status
     assert not (after.flat_kick or after.infrared)
+
+
+@pytest.mark.parametrize(("lines", "y"), [(FieldLines.GRSIM, 1000.0), (FieldLines.SSL_VISION, -1000.0)])
+def test_the_simulated_field_names_the_side_lines_in_the_convention_asked_for(lines, y):
+    """``sim serve --field-lines``: the geometry packet the cameras send (Division B: defense area 2 m wide)."""
+    field = SimulatedField(MatchOptions(MATCHES["2v2"], camera="ideal", field_lines=lines))
+    try:
+        packets = [
+            SSL_WrapperPacket.FromString(datagram) for _ in range(20) for datagram in field.advance()[0]
+        ]
+    finally:
+        field.close()
+    geometry = next(packet.geometry for packet in packets if packet.HasField("geometry"))
+    side = next(line for line in geometry.field.field_lines if line.name == "LeftFieldLeftPenaltyStretch")
+    assert side.p1.y == side.p2.y == y
