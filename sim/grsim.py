@@ -44,15 +44,13 @@ from robostack.proto.grSim_Packet_pb2 import grSim_Packet
 from robostack.proto.grSim_Replacement_pb2 import grSim_Replacement, grSim_RobotReplacement
 from robostack.proto.grSim_Robotstatus_pb2 import Robots_Status
 from robostack.proto.ssl_simulation_error_pb2 import SimulatorError
+from sim.admission import CONTROL
 from sim.simproto import world_kick
 from sim.simproto_control import inside_walls
 from sim.simproto_errors import ErrorCode, Refused, decode, finite, refuse
 from sim.truth import BallTruth
 from sim.wheels import WheelGeometry
 from sim.world import SimWorld
-
-CONTROL = "control"
-"""What ``admit`` is asked for a replacement (simulation control); commands ask for their team's colour name."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -81,7 +79,8 @@ def apply_grsim_packet(
     """Apply one ``grSim_Packet``; returns what was refused (each also counted by code in ``counts``).
 
     ``admit(kind)`` says whether the sender may do it: ``"blue"``/``"yellow"`` for that team's commands,
-    ``CONTROL`` for a replacement (tournament mode, ``sim.admission``); a part it refuses is ``NOT_ADMITTED``.
+    ``CONTROL`` (``"control"``) for a replacement (tournament mode, ``sim.admission``); a part it refuses is
+    ``NOT_ADMITTED``.
     """
     applying = _Applying(world, limits, counts)
     packet = decode(grSim_Packet(), datagram, applying.errors, counts)

@@ -135,7 +135,9 @@ class FieldServer(Resource):
             "radio": {color.name.lower(): self.field.stations[color].stack_url for color in COLORS},
             "simulation": None if self.simulation is None else self.simulation.ports,
             "grsim": None if self.grsim is None else self.grsim.ports,
-            "tournament": None if self.admission is None else {"control": self.admission.control},
+            "tournament": None
+            if self.admission is None
+            else {"control": self.admission.control, "teams": self.admission.named},
             "control_hz": self.field.options.control_hz,
         }
 

@@ -12,7 +12,8 @@ from robostack.proto.grSim_Robotstatus_pb2 import Robots_Status
 from robostack.proto.ssl_vision_wrapper_pb2 import SSL_WrapperPacket
 from robostack.vision.codec import FieldLines
 from sim import SimWorld
-from sim.grsim import CONTROL, RobotStatusWatch, apply_grsim_packet
+from sim.admission import CONTROL
+from sim.grsim import RobotStatusWatch, apply_grsim_packet
 from sim.runner import MATCHES, MatchOptions, SimulatedField
 from tests.proto.test_grsim import commands, replace_ball, replace_robot, robot_command
 from tests.sim.test_simproto import BLUE, YELLOW, world_with

@@ -118,7 +118,7 @@ def test_tournament_mode_refuses_a_second_address_for_a_team_and_control_from_el
     with serving("--tournament", seconds=3.0) as (info, vision, server):
         grsim = ("127.0.0.1", info["grsim"]["commands"])
         simulation = info["simulation"]
-        assert info["tournament"] == {"control": "127.0.0.1"}
+        assert info["tournament"] == {"control": "127.0.0.1", "teams": {}}  # blue: the first to speak
         blue = ("127.0.0.1", simulation["blue"])
         claimed: list[bytes] = []
         deadline = time.monotonic() + 10.0
