@@ -17,6 +17,7 @@ from sim.admission import Admission
 from sim.grsim import apply_grsim_packet
 from sim.grsim_server import GrsimPorts
 from sim.simproto_server import MAX_PER_POLL
+from tests.budgets import budgets
 from tests.fuzz.mutations import hostile
 from tests.proto.test_grsim import commands, replace_ball, replace_robot, robot_command
 from tests.sim.test_grsim import at_bar
@@ -71,22 +72,26 @@ def test_a_packet_drives_a_robot_and_its_kick_reaches_the_status_port(status):
         assert world.last_command(BLUE, 0).vx == 0.5
 
 
-def test_hostile_datagrams_are_each_handled_and_every_refusal_counted():
+@budgets(quick=120, long=3000)
+def test_hostile_datagrams_are_each_handled_and_every_refusal_counted(budget):
     world, twin = (world_with((BLUE, 0, 0.0, 0.0, 0.0), (YELLOW, 1, 1.0, 0.0, 0.0)) for _ in range(2))
     valid = [commands(robot_command(0, forward=1.0)), replace_robot(1, 0.5, 0.5, 30.0, yellow=True)]
     others = [
         command(0, local(1.0, 0.0, 0.0)),
         commands(robot_command(1, forward=math.nan), robot_command(42)),
     ]
-    datagrams = hostile(valid, others, 120, seed=11)
+    datagrams = hostile(valid, others, budget, seed=11)
     expected: Counter[str] = Counter()
     for datagram in datagrams:  # what the same datagrams refuse on a twin of the world
         apply_grsim_packet(twin, datagram, counts=expected)
     with ports_for(world) as ports, _udp() as client:
         for start in range(0, len(datagrams), 40):
-            for datagram in datagrams[start : start + 40]:
+            chunk = datagrams[start : start + 40]  # well under the socket's buffer
+            for datagram in chunk:
                 client.sendto(datagram, (LOOPBACK, ports.ports["commands"]))
-            assert poll_until(ports, 40) == 40  # in order, one socket: the same world states as the twin
+            assert poll_until(ports, len(chunk)) == len(
+                chunk
+            )  # in order, one socket: the twin's world states
     assert ports.counts["datagrams"] == len(datagrams)
     assert Counter({k: n for k, n in ports.counts.items() if k != "datagrams"}) == expected and expected
 
