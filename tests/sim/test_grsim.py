@@ -188,3 +188,16 @@ def test_the_simulated_field_names_the_side_lines_in_the_convention_asked_for(li
     geometry = next(packet.geometry for packet in packets if packet.HasField("geometry"))
     side = next(line for line in geometry.field.field_lines if line.name == "LeftFieldLeftPenaltyStretch")
     assert side.p1.y == side.p2.y == y
+
+
+def test_the_latest_command_per_robot_wins_whichever_protocol_sent_it():
+    """grSim commands and the SSL simulation protocol (and the radio's firmware) all end in ``SimWorld.command``."""
+    from sim.simproto import apply_robot_control
+    from tests.sim.test_simproto import command, local
+
+    world = world_with((BLUE, 1, 0.0, 0.0, 0.0))
+    apply_robot_control(world, BLUE, command(1, local(0.5, 0.0, 0.0)))
+    apply(world, commands(robot_command(1, left=0.25)))
+    assert (world.last_command(BLUE, 1).vx, world.last_command(BLUE, 1).vy) == (0.0, 0.25)
+    apply_robot_control(world, BLUE, command(1, local(0.75, 0.0, 0.0)))
+    assert world.last_command(BLUE, 1).vx == 0.75
