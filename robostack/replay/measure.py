@@ -177,7 +177,8 @@ def _to_goal(team: TeamLog, source: str) -> ToGoal:
             where = f"{team.prefix}{schemas.DECISIONS} at {event.log_time} ns"
             robots = _document(event.data, source, where).get("robots", ())
             if any(isinstance(robot, Mapping) and robot.get("mission") is True for robot in robots):
-                goals.append(clock)  # the goal seen at this tick (its /world came just before: the same clock)
+                # the goal seen at this tick (its /world came just before it: the same clock)
+                goals.append(clock)
     end = clock
     times, observed = [], []
     for start, before in starts:

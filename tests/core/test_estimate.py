@@ -152,7 +152,8 @@ def test_progress_judges_by_the_next_ea_even_where_psi_was_recorded() -> None:
     assert (counts.advanced, counts.fell_back) == (2, 1)  # progress: the two that went up
     psi, progress = counts.outcomes(PSI), counts.outcomes(PROGRESS)
     assert (psi.successes, progress.successes, progress.decided) == (2, 2, 3)
-    assert list(progress.durations) == [pytest.approx(0.03)] * 3  # every decided activation's: what Θ_M must bound
+    # every decided activation's duration: what Θ_M must bound
+    assert list(progress.durations) == [pytest.approx(0.03)] * 3
     assert chain({"acquire": counts}, ["acquire"], rule=PROGRESS) == [progress.p_hat()]
     with pytest.raises(ValueError, match="rule"):
         counts.outcomes("neither")

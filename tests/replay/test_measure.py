@@ -139,7 +139,9 @@ def test_plot_draws_the_durations_the_survival_and_the_timeline(
     folder = tmp_path / "plots"
     assert main(["analyze", "log", str(recording), "--plot", str(folder), "--json"]) == 0
     report = json.loads(capsys.readouterr().out)
-    assert report["plots"] == [str(folder / name) for name in ("durations.png", "survival.png", "timeline.png")]
+    assert report["plots"] == [
+        str(folder / name) for name in ("durations.png", "survival.png", "timeline.png")
+    ]
     for path in report["plots"]:
         assert Path(path).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
@@ -157,7 +159,13 @@ def _world(t: float, phase: str, holder: str | None) -> tuple[str, dict[str, obj
     ours = {"id": 0, "x": 0.0, "y": 0.0, "theta": 0.0}
     theirs = {"id": 0, "x": 2.0, "y": 0.0, "theta": math.pi}
     ball = {"ours": (0.095, 0.0), "theirs": (2.0 - 0.095, 0.0), None: (1.0, 1.0)}[holder]
-    return "/world", {"t": t, "phase": phase, "ours": [ours], "theirs": [theirs], "ball": dict(zip("xy", ball))}
+    return "/world", {
+        "t": t,
+        "phase": phase,
+        "ours": [ours],
+        "theirs": [theirs],
+        "ball": {"x": ball[0], "y": ball[1]},
+    }
 
 
 def _decided(t: float, mission: bool = False) -> tuple[str, dict[str, object]]:
