@@ -175,7 +175,8 @@ def test_the_base_station_waits_for_a_frame_the_pty_delivers_in_pieces() -> None
 
 
 def test_a_hand_off_that_never_completes_is_counted_not_waited_for(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setattr("sim.runner.HANDOFF_TIMEOUT", 0.01)
+    # Only blue's hand-over fails. (A shortened HANDOFF_TIMEOUT for every transport made this flaky on a loaded
+    # machine: yellow's real pty could then be late too, and count a second error.)
     with InProcessMatch(MatchOptions(MATCHES["2v2"], duration_s=1.0), radio="pty") as match:
         station = match.field.stations[TeamColor.BLUE]
         monkeypatch.setattr(station, "await_frames", lambda count, timeout: False)
