@@ -119,3 +119,17 @@ def test_a_p_file_without_every_ea_names_the_missing_one(
     assert main(["search", "--plans", str(PLANS), "--p-file", str(partial)]) == 2
     err = capsys.readouterr().err
     assert str(partial) in err and "a p̂ for every EA" in err
+
+
+def test_the_search_on_ray_is_the_search_on_the_local_pool(
+    p_file: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    pytest.importorskip("ray")
+    monkeypatch.setenv("RAY_AUTH_MODE", "disabled")  # a local test instance: no token warning
+    argv = ["search", "--plans", str(PLANS), "--p-file", str(p_file), "--top", "1", "--games", "2"]
+    argv += ["--duration", "3", "--jobs", "2", "--out", str(tmp_path / "o"), "--json"]
+    local = _json(capsys, *argv)
+    on_ray = _json(capsys, *argv, "--executor", "ray")
+    for report in (local, on_ray):
+        report.pop("wall_time_s"), report.pop("executor")
+    assert on_ray == local
