@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import argparse
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -371,21 +371,18 @@ def _time_to_mission(
     to_goal = measured.to_goal
     curve = kaplan_meier(to_goal.times, to_goal.observed)
     grid = list(times) if times is not None else _round_grid(max(to_goal.times, default=0.0), steps=10)
-    bounded = p is not None and theta is not None
+
+    def at(bound: Callable[[Sequence[float], Sequence[float], float], float]) -> dict[str, float] | None:
+        return None if p is None or theta is None else {f"{t:g}": bound(p, theta, t) for t in grid}
+
     return {
         "possession_starts": len(to_goal.times),
         "goals": to_goal.goals,
         "goals_after_a_start": sum(to_goal.observed),
-        "theta_max_s": max(theta) if bounded and theta else None,
+        "theta_max_s": None if theta is None else max(theta),
         "measured_survival_at": {f"{t:g}": survival_at(curve, t) for t in grid},
-        "finite_bound_at": (
-            {f"{t:g}": analysis.finite_bound(p, theta, t) for t in grid} if bounded and p and theta else None
-        ),
-        "asymptotic_bound_at": (
-            {f"{t:g}": analysis.asymptotic_bound(p, theta, t) for t in grid}
-            if bounded and p and theta
-            else None
-        ),
+        "finite_bound_at": at(analysis.finite_bound),
+        "asymptotic_bound_at": at(analysis.asymptotic_bound),
     }
 
 

@@ -191,3 +191,26 @@ def test_time_to_goal_runs_on_the_running_clock_from_each_possession_start() -> 
     assert to_goal.goals == 1
     assert to_goal.observed == (True, True, False)
     assert to_goal.times == pytest.approx((0.6, 0.3, 0.2))
+
+
+def test_the_time_to_goal_is_reported_beside_both_bounds_at_the_same_times() -> None:
+    from types import SimpleNamespace
+
+    from robostack.cli.analyze import _time_to_mission
+    from robostack.core import analysis
+    from robostack.replay.measure import ToGoal
+
+    measured = SimpleNamespace(to_goal=ToGoal((1.0, 2.0, 4.0), (True, False, True), goals=2))
+    p, theta = [0.9, 0.5], [0.4, 1.5]
+    report = _time_to_mission(measured, p, theta, [0.0, 1.5, 3.0, 5.0])
+    assert report["measured_survival_at"] == pytest.approx({"0": 1.0, "1.5": 2 / 3, "3": 2 / 3, "5": 0.0})
+    assert report["finite_bound_at"] == {
+        f"{t:g}": analysis.finite_bound(p, theta, t) for t in (0.0, 1.5, 3.0, 5.0)
+    }
+    assert report["asymptotic_bound_at"]["3"] == analysis.asymptotic_bound(p, theta, 3.0)
+    assert (report["possession_starts"], report["goals"], report["goals_after_a_start"]) == (3, 2, 2)
+    assert report["theta_max_s"] == 1.5
+    unmeasured = _time_to_mission(measured, None, None, None)  # no r: the survival alone, on a default grid
+    assert unmeasured["finite_bound_at"] is None and unmeasured["asymptotic_bound_at"] is None
+    grid = list(unmeasured["measured_survival_at"])
+    assert grid[0] == "0" and grid[-1] == "4" and len(grid) == 11  # 11 round steps to the longest sample
