@@ -14,7 +14,6 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import linear_sum_assignment
 
 from robostack.model.command import Command
 from robostack.model.world import Robot
@@ -68,5 +67,9 @@ def assign(
                 value -= hysteresis
             row.append(value)
         table.append(row)
+    # Imported here: scipy.optimize costs ≈ 0.28 s to import, half of every `robostack sim` start-up (and of
+    # `--help`); after the first call this is a dictionary lookup.
+    from scipy.optimize import linear_sum_assignment
+
     rows, cols = linear_sum_assignment(np.array(table, dtype=float))
     return {ordered[int(i)].id: wanted[int(j)] for i, j in zip(rows, cols, strict=True)}
