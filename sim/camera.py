@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import heapq
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -223,7 +223,35 @@ class CameraSystem:
         heapq.heappush(self._outbox, (send_time, self._sequence, datagram))
         self._sequence += 1
 
+    def snapshot(self, truth: Truth) -> list[DetectionFrame]:
+        """One frame of every camera of the field as it is now (``truth.time``), nothing queued: synchronous
+        stepping (``sim.simproto_sync``). The profile's noise, drops, occlusion and false balls apply, drawn from
+        the seeded generator, so the same calls give the same frames; the rates, phases and latency do not
+        (``t_sent`` is ``t_capture`` + ``processing_s``). Each camera's frame numbers go on from its last frame."""
+        frames = []
+        for view in self.views:
+            camera = view.camera_id
+            frames.append(self._frame(view, self._next_frame[camera], truth.time, truth))
+            self._next_frame[camera] += 1
+        return frames
+
     def _capture(self, view: CameraView, frame_number: int, t: float, truth: Truth) -> None:
+        frame = self._frame(view, frame_number, t, truth)
+        profile, stats = self.profile, self.stats
+        processing = profile.processing_s
+        for spoof in self._spoofs:
+            camera, at, offset = spoof
+            if camera == view.camera_id and t + profile.latency_s >= at - 1e-9:
+                self._spoofs.remove(spoof)
+                processing = offset
+                stats.spoofed += 1
+                break
+        if processing != profile.processing_s:
+            frame = replace(frame, t_sent=frame.t_capture + processing)
+        self._send(t + profile.latency_s, encode_detection(frame, VisionSource.OTHER))
+
+    def _frame(self, view: CameraView, frame_number: int, t: float, truth: Truth) -> DetectionFrame:
+        """What ``view`` sees at sim time ``t`` of ``truth`` (extrapolated back to it), drawn and counted."""
         profile, rng, stats = self.profile, self._rng, self.stats
         back = truth.time - t  # extrapolate the truth back to the capture time
         x_min, x_max, y_min, y_max = view.x_min, view.x_max, view.y_min, view.y_max
@@ -256,23 +284,14 @@ class CameraSystem:
         stats.frames_by_camera[view.camera_id] = stats.frames_by_camera.get(view.camera_id, 0) + 1
         stats.robots_seen += len(robots)
         t_capture = self.vision_epoch + t
-        processing = profile.processing_s
-        for spoof in self._spoofs:
-            camera, at, offset = spoof
-            if camera == view.camera_id and t + profile.latency_s >= at - 1e-9:
-                self._spoofs.remove(spoof)
-                processing = offset
-                stats.spoofed += 1
-                break
-        frame = DetectionFrame(
+        return DetectionFrame(
             camera_id=view.camera_id,
             frame_number=frame_number,
             t_capture=t_capture,
-            t_sent=t_capture + processing,
+            t_sent=t_capture + profile.processing_s,
             balls=tuple(balls),
             robots=tuple(robots),
         )
-        self._send(t + profile.latency_s, encode_detection(frame, VisionSource.OTHER))
 
     def _see_ball(
         self, view: CameraView, ball: BallTruth, back: float, robots: tuple[RobotTruth, ...]

@@ -233,6 +233,8 @@ def _serve(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     from robostack.cli._common import stderr
     from sim.serve import FieldServer
 
+    if args.sync_port is not None:
+        return _serve_sync(args, parser)
     for option in ("vision_port", "referee_port"):
         if not 1 <= getattr(args, option) <= 65_535:
             parser.error(
@@ -271,6 +273,38 @@ def _serve(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
                 if requested is not None and requested > 0:  # the simulation protocol asked for a new speed
                     pacer.reset(requested, server.time)
                 pacer.wait(server.time)
+        except KeyboardInterrupt:
+            pass
+    return 0
+
+
+def _serve_sync(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
+    """``sim serve --sync-port P``: the field stepped by one TCP client (``sim.sync_server``), not paced."""
+    from robostack.cli._common import stderr
+    from sim.sync_server import SyncServer
+
+    if not 0 <= args.sync_port <= 65_535:
+        parser.error(f"--sync-port: expected a TCP port 0..65535 (0: any free one), got {args.sync_port}")
+    if not 1 <= args.referee_port <= 65_535:
+        parser.error(f"--referee-port: expected a UDP port 1..65535, got {args.referee_port}")
+    if args.fault:
+        parser.error("--fault: not with --sync-port (faults act on the free-running field's datagrams)")
+    if args.duration is not None and not args.duration > 0:
+        parser.error(f"--duration: expected seconds of sim time > 0, got {args.duration:g}")
+    logging.basicConfig(level=logging.WARNING, format=f"{parser.prog}: %(message)s")
+    kind = MATCHES[args.match]
+    options = MatchOptions(kind, duration_s=args.duration or 600.0, seed=args.seed, camera=args.camera)
+    team = YELLOW if args.sync_team == "yellow" else BLUE
+    try:
+        server = SyncServer(options, port=args.sync_port, team=team, referee_port=args.referee_port)
+    except OSError as error:
+        stderr(f"{parser.prog}: cannot open the sync port {args.sync_port}: {error}")
+        return 2
+    with server:
+        print_json(server.info())  # flushed: the line a supervising process waits for
+        try:
+            while args.duration is None or server.time < args.duration - 1e-9:
+                server.poll(0.2)
         except KeyboardInterrupt:
             pass
     return 0
@@ -354,5 +388,22 @@ def _serve_main(argv: Sequence[str], prog: str) -> int:
         "--camera", choices=sorted(PROFILES), default="realistic", help="camera profile (default realistic)"
     )
     _add_fault_option(parser, " (the stack in the other process reports it; nothing is measured here)")
+    _add_sync_options(parser)
     args = parser.parse_args(list(argv))
     return _serve(args, parser)
+
+
+def _add_sync_options(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--sync-port",
+        type=int,
+        help="step the field from one TCP client on 127.0.0.1 (length-delimited SimulationSyncRequest, "
+        "0: any free port) instead of running it: no pacing, no vision datagrams, no radio, no UDP simulation "
+        "ports; Referee still goes to --referee-port (docs/decisions.md, Synchronous stepping)",
+    )
+    parser.add_argument(
+        "--sync-team",
+        choices=("blue", "yellow"),
+        default="blue",
+        help="the team the sync requests' robot_control drives (default blue)",
+    )

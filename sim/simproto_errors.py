@@ -37,6 +37,10 @@ class ErrorCode(StrEnum):
     UNSUPPORTED_BY_FORCE = "UNSUPPORTED_BY_FORCE"
     UNSUPPORTED_TELEPORT_SAFELY = "UNSUPPORTED_TELEPORT_SAFELY"
     UNSUPPORTED_CONFIG = "UNSUPPORTED_CONFIG"
+    # synchronous stepping (sim.simproto_sync)
+    WRONG_MESSAGE = "WRONG_MESSAGE"
+    BAD_SIM_STEP = "BAD_SIM_STEP"
+    UNSUPPORTED_IN_SYNC = "UNSUPPORTED_IN_SYNC"
 
 
 class Refused(Exception):  # noqa: N818  -- control flow inside sim.simproto*, never escapes it

@@ -44,6 +44,7 @@ def test_normalized_masks_only_the_version_stamp() -> None:
         ("ssl_simulation_robot_feedback_pb2", "RobotControlResponse"),
         ("ssl_simulation_control_pb2", "SimulatorCommand"),
         ("ssl_simulation_config_pb2", "SimulatorConfig"),
+        ("ssl_simulation_synchronous_pb2", "SimulationSyncRequest"),
     ],
 )
 def test_all_schemas_load_into_one_descriptor_pool(module: str, name: str) -> None:
