@@ -18,6 +18,16 @@ auto-referee:
 Packets leave every 1/``packet_hz`` s of sim time; timestamps are ``packet_epoch`` + sim time, in seconds (the
 codec writes microseconds).
 
+Game events carry what the real controller sends (``robostack.model.game_events``): an ``id`` (uuid5 of the
+source identifier and the event's number: unique and the same in every run), ``origin`` (:data:`AUTOREF`),
+``created_timestamp`` and the payload: GOAL (scorer, the last toucher and where the ball was at the end of
+that tick, the ball's highest since), BALL_LEFT_FIELD_* (last toucher, where it crossed), BOT_TOO_FAST_IN_STOP
+(once per robot per STOP, after the grace), DEFENDER_TOO_CLOSE_TO_KICK_POINT (a robot of the other team within
+0.5 m of a free kick's ball before it is taken, once per robot per kick), PLACEMENT_SUCCEEDED / _FAILED, and
+NO_PROGRESS_IN_GAME (a kickoff or free kick force-started). They are reported, never punished: the match plays
+as it did without them. Events are cleared at each restart; a placement's outcome is added after that clearing
+so that it is sent.
+
 A scenario plays the human operator through :meth:`GameController.inject`: a command given at a set sim time,
 mid-play, with a new command counter like any other (HALT, then FORCE_START to resume; STOP, then a restart). Each
 command given is also kept as a :class:`~sim.events.RefereeCall` for :meth:`GameController.pop_calls`. Nothing
@@ -33,9 +43,20 @@ import uuid
 from collections.abc import Callable
 from functools import partial
 
+from robostack.model.game_events import (
+    BallLeftField,
+    BotTooFastInStop,
+    DefenderTooCloseToKickPoint,
+    GameEventPayload,
+    NoProgressInGame,
+    PlacementFailed,
+    PlacementSucceeded,
+)
+from robostack.model.game_events import Goal as GoalPayload
 from robostack.model.rules import (
     BALL_IN_PLAY_DISTANCE,
     BALL_PLACEMENT_TOLERANCE,
+    FREE_KICK_DEFENDER_DISTANCE,
     KICKOFF_TIMEOUT,
     STOP_BALL_DISTANCE,
     STOP_GRACE,
@@ -49,7 +70,7 @@ from robostack.model.world import RobotKey, TeamColor
 from robostack.referee.codec import encode_referee
 from robostack.referee.messages import GameEvent, MatchType, RefereeCommand, RefereeMessage, Stage, TeamInfo
 from sim.errors import StepError
-from sim.events import BallOut, Event, Goal, GoalSide, OutLine, RefereeCall
+from sim.events import BallOut, Event, Goal, GoalSide, Kick, OutLine, RefereeCall, Touch
 from sim.match import MatchConfig, other, restart_point
 from sim.world import SimWorld
 
@@ -73,6 +94,10 @@ _RUNNING = {
 _SETTLED_SPEED = 0.1  # m/s: a placed ball slower than this counts as stationary
 # the namespace of a restarted instance's source identifier (uuid5 of the old one and the restart count)
 _INSTANCES = uuid.UUID("6f1c2a3e-9b7d-4e21-8c55-0a1b2c3d4e5f")
+# the namespace of the game events' ids (uuid5 of the source identifier and the event's number)
+_EVENT_IDS = uuid.UUID("0b7e4f1d-2c6a-4d8e-9f13-5a7c9e2b4d60")
+AUTOREF = "robostack-sim"
+"""The ``origin`` of every game event: the auto-referee inside this game controller."""
 
 
 class GameController:
@@ -104,6 +129,14 @@ class GameController:
         self._restart_ball: tuple[float, float] | None = None  # where the ball was when the restart was given
         self._flagged: set[RobotKey] = set()  # robots already counted in this stoppage
         self._game_events: list[GameEvent] = []
+        self._event_count = 0  # game events created, for their ids
+        self._touch: tuple[TeamColor, int, float, float] | None = None  # last touch and where the ball was
+        self._max_height = 0.0  # m, the ball's highest since the last touch
+        self._judged: set[tuple[str, RobotKey]] = set()  # (rule, robot) already reported in this command
+        self._judged_at = -1  # ... the command counter they are of
+        self._placement_from: tuple[int, float, float] | None = (
+            None  # (counter, ball x, y) when placing began
+        )
         self._events: list[Event] = []
         self._calls: list[RefereeCall] = []
         # the operator's actions to come, by time: commands (with a placement's target), resumes, restarts
@@ -217,6 +250,7 @@ class GameController:
         elapsed, self._now = max(0.0, now - self._now), now
         events = world.pop_events()
         self._events.extend(events)
+        self._follow_ball(world, events)
         if self._stage_time_left is not None:  # only the halves and the half-time break have a clock
             self._stage_time_left -= elapsed
         while self._injected and self._injected[0][0] <= now + 1e-9:
@@ -234,6 +268,34 @@ class GameController:
             sent = self._next_packet / self.config.packet_hz
             self._outbox.append((sent, encode_referee(self._message(sent))))
             self._next_packet += 1
+
+    def _follow_ball(self, world: SimWorld, events: list[Event]) -> None:
+        """The last touch (robot and where the ball was at the end of the tick) and the ball's highest since, for
+        the goal's payload."""
+        ball = world.truth().ball
+        if ball is None:
+            return
+        for event in events:
+            if isinstance(event, Touch | Kick):
+                self._touch, self._max_height = (event.color, event.robot_id, ball.x, ball.y), ball.z
+        self._max_height = max(self._max_height, ball.z)
+
+    def _report(self, kind: str, time: float, payload: GameEventPayload[TeamColor]) -> None:
+        """Add one game event (``kind`` its type name) with a deterministic, unique id."""
+        self._event_count += 1
+        event_id = str(uuid.uuid5(_EVENT_IDS, f"{self.source_identifier}/{self._event_count}"))
+        created = self.packet_epoch + time
+        self._game_events.append(GameEvent(kind, event_id, (AUTOREF,), created, payload))
+
+    def _first(self, rule: str, key: RobotKey) -> bool:
+        """Is this robot's breach of ``rule`` new in this command? (each is reported once per command)"""
+        if self._judged_at != self._counter:  # a new command: nobody reported yet
+            self._judged, self._judged_at = set(), self._counter
+        item = (rule, key)
+        if item in self._judged:
+            return False
+        self._judged.add(item)
+        return True
 
     def _issue(self, command: RefereeCommand) -> None:
         self._command, self._counter, self._command_time = command, self._counter + 1, self._now
@@ -285,7 +347,17 @@ class GameController:
             if isinstance(event, Goal):
                 conceding = self.config.goal_team(event.scored_on is GoalSide.POSITIVE_X)
                 self._score[other(conceding)] += 1
-                self._game_events.append(GameEvent("GOAL", created_timestamp=self.packet_epoch + event.time))
+                touch = self._touch
+                kicked_at = touch[2:] if touch is not None and (event.by, event.by_id) == touch[:2] else None
+                payload = GoalPayload(
+                    by_team=other(conceding),
+                    kicking_team=event.by,
+                    kicking_bot=event.by_id,
+                    location=(event.x, event.y),
+                    kick_location=kicked_at,
+                    max_ball_height=self._max_height,
+                )
+                self._report("GOAL", event.time, payload)
                 self._stoppage(world, _KICKOFF[conceding], (0.0, 0.0))
                 return
             if isinstance(event, BallOut):
@@ -294,8 +366,8 @@ class GameController:
                 else:  # nobody touched it since it was placed: the team defending that half restarts
                     kicker = self.config.goal_team(event.x > 0.0)
                 name = "TOUCH_LINE" if event.where is OutLine.TOUCH_LINE else "GOAL_LINE"
-                created = self.packet_epoch + event.time
-                self._game_events.append(GameEvent(f"BALL_LEFT_FIELD_{name}", created_timestamp=created))
+                out = BallLeftField(event.last_touch, event.last_touch_id, (event.x, event.y))
+                self._report(f"BALL_LEFT_FIELD_{name}", event.time, out)
                 self._stoppage(world, _FREE[kicker], restart_point(world.geometry, event.x, event.y))
                 return
 
@@ -360,16 +432,29 @@ class GameController:
         self._game_events.clear()
 
     def _check_placement(self, world: SimWorld) -> None:
-        """Robots placing the ball: done when it rests within tolerance; after the placement time the GC does it."""
+        """Robots placing the ball: done when it rests within tolerance; after the placement time the GC does it.
+        Either way the outcome is reported (after the restart's clearing of the game events, so it is sent)."""
         at, ball, restart = self._restart_at, world.truth().ball, self._next
         if restart is None:
             return
-        placed = ball is not None and math.hypot(ball.x - at[0], ball.y - at[1]) <= BALL_PLACEMENT_TOLERANCE
+        bx, by = self._ball(world)
+        if self._placement_from is None or self._placement_from[0] != self._counter:
+            self._placement_from = (self._counter, bx, by)
+        placer = TeamColor.YELLOW if self._command is _PLACE[TeamColor.YELLOW] else TeamColor.BLUE
+        precision, taken = math.hypot(bx - at[0], by - at[1]), self._since()
+        placed = ball is not None and precision <= BALL_PLACEMENT_TOLERANCE
         if placed and ball is not None and ball.speed < _SETTLED_SPEED:
+            moved = math.hypot(at[0] - self._placement_from[1], at[1] - self._placement_from[2])
             self._give(world, restart)
-        elif self._since() >= self.config.placement_time_s:
+            self._report(
+                "PLACEMENT_SUCCEEDED", self._now, PlacementSucceeded(placer, taken, precision, moved)
+            )
+        elif taken >= self.config.placement_time_s:
+            robots = [r.distance_to(bx, by) for r in world.truth().robots if r.color is placer]
+            failed = PlacementFailed(placer, precision, min(robots) if robots else None)
             world.set_ball(*at)
             self._give(world, restart)
+            self._report("PLACEMENT_FAILED", self._now, failed)
 
     def _force_start_if_not_taken(self, world: SimWorld) -> None:
         if self._restart_ball is None:
@@ -378,14 +463,30 @@ class GameController:
         if math.hypot(bx - self._restart_ball[0], by - self._restart_ball[1]) >= BALL_IN_PLAY_DISTANCE:
             self._restart_ball = None  # taken: the ball is in play
             return
+        if self._command in _FREE.values():
+            self._check_kick_point(world, bx, by)
         limit = (
             KICKOFF_TIMEOUT
             if self._command is RefereeCommand.NORMAL_START
             else free_kick_timeout(self.config.division)
         )
         if self._since() >= limit:
+            waited = self._since()
             self._issue(RefereeCommand.FORCE_START)
             self._restart_ball = None
+            self._report("NO_PROGRESS_IN_GAME", self._now, NoProgressInGame((bx, by), waited))
+
+    def _check_kick_point(self, world: SimWorld, bx: float, by: float) -> None:
+        """A free kick not yet taken: every robot of the other team nearer the ball than the rules allow is
+        reported once (counted nowhere else: the simulated referee does not punish it)."""
+        kicker = TeamColor.YELLOW if self._command is _FREE[TeamColor.YELLOW] else TeamColor.BLUE
+        for robot in world.truth().robots:
+            if robot.color is kicker:
+                continue
+            distance = robot.distance_to(bx, by)
+            if distance < FREE_KICK_DEFENDER_DISTANCE and self._first("kick_point", (robot.color, robot.id)):
+                payload = DefenderTooCloseToKickPoint(robot.color, robot.id, (robot.x, robot.y), distance)
+                self._report("DEFENDER_TOO_CLOSE_TO_KICK_POINT", self._now, payload)
 
     def _check_stop_distance(self, world: SimWorld) -> None:
         if self._since() < STOP_GRACE:
@@ -396,10 +497,14 @@ class GameController:
         for robot in truth.robots:
             key = (robot.color, robot.id)
             too_close = robot.distance_to(truth.ball.x, truth.ball.y) < STOP_BALL_DISTANCE
-            if key not in self._flagged and (too_close or robot.speed > STOP_MAX_SPEED):
+            too_fast = robot.speed > STOP_MAX_SPEED
+            if key not in self._flagged and (too_close or too_fast):
                 self._flagged.add(key)
                 self._violations["stop_distance"] += 1
                 self._team_violations[robot.color]["stop_distance"] += 1
+            if too_fast and self._first("too_fast_in_stop", key):
+                payload = BotTooFastInStop(robot.color, robot.id, (robot.x, robot.y), robot.speed)
+                self._report("BOT_TOO_FAST_IN_STOP", self._now, payload)
 
     def _begin_half(self, stage: Stage) -> None:
         self._stage, self._stage_time_left = stage, self.config.half_duration_s

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from enum import Enum
 
 from robostack.model import rules
+from robostack.model.game_events import GameEventReport
 from robostack.model.world import Side, TeamColor
 
 
@@ -93,6 +94,8 @@ class GameState:
             (``next_command``): e.g. a free kick for us after our placement, so the placer knows how far to
             back off (:data:`~robostack.model.rules.PLACEMENT_MIN_ROBOT_DISTANCE` or
             :data:`~robostack.model.rules.PLACEMENT_FORCE_START_ROBOT_DISTANCE`).
+        game_events: what the game controller reports since the last running state (a goal, the ball out, a
+            foul), in our terms (:mod:`robostack.model.game_events`); empty until our colour is known.
     """
 
     phase: GamePhase
@@ -112,6 +115,7 @@ class GameState:
     their_goalkeeper: int | None = None
     next_phase: GamePhase | None = None
     next_side: Side | None = None
+    game_events: tuple[GameEventReport, ...] = ()
 
     @property
     def ready(self) -> bool:

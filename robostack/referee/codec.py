@@ -18,13 +18,28 @@ timestamp until the year 2255, so ``encode_referee(decode_referee(b))`` gives th
 
 from __future__ import annotations
 
+import dataclasses
 import math
-from typing import cast
+from typing import Any, cast
 
+from google.protobuf import descriptor
 from google.protobuf.message import EncodeError as ProtobufEncodeError
+from google.protobuf.message import Message
 
 from robostack.errors import DecodeError
-from robostack.proto import parse, unknown_varints, wire_text
+from robostack.model.game_events import (
+    AimlessKick,
+    BallLeftField,
+    BotTooFastInStop,
+    DefenderTooCloseToKickPoint,
+    GameEventPayload,
+    Goal,
+    NoProgressInGame,
+    PlacementFailed,
+    PlacementSucceeded,
+)
+from robostack.model.world import TeamColor
+from robostack.proto import missing_fields, parse, unknown_varints, wire_text
 from robostack.proto import ssl_gc_game_event_pb2 as event_pb2
 from robostack.proto import ssl_gc_referee_message_pb2 as referee_pb2
 from robostack.proto.units import ABSURD_M, MM
@@ -60,7 +75,12 @@ def _reject_unknown_enums(message: referee_pb2.Referee) -> None:
 
 def decode_referee(datagram: bytes) -> RefereeMessage:
     """Decode one ``Referee`` datagram; raise ``RefereeDecodeError`` if it is not usable."""
-    message = parse(referee_pb2.Referee(), datagram, RefereeDecodeError, _reject_unknown_enums)
+    message = parse(
+        referee_pb2.Referee(), datagram, RefereeDecodeError, _reject_unknown_enums, check_required=False
+    )
+    missing = [path for path in missing_fields(message) if not path.startswith(_EVENT_FIELDS)]
+    if missing:  # a game event's incomplete payload is dropped alone (_payload): it must not cost the command
+        raise RefereeDecodeError("missing_required", ", ".join(missing))
     text = _Text()
     return RefereeMessage(
         packet_timestamp=message.packet_timestamp / US,
@@ -200,11 +220,13 @@ def _team_to_proto(team: TeamInfo, out: referee_pb2.Referee.TeamInfo) -> None:
 
 
 def _event_from_proto(event: event_pb2.GameEvent, text: _Text, where: str) -> GameEvent:
+    kind = _EVENT_TYPES.Name(event.type) if event.HasField("type") else None
     return GameEvent(
-        type=_EVENT_TYPES.Name(event.type) if event.HasField("type") else None,
+        type=kind,
         id=text(event.id, f"{where}.id") if event.HasField("id") else None,
         origin=tuple(text(origin, f"{where}.origin") for origin in event.origin),
         created_timestamp=event.created_timestamp / US if event.HasField("created_timestamp") else None,
+        payload=_payload(event, kind, text, where),
     )
 
 
@@ -216,6 +238,87 @@ def _event_to_proto(event: GameEvent, out: event_pb2.GameEvent) -> None:
     out.origin.extend(event.origin)
     if event.created_timestamp is not None:
         out.created_timestamp = _us(event.created_timestamp)
+    if event.payload is not None:
+        name = (event.type or "").lower()
+        if PAYLOAD_TYPES.get(name) is not type(event.payload):
+            raise ValueError(f"game event {event.type}: cannot carry a {type(event.payload).__name__}")
+        payload = getattr(out, name)
+        payload.SetInParent()  # an empty payload (NoProgressInGame with nothing known) is sent all the same
+        _payload_to_proto(event.payload, payload)
+
+
+# -- game-event payloads ---------------------------------------------------------------------------------
+
+PAYLOAD_TYPES: dict[str, type[GameEventPayload[TeamColor]]] = {
+    "ball_left_field_touch_line": BallLeftField,
+    "ball_left_field_goal_line": BallLeftField,
+    "aimless_kick": AimlessKick,
+    "goal": Goal,
+    "possible_goal": Goal,
+    "invalid_goal": Goal,
+    "bot_too_fast_in_stop": BotTooFastInStop,
+    "defender_too_close_to_kick_point": DefenderTooCloseToKickPoint,
+    "placement_succeeded": PlacementSucceeded,
+    "placement_failed": PlacementFailed,
+    "no_progress_in_game": NoProgressInGame,
+}
+"""The ``oneof event`` fields the codec reads, by name (the event's ``type`` in lower case), and their record."""
+
+_EVENT_FIELDS = ("game_events[", "game_event_proposals[")
+_TEAMS = {1: TeamColor.YELLOW, 2: TeamColor.BLUE}  # GC Team; UNKNOWN (0) reads as None
+_Descriptor = descriptor.FieldDescriptor
+
+
+def _payload(
+    event: event_pb2.GameEvent, kind: str | None, text: _Text, where: str
+) -> GameEventPayload[TeamColor] | None:
+    """The event's payload as its record; ``None`` when absent, incomplete, or not of the event's type."""
+    name = event.WhichOneof("event")
+    if name is None or kind is None or name != kind.lower() or name not in PAYLOAD_TYPES:
+        return None
+    wire = getattr(event, name)
+    if not wire.IsInitialized():
+        return None
+    values: dict[str, Any] = {}
+    for field in wire.DESCRIPTOR.fields:
+        if wire.HasField(field.name):
+            values[field.name] = _value(field, getattr(wire, field.name), text, f"{where}.{name}")
+    return PAYLOAD_TYPES[name](**values)
+
+
+def _value(field: descriptor.FieldDescriptor, value: Any, text: _Text, where: str) -> object:
+    """One payload field in SI units: a team colour, a point (m), a time (s), a finite float, an id, text."""
+    if field.type == _Descriptor.TYPE_ENUM:
+        return _TEAMS.get(int(value))
+    if field.type == _Descriptor.TYPE_MESSAGE:  # a GC Vector2, metres on the wire
+        x, y = float(value.x), float(value.y)
+        ok = all(math.isfinite(v) and abs(v) <= ABSURD_M for v in (x, y))
+        return (x, y) if ok else None
+    if field.type == _Descriptor.TYPE_FLOAT:
+        return float(value) if math.isfinite(value) else None
+    if field.type == _Descriptor.TYPE_UINT64:  # a timestamp, µs
+        return value / US
+    if field.type == _Descriptor.TYPE_STRING:
+        return text(value, f"{where}.{field.name}")
+    return int(value)
+
+
+def _payload_to_proto(payload: GameEventPayload[TeamColor], out: Message) -> None:
+    fields = out.DESCRIPTOR.fields_by_name
+    for name in (f.name for f in dataclasses.fields(payload)):
+        value = getattr(payload, name)
+        field = fields[name]
+        if value is None:
+            if field.is_required:  # by_team: the GC's UNKNOWN
+                setattr(out, name, 0)
+            continue
+        if field.type == _Descriptor.TYPE_MESSAGE:
+            point = getattr(out, name)
+            point.x, point.y = value
+        elif field.type == _Descriptor.TYPE_UINT64:
+            setattr(out, name, _us(value))
+        else:
+            setattr(out, name, int(value) if field.type == _Descriptor.TYPE_ENUM else value)
 
 
 def _point(point: referee_pb2.Referee.Point) -> tuple[float, float]:

@@ -10,6 +10,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from enum import IntEnum
 
+from robostack.model.game_events import GameEventPayload
+from robostack.model.world import TeamColor
+
 
 class RefereeCommand(IntEnum):
     """``Referee.Command`` with its wire numbers."""
@@ -132,14 +135,18 @@ class MatchType(IntEnum):
 
 @dataclass(frozen=True, slots=True)
 class GameEvent:
-    """The header of one ``GameEvent`` the game controller reports (its details stay on the wire).
+    """One ``GameEvent`` the game controller reports.
 
     ``type`` is the game controller's name (``"BALL_LEFT_FIELD_TOUCH_LINE"``, ``"GOAL"``, ...) or ``None``
     when it was not sent or is newer than our schema; ``origin`` names the auto-referees or humans that
-    reported it; ``created_timestamp`` is seconds (Unix, the game controller's clock).
+    reported it; ``created_timestamp`` is seconds (Unix, the game controller's clock). ``payload`` is what the
+    event carried (:mod:`robostack.model.game_events`: colours, metres in the vision frame) for the types the
+    codec reads (``PAYLOAD_TYPES`` in :mod:`robostack.referee.codec`), ``None`` for the others, for a payload
+    with a required field missing, and for one whose ``oneof`` field disagrees with ``type``.
     """
 
     type: str | None = None
     id: str | None = None
     origin: tuple[str, ...] = ()
     created_timestamp: float | None = None
+    payload: GameEventPayload[TeamColor] | None = None

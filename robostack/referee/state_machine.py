@@ -34,6 +34,7 @@ from robostack.errors import ConfigError
 from robostack.input_stats import InputStats
 from robostack.model import rules
 from robostack.model.game import READY_PHASES, GamePhase, GameState, safety_limits
+from robostack.model.game_events import GameEventReport, in_our_terms
 from robostack.model.world import Side, TeamColor, to_our_point, we_attack_positive_x
 from robostack.referee.messages import RefereeCommand, RefereeMessage, TeamInfo
 
@@ -148,6 +149,8 @@ class GameStateMachine:
         self._ball: tuple[float, float] | None = None
         self._ball_reference: tuple[float, float] | None = None
         self._ball_moved = False
+        self._events_for: tuple[RefereeMessage, TeamColor, bool] | None = None  # what _events was made from
+        self._events: tuple[GameEventReport, ...] = ()
 
     def update(self, message: RefereeMessage, now: float) -> None:
         """Take one decoded Referee packet received at caller time ``now``. Stale packets are dropped, counted."""
@@ -211,6 +214,7 @@ class GameStateMachine:
             ball_placement_target=_our_target(message.designated_position, positive),
             next_phase=None if next_command is None else _PHASE_OF.get(next_command, GamePhase.RUNNING),
             next_side=None if next_command is None else self._side(command_color(next_command)),
+            game_events=self._game_events(message, positive),
         )
         ours, theirs = self._teams()
         if ours is None or theirs is None:
@@ -224,6 +228,24 @@ class GameStateMachine:
             our_goalkeeper=ours.goalkeeper,
             their_goalkeeper=theirs.goalkeeper,
         )
+
+    def _game_events(self, message: RefereeMessage, positive: bool) -> tuple[GameEventReport, ...]:
+        """The packet's game events in our terms, converted once per packet (and sides)."""
+        color = self._our_color
+        if color is None or not message.game_events:
+            return ()
+        key = (message, color, positive)
+        if self._events_for is None or any(a is not b for a, b in zip(self._events_for, key, strict=True)):
+            self._events_for = key
+            self._events = tuple(
+                GameEventReport(
+                    event.type,
+                    event.created_timestamp,
+                    None if event.payload is None else in_our_terms(event.payload, color, positive),
+                )
+                for event in message.game_events
+            )
+        return self._events
 
     def _clock(self, now: float) -> float | None:
         if not math.isfinite(now):
