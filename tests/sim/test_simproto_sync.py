@@ -5,9 +5,10 @@ from __future__ import annotations
 
 import math
 import struct
+from collections.abc import Iterator
 
 import pytest
-from hypothesis import given, settings
+from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from robostack.model.world import TeamColor
@@ -21,8 +22,29 @@ from tests.wire import f32, nested, uint, varint
 BLUE, YELLOW = TeamColor.BLUE, TeamColor.YELLOW
 
 
+_OPEN: list[SimulatedField] = []
+
+
 def stepper(camera: str = "ideal", seed: int = 0, team: TeamColor = BLUE) -> SyncStepper:
-    return SyncStepper(SimulatedField(MatchOptions(MATCHES["2v2"], seed=seed, camera=camera)), team)
+    """A stepper on a fresh 2v2 field, closed after the test (its base stations hold in-memory cables)."""
+    field = SimulatedField(MatchOptions(MATCHES["2v2"], seed=seed, camera=camera))
+    _OPEN.append(field)
+    return SyncStepper(field, team)
+
+
+@pytest.fixture(autouse=True)
+def _close_fields() -> Iterator[None]:
+    yield
+    while _OPEN:
+        _OPEN.pop().close()
+
+
+@pytest.fixture(scope="module")
+def shared() -> Iterator[SyncStepper]:
+    """One field for every hypothesis example: building one per example would dominate the test."""
+    field = SimulatedField(MatchOptions(MATCHES["2v2"], camera="ideal"))
+    yield SyncStepper(field, BLUE)
+    field.close()
 
 
 def request(sim_step: float | None = None, control: bytes = b"", simulator: bytes = b"") -> bytes:
@@ -168,13 +190,10 @@ def test_the_game_controller_referees_the_stepped_field():
     assert sync.field.game_controller.command_counter > 0
 
 
-STEPPER = stepper()  # one field for every example: building one per example would dominate the test
-
-
-@settings(max_examples=200)
-@given(st.binary(max_size=200))
-def test_arbitrary_bytes_never_raise(payload: bytes):
-    sync = STEPPER
+@settings(max_examples=200, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(payload=st.binary(max_size=200))
+def test_arbitrary_bytes_never_raise(shared: SyncStepper, payload: bytes):
+    sync = shared
     steps = sync.field.world.steps
     response = answer(sync, payload)
     refused = any(
