@@ -18,8 +18,9 @@ from robostack.model.game_events import (
     PlacementFailed,
     PlacementSucceeded,
 )
-from robostack.model.world import TeamColor
+from robostack.model.world import Side, TeamColor
 from robostack.referee.messages import GameEvent, RefereeCommand, RefereeMessage
+from robostack.referee.state_machine import GameStateConfig, GameStateMachine
 from sim import Command, KickKind
 from sim.game_controller import AUTOREF, GameController
 from tests.sim.test_game_controller import EPOCH, FAST, field, play, until
@@ -54,6 +55,17 @@ def test_a_goal_carries_scorer_kicker_where_and_how_high():
     assert payload.max_ball_height is not None and payload.max_ball_height < 0.05  # a flat kick
     assert event.origin == (AUTOREF,) and event.created_timestamp is not None
     assert EPOCH < event.created_timestamp <= EPOCH + world.time
+    # through each stack's game state: blue's goal is at -x (FAST), so blue attacks +x and its frame is the
+    # vision frame; yellow attacks -x and its frame is turned by 180°
+    for color, sign in ((YELLOW, -1.0), (BLUE, 1.0)):
+        machine = GameStateMachine(GameStateConfig(our_color=color))
+        with_goal = next(p for p in packets if any(e.type == "GOAL" for e in p.game_events))
+        machine.update(with_goal, 0.0)
+        (report,) = [r for r in machine.state(0.0).game_events if r.type == "GOAL"]
+        assert isinstance(report.payload, Goal)
+        assert report.payload.by_team is (Side.US if color is YELLOW else Side.THEM)
+        assert report.payload.location is not None
+        assert report.payload.location[0] == pytest.approx(sign * payload.location[0])
 
 
 def test_ball_out_names_the_team_and_robot_that_touched_it_last_and_where_it_crossed():
