@@ -41,6 +41,10 @@ class ErrorCode(StrEnum):
     """Tournament mode: the sender's address may not control this team, or the simulation (``sim.admission``)."""
     CLAMPED = "CLAMPED"
     """grSim commands only (never sent: grSim has no reply): a speed past the robot model's limit, applied at it."""
+    # synchronous stepping (sim.simproto_sync)
+    WRONG_MESSAGE = "WRONG_MESSAGE"
+    BAD_SIM_STEP = "BAD_SIM_STEP"
+    UNSUPPORTED_IN_SYNC = "UNSUPPORTED_IN_SYNC"
 
 
 class Refused(Exception):  # noqa: N818  -- control flow inside sim.simproto*, never escapes it
