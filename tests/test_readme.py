@@ -7,6 +7,7 @@ protocol's +1, +2) moved by one offset to free ones, so that a run never meets a
 
 from __future__ import annotations
 
+import ast
 import os
 import re
 import socket
@@ -21,13 +22,13 @@ HEADING = "### Serve the field to another team"
 PORTS = (20011, 30011, 10300, 10301, 10302, 10020)
 
 
-def section_blocks(text: str, heading: str) -> list[str]:
-    """The ``sh`` code blocks under ``heading``, up to the next heading of its level or higher."""
+def section_blocks(text: str, heading: str, language: str = "sh") -> list[str]:
+    """The ``language`` code blocks under ``heading``, up to the next heading of its level or higher."""
     start = text.index(heading) + len(heading)
     end = min(
         (m.start() for m in re.finditer(r"^#{2,3} ", text[start:], re.MULTILINE)), default=len(text) - start
     )
-    return re.findall(r"```sh\n(.*?)```", text[start : start + end], re.DOTALL)
+    return re.findall(rf"```{language}\n(.*?)```", text[start : start + end], re.DOTALL)
 
 
 def _free(port: int) -> bool:
@@ -79,3 +80,30 @@ def test_serving_the_field_to_another_team_runs_as_written(tmp_path: Path) -> No
     assert "its status: nothing" in ran.stdout, ran.stdout  # refused: it never drove
     summary = next(line for line in ran.stderr.splitlines() if "grSim commands:" in line and "in all" in line)
     assert "NOT_ADMITTED" in summary, ran.stderr
+
+
+def test_stepping_the_simulator_runs_as_written(tmp_path: Path) -> None:
+    """The sync section's server line and its Python client, on a free TCP port: the robot's detections come
+    back after 50 steps."""
+    text = (ROOT / "README.md").read_text()
+    (server,) = section_blocks(text, "### Stepping the simulator")
+    (client,) = section_blocks(text, "### Stepping the simulator", "python")
+    with socket.socket() as probe:  # a free TCP port for the sync server, in place of the README's 10400
+        probe.bind(("127.0.0.1", 0))
+        port = probe.getsockname()[1]
+    (tmp_path / "client.py").write_text(client.replace("10400", str(port)))
+    script = server.replace("10400", str(port)) + "python client.py\nwait\n"
+    script = re.sub(r"^robostack ", f"{sys.executable} -m robostack.cli ", script, flags=re.MULTILINE)
+    script = re.sub(r"^python ", f"{sys.executable} ", script, flags=re.MULTILINE)
+    ran = subprocess.run(
+        ["bash", "-e", "-c", script],
+        cwd=tmp_path,
+        env={**os.environ, "PYTHONPATH": str(ROOT)},
+        capture_output=True,
+        text=True,
+        timeout=90,
+        check=False,
+    )
+    assert ran.returncode == 0, ran.stderr
+    seen = ast.literal_eval(ran.stdout.strip().splitlines()[-1])  # [(robot id, x mm), ...] of every camera
+    assert any(robot_id == 1 for robot_id, _ in seen), ran.stdout  # the robot it drove, seen after the steps
