@@ -297,7 +297,9 @@ def _serve_sync(args: argparse.Namespace, parser: argparse.ArgumentParser) -> in
         parser.error("--fault: not with --sync-port (faults act on the free-running field's datagrams)")
     for flag, given in (("--grsim-port", args.grsim_port is not None), ("--tournament", args.tournament)):
         if given:  # grSim's commands and the admission of UDP senders: ports the stepped field does not open
-            parser.error(f"{flag}: not with --sync-port (one TCP client steps the field; no UDP control ports)")
+            parser.error(
+                f"{flag}: not with --sync-port (one TCP client steps the field; no UDP control ports)"
+            )
     if args.duration is not None and not args.duration > 0:
         parser.error(f"--duration: expected seconds of sim time > 0, got {args.duration:g}")
     logging.basicConfig(level=logging.WARNING, format=f"{parser.prog}: %(message)s")
