@@ -29,6 +29,8 @@ from firmware_proto.fields import Field, Layout
 
 Packer = Callable[[Any], int | None]
 """A record (anything with one attribute per field name) → its wire word, or ``None``: use the general path."""
+ValuePacker = Callable[..., int | None]
+"""The same from the field values as arguments (:func:`compile_value_packer`)."""
 Unpacker = Callable[[int], tuple[Any, ...] | None]
 """A wire word → the record's values in the caller's order, or ``None``: use the general path."""
 
@@ -63,10 +65,27 @@ def _compile(name: str, lines: list[str], namespace: dict[str, object]) -> Any:
 def compile_packer(layout: Layout) -> Packer:
     """``pack(record)``: the record's unsigned little-endian word (``to_bytes(layout.size, "little")`` gives
     the wire bytes), or ``None`` when a value needs the general path."""
+    prologue = [
+        f"def pack_{layout.name}(record):",
+        *[f"    {f.name} = record.{f.name}" for f in layout.fields],
+    ]
+    return _compile(f"pack_{layout.name}", prologue + _packer_body(layout), {})  # type: ignore[no-any-return]
+
+
+def compile_value_packer(layout: Layout, args: Sequence[str]) -> ValuePacker:
+    """``pack(*values)``, the values of the fields named in ``args`` (every field once, in the caller's order):
+    the word :func:`compile_packer`'s function gives for a record of those values, for a caller that has the
+    values at hand and need not build a record to pack it."""
+    if sorted(args) != sorted(f.name for f in layout.fields):
+        raise ValueError(f"{layout.name}: args {list(args)} must name every field once")
+    prologue = [f"def pack_{layout.name}_values({', '.join(args)}):"]
+    return _compile(f"pack_{layout.name}_values", prologue + _packer_body(layout), {})  # type: ignore[no-any-return]
+
+
+def _packer_body(layout: Layout) -> list[str]:
+    """The packer's checks, quantisation and word, from locals named after the fields."""
     _check_fits(layout)
-    names = [f.name for f in layout.fields]
-    lines = [f"def pack_{layout.name}(record):"]
-    lines += [f"    {n} = record.{n}" for n in names]
+    lines: list[str] = []
     checks: list[str] = []
     quantise: list[str] = []
     terms: list[str] = []
@@ -96,7 +115,7 @@ def compile_packer(layout: Layout) -> Packer:
         *[f"        {c}{' and' if i < len(checks) - 1 else ''}" for i, c in enumerate(checks)],
     ]
     lines += ["    ):", "        return None", *quantise, f"    return {' | '.join(terms)}"]
-    return _compile(f"pack_{layout.name}", lines, {})  # type: ignore[no-any-return]
+    return lines
 
 
 def _value(field: Field, enum: bool) -> str:

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import struct
 import zlib
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from enum import IntEnum
 from typing import Self, TypeVar
@@ -18,7 +18,7 @@ from typing import Self, TypeVar
 from firmware_proto import cobs
 from firmware_proto.codegen import fast_init
 from firmware_proto.errors import ErrorKind, FrameError
-from firmware_proto.records import RobotCommand, Telemetry, pack_command, unpack_command
+from firmware_proto.records import RobotCommand, Telemetry, pack_command, unpack_command, unpack_telemetry
 
 PROTOCOL_VERSION = 1
 MAX_COMMANDS = 16
@@ -45,6 +45,12 @@ _COMMANDS_BODY = tuple(struct.Struct(f"<BBHB{n}Q") for n in range(MAX_COMMANDS +
 _RECORD_WORDS = tuple(struct.Struct(f"<{n}Q") for n in range(MAX_COMMANDS + 1))
 # A telemetry payload's version and kind bytes, as the low 16 bits of a little-endian int
 _TELEMETRY_HEADER_BYTES = PROTOCOL_VERSION | FrameKind.TELEMETRY << 8
+_COMMANDS, _TELEMETRY = int(FrameKind.COMMANDS), int(FrameKind.TELEMETRY)  # plain ints: compared per frame
+_TELEMETRY_PAYLOAD = TELEMETRY_HEADER + Telemetry.SIZE + CRC_SIZE
+# CRC-32's residue: crc32(body + crc32(body) as 4 little-endian bytes) is this constant for every body, and no
+# other trailer gives it (for a given body the map trailer -> crc32 is one to one), so one CRC over the whole
+# payload checks it without cutting the trailer off
+_CRC_RESIDUE = 0x2144DF1C
 if RobotCommand.SIZE != 8 or TELEMETRY_HEADER + Telemetry.SIZE != 8:
     raise RuntimeError("frames: the struct layouts assume 8-byte commands and 6-byte telemetry records")
 
@@ -179,23 +185,57 @@ def _unpack_as(kind: type[F], payload: bytes) -> F:
 
 def unpack(payload: bytes) -> Frame:
     """Check and decode a payload of either kind (SPEC.md §7 gives the order of the checks)."""
-    if len(payload) < MIN_PAYLOAD:
-        raise FrameError(ErrorKind.TRUNCATED, f"{len(payload)} bytes, the smallest frame has {MIN_PAYLOAD}")
-    body, trailer = payload[:-CRC_SIZE], payload[-CRC_SIZE:]
-    if crc32(body) != int.from_bytes(trailer, "little"):
+    size = len(payload)
+    if size < MIN_PAYLOAD:
+        raise FrameError(ErrorKind.TRUNCATED, f"{size} bytes, the smallest frame has {MIN_PAYLOAD}")
+    if zlib.crc32(payload) != _CRC_RESIDUE:
+        body, trailer = payload[:-CRC_SIZE], payload[-CRC_SIZE:]
         raise FrameError(ErrorKind.CRC, f"CRC-32 {crc32(body):08x} != received {trailer[::-1].hex()}")
     if payload[0] != PROTOCOL_VERSION:
         raise FrameError(ErrorKind.VERSION, f"version {payload[0]}, this codec speaks {PROTOCOL_VERSION}")
-    if payload[1] == FrameKind.COMMANDS:
-        return RadioFrame.unpack_body(payload)
-    if payload[1] == FrameKind.TELEMETRY:
+    kind = payload[1]
+    if kind == _TELEMETRY:
+        if size == _TELEMETRY_PAYLOAD:  # the common case inline; unpack_body has the general path and errors
+            values = unpack_telemetry(int.from_bytes(payload[TELEMETRY_HEADER:-CRC_SIZE], "little"))
+            if values is not None:
+                return TelemetryFrame(Telemetry(*values))
         return TelemetryFrame.unpack_body(payload)
-    raise FrameError(ErrorKind.FRAME_KIND, f"unknown frame kind {payload[1]}", "kind")
+    if kind == _COMMANDS:
+        return RadioFrame.unpack_body(payload)
+    raise FrameError(ErrorKind.FRAME_KIND, f"unknown frame kind {kind}", "kind")
 
 
 def encode(frame: Frame) -> bytes:
     """The serial wire bytes of one frame: COBS(payload) followed by the 0x00 delimiter."""
     return cobs.encode(frame.pack()) + _DELIMITER
+
+
+def encode_commands(seq: int, commands: Sequence[RobotCommand]) -> bytes:
+    """``encode(RadioFrame(seq, commands))`` without building the frame: what a sender does every tick.
+
+    The common case (an int seq in range, at most 16 commands of distinct robots, each on the compiled packer's
+    path) goes from the records to the wire bytes in one pass; anything else takes ``RadioFrame.pack``, which
+    gives the same bytes or raises the same ``FrameError``.
+    """
+    count = len(commands)
+    if seq.__class__ is int and 0 <= seq <= MAX_SEQ and count <= MAX_COMMANDS:
+        words = [pack_command(command) for command in commands]
+        # the robot id is a word's low 4 bits (fields.COMMAND), so distinct ids are distinct low nibbles
+        if None not in words and len({word & 0xF for word in words}) == count:  # type: ignore[operator]
+            body = _COMMANDS_BODY[count].pack(PROTOCOL_VERSION, _COMMANDS, seq, count, *words)
+            return cobs.encode(body + zlib.crc32(body).to_bytes(CRC_SIZE, "little")) + _DELIMITER
+    return encode(RadioFrame(seq, tuple(commands)))
+
+
+def encode_telemetry(words: Iterable[int]) -> bytes:
+    """The serial wire bytes of one ``TelemetryFrame`` per record word (``Telemetry.word``), back to back: what
+    a base station writes when its robots report at once."""
+    wire = []
+    for word in words:
+        body = (word << 16 | _TELEMETRY_HEADER_BYTES).to_bytes(8, "little")
+        wire.append(cobs.encode(body + zlib.crc32(body).to_bytes(CRC_SIZE, "little")))
+        wire.append(_DELIMITER)
+    return b"".join(wire)
 
 
 def decode(wire: bytes) -> Frame:

@@ -164,6 +164,9 @@ unpack_command = codegen.compile_unpacker(
     COMMAND, [f.name for f in fields(RobotCommand)], {"kick": tuple(Kick)}
 )
 pack_telemetry = codegen.compile_packer(TELEMETRY)
+# A telemetry word from the values in ``Telemetry``'s field order: a robot model that has them at hand (the
+# simulated firmware) packs its report without building the record.
+pack_telemetry_values = codegen.compile_value_packer(TELEMETRY, [f.name for f in fields(Telemetry)])
 unpack_telemetry = codegen.compile_unpacker(
     TELEMETRY,
     [f.name for f in fields(Telemetry)],

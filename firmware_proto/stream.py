@@ -9,9 +9,8 @@ is dropped as ``oversized`` as soon as it is seen, so a stream of garbage costs 
 from __future__ import annotations
 
 from collections import Counter
-from collections.abc import Iterator
 
-from firmware_proto import cobs
+from firmware_proto.cobs import DELIMITER, decode
 from firmware_proto.errors import ErrorKind, FrameError
 from firmware_proto.frames import MAX_WIRE, Frame, unpack
 
@@ -28,15 +27,10 @@ class StreamDecoder:
 
     def feed(self, data: bytes) -> list[Frame]:
         """Every complete frame in ``data`` (with what was buffered before); partial frames wait."""
-        return list(self._frames(data))
-
-    def _frames(self, data: bytes) -> Iterator[Frame]:
+        out: list[Frame] = []
+        find = data.find
         start = 0
-        while True:
-            end = data.find(cobs.DELIMITER, start)
-            if end < 0:
-                self._keep(data[start:])
-                return
+        while (end := find(DELIMITER, start)) >= 0:
             piece = data[start:end]
             start = end + 1
             if self._discarding:
@@ -45,18 +39,21 @@ class StreamDecoder:
             if self._buffer:
                 piece = bytes(self._buffer) + piece
                 self._buffer.clear()
-            if len(piece) + 1 > MAX_WIRE:
+            if len(piece) >= MAX_WIRE:  # with its delimiter, longer than the longest frame
                 self._reject(FrameError(ErrorKind.OVERSIZED, f"{len(piece) + 1} bytes without a delimiter"))
                 continue
             if not piece:
                 continue  # back-to-back delimiters: an idle line or a sender flushing, not an error
             try:
-                frame = unpack(cobs.decode(piece))
+                frame = unpack(decode(piece))
             except FrameError as error:
                 self._reject(error)
                 continue
-            self.frames += 1
-            yield frame
+            out.append(frame)
+        self.frames += len(out)
+        if start < len(data):
+            self._keep(data[start:])
+        return out
 
     def _keep(self, tail: bytes) -> None:
         if self._discarding:

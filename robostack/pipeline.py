@@ -276,7 +276,7 @@ class TeamPipeline:
             nominated=decision.nominated,
             config=self.config.safety,
         )
-        wire = tuple(self.wire(command) for command in commands)
+        wire = tuple([self.wire(command) for command in commands])
         if self.link is not None and wire:
             self.link.send(wire)
         result = Tick(now, world, game, tuple(commands), wire, decision.decisions)

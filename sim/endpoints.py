@@ -87,7 +87,7 @@ class PairEndpoint:
     def read(self) -> bytes:
         if not self._port.is_open:
             return b""
-        return self._port.read(min(self._port.in_waiting, READ_LIMIT))
+        return self._port.read(READ_LIMIT)  # the port's timeout is 0: what is there, up to the limit
 
     def write(self, data: bytes) -> int:
         return self._port.write(data) if self._port.is_open else 0

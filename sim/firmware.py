@@ -36,6 +36,7 @@ from collections import Counter
 from dataclasses import dataclass
 
 from firmware_proto import RobotCommand, RobotFault, Telemetry
+from firmware_proto.records import pack_telemetry_values
 from robostack.config import check, setting
 from robostack.errors import ConfigError
 from robostack.model import Command, KickKind
@@ -44,6 +45,7 @@ from robostack.radio.wire import kick_from_wire
 from sim.world import SimWorld
 
 WATCHDOG_EPSILON = 1e-9  # s: sim times are sums of tick periods; 0.1 must still count as 100 ms
+_RADIO_TIMEOUT, _BATTERY_LOW = int(RobotFault.RADIO_TIMEOUT), int(RobotFault.BATTERY_LOW)
 
 
 @dataclass(frozen=True, slots=True)
@@ -82,23 +84,23 @@ def motor_command(command: RobotCommand, config: FirmwareConfig) -> tuple[Comman
     ``clamps`` names every limit that bit (``speed``, ``omega``, ``kick_speed``). The caller handles
     stop/estop, which ignore these fields.
     """
-    clamps: list[str] = []
+    clamps: tuple[str, ...] = ()
     vx, vy, omega, kick_speed = command.vx, command.vy, command.omega, command.kick_speed
     speed = math.hypot(vx, vy)
     if speed > config.max_speed:
         scale = config.max_speed / speed
         vx, vy = vx * scale, vy * scale
-        clamps.append("speed")
+        clamps += ("speed",)
     if abs(omega) > config.max_omega:
         omega = math.copysign(config.max_omega, omega)
-        clamps.append("omega")
+        clamps += ("omega",)
     kick = kick_from_wire(command.kick)
     if kick is KickKind.NONE:
         kick_speed = 0.0
     elif kick_speed > config.max_kick_speed:
         kick_speed = config.max_kick_speed
-        clamps.append("kick_speed")
-    return Command(command.robot_id, vx, vy, omega, kick, kick_speed, command.dribbler), tuple(clamps)
+        clamps += ("kick_speed",)
+    return Command(command.robot_id, vx, vy, omega, kick, kick_speed, command.dribbler), clamps
 
 
 class RobotFirmware:
@@ -133,9 +135,12 @@ class RobotFirmware:
     # -- what the transceiver calls ----------------------------------------------------------------------
     def on_command(self, command: RobotCommand, t: float) -> None:
         """Apply one valid command addressed to this robot, heard at sim time ``t``."""
-        if self._dying(t):
+        if self._dies_at is not None and self._dying(t):
             return
-        self.heard(t)
+        if self._boot is None:  # heard(t), written out: this runs for every robot of every frame
+            self._start(t)
+        self._last_valid = t
+        self._timed_out = False
         self.commands += 1
         if command.estop or command.stop:
             self._estopped = command.estop
@@ -158,10 +163,11 @@ class RobotFirmware:
 
     def tick(self, t: float) -> None:
         """The firmware's main loop at sim time ``t``: the watchdog, the kicker and the battery."""
-        if self._dying(t):
+        if self._dies_at is not None and self._dying(t):
             return
-        boot = self._start(t)
-        dt = max(0.0, t - (self._last_tick if self._last_tick is not None else t))
+        boot = self._boot if self._boot is not None else self._start(t)
+        last_tick = self._last_tick
+        dt = max(0.0, t - (last_tick if last_tick is not None else t))
         self._last_tick = t
         self._drain(dt)
         active = self._active
@@ -186,6 +192,20 @@ class RobotFirmware:
             faults=self.faults,
         )
 
+    def telemetry_word(self, last_seq: int) -> int:
+        """``telemetry(last_seq).word()``, the report as its wire word, without building the record: what the
+        base station sends for every robot at the telemetry rate (the same reads, in the same order)."""
+        t = self._last_tick if self._last_tick is not None else 0.0
+        word = pack_telemetry_values(
+            self.robot_id,
+            last_seq,
+            round(self._battery, 3),
+            self._world.ball_at_bar(self.color, self.robot_id),
+            self.kicker_charged(t),
+            self._fault_bits(),
+        )
+        return self.telemetry(last_seq).word() if word is None else word  # the general path names the field
+
     def kill(self, at: float) -> None:
         """The firmware hangs for good at sim time ``at`` (see the module docstring): from then on halted, deaf
         and silent."""
@@ -206,12 +226,13 @@ class RobotFirmware:
 
     @property
     def faults(self) -> RobotFault:
-        faults = RobotFault.NONE
-        if self._timed_out:
-            faults |= RobotFault.RADIO_TIMEOUT
-        if self._battery < self.config.battery_low_v:
-            faults |= RobotFault.BATTERY_LOW
-        return faults
+        return RobotFault(self._fault_bits())
+
+    def _fault_bits(self) -> int:
+        """The fault bits as a plain int (``RobotFault``'s own ``|`` is Python code, and this runs per report)."""
+        return (_RADIO_TIMEOUT if self._timed_out else 0) | (
+            _BATTERY_LOW if self._battery < self.config.battery_low_v else 0
+        )
 
     @property
     def timed_out(self) -> bool:

@@ -388,17 +388,24 @@ class InProcessMatch:
         """Take every frame the link holds, waiting (bounded) for the telemetry its station sent so far."""
         link = self.links[color]
         due = self.field.stations[color].telemetry_sent
-        for _ in range(MAX_DRAIN):
-            frame = link.recv(0.0)  # a pty hands over at once almost always; wait only when it did not
-            if frame is None and self._telemetry_heard[color] < due:
-                frame = link.recv(HANDOFF_TIMEOUT)
-            if frame is None:
-                if self._telemetry_heard[color] < due:  # lost or very late: count it once, stop waiting
-                    self._late += 1
-                    self._telemetry_heard[color] = due
-                return
-            if isinstance(frame, TelemetryFrame):
-                self._telemetry_heard[color] += 1
+        heard = self._telemetry_heard[color]
+        taken = 0
+        while taken < MAX_DRAIN:
+            frames = link.drain(MAX_DRAIN - taken)  # what recv(0.0) gives until it gives None
+            taken += len(frames)
+            heard += sum(1 for frame in frames if isinstance(frame, TelemetryFrame))
+            if heard >= due or taken >= MAX_DRAIN:
+                break
+            frame = link.recv(
+                HANDOFF_TIMEOUT
+            )  # a pty hands over at once almost always; wait only when it did not
+            if frame is None:  # lost or very late: count it once, stop waiting
+                self._late += 1
+                heard = due
+                break
+            taken += 1
+            heard += isinstance(frame, TelemetryFrame)
+        self._telemetry_heard[color] = heard
 
     def run(self, observe: Callable[[InProcessMatch], None] | None = None) -> MatchResult:
         """Play until ``duration_s`` of sim time passed or the game controller ended the match; ``observe`` (a

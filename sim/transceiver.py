@@ -89,6 +89,10 @@ class _SerialSplitter:
         self._buffer = bytearray()
 
     def feed(self, data: bytes) -> list[bytes]:
+        if (
+            not self._buffer and data and data.find(0) == len(data) - 1
+        ):  # one whole unit (nearly always): as it is
+            return [bytes(data)]
         self._buffer += data
         units: list[bytes] = []
         start = 0
@@ -132,6 +136,7 @@ class Transceiver(Resource):
         self.world = world
         self.color = color
         self.faults = faults
+        self._clean = not faults.any  # no fault can act: units go straight to the decoder
         self.firmware_config = firmware
         self.endpoint: Endpoint = open_endpoint(endpoint) if isinstance(endpoint, str) else endpoint
         self._is_can = self.endpoint.carries == "can"
@@ -160,6 +165,7 @@ class Transceiver(Resource):
         """From now on, the link faults are ``faults`` (fault injection adds a window mid-match); what is in
         flight keeps its delivery time."""
         self.faults = faults
+        self._clean = not faults.any
         self._serial_channel.faults = faults
         self._can_channel.faults = faults
 
@@ -236,15 +242,15 @@ class Transceiver(Resource):
         self._pump()
         if self._is_can:
             can_frames, self._inbox_can = self._inbox_can, []
-            if not self.faults.any and not self._can_channel.in_flight:
+            if self._clean and not self._can_channel.in_flight:
                 return self._assembler.feed(can_frames) if can_frames else []
             self._can_channel.send(can_frames, t)
             return self._assembler.feed(self._can_channel.deliver(t))
         units, self._inbox_serial = self._inbox_serial, []
-        if (
-            not self.faults.any and not self._serial_channel.in_flight
-        ):  # a clean link: nothing to delay or damage
-            return self._stream.feed(b"".join(units)) if units else []
+        if self._clean and not self._serial_channel.in_flight:  # a clean link: nothing to delay or damage
+            if not units:
+                return []
+            return self._stream.feed(units[0] if len(units) == 1 else b"".join(units))
         self._serial_channel.send(units, t)
         delivered = self._serial_channel.deliver(t)
         return self._stream.feed(b"".join(delivered)) if delivered else []
@@ -253,23 +259,28 @@ class Transceiver(Resource):
         if not isinstance(frame, RadioFrame):
             self._counts["not_commands"] += 1
             return
-        self._counts["frames"] += 1
+        counts = self._counts
+        counts["frames"] += 1
         self._last_seq = frame.seq
         if self._on_frame is not None:
             self._on_frame(frame, t)
-        for command in frame.commands:
+        commands = frame.commands
+        if not commands:  # a keep-alive refreshes every robot's watchdog (SPEC.md §4)
+            for robot in self._firmware.values():
+                robot.heard(t)
+            return
+        dispatched = 0
+        for command in commands:
             firmware = self._firmware.get(command.robot_id)
             if firmware is None:
-                self._counts["unknown_robot"] += 1
+                counts["unknown_robot"] += 1
                 self._log.warning(
                     "unknown", "%s: command for robot %d, not on the field", self, command.robot_id
                 )
                 continue
             firmware.on_command(command, t)
-            self._counts["dispatched"] += 1
-        if not frame.commands:  # a keep-alive refreshes every robot's watchdog (SPEC.md §4)
-            for firmware in self._firmware.values():
-                firmware.heard(t)
+            dispatched += 1
+        counts["dispatched"] += dispatched
 
     def _send_telemetry(self, t: float) -> None:
         if self._next_telemetry is None:
@@ -277,21 +288,24 @@ class Transceiver(Resource):
         if t + 1e-9 < self._next_telemetry:
             return
         self._next_telemetry = max(self._next_telemetry + self._period, t)
-        if self._last_seq is None or not self._firmware:
+        last_seq = self._last_seq
+        if last_seq is None or not self._firmware:
             return
         if self.faults.dead(t):
             self._counts["telemetry_blocked"] += len(self._firmware)
             return
-        reports = [
-            TelemetryFrame(self._firmware[rid].telemetry(self._last_seq))
-            for rid in sorted(self._firmware)
-            if not self._firmware[rid].dead  # a dead robot's radio is silent
-        ]
+        firmware = self._firmware
+        reporting = [
+            firmware[rid] for rid in sorted(firmware) if not firmware[rid].dead
+        ]  # the dead are silent
         if self._is_can:
+            reports = [TelemetryFrame(robot.telemetry(last_seq)) for robot in reporting]
             self._can.write([c for report in reports for c in can_mapping.encode(report)])
         else:
-            self._serial.write(b"".join(frames.encode(report) for report in reports))
-        self._counts["telemetry"] += len(reports)
+            self._serial.write(
+                frames.encode_telemetry([robot.telemetry_word(last_seq) for robot in reporting])
+            )
+        self._counts["telemetry"] += len(reporting)
 
     def _sync_robots(self) -> None:
         keys = self.world.robot_keys

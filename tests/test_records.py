@@ -10,6 +10,7 @@ from typing import Any
 
 import pytest
 
+from robostack.model.command import Command
 from robostack.model.records import fast_init
 from robostack.model.world import Ball, Robot, Side, TeamColor
 from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection
@@ -23,6 +24,7 @@ RECORDS: tuple[type[Any], ...] = (
     TrackedBall,
     Robot,
     Ball,
+    Command,
 )
 
 

@@ -12,6 +12,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from enum import Enum
+from math import isfinite
+
+from robostack.model.records import fast_init
 
 
 class KickKind(Enum):
@@ -22,6 +25,7 @@ class KickKind(Enum):
     CHIP = "chip"
 
 
+@fast_init
 @dataclass(frozen=True, slots=True)
 class Command:
     """One robot's command: velocities (m/s, rad/s, robot frame), kicker, dribbler 0..1, and the stop flag.
@@ -51,7 +55,13 @@ class Command:
 
     def is_finite(self) -> bool:
         """Every number is finite (a command with a NaN or an infinity is refused downstream)."""
-        return all(math.isfinite(v) for v in (self.vx, self.vy, self.omega, self.kick_speed, self.dribbler))
+        return (
+            isfinite(self.vx)
+            and isfinite(self.vy)
+            and isfinite(self.omega)
+            and isfinite(self.kick_speed)
+            and isfinite(self.dribbler)
+        )
 
 
 def chip_speed_for_distance(distance: float, chip_angle: float, gravity: float = 9.81) -> float:

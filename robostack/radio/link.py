@@ -25,6 +25,7 @@ from firmware_proto import (
     RobotCommand,
     RobotFault,
     TelemetryFrame,
+    encode,
     frames,
 )
 from robostack.model.health import LinkState
@@ -35,8 +36,11 @@ from robostack.resources import Resource
 log = logging.getLogger(__name__)
 
 ALL_ROBOTS = tuple(range(16))
-MAX_READS = 1000  # backend reads per recv() call
+MAX_READS = 1000  # backend reads per recv() or drain() call
+MAX_DRAIN = 10_000  # frames one drain() call returns by default
 LOOPBACK_RESPONDER = -1  # the RTT responder id of our own frames heard back (loop://)
+
+_RADIO_TIMEOUT = int(RobotFault.RADIO_TIMEOUT)  # a plain int: IntFlag's own operators are Python code
 
 FrameTap = Callable[[str, bytes], None]
 """Told of every frame: ``("tx", bytes)`` as sent, ``("rx", bytes)`` as received (serial framing, SPEC.md §5)."""
@@ -98,7 +102,7 @@ class RadioLink(Resource):
         self._first_send: float | None = None
         self._last_heard: float | None = None
         self._last_telemetry: dict[int, float] = {}
-        self._robot_faults: dict[int, RobotFault] = {}  # the latest telemetry's fault bits per robot
+        self._robot_faults: dict[int, int] = {}  # the latest telemetry's fault bits per robot (as an int)
         self._echo_since: dict[int, tuple[int, float]] = {}  # robot -> (seq it echoes, when that echo began)
         self._last_write: float | None = None
         self._lost: set[int] = set()
@@ -123,6 +127,11 @@ class RadioLink(Resource):
     @abstractmethod
     def _encode(self, frame: RadioFrame) -> Any:
         """The wire units for one frame (bytes, CAN messages); pure, called on the caller's thread."""
+
+    def _encode_commands(self, seq: int, commands: tuple[RobotCommand, ...]) -> Any:
+        """``_encode(RadioFrame(seq, commands))``; a backend whose wire is the serial framing overrides it with
+        ``frames.encode_commands``, which skips building the frame."""
+        return self._encode(RadioFrame(seq, commands))
 
     @abstractmethod
     def _write(self, encoded: Any) -> None:
@@ -153,19 +162,23 @@ class RadioLink(Resource):
         with self._lock:
             seq = self._seq
             self._seq = (seq + 1) & 0xFFFF
-        frame = RadioFrame(seq, tuple(commands))
+        records = commands if isinstance(commands, tuple) else tuple(commands)
         try:
-            encoded = self._encode(frame)
+            encoded = self._encode_commands(seq, records)
         except FrameError as error:
             raise RadioFrameError.from_frame_error(error) from error
-        self._tapped(frame, encoded)
-        self._enqueue(seq, encoded)
+        if self.tap is not None:
+            self._tapped(seq, records, encoded)
+        if self._writer is None:
+            self._write_one(seq, encoded)
+        else:
+            self._enqueue(seq, encoded)
         return seq
 
-    def _tapped(self, frame: RadioFrame, encoded: Any) -> None:
+    def _tapped(self, seq: int, commands: tuple[RobotCommand, ...], encoded: Any) -> None:
         tap = self.tap
         if tap is not None:
-            tap("tx", encoded if isinstance(encoded, bytes) else frames.encode(frame))
+            tap("tx", encoded if isinstance(encoded, bytes) else frames.encode_commands(seq, commands))
 
     def _enqueue(self, seq: int, encoded: Any) -> None:
         if self._writer is None:
@@ -222,6 +235,8 @@ class RadioLink(Resource):
         """
         if not timeout >= 0:
             raise ValueError(f"timeout: expected seconds >= 0, got {timeout!r}")
+        if self._writer is None:  # inline writes: every frame was written before send returned
+            return True
         with self._wakeup:
             return self._wakeup.wait_for(lambda: not self._queue and not self._writing, timeout)
 
@@ -245,40 +260,76 @@ class RadioLink(Resource):
             frames, any_input = self._recv_internal(remaining)
             self._note_errors()
             now = self._clock()
-            for frame in frames:
-                self._account(frame, now)
-            self._pending.extend(frames)
+            if frames:
+                self._account(frames, now)
+                self._pending.extend(frames)
             remaining = deadline - now
             if not any_input or remaining <= 0:
                 break
-        self._check_loss(self._clock())
+        now = self._clock()
+        with self._lock:
+            self._check_loss(now)
         return self._pending.popleft() if self._pending else None
 
-    def _account(self, frame: Frame, now: float) -> None:
+    def drain(self, limit: int = MAX_DRAIN) -> list[Frame]:
+        """Every frame that has come in, up to ``limit``, without waiting: what ``recv(0.0)`` returns call by
+        call until it returns ``None``, in one call (one clock reading and one loss check per read, not per
+        frame). Frames beyond ``limit`` wait for the next call; bad input and a failing port as in :meth:`recv`.
+        """
+        if self._stops_queued:
+            raise LinkError(f"{self.url}: the link is closed")
+        out: list[Frame] = []
+        pending = self._pending
+        while pending and len(out) < limit:
+            out.append(pending.popleft())
+        for _ in range(MAX_READS):
+            if len(out) >= limit:
+                break
+            frames, _ = self._recv_internal(0.0)
+            self._note_errors()
+            if not frames:  # recv(0.0) would return None here
+                break
+            self._account(frames, self._clock())
+            room = limit - len(out)
+            out += frames[:room]
+            pending.extend(frames[room:])
+        now = self._clock()
+        with self._lock:
+            self._check_loss(now)
+        return out
+
+    def _account(self, frames: list[Frame], now: float) -> None:
+        """Tap and count the frames one read gave, heard at ``now``."""
         tap = self.tap
         if tap is not None:
-            tap("rx", frames.encode(frame))
+            for frame in frames:
+                tap("rx", encode(frame))
+        rtt = self._rtt
         with self._lock:
             self._last_heard = now
-            if isinstance(frame, TelemetryFrame):
+            for frame in frames:
+                if not isinstance(frame, TelemetryFrame):
+                    self._echoes += 1
+                    rtt.echoed(LOOPBACK_RESPONDER, frame.seq, now)
+                    continue
                 telemetry = frame.telemetry
-                robot = telemetry.robot_id
+                robot, echoed = telemetry.robot_id, telemetry.seq_echo
                 self._telemetry += 1
                 self._last_telemetry[robot] = now
-                self._robot_faults[robot] = telemetry.faults
+                self._robot_faults[robot] = int(telemetry.faults)
                 echo = self._echo_since.get(robot)
-                if echo is None or echo[0] != telemetry.seq_echo:
-                    self._echo_since[robot] = (telemetry.seq_echo, now)
+                if echo is None or echo[0] != echoed:
+                    self._echo_since[robot] = (echoed, now)
                 if robot in self._lost:
                     self._lost.discard(robot)
                     log.info("%s: robot %d is back", self.url, robot)
-                self._rtt.echoed(robot, frame.telemetry.seq_echo, now)
-            else:
-                self._echoes += 1
-                self._rtt.echoed(LOOPBACK_RESPONDER, frame.seq, now)
+                rtt.echoed(robot, echoed, now)
 
     def _note_errors(self) -> None:
-        for kind, count in self._decode_errors().items():
+        errors = self._decode_errors()
+        if not errors:
+            return
+        for kind, count in errors.items():
             new = count - self._errors_seen[kind]
             if new > 0:
                 self._errors_seen[kind] = count
@@ -287,26 +338,38 @@ class RadioLink(Resource):
                 )
 
     def _check_loss(self, now: float) -> None:
-        with self._lock:
-            for robot, last in self._last_telemetry.items():
-                if now - last > self._loss_timeout and robot not in self._lost:
+        """Mark the robots and the link silent for the loss timeout (under the lock)."""
+        last_telemetry, timeout = self._last_telemetry, self._loss_timeout
+        # the oldest report decides whether any robot is overdue: now - t only grows as t falls
+        if last_telemetry and now - min(last_telemetry.values()) > timeout:
+            for robot, last in last_telemetry.items():
+                if now - last > timeout and robot not in self._lost:
                     self._lost.add(robot)
                     log.warning("%s: robot %d silent for %.3f s", self.url, robot, now - last)
-            heard = self._last_heard if self._last_heard is not None else self._first_send
-            lost = heard is not None and now - heard > self._loss_timeout
-            if lost != self._link_lost:
-                self._link_lost = lost
-                (log.warning if lost else log.info)("%s: link %s", self.url, "lost" if lost else "restored")
+        heard = self._last_heard if self._last_heard is not None else self._first_send
+        lost = heard is not None and now - heard > timeout
+        if lost != self._link_lost:
+            self._link_lost = lost
+            (log.warning if lost else log.info)("%s: link %s", self.url, "lost" if lost else "restored")
 
     def health(self) -> LinkHealth:
         """The link's state now, the robots that stopped answering and what the others report; cheap enough
         for every control tick."""
         now = self._clock()
-        self._check_loss(now)
         with self._lock:
-            silent = tuple(sorted(self._lost))
-            answering = [robot for robot in sorted(self._last_telemetry) if robot not in self._lost]
-            faults = {robot: self._robot_faults[robot] for robot in answering if self._robot_faults[robot]}
+            self._check_loss(now)
+            lost = self._lost
+            if lost:
+                silent = tuple(sorted(lost))
+                answering = [robot for robot in sorted(self._last_telemetry) if robot not in lost]
+            else:
+                silent, answering = (), sorted(self._last_telemetry)
+            bits = self._robot_faults
+            faults = (
+                {robot: RobotFault(bits[robot]) for robot in answering if bits[robot]}
+                if any(bits.values())
+                else {}
+            )
             if self._first_send is None:
                 state = LinkState.UNKNOWN
             elif self._link_lost:
@@ -319,7 +382,7 @@ class RadioLink(Resource):
 
     def _deaf(self, robot: int, now: float) -> bool:
         """Does an answering robot say it hears nothing (under the lock)?"""
-        if self._robot_faults.get(robot, RobotFault.NONE) & RobotFault.RADIO_TIMEOUT:
+        if self._robot_faults.get(robot, 0) & _RADIO_TIMEOUT:
             return True
         echo = self._echo_since.get(robot)
         if echo is None or self._last_write is None:
@@ -350,8 +413,8 @@ class RadioLink(Resource):
 
     def stats(self) -> LinkStats:
         now = self._clock()
-        self._check_loss(now)
         with self._lock:
+            self._check_loss(now)
             return LinkStats(
                 url=self.url,
                 frames_sent=self._sent,
@@ -395,7 +458,7 @@ class RadioLink(Resource):
         self.close()
 
     def _send_stops(self) -> None:
-        stops = [RobotCommand.halt(robot) for robot in self._stop_robots]
+        stops = tuple([RobotCommand.halt(robot) for robot in self._stop_robots])
         with self._wakeup:
             with self._lock:
                 self._dropped += len(self._queue)  # stale commands must not go out after the stop
@@ -404,9 +467,8 @@ class RadioLink(Resource):
             with self._lock:
                 seq = self._seq
                 self._seq = (seq + 1) & 0xFFFF
-            frame = RadioFrame(seq, tuple(stops))
-            encoded = self._encode(frame)
-            self._tapped(frame, encoded)
+            encoded = self._encode_commands(seq, stops)
+            self._tapped(seq, stops, encoded)
             self._enqueue(seq, encoded)
             with self._wakeup:  # wait for room: every stop frame must go out, none may be dropped
                 self._wakeup.wait_for(

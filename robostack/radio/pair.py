@@ -38,6 +38,7 @@ class _Cable:
         self.buffers = (bytearray(), bytearray())
         self.open_ends = [False, False]
         self.overflowed = [0, 0]  # bytes dropped because end i did not read
+        self.waiting = 0  # readers inside ready.wait_for (under ready's lock)
 
 
 def cable_names() -> list[str]:
@@ -121,9 +122,17 @@ class PairSerial(serial.SerialBase):  # type: ignore[misc]
         buffer = cable.buffers[self._end]
         with cable.ready:
             if not buffer and self._timeout != 0:
-                cable.ready.wait_for(lambda: bool(buffer) or not self.is_open, self._timeout)
-            data = bytes(buffer[:size])
-            del buffer[:size]
+                cable.waiting += 1
+                try:
+                    cable.ready.wait_for(lambda: bool(buffer) or not self.is_open, self._timeout)
+                finally:
+                    cable.waiting -= 1
+            if len(buffer) <= size:  # all of it (nearly always): no slice copied
+                data = bytes(buffer)
+                buffer.clear()
+            else:
+                data = bytes(buffer[:size])
+                del buffer[:size]
         return data
 
     def write(self, data: bytes) -> int:
@@ -135,9 +144,13 @@ class PairSerial(serial.SerialBase):  # type: ignore[misc]
             if cable.open_ends[other]:
                 buffer = cable.buffers[other]
                 room = BUFFER_LIMIT - len(buffer)
-                buffer += data[: max(room, 0)]
-                cable.overflowed[other] += max(len(data) - room, 0)
-                cable.ready.notify_all()
+                if len(data) <= room:
+                    buffer += data
+                else:
+                    buffer += data[: max(room, 0)]
+                    cable.overflowed[other] += len(data) - max(room, 0)
+                if cable.waiting:  # a reader blocked in read(); a poll with timeout 0 never waits
+                    cable.ready.notify_all()
         return len(data)
 
     def flush(self) -> None:

@@ -12,7 +12,7 @@ from typing import Any
 
 import serial
 
-from firmware_proto import ErrorKind, Frame, RadioFrame, StreamDecoder, frames
+from firmware_proto import ErrorKind, Frame, RadioFrame, RobotCommand, StreamDecoder, frames
 from robostack.radio.errors import LinkError
 from robostack.radio.link import RadioLink
 
@@ -35,6 +35,9 @@ class SerialLink(RadioLink):
     def _encode(self, frame: RadioFrame) -> bytes:
         return frames.encode(frame)
 
+    def _encode_commands(self, seq: int, commands: tuple[RobotCommand, ...]) -> bytes:
+        return frames.encode_commands(seq, commands)
+
     def _write(self, encoded: Any) -> None:
         self._port.write(encoded)
 
@@ -42,7 +45,9 @@ class SerialLink(RadioLink):
         try:
             if self._timeout != timeout:  # pyserial reconfigures the port on every change
                 self._port.timeout = self._timeout = timeout
-            data = self._port.read(1)
+            # With timeout 0 pyserial's read returns at once with what is there, up to the size asked for; with
+            # a timeout it waits for all of them, so only the first byte is waited for
+            data = self._port.read(READ_LIMIT if timeout == 0 else 1)
             while data and len(data) < READ_LIMIT:
                 waiting = self._port.in_waiting
                 if not waiting:

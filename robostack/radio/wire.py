@@ -57,7 +57,8 @@ class WireConverter:
             if not command.stop:
                 self.stopped += 1
             return RobotCommand.halt(command.robot_id)
-        kick = _TO_WIRE[command.kick]
+        kind = command.kick  # compared by identity: a plain Enum's hash, for a dict look-up, is Python code
+        kick = Kick.NONE if kind is KickKind.NONE else Kick.FLAT if kind is KickKind.FLAT else _TO_WIRE[kind]
         # Each value passes as it is when it is a float inside the wire's range (nearly always), else _clamp.
         return RobotCommand(
             command.robot_id,

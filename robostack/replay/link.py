@@ -17,7 +17,7 @@ from collections import deque
 from collections.abc import Iterable, Mapping
 from typing import Any
 
-from firmware_proto import ErrorKind, Frame, RadioFrame, StreamDecoder, frames
+from firmware_proto import ErrorKind, Frame, RadioFrame, RobotCommand, StreamDecoder, frames
 from robostack.radio.link import ALL_ROBOTS, RadioLink
 from robostack.radio.stats import Clock
 
@@ -36,6 +36,9 @@ class ReplayLink(RadioLink):
 
     def _encode(self, frame: RadioFrame) -> bytes:
         return frames.encode(frame)
+
+    def _encode_commands(self, seq: int, commands: tuple[RobotCommand, ...]) -> bytes:
+        return frames.encode_commands(seq, commands)
 
     def _write(self, encoded: Any) -> None:
         """Nothing to write to: the tap has the frame."""

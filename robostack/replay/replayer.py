@@ -214,8 +214,7 @@ class Replayer:
             self.pipeline.referee(event.data, now)
         elif topic == schemas.RADIO_RX:
             self.link.hear(event.data)
-            while self.link.recv(0.0) is not None:
-                pass
+            self.link.drain()
         elif topic == schemas.RADIO_TX:
             self.pending.append(event.data)
         elif topic == self.mark:

@@ -174,3 +174,27 @@ def test_a_kick_discharges_the_kicker_for_its_charge_time() -> None:
 def test_a_bad_firmware_config_names_its_key(key: str, value: float) -> None:
     with pytest.raises(ConfigError, match=key):
         FirmwareConfig(**{key: value})
+
+
+@pytest.mark.parametrize("low_battery", [False, True])
+def test_the_telemetry_word_is_the_report_s_word_in_every_state(low_battery: bool) -> None:
+    """What the base station sends (``telemetry_word``) is ``telemetry(...).word()``: booting, driving with the
+    ball at the bar, timed out, estopped, with a low battery, dead."""
+    config = FirmwareConfig(battery_low_v=16.79 if low_battery else 14.4, drive_drain_v_per_m=0.5)
+    world, firmware = make(config)
+    world.set_ball(0.09 + 0.0215, 0.0)
+    states = [firmware.telemetry_word(7) == firmware.telemetry(7).word()]  # never ticked
+    t = drive(world, firmware, RobotCommand(4, vx=0.3, dribbler=1.0), 0.0, 0.5)
+    states.append(firmware.telemetry_word(8) == firmware.telemetry(8).word())
+    for _ in range(20):  # no frames: the watchdog sets RADIO_TIMEOUT
+        firmware.tick(t)
+        t = round(t + TICK, 9)
+    assert firmware.timed_out and firmware.faults & RobotFault.RADIO_TIMEOUT
+    states.append(firmware.telemetry_word(0xFFFF) == firmware.telemetry(0xFFFF).word())
+    firmware.on_command(RobotCommand(4, estop=True), t)
+    states.append(firmware.telemetry_word(9) == firmware.telemetry(9).word())
+    assert bool(firmware.faults & RobotFault.BATTERY_LOW) is low_battery
+    firmware.kill(t)
+    firmware.tick(t)
+    states.append(firmware.telemetry_word(9) == firmware.telemetry(9).word())
+    assert all(states)

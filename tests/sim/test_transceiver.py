@@ -16,6 +16,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from firmware_proto import RadioFrame, RobotCommand, Telemetry, TelemetryFrame, frames, jsonio
+from firmware_proto.frames import MAX_WIRE
 from robostack import cli
 from robostack.errors import ConfigError
 from robostack.model.world import FieldGeometry, TeamColor
@@ -23,7 +24,7 @@ from robostack.radio import RadioLink, open_link
 from robostack.radio.pair import cable_names, open_end
 from sim.endpoints import PairEndpoint, open_endpoint
 from sim.firmware import FirmwareConfig
-from sim.transceiver import LinkFaults, Transceiver, TransceiverStats
+from sim.transceiver import LinkFaults, Transceiver, TransceiverStats, _SerialSplitter
 from sim.world import SimWorld
 from tests.budgets import budgets
 from tests.firmware_proto.conftest import fwproto_binary
@@ -425,3 +426,34 @@ def test_a_bad_transceiver_setting_names_its_key(key: str, kwargs: dict[str, obj
     options: dict[str, object] = {"color": BLUE, **kwargs}
     with pytest.raises(ConfigError, match=key):
         Transceiver(field(1), endpoint="memory", **options)  # type: ignore[arg-type]
+
+
+def _split_as_before(buffer: bytearray, data: bytes) -> list[bytes]:
+    """``_SerialSplitter.feed`` as it was before its one-unit shortcut (the general loop alone)."""
+    buffer += data
+    units: list[bytes] = []
+    start = 0
+    while (end := buffer.find(0, start)) >= 0:
+        units.append(bytes(buffer[start : end + 1]))
+        start = end + 1
+    del buffer[:start]
+    if len(buffer) > 2 * MAX_WIRE:
+        units.append(bytes(buffer))
+        buffer.clear()
+    return units
+
+
+@given(
+    st.lists(
+        st.one_of(
+            st.binary(max_size=40),
+            st.binary(max_size=20).map(lambda b: b.replace(b"\x00", b"\x01") + b"\x00"),  # one whole unit
+            st.binary(min_size=300, max_size=700),
+        ),
+        max_size=12,
+    )
+)
+def test_the_splitter_cuts_any_reads_into_the_units_it_always_cut(reads: list[bytes]) -> None:
+    splitter, buffer = _SerialSplitter(), bytearray()
+    for data in reads:
+        assert splitter.feed(data) == _split_as_before(buffer, data)
