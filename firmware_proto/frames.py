@@ -13,11 +13,13 @@ import zlib
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from enum import IntEnum
+from itertools import starmap
 from typing import Self, TypeVar
 
 from firmware_proto import cobs
 from firmware_proto.codegen import fast_init
 from firmware_proto.errors import ErrorKind, FrameError
+from firmware_proto.fields import COMMAND
 from firmware_proto.records import RobotCommand, Telemetry, pack_command, unpack_command, unpack_telemetry
 
 PROTOCOL_VERSION = 1
@@ -46,13 +48,17 @@ _RECORD_WORDS = tuple(struct.Struct(f"<{n}Q") for n in range(MAX_COMMANDS + 1))
 # A telemetry payload's version and kind bytes, as the low 16 bits of a little-endian int
 _TELEMETRY_HEADER_BYTES = PROTOCOL_VERSION | FrameKind.TELEMETRY << 8
 _COMMANDS, _TELEMETRY = int(FrameKind.COMMANDS), int(FrameKind.TELEMETRY)  # plain ints: compared per frame
+_ROBOT_ID = COMMAND.by_name()["robot_id"]
+_ROBOT_ID_BITS = (1 << _ROBOT_ID.width) - 1  # a command word's robot id, its lowest bits (checked below)
 _TELEMETRY_PAYLOAD = TELEMETRY_HEADER + Telemetry.SIZE + CRC_SIZE
 # CRC-32's residue: crc32(body + crc32(body) as 4 little-endian bytes) is this constant for every body, and no
 # other trailer gives it (for a given body the map trailer -> crc32 is one to one), so one CRC over the whole
 # payload checks it without cutting the trailer off
 _CRC_RESIDUE = 0x2144DF1C
-if RobotCommand.SIZE != 8 or TELEMETRY_HEADER + Telemetry.SIZE != 8:
-    raise RuntimeError("frames: the struct layouts assume 8-byte commands and 6-byte telemetry records")
+if RobotCommand.SIZE != 8 or TELEMETRY_HEADER + Telemetry.SIZE != 8 or _ROBOT_ID.offset != 0:
+    raise RuntimeError(
+        "frames: the struct layouts assume 8-byte commands with the robot id first and 6-byte telemetry records"
+    )
 
 
 def crc32(data: bytes) -> int:
@@ -123,11 +129,10 @@ class RadioFrame:
         if len(payload) != expected:
             raise FrameError(ErrorKind.LENGTH, f"{count} commands need {expected} bytes, got {len(payload)}")
         seq = payload[2] | payload[3] << 8
-        values = [unpack_command(word) for word in _RECORD_WORDS[count].unpack_from(payload, COMMANDS_HEADER)]
-        if None not in values:
-            fast = tuple([RobotCommand(*value) for value in values])  # type: ignore[misc]
-            if len({command.robot_id for command in fast}) == count:
-                return cls(seq, fast)
+        words = _RECORD_WORDS[count].unpack_from(payload, COMMANDS_HEADER)
+        values = list(map(unpack_command, words))
+        if None not in values and len(set(map(_ROBOT_ID_BITS.__and__, words))) == count:
+            return cls(seq, tuple(starmap(RobotCommand, values)))  # type: ignore[arg-type]
         # The general path: records in order, the first range or duplicate error naming its command.
         commands = []
         seen: set[int] = set()
@@ -219,9 +224,9 @@ def encode_commands(seq: int, commands: Sequence[RobotCommand]) -> bytes:
     """
     count = len(commands)
     if seq.__class__ is int and 0 <= seq <= MAX_SEQ and count <= MAX_COMMANDS:
-        words = [pack_command(command) for command in commands]
-        # the robot id is a word's low 4 bits (fields.COMMAND), so distinct ids are distinct low nibbles
-        if None not in words and len({word & 0xF for word in words}) == count:  # type: ignore[operator]
+        words = list(map(pack_command, commands))
+        # the robot id is a word's low 4 bits (fields.COMMAND): distinct ids are distinct low nibbles
+        if None not in words and len(set(map(_ROBOT_ID_BITS.__and__, words))) == count:  # type: ignore[arg-type]
             body = _COMMANDS_BODY[count].pack(PROTOCOL_VERSION, _COMMANDS, seq, count, *words)
             return cobs.encode(body + zlib.crc32(body).to_bytes(CRC_SIZE, "little")) + _DELIMITER
     return encode(RadioFrame(seq, tuple(commands)))

@@ -35,7 +35,7 @@ import math
 from collections import Counter
 from dataclasses import dataclass
 
-from firmware_proto import RobotCommand, RobotFault, Telemetry
+from firmware_proto import Kick, RobotCommand, RobotFault, Telemetry
 from firmware_proto.records import pack_telemetry_values
 from robostack.config import check, setting
 from robostack.errors import ConfigError
@@ -46,6 +46,7 @@ from sim.world import SimWorld
 
 WATCHDOG_EPSILON = 1e-9  # s: sim times are sums of tick periods; 0.1 must still count as 100 ms
 _RADIO_TIMEOUT, _BATTERY_LOW = int(RobotFault.RADIO_TIMEOUT), int(RobotFault.BATTERY_LOW)
+_KICKS = {kick: kick_from_wire(kick) for kick in Kick}
 
 
 @dataclass(frozen=True, slots=True)
@@ -94,7 +95,7 @@ def motor_command(command: RobotCommand, config: FirmwareConfig) -> tuple[Comman
     if abs(omega) > config.max_omega:
         omega = math.copysign(config.max_omega, omega)
         clamps += ("omega",)
-    kick = kick_from_wire(command.kick)
+    kick = _KICKS[command.kick]  # kick_from_wire's mapping, looked up without the call
     if kick is KickKind.NONE:
         kick_speed = 0.0
     elif kick_speed > config.max_kick_speed:
@@ -169,8 +170,12 @@ class RobotFirmware:
         last_tick = self._last_tick
         dt = max(0.0, t - (last_tick if last_tick is not None else t))
         self._last_tick = t
-        self._drain(dt)
         active = self._active
+        # the battery model of the module docstring
+        speed = math.hypot(active.vx, active.vy) if active is not None else 0.0
+        config = self.config
+        drop = dt * (config.idle_drain_v_per_s + speed * config.drive_drain_v_per_m)
+        self._battery = max(config.battery_empty_v, self._battery - drop)
         kick_armed = active is not None and active.kick is not KickKind.NONE and self.kicker_charged(t)
         if kick_armed and self._world.ball_at_bar(self.color, self.robot_id):
             self._charged_at = t + self.config.charge_time_s
@@ -261,9 +266,3 @@ class RobotFirmware:
     def _halt(self) -> None:
         self._active = None
         self._world.halt(self.color, self.robot_id)
-
-    def _drain(self, dt: float) -> None:
-        active = self._active
-        speed = math.hypot(active.vx, active.vy) if active is not None else 0.0
-        drop = dt * (self.config.idle_drain_v_per_s + speed * self.config.drive_drain_v_per_m)
-        self._battery = max(self.config.battery_empty_v, self._battery - drop)

@@ -43,6 +43,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
+from functools import partial
 from typing import IO
 
 from firmware_proto import TelemetryFrame
@@ -305,7 +306,9 @@ class InProcessMatch:
         try:
             for color in COLORS:
                 link = open_link(
-                    self.field.stations[color].stack_url, clock=self._clock, stop_robots=range(kind.robots)
+                    self.field.stations[color].stack_url,
+                    clock=self._link_clock,
+                    stop_robots=range(kind.robots),
                 )
                 self.links[color] = link
                 self.pipelines[color] = TeamPipeline(
@@ -328,6 +331,12 @@ class InProcessMatch:
 
     def _clock(self) -> float:
         return self.world.time
+
+    @property
+    def _link_clock(self) -> Callable[[], float]:
+        """:meth:`_clock` as the links read it, several times a tick: ``world.time`` without a method of ours
+        around it (``getattr`` bound by ``partial`` is C code; the property is the one Python call left)."""
+        return partial(getattr, self.world, "time")
 
     @property
     def vision_shared(self) -> bool:
@@ -393,18 +402,19 @@ class InProcessMatch:
         while taken < MAX_DRAIN:
             frames = link.drain(MAX_DRAIN - taken)  # what recv(0.0) gives until it gives None
             taken += len(frames)
-            heard += sum(1 for frame in frames if isinstance(frame, TelemetryFrame))
+            for frame in frames:
+                if isinstance(frame, TelemetryFrame):
+                    heard += 1
             if heard >= due or taken >= MAX_DRAIN:
                 break
-            frame = link.recv(
-                HANDOFF_TIMEOUT
-            )  # a pty hands over at once almost always; wait only when it did not
-            if frame is None:  # lost or very late: count it once, stop waiting
+            # a pty hands over at once almost always; wait only when it did not
+            late = link.recv(HANDOFF_TIMEOUT)
+            if late is None:  # lost or very late: count it once, stop waiting
                 self._late += 1
                 heard = due
                 break
             taken += 1
-            heard += isinstance(frame, TelemetryFrame)
+            heard += isinstance(late, TelemetryFrame)
         self._telemetry_heard[color] = heard
 
     def run(self, observe: Callable[[InProcessMatch], None] | None = None) -> MatchResult:

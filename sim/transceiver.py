@@ -59,6 +59,7 @@ __all__ = ["LinkFaults", "Transceiver", "TransceiverStats", "open_endpoint"]
 log = logging.getLogger(__name__)
 MAX_WAITS = 1000  # waits for input per await_frames: bounded even if bytes trickle in one at a time
 FrameTap = Callable[[RadioFrame, float], None]
+_BARE_DELIMITER = b"\x00"
 
 
 @dataclass(frozen=True)
@@ -137,6 +138,7 @@ class Transceiver(Resource):
         self.color = color
         self.faults = faults
         self._clean = not faults.any  # no fault can act: units go straight to the decoder
+        self._in_flight = False  # units wait in the fault channel (its in_flight, as of the last tick)
         self.firmware_config = firmware
         self.endpoint: Endpoint = open_endpoint(endpoint) if isinstance(endpoint, str) else endpoint
         self._is_can = self.endpoint.carries == "can"
@@ -187,7 +189,7 @@ class Transceiver(Resource):
     # -- the tick ----------------------------------------------------------------------------------------
     def tick(self, t: float) -> None:
         """Everything the base station and the robots do at sim time ``t``; never blocks, never raises on input."""
-        if self.closed:
+        if self._closed:
             return
         self._sync_robots()
         for frame in self._receive(t):
@@ -235,24 +237,32 @@ class Transceiver(Resource):
             return
         self._counts["bytes"] += len(data)
         units = self._splitter.feed(data)
-        self._arrived += sum(1 for unit in units if len(unit) > 1)  # a bare 0x00 only ends a partial frame
+        # a unit of one byte is a bare 0x00, which only ends a partial frame (every other unit is longer)
+        self._arrived += len(units) - units.count(_BARE_DELIMITER)
         self._inbox_serial += units
 
     def _receive(self, t: float) -> list[Frame]:
         self._pump()
+        # a clean link with nothing in flight has nothing to delay or damage: what came in is decoded as it is
+        direct = self._clean and not self._in_flight
         if self._is_can:
             can_frames, self._inbox_can = self._inbox_can, []
-            if self._clean and not self._can_channel.in_flight:
+            if direct:
                 return self._assembler.feed(can_frames) if can_frames else []
             self._can_channel.send(can_frames, t)
-            return self._assembler.feed(self._can_channel.deliver(t))
-        units, self._inbox_serial = self._inbox_serial, []
-        if self._clean and not self._serial_channel.in_flight:  # a clean link: nothing to delay or damage
+            delivered_can = self._can_channel.deliver(t)
+            self._in_flight = self._can_channel.in_flight > 0
+            return self._assembler.feed(delivered_can)
+        units = self._inbox_serial
+        if direct:
             if not units:
                 return []
+            self._inbox_serial = []
             return self._stream.feed(units[0] if len(units) == 1 else b"".join(units))
+        self._inbox_serial = []
         self._serial_channel.send(units, t)
         delivered = self._serial_channel.deliver(t)
+        self._in_flight = self._serial_channel.in_flight > 0
         return self._stream.feed(b"".join(delivered)) if delivered else []
 
     def _dispatch(self, frame: Frame, t: float) -> None:

@@ -298,6 +298,9 @@ class SimWorld:
         return self._states
 
     def _robot(self, color: TeamColor, robot_id: int) -> SimRobot:
+        robot = self._robots.get((color, robot_id)) if color.__class__ is TeamColor else None
+        if robot is not None:  # the common case, without the enum call that checks the colour
+            return robot
         try:
             return self._robots[(TeamColor(color), robot_id)]
         except (KeyError, ValueError) as error:

@@ -108,6 +108,7 @@ class RadioLink(Resource):
         self._lost: set[int] = set()
         self._link_lost = False
         self._rtt = RttTracker()
+        self._last_health = LinkHealth(LinkState.UNKNOWN)
         self._errors_seen: Counter[ErrorKind] = Counter()
         self._pending: deque[Frame] = deque()
         self._log = RateLimitedLog(log, clock)
@@ -123,6 +124,9 @@ class RadioLink(Resource):
         RadioLink._open_links.add(self)
 
     # ---- what a backend provides ----
+
+    _exhausted = False
+    """Set by ``_recv_internal`` when it read the port empty (so :meth:`drain` need not read again)."""
 
     @abstractmethod
     def _encode(self, frame: RadioFrame) -> Any:
@@ -282,18 +286,24 @@ class RadioLink(Resource):
         pending = self._pending
         while pending and len(out) < limit:
             out.append(pending.popleft())
+        now = None
         for _ in range(MAX_READS):
             if len(out) >= limit:
                 break
+            self._exhausted = False
             frames, _ = self._recv_internal(0.0)
             self._note_errors()
             if not frames:  # recv(0.0) would return None here
                 break
-            self._account(frames, self._clock())
+            now = self._clock()
+            self._account(frames, now)
             room = limit - len(out)
             out += frames[:room]
             pending.extend(frames[room:])
-        now = self._clock()
+            if self._exhausted:  # the backend saw its port empty: another read would find nothing
+                break
+        if now is None:
+            now = self._clock()
         with self._lock:
             self._check_loss(now)
         return out
@@ -374,11 +384,17 @@ class RadioLink(Resource):
                 state = LinkState.UNKNOWN
             elif self._link_lost:
                 state = LinkState.LOST
-            elif answering and all(self._deaf(robot, now) for robot in answering):
-                state = LinkState.DOWNLINK_LOST
             else:
-                state = LinkState.OK
-            return LinkHealth(state, silent, faults)
+                state = LinkState.DOWNLINK_LOST if answering else LinkState.OK
+                for robot in answering:  # downlink lost when every answering robot is deaf
+                    if not self._deaf(robot, now):
+                        state = LinkState.OK
+                        break
+            last = self._last_health
+            if last.state is state and last.silent == silent and not faults and not last.faults:
+                return last  # the same answer as last tick (nearly always): the record is immutable, reused
+            self._last_health = health = LinkHealth(state, silent, faults)
+            return health
 
     def _deaf(self, robot: int, now: float) -> bool:
         """Does an answering robot say it hears nothing (under the lock)?"""

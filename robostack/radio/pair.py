@@ -34,7 +34,10 @@ class _Cable:
     """The two receive buffers of one name; ``buffers[i]`` is what end ``i`` reads."""
 
     def __init__(self) -> None:
-        self.ready = threading.Condition()
+        # ready's lock, held for every buffer access: a plain Lock, whose ``with`` is C code (a Condition's own
+        # __enter__/__exit__ are Python functions, and reads and writes happen every tick)
+        self.lock = threading.Lock()
+        self.ready = threading.Condition(self.lock)
         self.buffers = (bytearray(), bytearray())
         self.open_ends = [False, False]
         self.overflowed = [0, 0]  # bytes dropped because end i did not read
@@ -108,7 +111,7 @@ class PairSerial(serial.SerialBase):  # type: ignore[misc]
     @property
     def in_waiting(self) -> int:
         cable = self._live()
-        with cable.ready:
+        with cable.lock:
             return len(cable.buffers[self._end])
 
     @property
@@ -118,9 +121,11 @@ class PairSerial(serial.SerialBase):  # type: ignore[misc]
 
     def read(self, size: int = 1) -> bytes:
         """Up to ``size`` bytes; waits up to the port's timeout for the first one (``None``: forever)."""
-        cable = self._live()
+        cable = self._cable
+        if cable is None or not self.is_open:
+            raise serial.PortNotOpenError()
         buffer = cable.buffers[self._end]
-        with cable.ready:
+        with cable.lock:
             if not buffer and self._timeout != 0:
                 cable.waiting += 1
                 try:
@@ -137,10 +142,12 @@ class PairSerial(serial.SerialBase):  # type: ignore[misc]
 
     def write(self, data: bytes) -> int:
         """Put ``data`` in the other end's buffer; never blocks. Bytes for a closed end are lost, as on a wire."""
-        cable = self._live()
+        cable = self._cable
+        if cable is None or not self.is_open:
+            raise serial.PortNotOpenError()
         other = 1 - self._end
         data = bytes(data)
-        with cable.ready:
+        with cable.lock:
             if cable.open_ends[other]:
                 buffer = cable.buffers[other]
                 room = BUFFER_LIMIT - len(buffer)
@@ -158,7 +165,7 @@ class PairSerial(serial.SerialBase):  # type: ignore[misc]
 
     def reset_input_buffer(self) -> None:
         cable = self._live()
-        with cable.ready:
+        with cable.lock:
             cable.buffers[self._end].clear()
 
     def reset_output_buffer(self) -> None:

@@ -51,6 +51,7 @@ class SerialLink(RadioLink):
             while data and len(data) < READ_LIMIT:
                 waiting = self._port.in_waiting
                 if not waiting:
+                    self._exhausted = True
                     break
                 data += self._port.read(min(waiting, READ_LIMIT - len(data)))
         except (serial.SerialException, OSError) as error:
