@@ -72,18 +72,25 @@ def compile_packer(layout: Layout) -> Packer:
     return _compile(f"pack_{layout.name}", prologue + _packer_body(layout), {})  # type: ignore[no-any-return]
 
 
-def compile_value_packer(layout: Layout, args: Sequence[str]) -> ValuePacker:
+def compile_value_packer(layout: Layout, args: Sequence[str], *, trusted: bool = False) -> ValuePacker:
     """``pack(*values)``, the values of the fields named in ``args`` (every field once, in the caller's order):
     the word :func:`compile_packer`'s function gives for a record of those values, for a caller that has the
-    values at hand and need not build a record to pack it."""
+    values at hand and need not build a record to pack it.
+
+    ``trusted``: the caller has checked every value already (each of its field's usual type — a float for a
+    scaled field, a bool for a flag, an int for an integer — and in range), so the function only quantises and
+    shifts, and never returns ``None``; given anything else its word is wrong, so only a caller that made the
+    values itself (``robostack.radio.wire``'s converter, which clamps them) may use it.
+    """
     if sorted(args) != sorted(f.name for f in layout.fields):
         raise ValueError(f"{layout.name}: args {list(args)} must name every field once")
-    prologue = [f"def pack_{layout.name}_values({', '.join(args)}):"]
-    return _compile(f"pack_{layout.name}_values", prologue + _packer_body(layout), {})  # type: ignore[no-any-return]
+    name = f"pack_{layout.name}_{'trusted' if trusted else 'values'}"
+    prologue = [f"def {name}({', '.join(args)}):"]
+    return _compile(name, prologue + _packer_body(layout, checked=not trusted), {})  # type: ignore[no-any-return]
 
 
-def _packer_body(layout: Layout) -> list[str]:
-    """The packer's checks, quantisation and word, from locals named after the fields."""
+def _packer_body(layout: Layout, checked: bool = True) -> list[str]:
+    """The packer's checks (unless not ``checked``), quantisation and word, from locals named after the fields."""
     _check_fits(layout)
     lines: list[str] = []
     checks: list[str] = []
@@ -110,11 +117,14 @@ def _packer_body(layout: Layout) -> list[str]:
             )
         code = f"({n} & {(1 << f.width) - 1:#x})" if f.signed else n
         terms.append(f"{code} << {f.offset}" if f.offset else code)
-    lines += [
-        "    if not (",
-        *[f"        {c}{' and' if i < len(checks) - 1 else ''}" for i, c in enumerate(checks)],
-    ]
-    lines += ["    ):", "        return None", *quantise, f"    return {' | '.join(terms)}"]
+    if checked:
+        lines += [
+            "    if not (",
+            *[f"        {c}{' and' if i < len(checks) - 1 else ''}" for i, c in enumerate(checks)],
+            "    ):",
+            "        return None",
+        ]
+    lines += [*quantise, f"    return {' | '.join(terms)}"]
     return lines
 
 

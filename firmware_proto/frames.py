@@ -215,16 +215,21 @@ def encode(frame: Frame) -> bytes:
     return cobs.encode(frame.pack()) + _DELIMITER
 
 
-def encode_commands(seq: int, commands: Sequence[RobotCommand]) -> bytes:
+def encode_commands(
+    seq: int, commands: Sequence[RobotCommand], words: Sequence[int | None] | None = None
+) -> bytes:
     """``encode(RadioFrame(seq, commands))`` without building the frame: what a sender does every tick.
 
     The common case (an int seq in range, at most 16 commands of distinct robots, each on the compiled packer's
     path) goes from the records to the wire bytes in one pass; anything else takes ``RadioFrame.pack``, which
-    gives the same bytes or raises the same ``FrameError``.
+    gives the same bytes or raises the same ``FrameError``. ``words``, when the caller has them, are the
+    records' words (``RobotCommand.word()``, ``None`` for one that needs the general path), which are then not
+    packed again.
     """
     count = len(commands)
     if seq.__class__ is int and 0 <= seq <= MAX_SEQ and count <= MAX_COMMANDS:
-        words = list(map(pack_command, commands))
+        if words is None or len(words) != count:
+            words = list(map(pack_command, commands))
         # the robot id is a word's low 4 bits (fields.COMMAND): distinct ids are distinct low nibbles
         if None not in words and len(set(map(_ROBOT_ID_BITS.__and__, words))) == count:  # type: ignore[arg-type]
             body = _COMMANDS_BODY[count].pack(PROTOCOL_VERSION, _COMMANDS, seq, count, *words)

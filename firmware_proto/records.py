@@ -167,6 +167,11 @@ pack_telemetry = codegen.compile_packer(TELEMETRY)
 # A telemetry word from the values in ``Telemetry``'s field order: a robot model that has them at hand (the
 # simulated firmware) packs its report without building the record.
 pack_telemetry_values = codegen.compile_value_packer(TELEMETRY, [f.name for f in fields(Telemetry)])
+# A command word from values its caller has checked and clamped itself (``codegen.compile_value_packer``'s
+# ``trusted``), in ``RobotCommand``'s field order: the stack's converter, which makes every value it packs.
+pack_command_trusted = codegen.compile_value_packer(
+    COMMAND, [f.name for f in fields(RobotCommand)], trusted=True
+)
 unpack_telemetry = codegen.compile_unpacker(
     TELEMETRY,
     [f.name for f in fields(Telemetry)],

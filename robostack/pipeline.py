@@ -276,9 +276,9 @@ class TeamPipeline:
             nominated=decision.nominated,
             config=self.config.safety,
         )
-        wire = tuple([self.wire(command) for command in commands])
+        wire, words = self.wire.frame(commands)
         if self.link is not None and wire:
-            self.link.send(wire)
+            self.link.send(wire, words)
         result = Tick(now, world, game, tuple(commands), wire, decision.decisions)
         if self.tap is not None:
             self.tap.ticked(self, result)

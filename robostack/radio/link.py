@@ -14,7 +14,7 @@ import threading
 import weakref
 from abc import abstractmethod
 from collections import Counter, deque
-from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from typing import Any, ClassVar
 
 from firmware_proto import (
@@ -132,9 +132,11 @@ class RadioLink(Resource):
     def _encode(self, frame: RadioFrame) -> Any:
         """The wire units for one frame (bytes, CAN messages); pure, called on the caller's thread."""
 
-    def _encode_commands(self, seq: int, commands: tuple[RobotCommand, ...]) -> Any:
+    def _encode_commands(
+        self, seq: int, commands: tuple[RobotCommand, ...], words: Sequence[int | None] | None = None
+    ) -> Any:
         """``_encode(RadioFrame(seq, commands))``; a backend whose wire is the serial framing overrides it with
-        ``frames.encode_commands``, which skips building the frame."""
+        ``frames.encode_commands``, which skips building the frame (and packing the ``words`` given)."""
         return self._encode(RadioFrame(seq, commands))
 
     @abstractmethod
@@ -155,11 +157,12 @@ class RadioLink(Resource):
 
     # ---- sending ----
 
-    def send(self, commands: Iterable[RobotCommand]) -> int:
+    def send(self, commands: Iterable[RobotCommand], words: Sequence[int | None] | None = None) -> int:
         """Queue one frame for the given commands and return its seq; never blocks.
 
         Raises ``RadioFrameError`` naming the field when a command cannot be encoded (nothing is queued) and
-        ``LinkError`` once the link is closing.
+        ``LinkError`` once the link is closing. ``words``, from a caller that made the records and packed them
+        already (``WireConverter.frame``), are the records' words: ``RobotCommand.word()`` of each, in order.
         """
         if self._closed:
             raise LinkError(f"{self.url}: the link is closed")
@@ -168,7 +171,7 @@ class RadioLink(Resource):
             self._seq = (seq + 1) & 0xFFFF
         records = commands if isinstance(commands, tuple) else tuple(commands)
         try:
-            encoded = self._encode_commands(seq, records)
+            encoded = self._encode_commands(seq, records, words)
         except FrameError as error:
             raise RadioFrameError.from_frame_error(error) from error
         if self.tap is not None:

@@ -7,7 +7,7 @@ only moves bytes and lets firmware_proto's ``StreamDecoder`` find the frames in 
 from __future__ import annotations
 
 import logging
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import serial
@@ -35,8 +35,10 @@ class SerialLink(RadioLink):
     def _encode(self, frame: RadioFrame) -> bytes:
         return frames.encode(frame)
 
-    def _encode_commands(self, seq: int, commands: tuple[RobotCommand, ...]) -> bytes:
-        return frames.encode_commands(seq, commands)
+    def _encode_commands(
+        self, seq: int, commands: tuple[RobotCommand, ...], words: Sequence[int | None] | None = None
+    ) -> bytes:
+        return frames.encode_commands(seq, commands, words)
 
     def _write(self, encoded: Any) -> None:
         self._port.write(encoded)

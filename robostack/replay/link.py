@@ -14,7 +14,7 @@ replay's, so nothing here waits or reads the wall clock.
 from __future__ import annotations
 
 from collections import deque
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Mapping, Sequence
 from typing import Any
 
 from firmware_proto import ErrorKind, Frame, RadioFrame, RobotCommand, StreamDecoder, frames
@@ -37,8 +37,10 @@ class ReplayLink(RadioLink):
     def _encode(self, frame: RadioFrame) -> bytes:
         return frames.encode(frame)
 
-    def _encode_commands(self, seq: int, commands: tuple[RobotCommand, ...]) -> bytes:
-        return frames.encode_commands(seq, commands)
+    def _encode_commands(
+        self, seq: int, commands: tuple[RobotCommand, ...], words: Sequence[int | None] | None = None
+    ) -> bytes:
+        return frames.encode_commands(seq, commands, words)
 
     def _write(self, encoded: Any) -> None:
         """Nothing to write to: the tap has the frame."""

@@ -22,7 +22,7 @@ from firmware_proto import (
     frames,
 )
 from firmware_proto.fields import TELEMETRY
-from firmware_proto.records import pack_telemetry, pack_telemetry_values
+from firmware_proto.records import pack_command, pack_command_trusted, pack_telemetry, pack_telemetry_values
 from tests.firmware_proto.strategies import commands, radio_frames, telemetry
 
 _ANY_NUMBER = st.one_of(st.floats(-40.0, 40.0), st.floats(), st.integers(-10, 10))
@@ -128,3 +128,10 @@ def test_a_damaged_crc_is_reported_with_both_sums(command: RobotCommand, seq: in
     assert (
         caught.value.detail == f"CRC-32 {zlib.crc32(body):08x} != received {bytes(payload[-4:])[::-1].hex()}"
     )
+
+
+@given(commands())
+def test_the_trusted_packer_gives_the_checked_packer_s_word_for_legal_values(command: RobotCommand) -> None:
+    values = [getattr(command, f.name) for f in dataclasses.fields(RobotCommand)]
+    assert pack_command_trusted(*values) == pack_command(command)
+    assert "return None" not in pack_command_trusted.__source__  # type: ignore[attr-defined]
