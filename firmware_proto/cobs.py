@@ -51,18 +51,16 @@ def _encode_blocks(data: bytes) -> bytes:
 
 def decode(data: bytes) -> bytes:
     """Unstuff one frame (delimiter already removed); ``FrameError(COBS)`` if the blocks do not add up."""
-    if DELIMITER not in data:  # the common case: each block's code byte after the first becomes the 0x00
+    size = len(data)
+    if size < 255 and DELIMITER not in data:  # every frame of the protocol: no block can be a full one
+        # A code byte 255 would need 254 data bytes after it, so here it runs past the end like any bad code: the
+        # chain of code bytes is followed alone, each one after the first becoming the 0x00 it stands for.
         out = bytearray(data)
-        index, size = 0, len(data)
+        index = data[0] if size else 0
         while index < size:
-            code = data[index]
-            end = index + code
-            if end > size or code == 255:
-                break  # an error or a full block: the general loop below
-            if end < size:
-                out[end] = DELIMITER
-            index = end
-        else:
+            out[index] = DELIMITER
+            index += data[index]
+        if index == size:
             return bytes(out[1:])
     return _decode_blocks(data)
 

@@ -164,9 +164,13 @@ unpack_command = codegen.compile_unpacker(
     COMMAND, [f.name for f in fields(RobotCommand)], {"kick": tuple(Kick)}
 )
 pack_telemetry = codegen.compile_packer(TELEMETRY)
-# A telemetry word from the values in ``Telemetry``'s field order: a robot model that has them at hand (the
-# simulated firmware) packs its report without building the record.
+# A telemetry word from the values in ``Telemetry``'s field order, checked or (``trusted``) not: a robot model
+# that has them at hand and keeps them in range itself (the simulated firmware) packs its report without
+# building the record.
 pack_telemetry_values = codegen.compile_value_packer(TELEMETRY, [f.name for f in fields(Telemetry)])
+pack_telemetry_trusted = codegen.compile_value_packer(
+    TELEMETRY, [f.name for f in fields(Telemetry)], trusted=True
+)
 # A command word from values its caller has checked and clamped itself (``codegen.compile_value_packer``'s
 # ``trusted``), in ``RobotCommand``'s field order: the stack's converter, which makes every value it packs.
 pack_command_trusted = codegen.compile_value_packer(

@@ -36,7 +36,7 @@ from collections import Counter
 from dataclasses import dataclass
 
 from firmware_proto import Kick, RobotCommand, RobotFault, Telemetry
-from firmware_proto.records import pack_telemetry_values
+from firmware_proto.records import pack_telemetry_trusted
 from robostack.config import check, setting
 from robostack.errors import ConfigError
 from robostack.model import Command, KickKind
@@ -199,9 +199,14 @@ class RobotFirmware:
 
     def telemetry_word(self, last_seq: int) -> int:
         """``telemetry(last_seq).word()``, the report as its wire word, without building the record: what the
-        base station sends for every robot at the telemetry rate (the same reads, in the same order)."""
+        base station sends for every robot at the telemetry rate (the same reads, in the same order).
+
+        Packed unchecked (``pack_telemetry_trusted``): every value is in range by construction — the id is a
+        field robot's, the seq a decoded frame's, the battery between the config's empty and full (checked to be
+        within the wire's 0..60 V), the flags are bools and the faults :meth:`_fault_bits`.
+        """
         t = self._last_tick if self._last_tick is not None else 0.0
-        word = pack_telemetry_values(
+        return pack_telemetry_trusted(  # type: ignore[return-value]  # never None when trusted
             self.robot_id,
             last_seq,
             round(self._battery, 3),
@@ -209,7 +214,6 @@ class RobotFirmware:
             self.kicker_charged(t),
             self._fault_bits(),
         )
-        return self.telemetry(last_seq).word() if word is None else word  # the general path names the field
 
     def kill(self, at: float) -> None:
         """The firmware hangs for good at sim time ``at`` (see the module docstring): from then on halted, deaf
