@@ -21,7 +21,14 @@ from firmware_proto.records import pack_command, pack_command_trusted
 from robostack.model.command import Command, KickKind
 
 _FIELDS = COMMAND.by_name()
-_VX, _VY, _OMEGA, _KICK_SPEED, _DRIBBLER = (
+# each number's range on the wire, as module constants (read per command)
+(
+    (_VX_MIN, _VX_MAX),
+    (_VY_MIN, _VY_MAX),
+    (_OMEGA_MIN, _OMEGA_MAX),
+    (_KICK_SPEED_MIN, _KICK_SPEED_MAX),
+    (_DRIBBLER_MIN, _DRIBBLER_MAX),
+) = (
     (_FIELDS[name].minimum, _FIELDS[name].maximum) for name in ("vx", "vy", "omega", "kick_speed", "dribbler")
 )
 _TO_WIRE = {KickKind.NONE: Kick.NONE, KickKind.FLAT: Kick.FLAT, KickKind.CHIP: Kick.CHIP}
@@ -72,6 +79,28 @@ class WireConverter:
             command.kick_speed,
             command.dribbler,
         )
+        kind = command.kick  # compared by identity: a plain Enum's hash, for a dict look-up, is Python code
+        if (  # the common case: every number a float inside the wire's range (so finite), nothing to clamp
+            vx.__class__ is float
+            and _VX_MIN <= vx <= _VX_MAX
+            and vy.__class__ is float
+            and _VY_MIN <= vy <= _VY_MAX
+            and omega.__class__ is float
+            and _OMEGA_MIN <= omega <= _OMEGA_MAX
+            and kick_speed.__class__ is float
+            and _KICK_SPEED_MIN <= kick_speed <= _KICK_SPEED_MAX
+            and dribbler.__class__ is float
+            and _DRIBBLER_MIN <= dribbler <= _DRIBBLER_MAX
+            and not command.stop
+            and robot_id.__class__ is int
+            and 0 <= robot_id <= _MAX_ROBOT_ID
+        ):
+            if kind is KickKind.NONE:
+                kick, kick_speed = Kick.NONE, 0.0
+            else:
+                kick = Kick.FLAT if kind is KickKind.FLAT else _TO_WIRE[kind]
+            word = pack_command_trusted(robot_id, vx, vy, omega, kick, kick_speed, dribbler, False, False)
+            return RobotCommand(robot_id, vx, vy, omega, kick, kick_speed, dribbler), word
         if command.stop or not (
             isfinite(vx) and isfinite(vy) and isfinite(omega) and isfinite(kick_speed) and isfinite(dribbler)
         ):
@@ -79,20 +108,19 @@ class WireConverter:
                 self.stopped += 1
             halt = RobotCommand.halt(robot_id)
             return halt, pack_command(halt)
-        kind = command.kick  # compared by identity: a plain Enum's hash, for a dict look-up, is Python code
         kick = Kick.NONE if kind is KickKind.NONE else Kick.FLAT if kind is KickKind.FLAT else _TO_WIRE[kind]
-        # Each value passes as it is when it is a float inside the wire's range (nearly always), else _clamp.
-        if not (vx.__class__ is float and _VX[0] <= vx <= _VX[1]):
+        # Each value passes as it is when it is a float inside the wire's range, else _clamp.
+        if not (vx.__class__ is float and _VX_MIN <= vx <= _VX_MAX):
             vx = self._clamp("vx", vx)
-        if not (vy.__class__ is float and _VY[0] <= vy <= _VY[1]):
+        if not (vy.__class__ is float and _VY_MIN <= vy <= _VY_MAX):
             vy = self._clamp("vy", vy)
-        if not (omega.__class__ is float and _OMEGA[0] <= omega <= _OMEGA[1]):
+        if not (omega.__class__ is float and _OMEGA_MIN <= omega <= _OMEGA_MAX):
             omega = self._clamp("omega", omega)
         if kick is Kick.NONE:
             kick_speed = 0.0
-        elif not (kick_speed.__class__ is float and _KICK_SPEED[0] <= kick_speed <= _KICK_SPEED[1]):
+        elif not (kick_speed.__class__ is float and _KICK_SPEED_MIN <= kick_speed <= _KICK_SPEED_MAX):
             kick_speed = self._clamp("kick_speed", kick_speed)
-        if not (dribbler.__class__ is float and _DRIBBLER[0] <= dribbler <= _DRIBBLER[1]):
+        if not (dribbler.__class__ is float and _DRIBBLER_MIN <= dribbler <= _DRIBBLER_MAX):
             dribbler = self._clamp("dribbler", dribbler)
         record = RobotCommand(robot_id, vx, vy, omega, kick, kick_speed, dribbler)
         if robot_id.__class__ is int and 0 <= robot_id <= _MAX_ROBOT_ID:  # every other value is checked above
