@@ -54,7 +54,7 @@ class WireConverter:
         self.stopped = 0
 
     def __call__(self, command: Command) -> RobotCommand:
-        return self.record(command)[0]
+        return self.record(command, pack=False)[0]
 
     def frame(self, commands: Iterable[Command]) -> tuple[tuple[RobotCommand, ...], list[int | None]]:
         """The records of a tick's commands and their words (:meth:`record`), for ``RadioLink.send``."""
@@ -66,11 +66,11 @@ class WireConverter:
             words.append(word)
         return tuple(records), words
 
-    def record(self, command: Command) -> tuple[RobotCommand, int | None]:
+    def record(self, command: Command, *, pack: bool = True) -> tuple[RobotCommand, int | None]:
         """The wire record of ``command`` and its word (``RobotCommand.word()``), packed here from the values
         this method has just checked and clamped, so that the frame encoder need not check them again; the word
         is ``None`` when the record cannot be encoded (a robot id off the wire), and the encoder's own path then
-        names the field."""
+        names the field, or when not ``pack``."""
         robot_id, vx, vy, omega, kick_speed, dribbler = (
             command.robot_id,
             command.vx,
@@ -99,15 +99,33 @@ class WireConverter:
                 kick, kick_speed = Kick.NONE, 0.0
             else:
                 kick = Kick.FLAT if kind is KickKind.FLAT else _TO_WIRE[kind]
-            word = pack_command_trusted(robot_id, vx, vy, omega, kick, kick_speed, dribbler, False, False)
-            return RobotCommand(robot_id, vx, vy, omega, kick, kick_speed, dribbler), word
+            record = RobotCommand(robot_id, vx, vy, omega, kick, kick_speed, dribbler)
+            if not pack:
+                return record, None
+            return record, pack_command_trusted(
+                robot_id, vx, vy, omega, kick, kick_speed, dribbler, False, False
+            )
+        return self._general(command, pack)
+
+    def _general(self, command: Command, pack: bool) -> tuple[RobotCommand, int | None]:
+        """:meth:`record` when a value is off its common case: a stop, a non-finite number (a stop too), a value
+        to clamp, an int where a float goes, a robot id off the wire."""
+        robot_id, vx, vy, omega, kick_speed, dribbler, kind = (
+            command.robot_id,
+            command.vx,
+            command.vy,
+            command.omega,
+            command.kick_speed,
+            command.dribbler,
+            command.kick,
+        )
         if command.stop or not (
             isfinite(vx) and isfinite(vy) and isfinite(omega) and isfinite(kick_speed) and isfinite(dribbler)
         ):
             if not command.stop:
                 self.stopped += 1
             halt = RobotCommand.halt(robot_id)
-            return halt, pack_command(halt)
+            return halt, pack_command(halt) if pack else None
         kick = Kick.NONE if kind is KickKind.NONE else Kick.FLAT if kind is KickKind.FLAT else _TO_WIRE[kind]
         # Each value passes as it is when it is a float inside the wire's range, else _clamp.
         if not (vx.__class__ is float and _VX_MIN <= vx <= _VX_MAX):
@@ -123,7 +141,7 @@ class WireConverter:
         if not (dribbler.__class__ is float and _DRIBBLER_MIN <= dribbler <= _DRIBBLER_MAX):
             dribbler = self._clamp("dribbler", dribbler)
         record = RobotCommand(robot_id, vx, vy, omega, kick, kick_speed, dribbler)
-        if robot_id.__class__ is int and 0 <= robot_id <= _MAX_ROBOT_ID:  # every other value is checked above
+        if pack and robot_id.__class__ is int and 0 <= robot_id <= _MAX_ROBOT_ID:  # the rest is checked above
             return record, pack_command_trusted(
                 robot_id, vx, vy, omega, kick, kick_speed, dribbler, False, False
             )
