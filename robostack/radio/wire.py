@@ -110,14 +110,13 @@ class WireConverter:
     def _general(self, command: Command, pack: bool) -> tuple[RobotCommand, int | None]:
         """:meth:`record` when a value is off its common case: a stop, a non-finite number (a stop too), a value
         to clamp, an int where a float goes, a robot id off the wire."""
-        robot_id, vx, vy, omega, kick_speed, dribbler, kind = (
-            command.robot_id,
+        robot_id, kind = command.robot_id, command.kick
+        vx, vy, omega, kick_speed, dribbler = (
             command.vx,
             command.vy,
             command.omega,
             command.kick_speed,
             command.dribbler,
-            command.kick,
         )
         if command.stop or not (
             isfinite(vx) and isfinite(vy) and isfinite(omega) and isfinite(kick_speed) and isfinite(dribbler)
