@@ -29,6 +29,8 @@ from firmware_proto.fields import Field, Layout
 
 Packer = Callable[[Any], int | None]
 """A record (anything with one attribute per field name) → its wire word, or ``None``: use the general path."""
+ValuePacker = Callable[..., int | None]
+"""The same from the field values as arguments (:func:`compile_value_packer`)."""
 Unpacker = Callable[[int], tuple[Any, ...] | None]
 """A wire word → the record's values in the caller's order, or ``None``: use the general path."""
 
@@ -63,10 +65,34 @@ def _compile(name: str, lines: list[str], namespace: dict[str, object]) -> Any:
 def compile_packer(layout: Layout) -> Packer:
     """``pack(record)``: the record's unsigned little-endian word (``to_bytes(layout.size, "little")`` gives
     the wire bytes), or ``None`` when a value needs the general path."""
+    prologue = [
+        f"def pack_{layout.name}(record):",
+        *[f"    {f.name} = record.{f.name}" for f in layout.fields],
+    ]
+    return _compile(f"pack_{layout.name}", prologue + _packer_body(layout), {})  # type: ignore[no-any-return]
+
+
+def compile_value_packer(layout: Layout, args: Sequence[str], *, trusted: bool = False) -> ValuePacker:
+    """``pack(*values)``, the values of the fields named in ``args`` (every field once, in the caller's order):
+    the word :func:`compile_packer`'s function gives for a record of those values, for a caller that has the
+    values at hand and need not build a record to pack it.
+
+    ``trusted``: the caller has checked every value already (each of its field's usual type — a float for a
+    scaled field, a bool for a flag, an int for an integer — and in range), so the function only quantises and
+    shifts, and never returns ``None``; given anything else its word is wrong, so only a caller that made the
+    values itself (``robostack.radio.wire``'s converter, which clamps them) may use it.
+    """
+    if sorted(args) != sorted(f.name for f in layout.fields):
+        raise ValueError(f"{layout.name}: args {list(args)} must name every field once")
+    name = f"pack_{layout.name}_{'trusted' if trusted else 'values'}"
+    prologue = [f"def {name}({', '.join(args)}):"]
+    return _compile(name, prologue + _packer_body(layout, checked=not trusted), {})  # type: ignore[no-any-return]
+
+
+def _packer_body(layout: Layout, checked: bool = True) -> list[str]:
+    """The packer's checks (unless not ``checked``), quantisation and word, from locals named after the fields."""
     _check_fits(layout)
-    names = [f.name for f in layout.fields]
-    lines = [f"def pack_{layout.name}(record):"]
-    lines += [f"    {n} = record.{n}" for n in names]
+    lines: list[str] = []
     checks: list[str] = []
     quantise: list[str] = []
     terms: list[str] = []
@@ -91,12 +117,15 @@ def compile_packer(layout: Layout) -> Packer:
             )
         code = f"({n} & {(1 << f.width) - 1:#x})" if f.signed else n
         terms.append(f"{code} << {f.offset}" if f.offset else code)
-    lines += [
-        "    if not (",
-        *[f"        {c}{' and' if i < len(checks) - 1 else ''}" for i, c in enumerate(checks)],
-    ]
-    lines += ["    ):", "        return None", *quantise, f"    return {' | '.join(terms)}"]
-    return _compile(f"pack_{layout.name}", lines, {})  # type: ignore[no-any-return]
+    if checked:
+        lines += [
+            "    if not (",
+            *[f"        {c}{' and' if i < len(checks) - 1 else ''}" for i, c in enumerate(checks)],
+            "    ):",
+            "        return None",
+        ]
+    lines += [*quantise, f"    return {' | '.join(terms)}"]
+    return lines
 
 
 def _value(field: Field, enum: bool) -> str:

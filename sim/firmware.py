@@ -35,7 +35,8 @@ import math
 from collections import Counter
 from dataclasses import dataclass
 
-from firmware_proto import RobotCommand, RobotFault, Telemetry
+from firmware_proto import Kick, RobotCommand, RobotFault, Telemetry
+from firmware_proto.records import pack_telemetry_trusted
 from robostack.config import check, setting
 from robostack.errors import ConfigError
 from robostack.model import Command, KickKind
@@ -44,6 +45,8 @@ from robostack.radio.wire import kick_from_wire
 from sim.world import SimWorld
 
 WATCHDOG_EPSILON = 1e-9  # s: sim times are sums of tick periods; 0.1 must still count as 100 ms
+_RADIO_TIMEOUT, _BATTERY_LOW = int(RobotFault.RADIO_TIMEOUT), int(RobotFault.BATTERY_LOW)
+_KICKS = {kick: kick_from_wire(kick) for kick in Kick}
 
 
 @dataclass(frozen=True, slots=True)
@@ -82,23 +85,23 @@ def motor_command(command: RobotCommand, config: FirmwareConfig) -> tuple[Comman
     ``clamps`` names every limit that bit (``speed``, ``omega``, ``kick_speed``). The caller handles
     stop/estop, which ignore these fields.
     """
-    clamps: list[str] = []
+    clamps: tuple[str, ...] = ()
     vx, vy, omega, kick_speed = command.vx, command.vy, command.omega, command.kick_speed
     speed = math.hypot(vx, vy)
     if speed > config.max_speed:
         scale = config.max_speed / speed
         vx, vy = vx * scale, vy * scale
-        clamps.append("speed")
+        clamps += ("speed",)
     if abs(omega) > config.max_omega:
         omega = math.copysign(config.max_omega, omega)
-        clamps.append("omega")
-    kick = kick_from_wire(command.kick)
+        clamps += ("omega",)
+    kick = _KICKS[command.kick]  # kick_from_wire's mapping, looked up without the call
     if kick is KickKind.NONE:
         kick_speed = 0.0
     elif kick_speed > config.max_kick_speed:
         kick_speed = config.max_kick_speed
-        clamps.append("kick_speed")
-    return Command(command.robot_id, vx, vy, omega, kick, kick_speed, command.dribbler), tuple(clamps)
+        clamps += ("kick_speed",)
+    return Command(command.robot_id, vx, vy, omega, kick, kick_speed, command.dribbler), clamps
 
 
 class RobotFirmware:
@@ -133,9 +136,12 @@ class RobotFirmware:
     # -- what the transceiver calls ----------------------------------------------------------------------
     def on_command(self, command: RobotCommand, t: float) -> None:
         """Apply one valid command addressed to this robot, heard at sim time ``t``."""
-        if self._dying(t):
+        if self._dies_at is not None and self._dying(t):
             return
-        self.heard(t)
+        if self._boot is None:  # heard(t), written out: this runs for every robot of every frame
+            self._start(t)
+        self._last_valid = t
+        self._timed_out = False
         self.commands += 1
         if command.estop or command.stop:
             self._estopped = command.estop
@@ -158,13 +164,18 @@ class RobotFirmware:
 
     def tick(self, t: float) -> None:
         """The firmware's main loop at sim time ``t``: the watchdog, the kicker and the battery."""
-        if self._dying(t):
+        if self._dies_at is not None and self._dying(t):
             return
-        boot = self._start(t)
-        dt = max(0.0, t - (self._last_tick if self._last_tick is not None else t))
+        boot = self._boot if self._boot is not None else self._start(t)
+        last_tick = self._last_tick
+        dt = max(0.0, t - (last_tick if last_tick is not None else t))
         self._last_tick = t
-        self._drain(dt)
         active = self._active
+        # the battery model of the module docstring
+        speed = math.hypot(active.vx, active.vy) if active is not None else 0.0
+        config = self.config
+        drop = dt * (config.idle_drain_v_per_s + speed * config.drive_drain_v_per_m)
+        self._battery = max(config.battery_empty_v, self._battery - drop)
         kick_armed = active is not None and active.kick is not KickKind.NONE and self.kicker_charged(t)
         if kick_armed and self._world.ball_at_bar(self.color, self.robot_id):
             self._charged_at = t + self.config.charge_time_s
@@ -184,6 +195,24 @@ class RobotFirmware:
             ball_in_dribbler=self._world.ball_at_bar(self.color, self.robot_id),
             kicker_charged=self.kicker_charged(t),
             faults=self.faults,
+        )
+
+    def telemetry_word(self, last_seq: int) -> int:
+        """``telemetry(last_seq).word()``, the report as its wire word, without building the record: what the
+        base station sends for every robot at the telemetry rate (the same reads, in the same order).
+
+        Packed unchecked (``pack_telemetry_trusted``): every value is in range by construction — the id is a
+        field robot's, the seq a decoded frame's, the battery between the config's empty and full (checked to be
+        within the wire's 0..60 V), the flags are bools and the faults :meth:`_fault_bits`.
+        """
+        t = self._last_tick if self._last_tick is not None else 0.0
+        return pack_telemetry_trusted(  # type: ignore[return-value]  # never None when trusted
+            self.robot_id,
+            last_seq,
+            round(self._battery, 3),
+            self._world.ball_at_bar(self.color, self.robot_id),
+            self.kicker_charged(t),
+            self._fault_bits(),
         )
 
     def kill(self, at: float) -> None:
@@ -206,12 +235,13 @@ class RobotFirmware:
 
     @property
     def faults(self) -> RobotFault:
-        faults = RobotFault.NONE
-        if self._timed_out:
-            faults |= RobotFault.RADIO_TIMEOUT
-        if self._battery < self.config.battery_low_v:
-            faults |= RobotFault.BATTERY_LOW
-        return faults
+        return RobotFault(self._fault_bits())
+
+    def _fault_bits(self) -> int:
+        """The fault bits as a plain int (``RobotFault``'s own ``|`` is Python code, and this runs per report)."""
+        return (_RADIO_TIMEOUT if self._timed_out else 0) | (
+            _BATTERY_LOW if self._battery < self.config.battery_low_v else 0
+        )
 
     @property
     def timed_out(self) -> bool:
@@ -240,9 +270,3 @@ class RobotFirmware:
     def _halt(self) -> None:
         self._active = None
         self._world.halt(self.color, self.robot_id)
-
-    def _drain(self, dt: float) -> None:
-        active = self._active
-        speed = math.hypot(active.vx, active.vy) if active is not None else 0.0
-        drop = dt * (self.config.idle_drain_v_per_s + speed * self.config.drive_drain_v_per_m)
-        self._battery = max(self.config.battery_empty_v, self._battery - drop)

@@ -43,6 +43,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
+from functools import partial
 from typing import IO
 
 from firmware_proto import TelemetryFrame
@@ -310,7 +311,9 @@ class InProcessMatch:
         try:
             for color in COLORS:
                 link = open_link(
-                    self.field.stations[color].stack_url, clock=self._clock, stop_robots=range(kind.robots)
+                    self.field.stations[color].stack_url,
+                    clock=self._link_clock,
+                    stop_robots=range(kind.robots),
                 )
                 self.links[color] = link
                 self.pipelines[color] = TeamPipeline(
@@ -333,6 +336,12 @@ class InProcessMatch:
 
     def _clock(self) -> float:
         return self.world.time
+
+    @property
+    def _link_clock(self) -> Callable[[], float]:
+        """:meth:`_clock` as the links read it, several times a tick: ``world.time`` without a method of ours
+        around it (``getattr`` bound by ``partial`` is C code; the property is the one Python call left)."""
+        return partial(getattr, self.world, "time")
 
     @property
     def vision_shared(self) -> bool:
@@ -393,17 +402,25 @@ class InProcessMatch:
         """Take every frame the link holds, waiting (bounded) for the telemetry its station sent so far."""
         link = self.links[color]
         due = self.field.stations[color].telemetry_sent
-        for _ in range(MAX_DRAIN):
-            frame = link.recv(0.0)  # a pty hands over at once almost always; wait only when it did not
-            if frame is None and self._telemetry_heard[color] < due:
-                frame = link.recv(HANDOFF_TIMEOUT)
-            if frame is None:
-                if self._telemetry_heard[color] < due:  # lost or very late: count it once, stop waiting
-                    self._late += 1
-                    self._telemetry_heard[color] = due
-                return
-            if isinstance(frame, TelemetryFrame):
-                self._telemetry_heard[color] += 1
+        heard = self._telemetry_heard[color]
+        taken = 0
+        while taken < MAX_DRAIN:
+            frames = link.drain(MAX_DRAIN - taken)  # what recv(0.0) gives until it gives None
+            taken += len(frames)
+            for frame in frames:
+                if isinstance(frame, TelemetryFrame):
+                    heard += 1
+            if heard >= due or taken >= MAX_DRAIN:
+                break
+            # a pty hands over at once almost always; wait only when it did not
+            late = link.recv(HANDOFF_TIMEOUT)
+            if late is None:  # lost or very late: count it once, stop waiting
+                self._late += 1
+                heard = due
+                break
+            taken += 1
+            heard += isinstance(late, TelemetryFrame)
+        self._telemetry_heard[color] = heard
 
     def run(self, observe: Callable[[InProcessMatch], None] | None = None) -> MatchResult:
         """Play until ``duration_s`` of sim time passed or the game controller ended the match; ``observe`` (a

@@ -59,6 +59,7 @@ __all__ = ["LinkFaults", "Transceiver", "TransceiverStats", "open_endpoint"]
 log = logging.getLogger(__name__)
 MAX_WAITS = 1000  # waits for input per await_frames: bounded even if bytes trickle in one at a time
 FrameTap = Callable[[RadioFrame, float], None]
+_BARE_DELIMITER = b"\x00"
 
 
 @dataclass(frozen=True)
@@ -89,6 +90,10 @@ class _SerialSplitter:
         self._buffer = bytearray()
 
     def feed(self, data: bytes) -> list[bytes]:
+        if (
+            not self._buffer and data and data.find(0) == len(data) - 1
+        ):  # one whole unit (nearly always): as it is
+            return [bytes(data)]
         self._buffer += data
         units: list[bytes] = []
         start = 0
@@ -132,6 +137,8 @@ class Transceiver(Resource):
         self.world = world
         self.color = color
         self.faults = faults
+        self._clean = not faults.any  # no fault can act: units go straight to the decoder
+        self._in_flight = False  # units wait in the fault channel (its in_flight, as of the last tick)
         self.firmware_config = firmware
         self.endpoint: Endpoint = open_endpoint(endpoint) if isinstance(endpoint, str) else endpoint
         self._is_can = self.endpoint.carries == "can"
@@ -160,6 +167,7 @@ class Transceiver(Resource):
         """From now on, the link faults are ``faults`` (fault injection adds a window mid-match); what is in
         flight keeps its delivery time."""
         self.faults = faults
+        self._clean = not faults.any
         self._serial_channel.faults = faults
         self._can_channel.faults = faults
 
@@ -181,7 +189,7 @@ class Transceiver(Resource):
     # -- the tick ----------------------------------------------------------------------------------------
     def tick(self, t: float) -> None:
         """Everything the base station and the robots do at sim time ``t``; never blocks, never raises on input."""
-        if self.closed:
+        if self._closed:
             return
         self._sync_robots()
         for frame in self._receive(t):
@@ -229,47 +237,60 @@ class Transceiver(Resource):
             return
         self._counts["bytes"] += len(data)
         units = self._splitter.feed(data)
-        self._arrived += sum(1 for unit in units if len(unit) > 1)  # a bare 0x00 only ends a partial frame
+        # a unit of one byte is a bare 0x00, which only ends a partial frame (every other unit is longer)
+        self._arrived += len(units) - units.count(_BARE_DELIMITER)
         self._inbox_serial += units
 
     def _receive(self, t: float) -> list[Frame]:
         self._pump()
+        # a clean link with nothing in flight has nothing to delay or damage: what came in is decoded as it is
+        direct = self._clean and not self._in_flight
         if self._is_can:
             can_frames, self._inbox_can = self._inbox_can, []
-            if not self.faults.any and not self._can_channel.in_flight:
+            if direct:
                 return self._assembler.feed(can_frames) if can_frames else []
             self._can_channel.send(can_frames, t)
-            return self._assembler.feed(self._can_channel.deliver(t))
-        units, self._inbox_serial = self._inbox_serial, []
-        if (
-            not self.faults.any and not self._serial_channel.in_flight
-        ):  # a clean link: nothing to delay or damage
-            return self._stream.feed(b"".join(units)) if units else []
+            delivered_can = self._can_channel.deliver(t)
+            self._in_flight = self._can_channel.in_flight > 0
+            return self._assembler.feed(delivered_can)
+        units = self._inbox_serial
+        if direct:
+            if not units:
+                return []
+            self._inbox_serial = []
+            return self._stream.feed(units[0] if len(units) == 1 else b"".join(units))
+        self._inbox_serial = []
         self._serial_channel.send(units, t)
         delivered = self._serial_channel.deliver(t)
+        self._in_flight = self._serial_channel.in_flight > 0
         return self._stream.feed(b"".join(delivered)) if delivered else []
 
     def _dispatch(self, frame: Frame, t: float) -> None:
         if not isinstance(frame, RadioFrame):
             self._counts["not_commands"] += 1
             return
-        self._counts["frames"] += 1
+        counts = self._counts
+        counts["frames"] += 1
         self._last_seq = frame.seq
         if self._on_frame is not None:
             self._on_frame(frame, t)
-        for command in frame.commands:
+        commands = frame.commands
+        if not commands:  # a keep-alive refreshes every robot's watchdog (SPEC.md §4)
+            for robot in self._firmware.values():
+                robot.heard(t)
+            return
+        dispatched = 0
+        for command in commands:
             firmware = self._firmware.get(command.robot_id)
             if firmware is None:
-                self._counts["unknown_robot"] += 1
+                counts["unknown_robot"] += 1
                 self._log.warning(
                     "unknown", "%s: command for robot %d, not on the field", self, command.robot_id
                 )
                 continue
             firmware.on_command(command, t)
-            self._counts["dispatched"] += 1
-        if not frame.commands:  # a keep-alive refreshes every robot's watchdog (SPEC.md §4)
-            for firmware in self._firmware.values():
-                firmware.heard(t)
+            dispatched += 1
+        counts["dispatched"] += dispatched
 
     def _send_telemetry(self, t: float) -> None:
         if self._next_telemetry is None:
@@ -277,21 +298,24 @@ class Transceiver(Resource):
         if t + 1e-9 < self._next_telemetry:
             return
         self._next_telemetry = max(self._next_telemetry + self._period, t)
-        if self._last_seq is None or not self._firmware:
+        last_seq = self._last_seq
+        if last_seq is None or not self._firmware:
             return
         if self.faults.dead(t):
             self._counts["telemetry_blocked"] += len(self._firmware)
             return
-        reports = [
-            TelemetryFrame(self._firmware[rid].telemetry(self._last_seq))
-            for rid in sorted(self._firmware)
-            if not self._firmware[rid].dead  # a dead robot's radio is silent
-        ]
+        firmware = self._firmware
+        reporting = [
+            firmware[rid] for rid in sorted(firmware) if not firmware[rid].dead
+        ]  # the dead are silent
         if self._is_can:
+            reports = [TelemetryFrame(robot.telemetry(last_seq)) for robot in reporting]
             self._can.write([c for report in reports for c in can_mapping.encode(report)])
         else:
-            self._serial.write(b"".join(frames.encode(report) for report in reports))
-        self._counts["telemetry"] += len(reports)
+            self._serial.write(
+                frames.encode_telemetry([robot.telemetry_word(last_seq) for robot in reporting])
+            )
+        self._counts["telemetry"] += len(reporting)
 
     def _sync_robots(self) -> None:
         keys = self.world.robot_keys

@@ -7,12 +7,12 @@ only moves bytes and lets firmware_proto's ``StreamDecoder`` find the frames in 
 from __future__ import annotations
 
 import logging
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import serial
 
-from firmware_proto import ErrorKind, Frame, RadioFrame, StreamDecoder, frames
+from firmware_proto import ErrorKind, Frame, RadioFrame, RobotCommand, StreamDecoder, frames
 from robostack.radio.errors import LinkError
 from robostack.radio.link import RadioLink
 
@@ -35,6 +35,11 @@ class SerialLink(RadioLink):
     def _encode(self, frame: RadioFrame) -> bytes:
         return frames.encode(frame)
 
+    def _encode_commands(
+        self, seq: int, commands: tuple[RobotCommand, ...], words: Sequence[int | None] | None = None
+    ) -> bytes:
+        return frames.encode_commands(seq, commands, words)
+
     def _write(self, encoded: Any) -> None:
         self._port.write(encoded)
 
@@ -42,10 +47,13 @@ class SerialLink(RadioLink):
         try:
             if self._timeout != timeout:  # pyserial reconfigures the port on every change
                 self._port.timeout = self._timeout = timeout
-            data = self._port.read(1)
+            # With timeout 0 pyserial's read returns at once with what is there, up to the size asked for; with
+            # a timeout it waits for all of them, so only the first byte is waited for
+            data = self._port.read(READ_LIMIT if timeout == 0 else 1)
             while data and len(data) < READ_LIMIT:
                 waiting = self._port.in_waiting
                 if not waiting:
+                    self._exhausted = True
                     break
                 data += self._port.read(min(waiting, READ_LIMIT - len(data)))
         except (serial.SerialException, OSError) as error:

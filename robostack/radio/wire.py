@@ -12,18 +12,28 @@ sends with it and the sim's firmware model, which decodes the real radio bytes, 
 from __future__ import annotations
 
 from collections import Counter
+from collections.abc import Iterable
 from math import isfinite
 
 from firmware_proto import Kick, RobotCommand
 from firmware_proto.fields import COMMAND
+from firmware_proto.records import pack_command, pack_command_trusted
 from robostack.model.command import Command, KickKind
 
 _FIELDS = COMMAND.by_name()
-_VX, _VY, _OMEGA, _KICK_SPEED, _DRIBBLER = (
+# each number's range on the wire, as module constants (read per command)
+(
+    (_VX_MIN, _VX_MAX),
+    (_VY_MIN, _VY_MAX),
+    (_OMEGA_MIN, _OMEGA_MAX),
+    (_KICK_SPEED_MIN, _KICK_SPEED_MAX),
+    (_DRIBBLER_MIN, _DRIBBLER_MAX),
+) = (
     (_FIELDS[name].minimum, _FIELDS[name].maximum) for name in ("vx", "vy", "omega", "kick_speed", "dribbler")
 )
 _TO_WIRE = {KickKind.NONE: Kick.NONE, KickKind.FLAT: Kick.FLAT, KickKind.CHIP: Kick.CHIP}
 _FROM_WIRE = {wire: kind for kind, wire in _TO_WIRE.items()}
+_MAX_ROBOT_ID = int(_FIELDS["robot_id"].maximum)
 
 
 def kick_to_wire(kind: KickKind) -> Kick:
@@ -44,6 +54,63 @@ class WireConverter:
         self.stopped = 0
 
     def __call__(self, command: Command) -> RobotCommand:
+        return self.record(command, pack=False)[0]
+
+    def frame(self, commands: Iterable[Command]) -> tuple[tuple[RobotCommand, ...], list[int | None]]:
+        """The records of a tick's commands and their words (:meth:`record`), for ``RadioLink.send``."""
+        records: list[RobotCommand] = []
+        words: list[int | None] = []
+        for command in commands:
+            record, word = self.record(command)
+            records.append(record)
+            words.append(word)
+        return tuple(records), words
+
+    def record(self, command: Command, *, pack: bool = True) -> tuple[RobotCommand, int | None]:
+        """The wire record of ``command`` and its word (``RobotCommand.word()``), packed here from the values
+        this method has just checked and clamped, so that the frame encoder need not check them again; the word
+        is ``None`` when the record cannot be encoded (a robot id off the wire), and the encoder's own path then
+        names the field, or when not ``pack``."""
+        robot_id, vx, vy, omega, kick_speed, dribbler = (
+            command.robot_id,
+            command.vx,
+            command.vy,
+            command.omega,
+            command.kick_speed,
+            command.dribbler,
+        )
+        kind = command.kick  # compared by identity: a plain Enum's hash, for a dict look-up, is Python code
+        if (  # the common case: every number a float inside the wire's range (so finite), nothing to clamp
+            vx.__class__ is float
+            and _VX_MIN <= vx <= _VX_MAX
+            and vy.__class__ is float
+            and _VY_MIN <= vy <= _VY_MAX
+            and omega.__class__ is float
+            and _OMEGA_MIN <= omega <= _OMEGA_MAX
+            and kick_speed.__class__ is float
+            and _KICK_SPEED_MIN <= kick_speed <= _KICK_SPEED_MAX
+            and dribbler.__class__ is float
+            and _DRIBBLER_MIN <= dribbler <= _DRIBBLER_MAX
+            and not command.stop
+            and robot_id.__class__ is int
+            and 0 <= robot_id <= _MAX_ROBOT_ID
+        ):
+            if kind is KickKind.NONE:
+                kick, kick_speed = Kick.NONE, 0.0
+            else:
+                kick = Kick.FLAT if kind is KickKind.FLAT else _TO_WIRE[kind]
+            record = RobotCommand(robot_id, vx, vy, omega, kick, kick_speed, dribbler)
+            if not pack:
+                return record, None
+            return record, pack_command_trusted(
+                robot_id, vx, vy, omega, kick, kick_speed, dribbler, False, False
+            )
+        return self._general(command, pack)
+
+    def _general(self, command: Command, pack: bool) -> tuple[RobotCommand, int | None]:
+        """:meth:`record` when a value is off its common case: a stop, a non-finite number (a stop too), a value
+        to clamp, an int where a float goes, a robot id off the wire."""
+        robot_id, kind = command.robot_id, command.kick
         vx, vy, omega, kick_speed, dribbler = (
             command.vx,
             command.vy,
@@ -56,26 +123,28 @@ class WireConverter:
         ):
             if not command.stop:
                 self.stopped += 1
-            return RobotCommand.halt(command.robot_id)
-        kick = _TO_WIRE[command.kick]
-        # Each value passes as it is when it is a float inside the wire's range (nearly always), else _clamp.
-        return RobotCommand(
-            command.robot_id,
-            vx if vx.__class__ is float and _VX[0] <= vx <= _VX[1] else self._clamp("vx", vx),
-            vy if vy.__class__ is float and _VY[0] <= vy <= _VY[1] else self._clamp("vy", vy),
-            omega
-            if omega.__class__ is float and _OMEGA[0] <= omega <= _OMEGA[1]
-            else self._clamp("omega", omega),
-            kick,
-            0.0
-            if kick is Kick.NONE
-            else kick_speed
-            if kick_speed.__class__ is float and _KICK_SPEED[0] <= kick_speed <= _KICK_SPEED[1]
-            else self._clamp("kick_speed", kick_speed),
-            dribbler
-            if dribbler.__class__ is float and _DRIBBLER[0] <= dribbler <= _DRIBBLER[1]
-            else self._clamp("dribbler", dribbler),
-        )
+            halt = RobotCommand.halt(robot_id)
+            return halt, pack_command(halt) if pack else None
+        kick = Kick.NONE if kind is KickKind.NONE else Kick.FLAT if kind is KickKind.FLAT else _TO_WIRE[kind]
+        # Each value passes as it is when it is a float inside the wire's range, else _clamp.
+        if not (vx.__class__ is float and _VX_MIN <= vx <= _VX_MAX):
+            vx = self._clamp("vx", vx)
+        if not (vy.__class__ is float and _VY_MIN <= vy <= _VY_MAX):
+            vy = self._clamp("vy", vy)
+        if not (omega.__class__ is float and _OMEGA_MIN <= omega <= _OMEGA_MAX):
+            omega = self._clamp("omega", omega)
+        if kick is Kick.NONE:
+            kick_speed = 0.0
+        elif not (kick_speed.__class__ is float and _KICK_SPEED_MIN <= kick_speed <= _KICK_SPEED_MAX):
+            kick_speed = self._clamp("kick_speed", kick_speed)
+        if not (dribbler.__class__ is float and _DRIBBLER_MIN <= dribbler <= _DRIBBLER_MAX):
+            dribbler = self._clamp("dribbler", dribbler)
+        record = RobotCommand(robot_id, vx, vy, omega, kick, kick_speed, dribbler)
+        if pack and robot_id.__class__ is int and 0 <= robot_id <= _MAX_ROBOT_ID:  # the rest is checked above
+            return record, pack_command_trusted(
+                robot_id, vx, vy, omega, kick, kick_speed, dribbler, False, False
+            )
+        return record, None
 
     def _clamp(self, name: str, value: float) -> float:
         field = _FIELDS[name]
