@@ -14,6 +14,7 @@ ends are closed the name is forgotten, so nothing leaks between tests.
 from __future__ import annotations
 
 import threading
+from collections import deque
 from typing import Any
 from urllib.parse import urlsplit
 
@@ -28,6 +29,10 @@ BUFFER_LIMIT = 1 << 20  # bytes an end holds unread before the writer's bytes ar
 
 _registry_lock = threading.Lock()
 _cables: dict[str, _Cable] = {}
+_orphans: deque[tuple[_Cable, int, str]] = deque()
+"""Ends dropped while open (a leak): their ``__del__`` queued them here instead of taking the locks (it may run
+inside ``open``/``close`` of another end, with those locks held, and they are not re-entrant); released by the
+next ``open``, ``close`` or :func:`cable_names`."""
 
 
 class _Cable:
@@ -46,8 +51,24 @@ class _Cable:
 
 def cable_names() -> list[str]:
     """Names with at least one end open (tests use it to fail a leak)."""
+    _release_orphans()
     with _registry_lock:
         return sorted(_cables)
+
+
+def _release(cable: _Cable, end: int, name: str) -> None:
+    """End ``end`` of ``cable`` closed: its buffer emptied, readers woken, the name freed with its last end."""
+    with _registry_lock, cable.ready:
+        cable.open_ends[end] = False
+        cable.buffers[end].clear()
+        cable.ready.notify_all()
+        if not any(cable.open_ends) and _cables.get(name) is cable:
+            del _cables[name]
+
+
+def _release_orphans() -> None:
+    while _orphans:
+        _release(*_orphans.popleft())
 
 
 def _name_of(url: str) -> str:
@@ -76,6 +97,7 @@ class PairSerial(serial.SerialBase):  # type: ignore[misc]
         if self._port is None:
             raise serial.SerialException("port must be configured before it can be used")
         name = _name_of(self._port)
+        _release_orphans()
         with _registry_lock:
             cable = _cables.setdefault(name, _Cable())
             with cable.ready:
@@ -91,14 +113,16 @@ class PairSerial(serial.SerialBase):  # type: ignore[misc]
         cable, self._cable = self._cable, None
         if self.is_open and cable is not None:
             self.is_open = False
-            name = _name_of(self._port)
-            with _registry_lock, cable.ready:
-                cable.open_ends[self._end] = False
-                cable.buffers[self._end].clear()
-                cable.ready.notify_all()
-                if not any(cable.open_ends) and _cables.get(name) is cable:
-                    del _cables[name]
+            _release(cable, self._end, _name_of(self._port))
         self.is_open = False
+        _release_orphans()
+
+    def __del__(self) -> None:
+        """An end dropped while open (never closed): queued for release, not closed here (see ``_orphans``)."""
+        cable, self._cable = getattr(self, "_cable", None), None
+        if getattr(self, "is_open", False) and cable is not None:
+            self.is_open = False
+            _orphans.append((cable, self._end, _name_of(self._port)))
 
     def _reconfigure_port(self, *args: Any, **kwargs: Any) -> None:
         """Baud rate, parity and timeouts mean nothing on an in-memory cable (timeouts are read directly)."""

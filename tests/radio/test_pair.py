@@ -182,3 +182,35 @@ def test_a_pair_link_writes_inline_without_a_writer_thread() -> None:
             assert {thread.name for thread in threading.enumerate()} == before
         finally:
             end.close()
+
+
+def test_an_end_dropped_while_open_is_released_later_and_never_deadlocks() -> None:
+    """A leaked end's finaliser may run inside another end's ``open`` (a garbage collection while the registry's
+    lock is held): it must not take that lock, and the end is released at the next open."""
+    import threading
+
+    from robostack.radio import pair
+
+    leaked = pair.open_end("pair://leaked-end")
+    finalised = threading.Event()
+
+    def finalise() -> None:
+        leaked.__del__()  # what the garbage collector calls
+        finalised.set()
+
+    with pair._registry_lock:  # as inside open(): the old finaliser closed the end here and blocked for ever
+        worker = threading.Thread(target=finalise, daemon=True)
+        worker.start()
+        assert finalised.wait(2.0), "the finaliser waited for the registry's lock"
+    assert not leaked.is_open
+    first, second = (
+        pair.open_end("pair://leaked-end"),
+        pair.open_end("pair://leaked-end"),
+    )  # both ends free again
+    try:
+        first.write(b"x")
+        assert second.read(1) == b"x"
+    finally:
+        first.close()
+        second.close()
+    assert "leaked-end" not in pair.cable_names()
