@@ -168,7 +168,13 @@ def _to_goal(team: TeamLog, source: str) -> ToGoal:
             if not last_running:
                 holder = None
                 continue
-            held = _held_by_us(document, tracker)
+            try:
+                held = _held_by_us(document, tracker)
+            except (AttributeError, KeyError, TypeError, ValueError) as error:
+                where = f"{team.prefix}{schemas.WORLD} at {event.log_time} ns"
+                raise ConfigError(
+                    source, where, "a /world message {t, phase, ours, theirs, ball}", str(error)
+                ) from None
             if held is not None and held != holder:
                 holder = held
                 if held:

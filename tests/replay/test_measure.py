@@ -215,3 +215,17 @@ def test_the_time_to_goal_is_reported_beside_both_bounds_at_the_same_times() -> 
     grid = list(unmeasured["measured_survival_at"])
     # 11 round steps, past the longest sample
     assert grid[0] == "0" and float(grid[-1]) >= 4.0 and len(grid) == 11
+
+
+def test_a_broken_world_message_is_an_error_naming_the_file_and_the_message() -> None:
+    from robostack.replay.measure import _to_goal
+
+    ball = {"x": 0.0, "y": 0.0}
+    for robots in ([{"x": 0.0, "y": 0.0, "theta": 0.0}], [[0.0, 0.0]]):  # no id; not an object
+        broken = _team(("/world", {"t": 0.0, "phase": "RUNNING", "ours": robots, "ball": ball}))
+        with pytest.raises(ConfigError, match=r"bad\.mcap.*/yellow/world at 0 ns"):
+            _to_goal(broken, "bad.mcap")
+    garbage = TeamLog("/yellow")
+    garbage.events.append(Event("/world", 5, b"\xff not json", None))
+    with pytest.raises(ConfigError, match="a JSON message"):
+        _to_goal(garbage, "bad.mcap")
