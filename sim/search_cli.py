@@ -39,7 +39,7 @@ SUMMARY = "rank the merges of plans by r from measured p̂, play the best agains
 
 
 def _parser(prog: str) -> Parser:
-    parser = Parser(prog=prog, description=__doc__.split("\n\n")[1].replace("\n", " "))
+    parser = Parser(prog=prog, description=__doc__.split("\n\n")[1].replace("\n", " ").replace("``", ""))
     parser.add_argument("--plans", required=True, metavar="PLANS.toml", help="mission and [plans] to merge")
     parser.add_argument(
         "--p-file", required=True, metavar="PHAT.toml", help="p̂ per EA (robostack analyze log --p-file-out)"
