@@ -123,7 +123,26 @@ def _conversion_rows() -> list[Comparison]:
 
     if len(telemetry_round()) != ROBOTS:  # type: ignore[arg-type]
         raise RuntimeError("the telemetry round does not decode")
+
+    def send_path() -> bytes:  # what the pipeline and RadioLink.send do with a tick's commands
+        records, words = convert.frame(commands)
+        return frames.encode_commands(7, records, words)
+
+    def team_send() -> bytes:
+        return _team_encode(RadioFrame(7, tuple(unchecked())))
+
+    if send_path() != frames.encode(RadioFrame(7, tuple(unchecked()))):
+        raise RuntimeError("the send path's bytes are not the frame's")
     return [
+        Comparison(
+            f"the stack's send path, {ROBOTS} robots: Command -> wire bytes",
+            "WireConverter.frame + frames.encode_commands (checks, clamps, CRC, COBS)",
+            send_path,
+            "RobotCommand(...) built directly, then struct.pack per robot (no checks/CRC/COBS)",
+            team_send,
+            unit="tick",
+            key="radio_send_path",
+        ),
         Comparison(
             f"Command -> wire, {ROBOTS} robots",
             "WireConverter (clamp to the wire's ranges, stop on non-finite)",
