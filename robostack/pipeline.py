@@ -45,6 +45,7 @@ from robostack.model.game import GameState
 from robostack.model.health import Alert, AlertKind, LinkState
 from robostack.model.world import FieldGeometry, WorldState
 from robostack.radio.link import RadioLink
+from robostack.radio.stats import LinkHealth
 from robostack.radio.wire import WireConverter
 from robostack.referee.codec import decode_referee
 from robostack.referee.state_machine import GameStateConfig, GameStateMachine
@@ -180,6 +181,7 @@ class TeamPipeline:
         self._one_off_at: dict[AlertKind, float] = {}
         self._clock_jumps = 0
         self.link_state = LinkState.UNKNOWN
+        self._watched_health: LinkHealth | None = None  # the link's health the alerts were last raised from
         self.tap: PipelineTap | None = None
 
     def vision(self, datagram: bytes, now: float, decoded: VisionPacket | DecodeError | None = None) -> bool:
@@ -287,8 +289,9 @@ class TeamPipeline:
     def _watch(self, now: float, vision_age: float) -> None:
         """Raise and clear the alerts of this tick (see the module docstring)."""
         stale = vision_age > self.config.safety.stale_vision_s
-        since = "yet" if math.isinf(vision_age) else f"for {vision_age:.3f} s"
-        self._alert(AlertKind.VISION_STALE, stale, now, detail=f"no camera frame used {since}")
+        if stale != ((AlertKind.VISION_STALE, None) in self._active):  # a change: only then the detail
+            since = "yet" if math.isinf(vision_age) else f"for {vision_age:.3f} s"
+            self._alert(AlertKind.VISION_STALE, stale, now, detail=f"no camera frame used {since}")
         jumps = self.tracker.stats["camera_clock_jump"]
         if jumps > self._clock_jumps:
             self._clock_jumps = jumps
@@ -296,6 +299,11 @@ class TeamPipeline:
         if self.link is None:
             return
         health = self.link.health()
+        if (
+            health is self._watched_health
+        ):  # the link reuses its record while nothing changed: no alert changes
+            return
+        self._watched_health = health
         self.link_state = state = health.state
         self._alert(AlertKind.LINK_LOST, state is LinkState.LOST, now, detail=self.link.url)
         self._alert(AlertKind.DOWNLINK_LOST, state is LinkState.DOWNLINK_LOST, now, detail=self.link.url)
