@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import logging
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 from robostack.config import check, setting
 from robostack.errors import ConfigError
@@ -196,7 +196,25 @@ class GameStateMachine:
         message = self._message
         positive = self._we_attack_positive_x()
         max_speed, ball_distance = safety_limits(phase, side)
-        state = GameState(
+        if message is None:
+            return GameState(
+                phase=phase,
+                side=side,
+                since=self._since,
+                max_speed=max_speed,
+                ball_distance=ball_distance,
+                we_attack_positive_x=positive,
+                our_color=self._our_color,
+            )
+        next_command = message.next_command
+        ours, theirs = self._teams()
+        names: tuple[str, str] = ("", "")
+        scores: tuple[int, int] = (0, 0)
+        keepers: tuple[int | None, int | None] = (None, None)
+        if ours is not None and theirs is not None:  # both teams' infos, else none of them
+            names, scores = (ours.name, theirs.name), (ours.score, theirs.score)
+            keepers = (ours.goalkeeper, theirs.goalkeeper)
+        return GameState(  # one construction a tick (``dataclasses.replace`` builds a whole record each time)
             phase=phase,
             side=side,
             since=self._since,
@@ -204,29 +222,17 @@ class GameStateMachine:
             ball_distance=ball_distance,
             we_attack_positive_x=positive,
             our_color=self._our_color,
-        )
-        if message is None:
-            return state
-        next_command = message.next_command
-        state = replace(
-            state,
             stage_time_left=_finite_or_none(message.stage_time_left),
             ball_placement_target=_our_target(message.designated_position, positive),
             next_phase=None if next_command is None else _PHASE_OF.get(next_command, GamePhase.RUNNING),
             next_side=None if next_command is None else self._side(command_color(next_command)),
             game_events=self._game_events(message, positive),
-        )
-        ours, theirs = self._teams()
-        if ours is None or theirs is None:
-            return state
-        return replace(
-            state,
-            our_name=ours.name,
-            their_name=theirs.name,
-            our_score=ours.score,
-            their_score=theirs.score,
-            our_goalkeeper=ours.goalkeeper,
-            their_goalkeeper=theirs.goalkeeper,
+            our_name=names[0],
+            their_name=names[1],
+            our_score=scores[0],
+            their_score=scores[1],
+            our_goalkeeper=keepers[0],
+            their_goalkeeper=keepers[1],
         )
 
     def _game_events(self, message: RefereeMessage, positive: bool) -> tuple[GameEventReport, ...]:
