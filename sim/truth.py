@@ -11,9 +11,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from robostack.model.records import fast_init
 from robostack.model.world import TeamColor
 
 
+@fast_init
 @dataclass(frozen=True, slots=True)
 class RobotTruth:
     """One robot: pose, field-frame velocity, and whether its dribbler holds the ball."""
@@ -36,6 +38,7 @@ class RobotTruth:
         return math.hypot(self.x - x, self.y - y)
 
 
+@fast_init
 @dataclass(frozen=True, slots=True)
 class BallTruth:
     """The ball: ``z`` is the height of its lowest point above the carpet (0 while it rolls)."""

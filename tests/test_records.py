@@ -15,6 +15,7 @@ from robostack.model.records import fast_init
 from robostack.model.world import Ball, Robot, Side, TeamColor
 from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection
 from robostack.vision.tracked import TrackedBall, TrackedRobot
+from sim.truth import BallTruth, RobotTruth
 
 RECORDS: tuple[type[Any], ...] = (
     BallDetection,
@@ -25,6 +26,8 @@ RECORDS: tuple[type[Any], ...] = (
     Robot,
     Ball,
     Command,
+    RobotTruth,
+    BallTruth,
 )
 
 
