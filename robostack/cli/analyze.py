@@ -425,11 +425,9 @@ def _log(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         }
     chosen = {name: row if rule == PSI else row[PROGRESS] for name, row in actions.items()}
     running = measured.orderings.get("running", ())
-    rates = {}
-    for each in (PSI, PROGRESS):
-        p_each = chain(measured.counts, running, confidence, each)
-        rates[each] = None if p_each is None else analysis.rate(p_each)
-    p = chain(measured.counts, running, confidence, rule)
+    chains = {each: chain(measured.counts, running, confidence, each) for each in (PSI, PROGRESS)}
+    rates = {each: None if values is None else analysis.rate(values) for each, values in chains.items()}
+    p = chains[rule]
     thetas = [chosen[name]["theta_s"] for name in running] if p is not None else None
     theta = thetas if thetas is not None and None not in thetas else None
     violations, by_ordering, first = _violations(measured)
