@@ -510,7 +510,7 @@ def _print_log(report: dict[str, Any], measured: Any, args: argparse.Namespace) 
                 f"r ({each}): not measured (an EA of the running ordering has no outcome or a p̂ bound of 0)"
             )
         else:
-            print(f"r ({each}, running ordering, measured p̂ bounds): {value:.6g}")
+            print(f"r ({each}, running ordering, measured p̂ bounds): {value:.6g} (1 − r = {1.0 - value:.3g})")
     _print_time_to_mission(report, rule)
     for name, examples in first.items():
         where = ", ".join(
