@@ -196,21 +196,23 @@ class GameStateMachine:
         message = self._message
         positive = self._we_attack_positive_x()
         max_speed, ball_distance = safety_limits(phase, side)
-        if message is None:
-            return GameState(
-                phase=phase,
-                side=side,
-                since=self._since,
-                max_speed=max_speed,
-                ball_distance=ball_distance,
-                we_attack_positive_x=positive,
-                our_color=self._our_color,
-            )
-        next_command = message.next_command
-        ours, theirs = self._teams()
+        stage_time_left: float | None = None
+        placement_target: tuple[float, float] | None = None
+        next_phase: GamePhase | None = None
+        next_side: Side | None = None
+        events: tuple[GameEventReport, ...] = ()
+        if message is not None:  # what the Referee message adds
+            stage_time_left = _finite_or_none(message.stage_time_left)
+            placement_target = _our_target(message.designated_position, positive)
+            next_command = message.next_command
+            if next_command is not None:
+                next_phase = _PHASE_OF.get(next_command, GamePhase.RUNNING)
+                next_side = self._side(command_color(next_command))
+            events = self._game_events(message, positive)
         names: tuple[str, str] = ("", "")
         scores: tuple[int, int] = (0, 0)
         keepers: tuple[int | None, int | None] = (None, None)
+        ours, theirs = self._teams()
         if ours is not None and theirs is not None:  # both teams' infos, else none of them
             names, scores = (ours.name, theirs.name), (ours.score, theirs.score)
             keepers = (ours.goalkeeper, theirs.goalkeeper)
@@ -222,11 +224,11 @@ class GameStateMachine:
             ball_distance=ball_distance,
             we_attack_positive_x=positive,
             our_color=self._our_color,
-            stage_time_left=_finite_or_none(message.stage_time_left),
-            ball_placement_target=_our_target(message.designated_position, positive),
-            next_phase=None if next_command is None else _PHASE_OF.get(next_command, GamePhase.RUNNING),
-            next_side=None if next_command is None else self._side(command_color(next_command)),
-            game_events=self._game_events(message, positive),
+            stage_time_left=stage_time_left,
+            ball_placement_target=placement_target,
+            next_phase=next_phase,
+            next_side=next_side,
+            game_events=events,
             our_name=names[0],
             their_name=names[1],
             our_score=scores[0],
