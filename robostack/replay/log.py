@@ -141,7 +141,7 @@ def _add(team: TeamLog, suffix: str, message: Message, source: str, keep: frozen
     where = f"{team.prefix}{suffix} at {message.log_time} ns"
     if suffix == schemas.CONFIG:
         if team.config is None:
-            team.config = _json(message.data, source, where)
+            team.config = json_document(message.data, source, where)
         return
     if suffix in (schemas.RADIO_TX, schemas.RADIO_RX):
         link, data = _radio(message.data, source, where, need_link=not team.link_url)
@@ -167,7 +167,7 @@ def _mark_time(data: bytes, source: str, where: str) -> float | None:
     if head is not None:
         number = head.group(1)
         return None if number == b"null" else float(number)
-    t = _json(data, source, where).get("t")
+    t = json_document(data, source, where).get("t")
     return float(t) if isinstance(t, int | float) and not isinstance(t, bool) else None
 
 
@@ -177,7 +177,7 @@ def _radio(data: bytes, source: str, where: str, *, need_link: bool) -> tuple[st
     if fast is not None:
         link, encoded = (json.loads(fast.group(1)) if need_link else ""), fast.group(2)
     else:
-        document = _json(data, source, where)
+        document = json_document(data, source, where)
         link, encoded = document.get("link", ""), document.get("data")
     try:
         if not isinstance(encoded, bytes | str):
@@ -187,7 +187,8 @@ def _radio(data: bytes, source: str, where: str, *, need_link: bool) -> tuple[st
         raise ConfigError(source, where, "a radio frame {link, data: base64}", data) from None
 
 
-def _json(data: bytes, source: str, where: str) -> Any:
+def json_document(data: bytes, source: str, where: str) -> Any:
+    """``data`` as a JSON object; ``ConfigError`` naming ``source`` and ``where`` for anything else."""
     try:
         document = json.loads(data)
     except (UnicodeDecodeError, json.JSONDecodeError):

@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import json
 from collections import Counter
-from collections.abc import Mapping, Sequence
+from collections.abc import Collection, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -30,7 +30,7 @@ from robostack.core.estimate import MAX_GAP_S, Counts, Step, tally
 from robostack.errors import ConfigError
 from robostack.model.world import TeamColor
 from robostack.recording import schemas
-from robostack.replay.log import RecordingLog, TeamLog, read_log
+from robostack.replay.log import RecordingLog, TeamLog, json_document, read_log
 from robostack.vision.ball_holder import RobotPose, find_holder
 from robostack.vision.tracker_config import TrackerConfig
 
@@ -92,9 +92,11 @@ def measure(paths: Sequence[str], team: str | None = None) -> Measured:
                 continue
             orderings.update(found)
             measured.append(where)
-            for robot_id, robot_steps in _steps(team_log, log.source).items():
+            team_steps = _steps(team_log, log.source)
+            for robot_id, robot_steps in team_steps.items():
                 steps[f"{where} robot {robot_id}"] = robot_steps
-            to_goal += _to_goal(team_log, log.source)
+            goals_at = {step.t for robot_steps in team_steps.values() for step in robot_steps if step.mission}
+            to_goal += _to_goal(team_log, log.source, goals_at)
     if not measured:
         what = "an order-based team (its /config with orderings)" + (f" named {team!r}" if team else "")
         found_teams = ", ".join(f"{where}: {why}" for where, why in skipped) or "none"
@@ -149,29 +151,31 @@ def _steps(team: TeamLog, source: str) -> dict[int, list[Step]]:
     return out
 
 
-def _to_goal(team: TeamLog, source: str) -> ToGoal:
-    """The team's possession starts and goals on its running-play clock (see the module docstring)."""
+def _to_goal(team: TeamLog, source: str, goals_at: Collection[float]) -> ToGoal:
+    """The team's possession starts and goals on its running-play clock (see the module docstring); ``goals_at``
+    the ticks' ``t`` at which its mission held (from its ``/decisions``, read once by :func:`_steps`)."""
     tracker = TrackerConfig()
     clock, last_t, last_running = 0.0, None, False
     holder: bool | None = None  # since play resumed: None nobody held the ball, True we did, False they did
     starts: list[tuple[float, int]] = []  # (clock, how many goals came before it)
     goals: list[float] = []
     for event in team.events:
-        if event.topic == schemas.WORLD and event.data:
-            document = _document(event.data, source, f"{team.prefix}{schemas.WORLD} at {event.log_time} ns")
-            t = document.get("t")
-            if not isinstance(t, int | float):
-                continue
-            if last_t is not None and last_running and 0.0 <= t - last_t <= MAX_GAP_S:
-                clock += t - last_t
-            last_t, last_running = t, document.get("phase") == RUNNING
-            if not last_running:
-                holder = None
-                continue
+        if event.topic != schemas.WORLD or not event.data:
+            continue
+        where = f"{team.prefix}{schemas.WORLD} at {event.log_time} ns"
+        document = json_document(event.data, source, where)
+        t = document.get("t")
+        if not isinstance(t, int | float):
+            continue
+        if last_t is not None and last_running and 0.0 <= t - last_t <= MAX_GAP_S:
+            clock += t - last_t
+        last_t, last_running = t, document.get("phase") == RUNNING
+        if not last_running:
+            holder = None
+        else:
             try:
                 held = _held_by_us(document, tracker)
             except (AttributeError, KeyError, TypeError, ValueError) as error:
-                where = f"{team.prefix}{schemas.WORLD} at {event.log_time} ns"
                 raise ConfigError(
                     source, where, "a /world message {t, phase, ours, theirs, ball}", str(error)
                 ) from None
@@ -179,12 +183,10 @@ def _to_goal(team: TeamLog, source: str) -> ToGoal:
                 holder = held
                 if held:
                     starts.append((clock, len(goals)))
-        elif event.topic == schemas.DECISIONS:
-            where = f"{team.prefix}{schemas.DECISIONS} at {event.log_time} ns"
-            robots = _document(event.data, source, where).get("robots", ())
-            if any(isinstance(robot, Mapping) and robot.get("mission") is True for robot in robots):
-                # the goal seen at this tick (its /world came just before it: the same clock)
-                goals.append(clock)
+        if (
+            t in goals_at
+        ):  # the goal seen at this tick (its /decisions came after this /world: the same clock)
+            goals.append(clock)
     end = clock
     times, observed = [], []
     for start, before in starts:
@@ -207,13 +209,3 @@ def _held_by_us(document: Mapping[str, Any], tracker: TrackerConfig) -> bool | N
     ]
     held = find_holder(ball["x"], ball["y"], poses, tracker.dribbler_distance, tracker.hold_radius)
     return None if held is None else held.key[0] is TeamColor.YELLOW
-
-
-def _document(data: bytes, source: str, where: str) -> Mapping[str, Any]:
-    try:
-        document = json.loads(data)
-    except (UnicodeDecodeError, ValueError):
-        raise ConfigError(source, where, "a JSON message", bytes(data[:40])) from None
-    if not isinstance(document, Mapping):
-        raise ConfigError(source, where, "a JSON object", document)
-    return document

@@ -168,10 +168,6 @@ def _world(t: float, phase: str, holder: str | None) -> tuple[str, dict[str, obj
     }
 
 
-def _decided(t: float, mission: bool = False) -> tuple[str, dict[str, object]]:
-    return "/decisions", {"t": t, "robots": [{"robot_id": 0, "mission": mission}]}
-
-
 def test_time_to_goal_runs_on_the_running_clock_from_each_possession_start() -> None:
     from robostack.replay.measure import _to_goal
 
@@ -182,12 +178,11 @@ def test_time_to_goal_runs_on_the_running_clock_from_each_possession_start() -> 
         _world(0.3, "RUNNING", "theirs"),
         _world(0.4, "STOP", None),  # clock 0.4; stops while not running
         _world(5.0, "RUNNING", "ours"),  # clock still 0.4: start 2 (play resumed)
-        _world(5.3, "STOP", None),  # clock 0.7 ...
-        _decided(5.3, mission=True),  # ... our goal seen at it
+        _world(5.3, "STOP", None),  # clock 0.7: our goal seen at it (the mission in /decisions)
         _world(9.0, "RUNNING", "ours"),  # start 3 at 0.7
         _world(9.2, "RUNNING", None),  # clock 0.9: the record ends, start 3 censored
     ]
-    to_goal = _to_goal(_team(*messages), "test.mcap")
+    to_goal = _to_goal(_team(*messages), "test.mcap", goals_at={5.3})
     assert to_goal.goals == 1
     assert to_goal.observed == (True, True, False)
     assert to_goal.times == pytest.approx((0.6, 0.3, 0.2))
@@ -224,8 +219,8 @@ def test_a_broken_world_message_is_an_error_naming_the_file_and_the_message() ->
     for robots in ([{"x": 0.0, "y": 0.0, "theta": 0.0}], [[0.0, 0.0]]):  # no id; not an object
         broken = _team(("/world", {"t": 0.0, "phase": "RUNNING", "ours": robots, "ball": ball}))
         with pytest.raises(ConfigError, match=r"bad\.mcap.*/yellow/world at 0 ns"):
-            _to_goal(broken, "bad.mcap")
+            _to_goal(broken, "bad.mcap", goals_at=())
     garbage = TeamLog("/yellow")
     garbage.events.append(Event("/world", 5, b"\xff not json", None))
     with pytest.raises(ConfigError, match="a JSON message"):
-        _to_goal(garbage, "bad.mcap")
+        _to_goal(garbage, "bad.mcap", goals_at=())
