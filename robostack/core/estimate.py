@@ -191,21 +191,23 @@ def tally(steps: Mapping[Agent, Sequence[Step]], orderings: Mapping[str, Sequenc
                 and mission_at[index + 1] - following.t <= MISSION_LAG_S
             ):
                 following = replace(following, mission=True)  # the mission, seen a moment later
-            ranks = rank.get(step.ordering, {})
-            outcome, by_order = _outcome(step, following, ranks)
-            tally_of.by_order += by_order
-            advanced = _progress(step, following, ranks)
+            if following is None or _censored(step, following):
+                tally_of.censored += 1
+                run_start = None
+                continue
+            duration = following.t - run_start.t
+            advanced = _progress(step, following, rank.get(step.ordering, {}))
             if advanced is not None:
                 tally_of.advanced += advanced
                 tally_of.fell_back += not advanced
-                assert following is not None
-                tally_of.decided_durations.append(following.t - run_start.t)
+                tally_of.decided_durations.append(duration)
+            outcome, by_order = _outcome(following, advanced)
+            tally_of.by_order += by_order
             if outcome is None:
                 tally_of.censored += 1
             elif outcome:
                 tally_of.successes += 1
-                assert following is not None
-                tally_of.durations.append(following.t - run_start.t)
+                tally_of.durations.append(duration)
             else:
                 tally_of.failures += 1
             run_start = None
@@ -229,35 +231,27 @@ def _continues(before: Step, after: Step) -> bool:
     )
 
 
-def _censored(last: Step, following: Step | None) -> bool:
-    """The activation ending at ``last`` has no outcome: the record ends or has a gap, or the ordering changes
+def _censored(last: Step, following: Step) -> bool:
+    """The activation ending at ``last`` has no outcome at ``following``: a gap, or the ordering changes
     without the mission (a goal switches the game to STOP, and so the ordering, in the same tick: that is the
-    mission reached, not a censored run)."""
-    return (
-        following is None
-        or not 0.0 <= following.t - last.t <= MAX_GAP_S
-        or (following.ordering != last.ordering and not following.mission)
+    mission reached, not a censored run). The record's end censors too (no ``following``: the caller's)."""
+    return not 0.0 <= following.t - last.t <= MAX_GAP_S or (
+        following.ordering != last.ordering and not following.mission
     )
 
 
-def _outcome(last: Step, following: Step | None, rank: Mapping[str, int]) -> tuple[bool | None, bool]:
-    """Success, failure, or ``None`` (censored) for an activation whose last step is ``last``; and whether the
-    ordering judged it (no ψ at the hand-over in the record)."""
-    if _censored(last, following):
-        return None, False
-    assert following is not None
+def _outcome(following: Step, advanced: bool | None) -> tuple[bool | None, bool]:
+    """The ``psi`` rule's success, failure, or ``None`` (censored) for an activation handed over at
+    ``following``, and whether the ordering judged it: a record without ψ at the hand-over falls back on the
+    ``progress`` rule's verdict ``advanced``."""
     if following.mission or following.handed_over is not None:
         return following.mission or bool(following.handed_over), False
-    up = _progress(last, following, rank)
-    return up, up is not None
+    return advanced, advanced is not None
 
 
-def _progress(last: Step, following: Step | None, rank: Mapping[str, int]) -> bool | None:
-    """The ``progress`` rule: the mission or a higher EA next (``True``), a lower one or none (``False``),
-    censored or not comparable (``None``)."""
-    if _censored(last, following):
-        return None
-    assert following is not None
+def _progress(last: Step, following: Step, rank: Mapping[str, int]) -> bool | None:
+    """The ``progress`` rule at an uncensored hand-over: the mission or a higher EA next (``True``), a lower
+    one or none (``False``), not comparable (``None``)."""
     if following.mission:
         return True
     if following.active is None:  # no φ held: the stop a hole in the preconditions gets

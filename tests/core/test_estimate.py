@@ -199,3 +199,16 @@ def test_kaplan_meier_is_a_non_increasing_step_in_zero_one(samples: list[tuple[f
     times, values = kaplan_meier([t for t, _ in samples], [seen for _, seen in samples])
     assert times == sorted(set(times)) and len(times) == len(values)
     assert all(0.0 <= v <= 1.0 for v in values) and values == sorted(values, reverse=True)
+
+
+def test_a_mission_soon_after_a_phase_switch_is_the_eas_not_a_censored_run() -> None:
+    """A free kick taken (its ordering left for running play's) and the goal seen 0.2 s later: a success of the
+    kick; the same phase switch with no goal after it stays censored."""
+    orderings = {**ORDER, "free_kick_ours": ["wander", "free_kick"]}
+    kick = run(("free_kick", 3), ordering="free_kick_ours")
+    scored = [*kick, *run(("wander", 20), start=0.03), Step(0.23, "stop", None, None, True)]
+    no_goal = [*kick, *run(("wander", 200), start=0.03)]
+    counts = tally({"scored": scored}, orderings)["free_kick"]
+    assert (counts.successes, counts.advanced, counts.censored) == (1, 1, 0)
+    counts = tally({"no goal": no_goal}, orderings)["free_kick"]
+    assert (counts.decided, counts.censored) == (0, 1)
