@@ -20,7 +20,7 @@ cleared when they end — and the one-off refusals (a geometry packet, a camera 
 per :data:`ONE_OFF_INTERVAL` s of each kind.
 
 A :class:`PipelineTap` (a recorder, :mod:`robostack.recording`) set as :attr:`TeamPipeline.tap` sees every
-datagram as received and every tick as decided; with none set nothing changes.
+datagram as received, every tick as decided and every change of link; with none set nothing changes.
 
 Pipelines that receive the same vision datagrams at the same times — both stacks of an in-process match — may
 share one decode and one tracker (:class:`SharedVision`): the shared part is only what their equal tracker
@@ -102,6 +102,9 @@ class PipelineTap(Protocol):
     def referee(self, datagram: bytes, now: float) -> None: ...
 
     def ticked(self, pipeline: TeamPipeline, tick: Tick) -> None: ...
+
+    def linked(self, pipeline: TeamPipeline, now: float, why: str) -> None:
+        """The pipeline goes on with another link (:meth:`TeamPipeline.replace_link`), ``None`` while down."""
 
 
 class SharedVision:
@@ -366,13 +369,16 @@ class TeamPipeline:
 
         The old link is not closed here, and the new one's ``tap`` is its owner's to set (the daemon keeps the
         recorder's on every link it opens). With no link the pipeline still decides every tick, the frames go
-        nowhere, and the link is reported lost (``LINK_LOST``, with ``why``) until a new one answers.
+        nowhere, and the link is reported lost (``LINK_LOST``, with ``why``) until a new one answers. The
+        pipeline's tap is told (a recording's ``/radio/link``: the replay changes links where this did).
         """
         old, self.link = self.link, link
         if link is None:
             self.link_state = LinkState.LOST
-            detail = why or f"{old.url if old is not None else 'the link'}: closed"
-            self._alert(AlertKind.LINK_LOST, True, now, detail=detail)
+            why = why or f"{old.url if old is not None else 'the link'}: closed"
+            self._alert(AlertKind.LINK_LOST, True, now, detail=why)
+        if self.tap is not None:
+            self.tap.linked(self, now, why if link is None else "")
 
     def close(self) -> None:
         """Stop every robot (the link sends its stop frames) and release the link. Safe twice."""

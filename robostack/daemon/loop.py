@@ -111,11 +111,6 @@ class Daemon:
         self._fresh: float | None = None  # receive time of the newest detection not yet ticked on
         self._next_report = self.start + self.timing.status_interval
         self._diagnosed = LatencyWindow()
-        # The first try at once, so that the recording's first frames name the link; one that does not open is
-        # reported lost from the start, as one that fails later is.
-        if radio.ensure(self.start) is None:
-            pipeline.replace_link(None, self.start, f"{radio.error}; reopening")
-        self._sync_link(self.start)
         # The file and the live view are fed the same messages (a Tee: the file first, its drops are reported).
         sinks: list[MessageSink] = [sink for sink in (recorder, live) if sink is not None]
         self._recorded = bool(sinks)
@@ -124,7 +119,12 @@ class Daemon:
             team = TeamRecorder(sink, pipeline, clock=clock, link_url=radio.url)
             team.latency = self._diagnosed.take  # /diagnostics: the latencies since the previous one
             team.attach()
-            radio.tap = team.radio  # and on every link the keeper opens later
+            radio.tap = team.radio  # on every link the keeper opens
+        # The first try at once, recorded (``/radio/link``: open, or down), so that the recording's first frames
+        # name the link; one that does not open is reported lost from the start, as one that fails later is.
+        if radio.ensure(self.start) is None:
+            pipeline.replace_link(None, self.start, f"{radio.error}; reopening")
+        self._sync_link(self.start)
 
     def stop(self) -> None:
         """Leave the loop at its next pass (safe from a signal handler: it only sets a flag)."""
@@ -154,6 +154,7 @@ class Daemon:
                 self._fresh = received
         now = self._clock()
         self.radio.ensure(now)
+        self._sync_link(now)  # a reopened link is the pipeline's (and recorded so) before its telemetry
         self.radio.drain(now)
         self._sync_link(now)
         if self._clock() >= self._deadline():

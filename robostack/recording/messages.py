@@ -154,6 +154,11 @@ def radio_message(link: str, data: bytes) -> bytes:
     return b'{"link":' + _json_text(link) + b',"data":"' + base64.b64encode(data) + b'"}'
 
 
+def link_message(link: str, state: str, detail: str) -> bytes:
+    """``/radio/link``: the pipeline's link changed to ``state`` (``open``: a new link; ``down``: none)."""
+    return _dumps({"link": link, "state": state, "detail": detail})
+
+
 @cache
 def _json_text(text: str) -> bytes:
     return json.dumps(text).encode()

@@ -5,7 +5,7 @@ Two kinds of channel:
 - the SSL datagrams exactly as received (``/vision/wrapper``, ``/referee``): message encoding ``protobuf``,
   the schema a ``FileDescriptorSet`` built from the generated modules' ``DESCRIPTOR`` (the file and every
   file it imports), as the MCAP well-known encodings ask;
-- everything the stack made of them (``/radio/tx``, ``/radio/rx``, ``/world``, ``/decisions``,
+- everything the stack made of them (``/radio/tx``, ``/radio/rx``, ``/radio/link``, ``/world``, ``/decisions``,
   ``/diagnostics``, ``/config``): message encoding ``json``, schema encoding ``jsonschema`` with a real JSON
   schema per channel. The radio frames are the wire bytes in base64 (``contentEncoding``), so they stay exact;
 - ``/foxglove/scene``: ``foxglove.SceneUpdate`` (protobuf, foxglove-schemas-protobuf), for Foxglove's 3D panel.
@@ -72,6 +72,8 @@ def _json(topic: str, name: str, schema: dict[str, Any]) -> ChannelSpec:
 
 
 # ---- the JSON schemas ----
+
+LINK_OPEN, LINK_DOWN = LINK_STATES = ("open", "down")  # ``/radio/link``'s states
 
 NUMBER_OR_NULL = {"type": ["number", "null"]}
 STRING = {"type": "string"}
@@ -166,6 +168,20 @@ RADIO_SCHEMA = _object(
         },
     }
 )
+LINK_SCHEMA = _object(
+    {
+        "link": {**STRING, "description": "the link's URL"},
+        "state": {
+            "enum": list(LINK_STATES),
+            "description": "open: the pipeline sends through a link opened now (its sequence numbers from 0); "
+            "down: through none (the port failed or did not open), its frames go nowhere",
+        },
+        "detail": {**STRING, "description": "why the link is down (empty when open)"},
+    }
+)
+LINK_SCHEMA["description"] = (
+    "The pipeline's link changed (the field daemon's reopened port): an input of the replay, which does the same"
+)
 CONFIG_SCHEMA = {
     "type": "object",
     "description": "The resolved configuration at start: the pipeline's settings, the team, its orderings",
@@ -182,6 +198,7 @@ def channels() -> dict[str, ChannelSpec]:
         _protobuf("/referee", ssl_gc_referee_message_pb2.DESCRIPTOR, "Referee"),
         _json("/radio/tx", "robostack.RadioFrame", RADIO_SCHEMA),
         _json("/radio/rx", "robostack.RadioFrame", RADIO_SCHEMA),
+        _json("/radio/link", "robostack.RadioLink", LINK_SCHEMA),
         _json("/world", "robostack.World", WORLD_SCHEMA),
         _json("/decisions", "robostack.Decisions", DECISIONS_SCHEMA),
         _json("/diagnostics", "robostack.Diagnostics", DIAGNOSTICS_SCHEMA),
@@ -201,11 +218,12 @@ def legacy_vision() -> ChannelSpec:
 
 
 VISION_LEGACY = "/vision/legacy"
-VISION, REFEREE, RADIO_TX, RADIO_RX, WORLD, DECISIONS, DIAGNOSTICS, CONFIG, SCENE = (
+VISION, REFEREE, RADIO_TX, RADIO_RX, RADIO_LINK, WORLD, DECISIONS, DIAGNOSTICS, CONFIG, SCENE = (
     "/vision/wrapper",
     "/referee",
     "/radio/tx",
     "/radio/rx",
+    "/radio/link",
     "/world",
     "/decisions",
     "/diagnostics",

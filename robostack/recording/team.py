@@ -8,6 +8,8 @@ daemon's one team, ``/yellow`` and ``/blue`` for both teams of an in-process mat
 
 - ``/vision/wrapper``, ``/referee``: every datagram exactly as received, at its receive time ``now``;
 - ``/radio/tx``, ``/radio/rx``: every frame sent and received, at the stack's clock when it went or came;
+- ``/radio/link``: every change of the pipeline's link (``TeamPipeline.replace_link``: the field daemon's port
+  failed, ``down``, or was opened, ``open``, at start too), at its time: the replay does the same;
 - ``/world``, ``/decisions``, ``/foxglove/scene``: every tick, at the tick's ``now``;
 - ``/diagnostics``: every ``diagnostics_interval`` s of the tick clock, and at once on a new alert or a
   changed link state;
@@ -63,6 +65,7 @@ class TeamRecorder:
         self._referee = handle[schemas.REFEREE]
         self._tx = handle[schemas.RADIO_TX]
         self._rx = handle[schemas.RADIO_RX]
+        self._link = handle[schemas.RADIO_LINK]
         self._world = handle[schemas.WORLD]
         self._decisions = handle[schemas.DECISIONS]
         self._diagnostics = handle[schemas.DIAGNOSTICS]
@@ -133,6 +136,13 @@ class TeamRecorder:
             latency=latency,
         )
         self.recorder.record(self._diagnostics, log_time_ns(t), message)
+
+    def linked(self, pipeline: TeamPipeline, now: float, why: str) -> None:
+        link = pipeline.link
+        state = schemas.LINK_DOWN if link is None else schemas.LINK_OPEN
+        url = self._link_url if link is None else link.url
+        message = partial(messages.link_message, url, state, why)
+        self.recorder.record(self._link, log_time_ns(now), message)
 
     def radio(self, direction: str, data: bytes) -> None:
         channel = self._tx if direction == "tx" else self._rx

@@ -8,7 +8,9 @@ recorded: ``/yellow`` and ``/blue`` for an in-process match, ``""`` for the fiel
 (``robostack.recording.TeamRecorder``).
 
 Only what a replay feeds or compares is kept: the datagrams, the radio frames (their bytes, base64 undone),
-and the tick marks (``/world``, or ``/decisions`` in a file without ``/world``) with their exact times.
+the link's changes (``/radio/link``, checked: its ``data`` the state, ``open`` or ``down``, and its ``detail``
+the reason) and the tick marks (``/world``, or ``/decisions`` in a file without ``/world``) with their exact
+times.
 """
 
 from __future__ import annotations
@@ -33,7 +35,7 @@ FED = (schemas.VISION, schemas.REFEREE, schemas.RADIO_RX)
 """What the replay hands the pipeline and its link, as the stack received it."""
 MARKS = (schemas.WORLD, schemas.DECISIONS)
 """Topics one of which is recorded once per tick, at the tick's time (``/world`` preferred)."""
-SUFFIXES = (*FED, schemas.RADIO_TX, *MARKS, schemas.DIAGNOSTICS, schemas.CONFIG)
+SUFFIXES = (*FED, schemas.RADIO_TX, schemas.RADIO_LINK, *MARKS, schemas.DIAGNOSTICS, schemas.CONFIG)
 
 
 @dataclass(frozen=True, slots=True)
@@ -41,13 +43,15 @@ class Event:
     """One recorded message: its topic without the team prefix, its log time (ns) and its payload.
 
     ``t`` is the exact time of a tick mark (its JSON ``t``, full precision), else ``None``; ``data`` is the
-    radio frame's bytes for ``/radio/tx`` and ``/radio/rx``.
+    radio frame's bytes for ``/radio/tx`` and ``/radio/rx``, the state (``open``, ``down``) for ``/radio/link``,
+    whose ``detail`` says why it is down.
     """
 
     topic: str
     log_time: int
     data: bytes
     t: float | None = None
+    detail: str = ""
 
 
 def team_name(prefix: str) -> str:
@@ -147,6 +151,10 @@ def _add(team: TeamLog, suffix: str, message: Message, source: str, keep: frozen
         link, data = _radio(message.data, source, where, need_link=not team.link_url)
         team.link_url = team.link_url or link
         team.events.append(Event(suffix, message.log_time, data))
+    elif suffix == schemas.RADIO_LINK:
+        link, state, detail = _link_change(message.data, source, where)
+        team.link_url = team.link_url or link
+        team.events.append(Event(suffix, message.log_time, state.encode(), detail=detail))
     elif suffix in MARKS:
         team.marks[suffix] = team.marks.get(suffix, 0) + 1
         kept = bytes(message.data) if suffix in keep else b""
@@ -185,6 +193,16 @@ def _radio(data: bytes, source: str, where: str, *, need_link: bool) -> tuple[st
         return str(link), base64.b64decode(encoded, validate=True)
     except (binascii.Error, ValueError):
         raise ConfigError(source, where, "a radio frame {link, data: base64}", data) from None
+
+
+def _link_change(data: bytes, source: str, where: str) -> tuple[str, str, str]:
+    """A ``/radio/link`` message's URL, state and detail; ``ConfigError`` for another shape."""
+    document = json_document(data, source, where)
+    link, state, detail = (document.get(key) for key in ("link", "state", "detail"))
+    if state not in schemas.LINK_STATES or not isinstance(link, str) or not isinstance(detail, str):
+        expected = "a link change {link, state: " + " or ".join(schemas.LINK_STATES) + ", detail}"
+        raise ConfigError(source, where, expected, bytes(data[:80]))
+    return link, state, detail
 
 
 def json_document(data: bytes, source: str, where: str) -> Any:

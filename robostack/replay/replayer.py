@@ -6,6 +6,10 @@ recorded time:
 
 - ``/vision/wrapper``, ``/referee``: handed to the pipeline, as the stack received them;
 - ``/radio/rx``: handed to the link, which decodes it at the next ``recv`` (the link's health follows);
+- ``/radio/link``: the recorded pipeline went on with another link (the field daemon's port failed, or was
+  opened): ``down``, the replayed pipeline goes on with none (it decides, its frames go nowhere, as the
+  recorded ones did); ``open``, with a new :class:`~robostack.replay.link.ReplayLink` (its sequence numbers
+  from 0, as a reopened port's). A recording from before this channel has none: one link throughout;
 - ``/radio/tx``: kept as the recorded frames of the next tick (a tick's frames are written before its
   ``/world`` and ``/decisions``, in the same call);
 - the tick mark (``/world``, or ``/decisions``): ``tick(t)`` at the mark's exact ``t``; the frames the link
@@ -13,7 +17,8 @@ recorded time:
 
 After the last tick the pipeline is closed and the link's stop frames are compared with the frames recorded
 after the last tick — when the recording has any (a killed recording has none, and then the close is not
-compared).
+compared), or when the recorded link was down at the end (no stop frame could go out, none is recorded, and
+the replayed pipeline, on no link, sends none either).
 
 The recorded clock: a tick's time is its mark's JSON ``t`` (full precision). A datagram's is its log time
 (ns); when that log time is a tick's too, the tick's exact ``t`` is used (the in-process match hands the
@@ -142,7 +147,11 @@ class Replayer:
         self.first_tick = 0.0 if first is None else self._time(first)
         self.from_s = from_s
         self.clock = _Clock()
-        self.link = ReplayLink(team.link_url, clock=self.clock, stop_robots=config.robot_ids or ALL_ROBOTS)
+        self._stop_robots = config.robot_ids or ALL_ROBOTS
+        self.link_url = team.link_url
+        self.link: ReplayLink | None = ReplayLink(
+            self.link_url, clock=self.clock, stop_robots=self._stop_robots
+        )
         self.sent: list[bytes] = []
         self.pipeline = TeamPipeline(config, policy, self.link)
         self._recorded_tap = None
@@ -213,14 +222,28 @@ class Replayer:
         elif topic == schemas.REFEREE:
             self.pipeline.referee(event.data, now)
         elif topic == schemas.RADIO_RX:
-            self.link.hear(event.data)
-            self.link.drain()
+            if self.link is not None:  # (a recording has no telemetry while its link is down)
+                self.link.hear(event.data)
+                self.link.drain()
+        elif topic == schemas.RADIO_LINK:
+            self._relink(event, now)
         elif topic == schemas.RADIO_TX:
             self.pending.append(event.data)
         elif topic == self.mark:
             self._tick(now)
         if topic == schemas.DECISIONS and self.counted:
             self.decided(event)
+
+    def _relink(self, event: Event, now: float) -> None:
+        """The recorded pipeline's link changed (``/radio/link``): the replayed one's does the same."""
+        old, self.link = self.link, None
+        if old is not None:  # its close's stop frames are no frames of the recording (the daemon's neither)
+            old.tap = None
+            old.close()
+        if event.data == schemas.LINK_OPEN.encode():
+            self.link = ReplayLink(self.link_url, clock=self.clock, stop_robots=self._stop_robots)
+            self.link.tap = self._tapped
+        self.pipeline.replace_link(self.link, now, event.detail)
 
     def decided(self, event: Event) -> None:
         """A recorded ``/decisions`` message, after the tick it belongs to (:attr:`last`) ran; in the
@@ -251,7 +274,8 @@ class Replayer:
         """Close the pipeline (its link sends the stop frames) and compare them with the recorded close."""
         self.sent.clear()
         self.pipeline.close()
-        if not self.pending:
+        down = self.pipeline.link is None and self.close_state == "not recorded"  # down at the end, recorded
+        if not self.pending and not down:
             return
         what = first_difference(self.pending, self.sent)
         self.close_state = "identical" if what is None else "different"

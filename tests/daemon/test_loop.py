@@ -291,13 +291,35 @@ def test_writes_that_keep_failing_make_the_port_failed(closing: list[Daemon]) ->
     assert run.radio.failures == 1 and run.radio.link is not first and first.closed
 
 
-def recorded(path: Path, seconds: float, *, halt_at: float | None = None) -> Daemon:
+def fail_port(link: RadioLink | None) -> None:
+    """The port under ``link`` fails as a device that went away does: every read raises ``EIO``."""
+
+    def read(size: int = 1) -> bytes:
+        raise OSError(5, "Input/output error (test)")
+
+    assert link is not None
+    link._port.read = read  # type: ignore[attr-defined]  # a SerialLink's pyserial port
+
+
+def recorded(
+    path: Path,
+    seconds: float,
+    *,
+    halt_at: float | None = None,
+    fail_at: Sequence[float] = (),
+    refuse: int = 0,
+) -> Daemon:
     """A daemon run for ``seconds`` on two cameras at 60 Hz and a FORCE_START (HALT at ``halt_at``), recorded to
-    ``path``; closed, so the file is finished."""
+    ``path``; its port fails at each of ``fail_at`` (reopened 0.25 s later), its first ``refuse`` opens fail;
+    closed, so the file is finished."""
     field = Field(
         frames_at(60, seconds, cameras=2), referee_at(RefereeCommand.FORCE_START, seconds, halt_at=halt_at)
     )
-    run, _ = daemon(field, recorder=Recorder(str(path), clock=field.clock))
+    base = Base(field.clock)
+    base.refuse = refuse
+    run, _ = daemon(field, base=base, recorder=Recorder(str(path), clock=field.clock))
+    for t in fail_at:
+        field.at(t, lambda: fail_port(run.radio.link))
     try:
         run.run(duration=seconds)
     finally:
@@ -351,3 +373,69 @@ def test_the_live_view_gets_the_recordings_messages_while_the_daemon_runs(tmp_pa
         ]
     assert run.ticks > 20 and len(recorded) == run.ticks
     assert [(log_time, data) for _, log_time, data in seen] == recorded  # the file's messages, as recorded
+
+
+def link_changes(path: Path) -> list[tuple[float, dict[str, str]]]:
+    with path.open("rb") as stream:
+        return [
+            (m.log_time / 1e9 - 100.0, json.loads(m.data))
+            for _, _, m in make_reader(stream).iter_messages(topics=[schemas.RADIO_LINK])
+        ]
+
+
+@pytest.mark.parametrize(
+    ("fail_at", "refuse", "seconds", "states"),
+    [
+        ((0.5,), 0, 1.5, "open down open"),  # failed, reopened 0.25 s later: the close's stop frames go out
+        ((0.3, 0.7), 0, 1.5, "open down open down open"),  # twice (the back-off doubled: up again at 1.2 s)
+        ((0.4,), 1, 1.5, "down open down open"),  # down from the start, up at 0.25 s, failed and reopened
+        ((1.3,), 0, 1.45, "open down"),  # down at the end: no stop frame went out, none is replayed
+    ],
+)
+def test_a_recording_across_a_link_failure_replays_identically(
+    tmp_path: Path, fail_at: tuple[float, ...], refuse: int, seconds: float, states: str
+) -> None:
+    """The link's changes are recorded (``/radio/link``) and the replay makes them: while the link is down the
+    replayed pipeline sends nothing either, and a reopened link's sequence numbers start from 0 again."""
+    from robostack.replay import read_log, replay_team
+
+    path = tmp_path / "failed.mcap"
+    run = recorded(path, seconds, halt_at=1.0, fail_at=fail_at, refuse=refuse)
+    up_at_end = states.endswith("open")
+    assert run.radio.failures == len(fail_at) + refuse and run.stops_sent is up_at_end
+    changes = link_changes(path)
+    assert all(violations(change, schemas.LINK_SCHEMA) == [] for _, change in changes)
+    assert [change["state"] for _, change in changes] == states.split()
+    assert changes[0][0] == 0.0  # the first try, at the start
+    assert all(change["detail"].endswith("; reopening") for _, change in changes if change["state"] == "down")
+    log = read_log(str(path))
+    result = replay_team(log.teams[0], log.source, finished=log.finished)
+    assert result.ticks == run.ticks and result.identical == result.ticks, result.first
+    assert result.close == "identical"
+
+    # Without the link's changes (a recording from before /radio/link) the replay differs where it used to.
+    team = log.teams[0]
+    team.events[:] = [event for event in team.events if event.topic != schemas.RADIO_LINK]
+    old = replay_team(team, log.source, finished=log.finished)
+    assert old.first is not None and old.identical < old.ticks
+    assert old.close == ("different" if up_at_end else "not recorded")
+
+
+def test_replay_check_says_identical_across_a_failure_and_names_a_damaged_link_change(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from tests.replay.conftest import run as replay
+    from tests.replay.test_replay import rewrite
+
+    path = tmp_path / "failed.mcap"
+    run = recorded(path, 1.0, fail_at=(0.5,))
+    code, out, err = replay(capsys, str(path), "--check")
+    assert code == 0 and f"team: identical {run.ticks}/{run.ticks} ticks, close identical" in out, out + err
+
+    def damaged(topic: str, index: int, data: bytes) -> bytes | None:
+        return data.replace(b'"down"', b'"up"') if topic == schemas.RADIO_LINK else data
+
+    bad = rewrite(path, tmp_path / "bad.mcap", damaged)
+    code, out, err = replay(capsys, str(bad), "--check")
+    assert code == 2 and out == "" and len(err.strip().splitlines()) == 1, err
+    assert "/radio/link at " in err and "expected a link change {link, state: open or down, detail}" in err

@@ -1,7 +1,7 @@
 """A small JSON-schema checker for the parts of the draft the recording's schemas use (no new dependency).
 
-``type`` (one or a list), ``properties``, ``required``, ``additionalProperties`` (false or a schema), ``items``
-and ``anyOf``; every other keyword (``description``, ``contentEncoding``, ``title``) is annotation.
+``type`` (one or a list), ``enum``, ``properties``, ``required``, ``additionalProperties`` (false or a schema),
+``items`` and ``anyOf``; every other keyword (``description``, ``contentEncoding``, ``title``) is annotation.
 """
 
 from __future__ import annotations
@@ -36,6 +36,8 @@ def violations(value: Any, schema: dict[str, Any], path: str = "$") -> list[str]
         kinds = [kinds] if isinstance(kinds, str) else kinds
         if not any(_is(value, kind) for kind in kinds):
             return [f"{path}: {value!r} is not {kinds}"]
+    if "enum" in schema and value not in schema["enum"]:
+        return [f"{path}: {value!r} is not one of {schema['enum']}"]
     found: list[str] = []
     if isinstance(value, dict):
         properties = schema.get("properties", {})

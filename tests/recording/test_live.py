@@ -21,7 +21,7 @@ from mcap.reader import make_reader
 from robostack.model.world import TeamColor
 from robostack.recording import Tee, channels
 from robostack.recording.live import LiveView, LiveViewError
-from robostack.recording.schemas import SCENE
+from robostack.recording.schemas import RADIO_LINK, SCENE
 from robostack.soccer.ordered import OrderedTeam
 from robostack.soccer.team import Team
 from sim.pacing import Pacer
@@ -199,7 +199,8 @@ def test_a_match_feeds_the_file_and_the_live_view_at_once(tmp_path: Path) -> Non
         summary = make_reader(stream).get_summary()
     assert summary is not None
     topics = {channel.topic for channel in summary.channels.values()}
-    assert topics == set(advertised)
+    # the file registers a channel with its first message; a match's links never change (no /radio/link)
+    assert topics == set(advertised) - {f"/{team}{RADIO_LINK}" for team in ("yellow", "blue")}
     assert live.unwatched > 0 and live.dropped == 0
 
 

@@ -14,7 +14,7 @@ from mcap.reader import make_reader
 from firmware_proto import RadioFrame, frames
 from robostack.errors import DecodeError
 from robostack.model.world import TeamColor
-from robostack.recording import Recorder, TeamRecorder, channels
+from robostack.recording import Recorder, TeamRecorder, channels, schemas
 from robostack.soccer.ordered import OrderedTeam
 from robostack.soccer.team import Team
 from robostack.vision.codec import VisionPacket
@@ -68,7 +68,13 @@ def test_a_recorded_match_has_every_topic_and_plays_the_same(tmp_path: Path) -> 
             summary.channels[channel].topic: count
             for channel, count in summary.statistics.channel_message_counts.items()
         }
-        expected = {f"/{team}{topic}" for team in ("yellow", "blue") for topic in channels()}
+        # every channel but /radio/link: a match's links never change
+        expected = {
+            f"/{team}{topic}"
+            for team in ("yellow", "blue")
+            for topic in channels()
+            if topic != schemas.RADIO_LINK
+        }
         assert set(counts) == expected
         assert all(count > 0 for count in counts.values()), counts
         assert (
@@ -139,5 +145,5 @@ def test_one_team_has_the_bare_topics_and_detaching_stops_the_recording() -> Non
     counts: dict[str, int] = {}
     for _, channel, _ in make_reader(output).iter_messages():
         counts[channel.topic] = counts.get(channel.topic, 0) + 1
-    assert set(counts) == set(channels())
+    assert set(counts) == set(channels()) - {schemas.RADIO_LINK}  # the match's link never changes
     assert counts["/world"] == counts["/decisions"] == 20  # nothing after detach

@@ -95,6 +95,7 @@ def sample_messages() -> dict[str, bytes]:
         "/referee": referee_datagram(),
         "/radio/tx": m.radio_message("pair://x", tx),
         "/radio/rx": m.radio_message("pair://x", tx[::-1]),
+        "/radio/link": m.link_message("pair://x", "down", "pair://x: read failed (test); reopening"),
         "/world": m.world_message(2.0, world, game),
         "/decisions": m.decisions_message(2.0, (decision,)),
         "/diagnostics": m.diagnostics_message(
@@ -146,12 +147,17 @@ def test_every_channel_round_trips(tmp_path: Path) -> None:
 
 
 def test_a_wrong_message_is_caught_by_the_schema_checker() -> None:
-    """The checker the round trip relies on does refuse: a robot without ``x``, a string for a number."""
+    """The checker the round trip relies on does refuse: a robot without ``x``, a string for a number, a link
+    state that is none of the schema's."""
     schema = json.loads(channels()["/world"].schema_data)
     world = json.loads(sample_messages()["/world"])
     del world["ours"][0]["x"]
     world["t"] = "two"
     assert len(violations(world, schema)) == 2
+    link = json.loads(sample_messages()["/radio/link"])
+    assert violations(link, json.loads(channels()["/radio/link"].schema_data)) == []
+    link["state"] = "up"
+    assert len(violations(link, json.loads(channels()["/radio/link"].schema_data))) == 1
 
 
 def test_a_cut_file_keeps_every_message_before_the_last_flush(tmp_path: Path) -> None:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import logging
 from pathlib import Path
 
 import pytest
@@ -28,7 +29,13 @@ def recording(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 
 def run(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
-    """``robostack replay ARGV``: its exit code, stdout and stderr."""
-    code = main(["replay", *argv])
+    """``robostack replay ARGV``: its exit code, stdout and stderr. The ``robostack`` logger's level is put back
+    after it (the command quiets the replayed stack's alerts, which must not quiet the tests that follow)."""
+    logger = logging.getLogger("robostack")
+    level = logger.level
+    try:
+        code = main(["replay", *argv])
+    finally:
+        logger.setLevel(level)
     out, err = capsys.readouterr()
     return code, out, err

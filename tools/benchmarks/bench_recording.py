@@ -102,6 +102,9 @@ class Capture:
         self.vision_in, self.radio = [], []
         self.referee_in = self.referee_in[-1:]
 
+    def linked(self, pipeline: TeamPipeline, now: float, why: str) -> None:
+        pass
+
 
 def _last_tick(match_name: str) -> tuple[TeamPipeline, Capture]:
     teams: dict[TeamColor, Team] = {TeamColor.YELLOW: OrderedTeam(), TeamColor.BLUE: BaselineTeam()}

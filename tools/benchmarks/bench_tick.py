@@ -59,6 +59,9 @@ class _RefereeTap:
     def ticked(self, pipeline: TeamPipeline, tick: Tick) -> None:
         pass
 
+    def linked(self, pipeline: TeamPipeline, now: float, why: str) -> None:
+        pass
+
 
 Step = tuple[float, list[bytes], bytes]
 """One tick's input: the receive time, the Referee datagrams since the tick before, the camera frame."""
