@@ -1,7 +1,7 @@
 """``LinkKeeper``: the field daemon's radio link, kept open — a failed port is reported, closed and reopened.
 
 A base station unplugged, a pty whose other end went away, a USB dongle that reset: the link's port fails
-(``LinkError`` from ``recv``, or writes that keep failing while no frame goes out). The keeper reports it once,
+(``LinkError`` from ``drain``, or writes that keep failing while no frame goes out). The keeper reports it once,
 closes the link (on a thread of its own: closing sends stop frames, which a dead port may take its write
 timeout to refuse, and the control loop must not wait for that) and tries to open the URL again after a
 back-off that starts at ``backoff_min`` and doubles up to ``backoff_max``. While the link is down a line says
@@ -94,16 +94,16 @@ class LinkKeeper:
         return link
 
     def drain(self, now: float) -> int:
-        """Take every frame the link holds (telemetry; the link updates its RTT and health); how many."""
+        """Take every frame the link holds, at most :data:`MAX_DRAIN` (``RadioLink.drain``: telemetry; the link
+        updates its RTT and health); how many. A port that fails (``LinkError``) fails the link: 0."""
         link = self.link
         if link is None:
             return 0
-        taken = 0
         try:
-            while taken < MAX_DRAIN and link.recv(0.0) is not None:
-                taken += 1
+            taken = len(link.drain(MAX_DRAIN))  # one clock reading and one loss check per read, not per frame
         except LinkError as error:
             self.fail(now, str(error))
+            return 0
         self.telemetry += taken
         return taken
 

@@ -254,6 +254,16 @@ def test_a_link_that_cannot_open_is_retried_with_back_off_while_the_loop_ticks(c
     assert run.pipeline.link_state.value == "lost"
 
 
+def fail_port(link: RadioLink | None) -> None:
+    """The port under ``link`` fails as a device that went away does: every read raises ``EIO``."""
+
+    def read(size: int = 1) -> bytes:
+        raise OSError(5, "Input/output error (test)")
+
+    assert link is not None
+    link._port.read = read  # type: ignore[attr-defined]  # a SerialLink's pyserial port
+
+
 def test_a_port_that_fails_is_closed_and_reopened_and_the_pipeline_sends_on_the_new_link(
     closing: list[Daemon],
 ) -> None:
@@ -262,11 +272,7 @@ def test_a_port_that_fails_is_closed_and_reopened_and_the_pipeline_sends_on_the_
     closing.append(run)
     first = run.radio.link
     assert first is not None
-
-    def fail_reads(timeout: float = 0.0) -> None:
-        raise LinkError(f"{first.url}: read failed: [Errno 5] Input/output error (test)")
-
-    field.at(0.5, lambda: setattr(first, "recv", fail_reads))
+    field.at(0.5, lambda: fail_port(first))
     run.run(duration=2.0)
     second = run.radio.link
     assert second is not None and second is not first and run.pipeline.link is second
@@ -289,16 +295,6 @@ def test_writes_that_keep_failing_make_the_port_failed(closing: list[Daemon]) ->
     field.at(0.3, lambda: setattr(first, "_write", broken))
     run.run(duration=1.0)
     assert run.radio.failures == 1 and run.radio.link is not first and first.closed
-
-
-def fail_port(link: RadioLink | None) -> None:
-    """The port under ``link`` fails as a device that went away does: every read raises ``EIO``."""
-
-    def read(size: int = 1) -> bytes:
-        raise OSError(5, "Input/output error (test)")
-
-    assert link is not None
-    link._port.read = read  # type: ignore[attr-defined]  # a SerialLink's pyserial port
 
 
 def recorded(

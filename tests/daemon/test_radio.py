@@ -9,7 +9,7 @@ from collections.abc import Iterator
 
 import pytest
 
-from robostack.daemon import LinkKeeper
+from robostack.daemon import LinkKeeper, radio
 from robostack.radio import LinkError, RadioLink, open_link
 from tests.radio.conftest import FakeClock
 
@@ -99,3 +99,37 @@ def test_writes_that_fail_while_frames_go_out_are_not_a_failed_port(
             link._write_errors += 1
         link_keeper.check()
     assert link_keeper.link is link and link_keeper.failures == 0
+
+
+def test_a_drain_takes_what_the_link_holds_at_most_max_drain_and_counts_it(
+    keeper: tuple[LinkKeeper, Opener], clock: FakeClock, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """``loop://`` hears every frame we send: the drain takes them (the link's own ``drain``), at most
+    ``MAX_DRAIN`` a pass (made 40 here: pyserial's loop buffer holds a few hundred frames), the rest at the
+    next; ``telemetry`` counts them over every pass."""
+    monkeypatch.setattr(radio, "MAX_DRAIN", 40)
+    link_keeper, opener = keeper
+    opener.refusing = False
+    link = link_keeper.ensure(clock.now)
+    assert link is not None
+    for _ in range(45):
+        link.send([])
+    assert link_keeper.drain(clock.now) == 40
+    assert link_keeper.drain(clock.now) == 5 and link_keeper.drain(clock.now) == 0
+    assert link_keeper.telemetry == 45 == link.stats().echoes_received
+
+
+def test_a_read_that_fails_fails_the_link(keeper: tuple[LinkKeeper, Opener], clock: FakeClock) -> None:
+    link_keeper, opener = keeper
+    opener.refusing = False
+    link = link_keeper.ensure(clock.now)
+    assert link is not None
+    link.send([])
+
+    def read(size: int = 1) -> bytes:
+        raise OSError(5, "Input/output error (test)")
+
+    link._port.read = read  # type: ignore[attr-defined]  # the device went away under its pyserial port
+    assert link_keeper.drain(clock.now) == 0
+    assert link_keeper.link is None and link_keeper.failures == 1 and link_keeper.telemetry == 0
+    assert link_keeper.error == "loop://: read failed: [Errno 5] Input/output error (test)"
