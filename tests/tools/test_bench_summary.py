@@ -52,7 +52,7 @@ def rows() -> list[Result]:
         row("replay_2v2", 0.02, 0.001, replay_realtime_factor=150.0, file_realtime_factor=900.0),
         row("vision_decode", 50e-6, 2e-6),
         row("tracker_frame", 100e-6, 2e-6),
-        row("radio_encode", 30e-6, 5e-6),
+        row("radio_encode_commands", 20e-6, 5e-6),
         row("radio_decode", 30e-6, 15e-6),
         row("order_decide_11", 300e-6, 4e-3),
     ]
@@ -82,6 +82,10 @@ def test_the_values_are_read_from_the_rows() -> None:
     assert summary["recording_overhead_pct"]["value"] == 2.0
     assert summary["replay_realtime_factor"]["reference"]["value"] == 900.0
     assert summary["serve_11v11_realtime_margin"]["detail"]["late_frames"] == 0
+    # the frame encode the stack sends with, not frames.encode(RadioFrame) (row radio_encode), and its reference
+    assert summary["radio_encode_us"]["value"] == 20.0
+    assert summary["radio_encode_us"]["reference"]["value"] == 5.0
+    assert summary["radio_encode_us"]["reference"]["ratio"] == 0.25
 
 
 def test_met_follows_each_target() -> None:

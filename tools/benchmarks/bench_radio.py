@@ -5,6 +5,12 @@ decoding every check of SPEC.md §7). Reference: the kind of packet SSL teams se
 ``struct.pack("<BhhhBB")`` per robot (id, vx and vy in mm/s, omega in mrad/s, kick, dribbler) with no range
 checks, no CRC, no framing and no sequence number. The ratio is what the checks and the framing cost.
 
+The frame encode the summary reports (``radio_encode_us``, row ``radio_encode_commands``) is the stack's: the
+records' words from the generated packer the converter calls (``pack_command_trusted``, the values checked
+already), then ``frames.encode_commands`` (the header, CRC-32 and COBS) — what ``RadioLink.send`` hands the
+port. ``frames.encode(RadioFrame)`` (row ``radio_encode``), which checks every field again and which the send
+path no longer calls, is kept as the generic encoder's row.
+
 Two more rows of the radio path (issue 12): the stack's ``Command`` → wire conversion (``WireConverter``: clamping
 into the wire's ranges, a stop for a non-finite value) against building the same ``RobotCommand`` records with no
 checks; and one round of telemetry (11 robots' reports encoded at the base station and read back by the stack's
@@ -25,6 +31,7 @@ from firmware_proto import (
     TelemetryFrame,
     frames,
 )
+from firmware_proto.records import pack_command_trusted
 from robostack.model.command import Command, KickKind
 from robostack.radio.wire import WireConverter
 from tools.benchmarks.harness import Comparison
@@ -164,6 +171,15 @@ def _conversion_rows() -> list[Comparison]:
     ]
 
 
+def _stack_encode(frame: RadioFrame) -> bytes:
+    """``frame`` encoded as the stack sends it: each record's word from the converter's packer, then the frame."""
+    words: list[int | None] = [
+        pack_command_trusted(c.robot_id, c.vx, c.vy, c.omega, c.kick, c.kick_speed, c.dribbler, False, False)
+        for c in frame.commands
+    ]
+    return frames.encode_commands(frame.seq, frame.commands, words)
+
+
 def comparisons() -> list[Comparison]:
     frame = _frame()
     wire = frames.encode(frame)
@@ -171,12 +187,23 @@ def comparisons() -> list[Comparison]:
     decoder = StreamDecoder()
     if RadioFrame.unpack(frame.pack()) != frames.decode(wire) or len(_team_decode(team)) != ROBOTS:
         raise RuntimeError("the benchmark frames do not round-trip")
+    if _stack_encode(frame) != wire:
+        raise RuntimeError("the stack's encode does not give the frame's bytes")
     reference = "struct.pack per robot, no checks/CRC/COBS (typical SSL team packet)"
     label = f"radio frame, {ROBOTS} robots ({len(wire)} B on the wire vs {len(team)} B)"
     return [
         Comparison(
             label,
-            "firmware_proto encode",
+            "the stack's encode: the converter's packer per record + frames.encode_commands",
+            lambda: _stack_encode(frame),
+            reference,
+            lambda: _team_encode(frame),
+            unit="frame",
+            key="radio_encode_commands",
+        ),
+        Comparison(
+            label,
+            "firmware_proto encode (frames.encode(RadioFrame): every field checked again)",
             lambda: frames.encode(frame),
             reference,
             lambda: _team_encode(frame),

@@ -184,7 +184,7 @@ FIGURES: tuple[Figure, ...] = (
     ),
     Figure("vision_decode_us", "vision_decode", _us, reference=_reference(_reference_us, unit="µs")),
     Figure("tracker_frame_us", "tracker_frame", _us, reference=_reference(_reference_us, unit="µs")),
-    Figure("radio_encode_us", "radio_encode", _us, reference=_reference(_reference_us, unit="µs")),
+    Figure("radio_encode_us", "radio_encode_commands", _us, reference=_reference(_reference_us, unit="µs")),
     Figure("radio_decode_us", "radio_decode", _us, reference=_reference(_reference_us, unit="µs")),
     Figure("order_decide_11_us", "order_decide_11", _us, reference=_reference(_reference_us, unit="µs")),
 )
