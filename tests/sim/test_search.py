@@ -122,12 +122,9 @@ def test_a_p_file_without_every_ea_names_the_missing_one(
 
 
 def test_the_search_on_ray_is_the_search_on_the_local_pool(
-    p_file: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+    p_file: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str], ray_instance: Any
 ) -> None:
-    # A local test instance without token authentication, set before Ray is imported: Ray (2.61) reads the
-    # mode at import for the client, and at start for the instance it spawns, and refuses a mismatch.
-    monkeypatch.setenv("RAY_AUTH_MODE", "disabled")
-    pytest.importorskip("ray")
+    """On the shared local instance (``ray_instance``, tests/sim/conftest.py)."""
     argv = ["search", "--plans", str(PLANS), "--p-file", str(p_file), "--top", "1", "--games", "2"]
     argv += ["--duration", "3", "--jobs", "2", "--out", str(tmp_path / "o"), "--json"]
     local = _json(capsys, *argv)

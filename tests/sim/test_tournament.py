@@ -342,13 +342,10 @@ def test_record_writes_one_file_per_game_that_analyze_log_reads(
 
 
 def test_ray_plays_the_same_tournament_as_the_local_pool(
-    capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+    capsys: pytest.CaptureFixture[str], ray_instance: Any
 ) -> None:
-    """Two games as tasks on a local Ray instance (the cluster extra; make test installs it): the same report."""
-    # A local test instance without token authentication, set before Ray is imported: Ray (2.61) reads the
-    # mode at import for the client, and at start for the instance it spawns, and refuses a mismatch.
-    monkeypatch.setenv("RAY_AUTH_MODE", "disabled")
-    pytest.importorskip("ray")
+    """Two games as tasks on a local Ray instance (the cluster extra; make test installs it), the one the Ray
+    tests share (``ray_instance``, tests/sim/conftest.py): the same report."""
     local = run_json(capsys, "--jobs", "2")
     on_ray = run_json(capsys, "--jobs", "2", "--executor", "ray")
     assert (local.pop("executor"), on_ray.pop("executor")) == ("local", "ray")
