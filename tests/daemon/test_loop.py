@@ -25,6 +25,7 @@ from robostack.recording.live import LiveView
 from robostack.referee.messages import RefereeCommand
 from robostack.referee.state_machine import GameStateConfig
 from robostack.soccer.baseline import BaselineTeam
+from tests.daemon.conftest import fail_port
 from tests.radio.conftest import FakeClock
 from tests.recording.foxglove_ws import Viewer
 from tests.recording.jsonshape import violations
@@ -252,16 +253,6 @@ def test_a_link_that_cannot_open_is_retried_with_back_off_while_the_loop_ticks(c
     assert len(tries) == 4 and run.radio.link is None and run.radio.failures == 4
     assert run.ticks >= 180  # the loop went on: it decided every frame, the frames went nowhere
     assert run.pipeline.link_state.value == "lost"
-
-
-def fail_port(link: RadioLink | None) -> None:
-    """The port under ``link`` fails as a device that went away does: every read raises ``EIO``."""
-
-    def read(size: int = 1) -> bytes:
-        raise OSError(5, "Input/output error (test)")
-
-    assert link is not None
-    link._port.read = read  # type: ignore[attr-defined]  # a SerialLink's pyserial port
 
 
 def test_a_port_that_fails_is_closed_and_reopened_and_the_pipeline_sends_on_the_new_link(

@@ -11,6 +11,7 @@ import pytest
 
 from robostack.daemon import LinkKeeper, radio
 from robostack.radio import LinkError, RadioLink, open_link
+from tests.daemon.conftest import fail_port
 from tests.radio.conftest import FakeClock
 
 
@@ -38,6 +39,15 @@ def keeper(clock: FakeClock) -> Iterator[tuple[LinkKeeper, Opener]]:
     keeper = LinkKeeper("loop://", opener, clock=clock)
     yield keeper, opener
     keeper.close()
+
+
+def opened(keeper: tuple[LinkKeeper, Opener], clock: FakeClock) -> tuple[LinkKeeper, RadioLink]:
+    """The keeper with its link open."""
+    link_keeper, opener = keeper
+    opener.refusing = False
+    link = link_keeper.ensure(clock.now)
+    assert link is not None
+    return link_keeper, link
 
 
 def _run(keeper: LinkKeeper, clock: FakeClock, seconds: float, step: float = 0.01) -> None:
@@ -89,10 +99,7 @@ def test_a_link_that_worked_a_while_starts_the_back_off_again(
 def test_writes_that_fail_while_frames_go_out_are_not_a_failed_port(
     keeper: tuple[LinkKeeper, Opener], clock: FakeClock
 ) -> None:
-    link_keeper, opener = keeper
-    opener.refusing = False
-    link = link_keeper.ensure(clock.now)
-    assert link is not None
+    link_keeper, link = opened(keeper, clock)
     for k in range(20):
         link.send([])
         if k % 2:  # every other write fails: the link is poor, not gone
@@ -108,10 +115,7 @@ def test_a_drain_takes_what_the_link_holds_at_most_max_drain_and_counts_it(
     ``MAX_DRAIN`` a pass (made 40 here: pyserial's loop buffer holds a few hundred frames), the rest at the
     next; ``telemetry`` counts them over every pass."""
     monkeypatch.setattr(radio, "MAX_DRAIN", 40)
-    link_keeper, opener = keeper
-    opener.refusing = False
-    link = link_keeper.ensure(clock.now)
-    assert link is not None
+    link_keeper, link = opened(keeper, clock)
     for _ in range(45):
         link.send([])
     assert link_keeper.drain(clock.now) == 40
@@ -120,16 +124,9 @@ def test_a_drain_takes_what_the_link_holds_at_most_max_drain_and_counts_it(
 
 
 def test_a_read_that_fails_fails_the_link(keeper: tuple[LinkKeeper, Opener], clock: FakeClock) -> None:
-    link_keeper, opener = keeper
-    opener.refusing = False
-    link = link_keeper.ensure(clock.now)
-    assert link is not None
+    link_keeper, link = opened(keeper, clock)
     link.send([])
-
-    def read(size: int = 1) -> bytes:
-        raise OSError(5, "Input/output error (test)")
-
-    link._port.read = read  # type: ignore[attr-defined]  # the device went away under its pyserial port
+    fail_port(link)
     assert link_keeper.drain(clock.now) == 0
     assert link_keeper.link is None and link_keeper.failures == 1 and link_keeper.telemetry == 0
     assert link_keeper.error == "loop://: read failed: [Errno 5] Input/output error (test)"
