@@ -123,7 +123,7 @@ class OrderedPolicy(Generic[S, C]):
         if self.mission(state):
             return Decision(None, MISSION, (), None, True)
         admissible = self.admissibility(state)
-        active = _highest_true(admissible)
+        active = highest_true(admissible)
         if active is None:
             raise NoAdmissibleActionError(
                 f"{self.name}: the mission does not hold and none of {list(self.names)} is admissible"
@@ -144,10 +144,14 @@ class OrderedPolicy(Generic[S, C]):
             return decision, None
         return decision, self.actions[decision.active_index].control_law(state)
 
+    def admissibility_rows(self, states: Sequence[S]) -> list[list[bool]]:
+        """φ_i(state_r) for every state (one list a state) and EA (lowest priority first), as Python lists."""
+        preconditions = [action.precondition for action in self.actions]
+        return [[bool(phi(state)) for phi in preconditions] for state in states]
+
     def admissibility_matrix(self, states: Sequence[S]) -> npt.NDArray[np.bool_]:
         """φ_i(state_r) for every state (rows) and EA (columns, lowest priority first)."""
-        preconditions = [action.precondition for action in self.actions]
-        rows = [[bool(phi(state)) for phi in preconditions] for state in states]
+        rows = self.admissibility_rows(states)
         return np.array(rows, dtype=np.bool_).reshape(len(states), len(self.actions))
 
 
@@ -202,7 +206,9 @@ def _descending(columns: int) -> npt.NDArray[np.intp]:
     return numbers
 
 
-def _highest_true(flags: Sequence[bool]) -> int | None:
+def highest_true(flags: Sequence[bool]) -> int | None:
+    """Algorithm 1's pick for one robot: the highest admissible column of one row of φ's (lowest priority
+    first), ``None`` when none holds. :func:`highest_admissible` is the same for a whole matrix at once."""
     for position in range(len(flags) - 1, -1, -1):
         if flags[position]:
             return position

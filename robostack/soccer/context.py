@@ -271,6 +271,21 @@ class Context:
         return min((round(r.distance_to(ball.x, ball.y), 6), r.id) for r in self.field_players)[1]
 
     @cached_property
+    def defense_needed(self) -> bool:
+        """φ of defense: an opponent has the ball, or is nearer to it than any of us with the ball in our half.
+        (The robot best placed to get it acquires it instead when its shot is open: those EAs rank higher.)"""
+        ball = self.ball
+        if ball is None or not self.ball_in_field:
+            return False
+        if self.their_holder is not None:
+            return True
+        if ball.x > 0.0 or len(self.their_points) == 0:
+            return False
+        theirs = float(np.min(np.hypot(*(self.their_points - (ball.x, ball.y)).T)))
+        ours = min((r.distance_to(ball.x, ball.y) for r in self.field_players), default=math.inf)
+        return theirs < ours
+
+    @cached_property
     def marked(self) -> dict[int, Robot]:
         """In defence, which opponent each field robot of ours marks: the opponents most dangerous first (nearest
         our goal; not their goalkeeper nor the one nearest the ball, which the presser takes), each taken by the

@@ -3,7 +3,7 @@
 Per tick: one shared :class:`~robostack.soccer.context.Context` is built; the game phase names the ordering
 (the file's ``order`` for running play, its ``[phases]`` tables for the rest, and ``phases.keeper`` for our
 goalkeeper in running play); the robots × EAs admissibility matrix is filled and
-:func:`~robostack.core.policy.highest_admissible` picks the highest admissible EA of each row; each robot then
+:func:`~robostack.core.policy.highest_true` picks the highest admissible EA of each row; each robot then
 applies its EA's control law. Every robot's decision (admissible EAs, the active one, for how long, its ψ, the
 mission flag) goes into the :class:`~robostack.soccer.team.TeamDecision`, and from there into the pipeline's
 ``Tick``. The only state kept between ticks is when each robot's active EA took over (for "how long"), read
@@ -20,7 +20,7 @@ from pathlib import Path
 from robostack.core.action import ElementaryAction
 from robostack.core.errors import ConfigError
 from robostack.core.planfile import load_phase_orderings
-from robostack.core.policy import MISSION, OrderedPolicy, highest_admissible
+from robostack.core.policy import MISSION, OrderedPolicy, highest_true
 from robostack.model.command import Command
 from robostack.model.game import GamePhase, GameState
 from robostack.model.world import Side, WorldState
@@ -155,22 +155,17 @@ class OrderedTeam:
     def _decide_group(
         self, policy: OrderedPolicy[Me, Command], group: str, states: Sequence[Me], now: float
     ) -> list[tuple[Me, Command, RobotDecision]]:
-        """Algorithm 1 for the robots that play one ordering: the matrix, then the highest admissible EA."""
-        matrix = policy.admissibility_matrix(states)
-        # Plain Python lists for the per-robot work: numpy's overhead per operation exceeds 11 robots' worth.
-        admissible_rows = matrix.tolist()
-        mission = [bool(policy.mission(me)) for me in states]
-        stuck = [
-            not in_mission and not any(row) for in_mission, row in zip(mission, admissible_rows, strict=True)
-        ]
-        if any(stuck):
-            matrix[stuck, 0] = True  # a hole in the preconditions: the row is answered with a stop, below
-        active = highest_admissible(matrix, mission if any(mission) else None)  # None: no mission work
+        """Algorithm 1 for the robots that play one ordering: every robot's φ's, then its highest admissible EA.
+
+        Row by row on Python lists: at 11 robots numpy's overhead per operation costs more than the rows'
+        work (docs/decisions.md, "The order-based tick, cheaper")."""
         names = policy.names
         out = []
-        rows = zip(states, active.tolist(), admissible_rows, stuck, mission, strict=True)
-        for me, column, admissible_row, is_stuck, in_mission in rows:
-            if column == MISSION or is_stuck:
+        for me, admissible_row in zip(states, policy.admissibility_rows(states), strict=True):
+            in_mission = bool(policy.mission(me))
+            column = MISSION if in_mission else highest_true(admissible_row)
+            is_stuck = column is None  # a hole in the preconditions: the row is answered with a stop
+            if column == MISSION or column is None:
                 name, command, psi = None, Command.halt(me.id), None
             else:
                 action = policy.actions[column]

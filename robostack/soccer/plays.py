@@ -9,8 +9,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from robostack.core.action import ElementaryAction
 from robostack.model.command import Command
 from robostack.soccer import skills
@@ -250,18 +248,8 @@ def _ball_to_their_goal(me: Me) -> bool:
 
 
 def _defense_needed(me: Me) -> bool:
-    """φ of defense: an opponent has the ball, or is nearer to it than any of us with the ball in our half. (The
-    robot best placed to get it acquires it instead when its shot is open: those EAs rank higher.)"""
-    c = me.context
-    if c.ball is None or not c.ball_in_field:
-        return False
-    if c.their_holder is not None:
-        return True
-    if c.ball.x > 0.0 or len(c.their_points) == 0:
-        return False
-    theirs = float(np.min(np.hypot(*(c.their_points - (c.ball.x, c.ball.y)).T)))
-    ours = min((r.distance_to(c.ball.x, c.ball.y) for r in c.field_players), default=math.inf)
-    return theirs < ours
+    """φ of defense: :attr:`Context.defense_needed` (the same for every robot of the tick)."""
+    return me.context.defense_needed
 
 
 def _on_defense_spot(me: Me) -> bool:
