@@ -216,13 +216,13 @@ class VirtualCanEndpoint:
 def open_endpoint(spec: str) -> Endpoint:
     """The endpoint ``spec`` names (see the module table); a ``ConfigError`` names a spec it does not know."""
     if spec == "memory":
-        return PairEndpoint(f"pair://sim-{os.getpid()}-{next(_names)}")
+        return PairEndpoint(f"pair://sim-{next(_names)}")
     if spec.startswith("pair://"):
         return PairEndpoint(spec)
     if spec == "pty":
         return PtyEndpoint()
     if spec == "can":
-        channel = f"sim-{os.getpid()}-{next(_names)}"
+        channel = f"sim-{next(_names)}"
         return VirtualCanEndpoint(f"can://virtual/{channel}", channel)
     if spec.startswith("can://"):
         interface, _, channel = spec.removeprefix("can://").partition("/")

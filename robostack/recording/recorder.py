@@ -4,9 +4,11 @@ The caller's side (:meth:`Recorder.channel`, :meth:`Recorder.record`) only appen
 it never blocks and never raises. A full queue drops the message and counts it (:attr:`Recorder.dropped`); the
 writer thread takes the messages in order, encodes the ones given as a function (so that turning a tick into
 JSON costs the control loop nothing but the hand-over), and writes them with ``mcap``'s ``Writer``: chunked,
-zstd-compressed. It finishes the chunk in progress (``Writer.flush``) whenever ``flush_interval`` seconds of
-the recorder's clock passed since the last flush, so that a process killed outright loses at most that much:
-the stream reader still reads every chunk before the cut. ``close()`` drains the queue and finishes the file
+zstd-compressed. It finishes the chunk in progress (``Writer.flush``) before the first message that comes
+``flush_interval`` seconds of log time after the chunk's first, and when the stream has been quiet that long
+on the recorder's clock, so that a process killed outright loses at most that much: the stream reader still
+reads every chunk before the cut. Where chunks end is a function of the messages, so the same messages give
+the same file. ``close()`` drains the queue and finishes the file
 with its index and summary.
 
 A file that cannot be opened or written (an unwritable path, a full disk) stops the recording with one error,
@@ -141,14 +143,23 @@ class Recorder(Resource):
             _close_quietly(stream, self.output)
 
     def _write_loop(self, writer: Writer) -> None:
-        """Write messages as they come, flushing every ``flush_interval`` s of the clock, until close()."""
+        """Write messages as they come until close(), finishing a chunk at the first message ``flush_interval``
+        s of log time after the last flush, and at a look that finds the stream quiet that long on the clock.
+
+        The first rule is a function of the messages alone, so the same messages make the same file (a match
+        recorded twice is the same bytes): where a chunk ends does not hang on when this thread woke. The
+        second keeps a stream that stopped (a stalled loop) from holding its last messages back."""
         registered: dict[int, int] = {}  # handle -> MCAP channel id
         schemas: dict[tuple[str, str, bytes], int] = {}
-        last_flush = self._now()
+        interval_ns = self._flush_interval * 1e9
+        chunk_start: int | None = None  # log time of the chunk's first message (ns)
+        heard = self._now()  # the clock when a look last found messages
         pending = 0  # messages since the last flush
         while True:
             stopping = self._stopping  # read before draining: what was queued before close() is written
+            taken = 0
             for handle, log_time, payload in self._queue.take():
+                taken += 1
                 if handle not in registered:
                     registered[handle] = self._register(writer, handle, schemas)
                 try:
@@ -156,17 +167,24 @@ class Recorder(Resource):
                 except Exception as error:  # one message that cannot be encoded is lost, not the recording
                     self._unencodable(topic_of=handle, error=error)
                     continue
+                if chunk_start is None or log_time < chunk_start:  # a clock that went back: a new replay
+                    chunk_start = log_time
+                elif pending and log_time - chunk_start >= interval_ns:
+                    writer.flush()  # type: ignore[no-untyped-call]
+                    self.flushes += 1
+                    chunk_start, pending = log_time, 0
                 writer.add_message(registered[handle], log_time=log_time, data=data, publish_time=log_time)
                 pending += 1
                 self.written += 1
             if stopping:
                 return
             now = self._now()
-            last_flush = min(last_flush, now)  # a clock that went back (a new replay): start again
-            if pending and now - last_flush >= self._flush_interval:
+            if taken:
+                heard = now
+            elif pending and now - heard >= self._flush_interval:
                 writer.flush()  # type: ignore[no-untyped-call]
                 self.flushes += 1
-                last_flush, pending = now, 0
+                chunk_start, pending = None, 0
             self._queue.wait()
 
     def _register(self, writer: Writer, handle: int, schemas: dict[tuple[str, str, bytes], int]) -> int:

@@ -23,8 +23,11 @@ def _record(path: Path, *, finish: bool) -> Path:
         recorder.record(vision, round(t * 1e9), wrapper_datagram())
     recorder.record(referee, 1_000_000_000, referee_datagram())
     _wait_for(lambda: recorder.written == 4)
+    flushed = (
+        recorder.flushes
+    )  # the chunks that ended by log time; the last one ends when the stream is quiet
     clock.t = 10.0
-    _wait_for(lambda: recorder.flushes >= 1)
+    _wait_for(lambda: recorder.flushes > flushed)
     if finish:
         recorder.close()
         return path

@@ -7,6 +7,8 @@ import base64
 import hashlib
 import io
 import json
+import subprocess
+import sys
 from pathlib import Path
 
 from mcap.reader import make_reader
@@ -141,3 +143,16 @@ def test_one_team_has_the_bare_topics_and_detaching_stops_the_recording() -> Non
         counts[channel.topic] = counts.get(channel.topic, 0) + 1
     assert set(counts) == set(channels())
     assert counts["/world"] == counts["/decisions"] == 20  # nothing after detach
+
+
+def test_the_same_match_recorded_by_two_processes_is_the_same_file(tmp_path: Path) -> None:
+    """``robostack sim --record`` run twice with the same seed writes the same bytes: nothing in the file
+    depends on the process (the radio cables' names) or on when the writer thread woke (where chunks end)."""
+    files = [tmp_path / "first.mcap", tmp_path / "second.mcap"]
+    for path in files:
+        argv = ["sim", "--match", "2v2", "--duration", "1.5", "--seed", "4", "--record", str(path)]
+        subprocess.run([sys.executable, "-m", "robostack.cli", *argv], check=True, capture_output=True)
+    first, second = (path.read_bytes() for path in files)
+    assert first == second
+    with files[0].open("rb") as stream:
+        assert len(list(make_reader(stream).iter_messages())) > 1000

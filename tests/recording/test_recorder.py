@@ -154,6 +154,32 @@ def test_a_wrong_message_is_caught_by_the_schema_checker() -> None:
     assert len(violations(world, schema)) == 2
 
 
+def test_the_same_messages_make_the_same_file_whenever_the_writer_wakes() -> None:
+    """Chunks end by log time, not when the writer thread happens to look at the clock: the messages of 3 s
+    taken in one batch, or one by one with the clock running ahead, are the same bytes (a match recorded
+    twice is the same file)."""
+
+    def record(one_by_one: bool) -> tuple[bytes, int]:
+        clock, output = ManualClock(), io.BytesIO()
+        recorder = Recorder(output, clock=clock, flush_interval=0.5)
+        vision = recorder.channel("/vision/wrapper", channels()["/vision/wrapper"])
+        referee = recorder.channel("/referee", channels()["/referee"])
+        for i in range(300):
+            clock.t = i * 0.01 + (0.3 if one_by_one else 0.0)  # the clock ahead of the log times
+            recorder.record(vision, i * 10_000_000, wrapper_datagram())
+            if i % 10 == 0:
+                recorder.record(referee, i * 10_000_000 + 1, referee_datagram())
+            if one_by_one:
+                expected = i + 1 + (i // 10 + 1)
+                _wait_for(lambda: recorder.written == expected)  # noqa: B023 (called here, in this iteration)
+        recorder.close()
+        return output.getvalue(), recorder.flushes
+
+    (batched, flushes), (woken, flushes_woken) = record(False), record(True)
+    assert batched == woken
+    assert flushes == flushes_woken == 5  # 3 s of messages, a chunk every 0.5 s of log time (the last: close)
+
+
 def test_a_cut_file_keeps_every_message_before_the_last_flush(tmp_path: Path) -> None:
     """What a SIGKILL leaves: the file as it is on disk, cut anywhere after the last finished chunk."""
     path, clock = tmp_path / "killed.mcap", ManualClock()
@@ -213,7 +239,7 @@ def test_a_full_disk_stops_the_recording_with_one_error(caplog: pytest.LogCaptur
     handle = recorder.channel("/referee", channels()["/referee"])
     for i in range(200):  # the caller goes on as if nothing happened
         clock.t = i * 0.01
-        recorder.record(handle, i, referee_datagram())
+        recorder.record(handle, round(clock.t * 1e9), referee_datagram())
         time.sleep(0.0005 if i < 100 else 0)
     _wait_for(lambda: recorder.error is not None)
     assert recorder.record(handle, 201, b"x") is False

@@ -4,24 +4,21 @@ byte, and off wherever the two trackers could differ."""
 from __future__ import annotations
 
 import dataclasses
-import functools
 import hashlib
 import io
 import itertools
-import math
 
 import pytest
 
 from robostack.errors import DecodeError
 from robostack.model.world import FieldGeometry, TeamColor
 from robostack.pipeline import PipelineConfig, SharedVision, TeamPipeline
-from robostack.recording import Recorder
 from robostack.referee.state_machine import GameStateConfig
 from robostack.soccer.baseline import BaselineTeam
 from robostack.soccer.ordered import OrderedTeam
 from robostack.soccer.team import Team
 from robostack.vision.tracker_config import TrackerConfig
-from sim import endpoints, runner
+from sim import endpoints
 from sim.injection import FaultKind, InjectedFault, parse_fault
 from sim.runner import COLORS, MATCHES, InProcessMatch, MatchOptions, MatchResult, vision_sharing_off
 
@@ -38,11 +35,10 @@ def _teams() -> dict[TeamColor, Team]:
 
 @pytest.fixture(autouse=True)
 def _reproducible_files(monkeypatch: pytest.MonkeyPatch) -> None:
-    """Two plays of one match write the same file: the radio cables get the same names (they are in the
-    recording), and the recorder finishes no chunk on its clock (when its thread looks at the clock depends on
-    the machine's load, so a timed flush cuts the same messages into other chunks)."""
+    """Two plays of one match in one process write the same file once the radio cables get the same names
+    (they are in the recording; two processes number them alike). The recorder's chunks end by log time, so
+    they need nothing (asserted below: the 4 s recording has flushed chunks)."""
     monkeypatch.setattr(endpoints, "_names", itertools.count())
-    monkeypatch.setattr(runner, "Recorder", functools.partial(Recorder, flush_interval=math.inf))
 
 
 def _play(
@@ -64,7 +60,7 @@ def _play(
         result = match.result()
         alerts: list[object] = [match.pipelines[color].alerts for color in COLORS]
         recorder = match.recorder
-    assert recorder is not None and recorder.dropped == 0 and recorder.flushes == 0
+    assert recorder is not None and recorder.dropped == 0 and recorder.flushes >= 4
     return result, digest.hexdigest(), recording.getvalue(), alerts
 
 
