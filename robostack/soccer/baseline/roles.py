@@ -54,6 +54,8 @@ def assign(
     wanted = list(roles[: len(ordered)])
     if not ordered or not wanted:
         return {}
+    if len(ordered) == 1:  # one robot, one role: the only assignment, without the costs and the solver
+        return {ordered[0].id: wanted[0]}
     table = []  # rows of Python floats, one array at the end (a numpy item write per cell costs more)
     for robot in ordered:
         held = previous.get(robot.id)
