@@ -4,6 +4,7 @@ replaced (written out here as it was), on seeded random scenes aimed at the shor
 
 from __future__ import annotations
 
+import itertools
 import math
 import random
 from collections.abc import Iterable, Iterator
@@ -25,9 +26,10 @@ from robostack.soccer.baseline.geometry import (
     open_goal_target,
     segment_distance,
 )
+from robostack.soccer.baseline.plays import Play, roles_for
 from robostack.soccer.baseline.situation import BaselineConfig, Situation
 from robostack.soccer.baseline.skills import shot
-from robostack.soccer.baseline.tactics import support_spots
+from robostack.soccer.baseline.tactics import iter_support_spots, support_spots
 
 GEOMETRY = FieldGeometry.division_b()
 NEAR = ROBOT_RADIUS * 1.5
@@ -257,3 +259,28 @@ def test_the_interception_is_the_plain_one() -> None:
         assert path.points == [ball_at(ball, t) for t in path.times] and path.end == ball_at(ball, 3.0)
         for robot in robots + robots:
             assert intercept(robot, ball, drive) == plain_intercept(robot, ball, drive)
+
+
+def test_the_support_spots_asked_one_by_one_are_the_first_of_many() -> None:
+    """``iter_support_spots`` finds each spot when asked: the first n are what asking for ten gives, fallbacks
+    included (few open spots)."""
+    rng = random.Random(7)
+    for s, _ in situations(rng, 200):
+        ten = support_spots(s, 10)
+        assert [support_spots(s, n) for n in range(1, 11)] == [ten[:n] for n in range(1, 11)]
+        assert list(itertools.islice(iter_support_spots(s), 10)) == ten
+
+
+@pytest.mark.parametrize("play", list(Play), ids=lambda play: play.name)
+def test_the_roles_of_a_play_are_one_per_field_robot_with_the_searched_spots(play: Play) -> None:
+    """``roles_for`` makes the supports it ranks among the field robots' roles only: one role per robot, and
+    every support's spot is the one the whole search would give it."""
+    rng = random.Random(list(Play).index(play))
+    for s, count in situations(rng, 40):
+        field = [Robot(Side.US, i + 1, rng.uniform(-4, 4), rng.uniform(-3, 3), 0.0) for i in range(count)]
+        roles = roles_for(play, s, field)
+        assert len(roles) == count and len({role.name for role in roles}) == count
+        spots = support_spots(s, count)
+        for role in roles:
+            if role.name.startswith("support_"):
+                assert role.target == spots[int(role.name.removeprefix("support_")) - 1]

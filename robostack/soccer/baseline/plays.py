@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from dataclasses import dataclass
 from enum import Enum
 
 from robostack.model.command import Command
@@ -31,9 +32,9 @@ from robostack.soccer.baseline.skills import (
 from robostack.soccer.baseline.tactics import (
     ball_handler,
     dangerous_opponents,
+    iter_support_spots,
     keeper,
     support,
-    support_spots,
 )
 
 
@@ -96,11 +97,14 @@ def keeper_command(play: Play, s: Situation, robot: Robot) -> Command:
 
 
 def roles_for(play: Play, s: Situation, field: Sequence[Robot]) -> list[Role]:
-    """The play's roles, highest priority first, at least one per field robot."""
+    """The play's roles, highest priority first: the first of its order, one per field robot.
+
+    The support roles are made only for the places the field robots reach: a support's spot is the end of a
+    search (:func:`iter_support_spots`, the baseline's costliest part), and most plays rank only one or two
+    supports among the first ``len(field)`` roles."""
     count = len(field)
     ball = (s.ball.x, s.ball.y) if s.ball is not None else (0.0, 0.0)
-    spots = support_spots(s, max(1, count))
-    supports = [_support(s, i + 1, spot) for i, spot in enumerate(spots)]
+    supports: list[Role | _SupportAt] = [_SupportAt(i) for i in range(max(1, count))]
     defenders = [_defender(s, 1, -0.12), _defender(s, 2, 0.12)]
     markers = [_marker(s, i + 1, opponent) for i, opponent in enumerate(dangerous_opponents(s, count))]
     handler = _ball_handler(s, field, ball)
@@ -123,13 +127,37 @@ def roles_for(play: Play, s: Situation, field: Sequence[Robot]) -> list[Role]:
         taker = Role("kicker", ball, lambda robot: _penalty_kicker(s, robot), exempt=True)
         ordered = [taker, *_penalty_waiters(s, ball, -1.0, count)]
     elif play is Play.PENALTY_THEIRS:
-        ordered = _penalty_waiters(s, ball, 1.0, count)
+        ordered = [*_penalty_waiters(s, ball, 1.0, count)]
     else:  # PLACEMENT_OURS
         target = s.game.ball_placement_target or ball
         placer = Role("placer", ball, lambda robot: place_ball(s, robot, target), exempt=True)
         ordered = [placer, supports[0], defenders[0], *supports[1:2], defenders[1], *markers]
     ordered += supports[len(ordered) :]  # enough roles for everyone: spare supports last
-    return ordered
+    spots = _Spots(s)
+    return [
+        _support(s, role.index + 1, spots[role.index]) if isinstance(role, _SupportAt) else role
+        for role in ordered[:count]
+    ]
+
+
+@dataclass(frozen=True)
+class _SupportAt:
+    """The place of the ``index``-th support role in a play's order, its spot not searched for yet."""
+
+    index: int
+
+
+class _Spots:
+    """The support spots of one tick, searched as far as asked (spot ``i`` needs the ``i`` before it)."""
+
+    def __init__(self, s: Situation) -> None:
+        self._search = iter_support_spots(s)
+        self._found: list[Point] = []
+
+    def __getitem__(self, index: int) -> Point:
+        while len(self._found) <= index:
+            self._found.append(next(self._search))
+        return self._found[index]
 
 
 def _ball_handler(s: Situation, field: Sequence[Robot], ball: Point) -> Role:

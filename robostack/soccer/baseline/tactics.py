@@ -6,8 +6,9 @@ from __future__ import annotations
 
 import collections
 import heapq
+import itertools
 import math
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 
 from robostack.model.command import Command, KickKind
 from robostack.model.world import FieldGeometry, Robot
@@ -104,15 +105,23 @@ def best_receiver(s: Situation, passer: Robot, teammates: Sequence[Robot]) -> Ro
 
 
 def support_spots(s: Situation, count: int) -> list[Point]:
-    """``count`` spots for receivers: in front of the ball, open to it, with a view of their goal, and apart
-    from each other (a coarse grid scored by open lane, goal view and room from the opponents).
+    """``count`` spots for receivers: the first ``count`` of :func:`iter_support_spots`."""
+    return list(itertools.islice(iter_support_spots(s), count))
 
-    The spots are taken best score first, each more than 1.5 m from those taken before. Most of a score's cost
-    is the goal view (``shot``: 25 lanes from the spot), so it is computed only for a spot that may be the next
-    one taken: the spots are looked at in the order of a bound of their score (their lane and room, and the
-    whole goal mouth in view, :func:`goal_mouth`), and the best scored one is taken once no spot left
-    unscored can reach its score (ties go to the grid's order, as in a sort by score); a spot within 1.5 m of
-    one taken is never scored. The same spots as scoring all 25 and sorting them, to the last bit."""
+
+def iter_support_spots(s: Situation) -> Iterator[Point]:
+    """Spots for receivers, best first, as many as asked: in front of the ball, open to it, with a view of
+    their goal, and apart from each other (a coarse grid scored by open lane, goal view and room from the
+    opponents); once the grid has no spot left, fallback spots behind the ball, alternating sides.
+
+    The spots are taken best score first, each more than 1.5 m from those taken before; each is found only
+    when the next is asked for, so a play that uses two spots does not search for ten (the first ``n`` are
+    the same however many are asked after them). Most of a score's cost is the goal view (``shot``: 25 lanes
+    from the spot), so it is computed only for a spot that may be the next one taken: the spots are looked at
+    in the order of a bound of their score (their lane and room, and the whole goal mouth in view,
+    :func:`goal_mouth`), and the best scored one is taken once no spot left unscored can reach its score (ties
+    go to the grid's order, as in a sort by score); a spot within 1.5 m of one taken is never scored. The same
+    spots as scoring all 25 and sorting them, to the last bit."""
     ball = (s.ball.x, s.ball.y) if s.ball is not None else (0.0, 0.0)
     candidates = _support_grid(s.geometry, ball)
     queue, bounds = _first_scores(s, ball, candidates)
@@ -120,7 +129,7 @@ def support_spots(s: Situation, count: int) -> list[Point]:
     bounds.sort(key=lambda item: -item[0])
     unscored = collections.deque(bounds)
     chosen: list[Point] = []
-    while len(chosen) < count and (queue or unscored):
+    while queue or unscored:
         if unscored and (not queue or unscored[0][0] >= -queue[0][0]):
             _, index, room, lane = unscored.popleft()
             point = candidates[index]
@@ -131,9 +140,11 @@ def support_spots(s: Situation, count: int) -> list[Point]:
         point = candidates[index]
         if all(math.hypot(point[0] - c[0], point[1] - c[1]) > 1.5 for c in chosen):
             chosen.append(point)
-    while len(chosen) < count:
-        chosen.append((min(-0.5, ball[0] - 1.0), (-1.0) ** len(chosen) * s.geometry.half_width * 0.5))
-    return chosen
+            yield point
+    while True:
+        spot = (min(-0.5, ball[0] - 1.0), (-1.0) ** len(chosen) * s.geometry.half_width * 0.5)
+        chosen.append(spot)
+        yield spot
 
 
 def _support_grid(geometry: FieldGeometry, ball: Point) -> list[Point]:
