@@ -1,8 +1,9 @@
 """One team's stack between its inputs and its radio: datagrams in, commands and radio frames out.
 
-This is the part the three uses of shared/DESIGN.md §2 are to share. Today the in-process match
-(``robostack sim``) feeds it the simulated camera's and game controller's datagrams on the sim clock; the field
-daemon (multicast datagrams on the wall clock) and log replay (a recording) do not exist yet. Per tick:
+This is the part the three uses of shared/DESIGN.md §2 share: the in-process match (``robostack sim``) feeds it
+the simulated camera's and game controller's datagrams on the sim clock, the field daemon (``robostack run``,
+robostack/daemon) the multicast datagrams on the wall clock, and log replay (``robostack replay``,
+robostack/replay) a recording's datagrams on its recorded clock. Per tick:
 
     vision datagrams ─ decode ─> Tracker ─ snapshot(now) ─> to_world ─> WorldState ─┐
     referee datagrams ─ decode ─> GameStateMachine (+ the tracked ball) ─> GameState ┼─> team ─> safety
