@@ -182,6 +182,103 @@ class RobotFilter:
         heading.correct(wrap_angle(theta - (heading.p - lag * heading.v)), self.noise.heading_sigma**2, lag)
         heading.p = wrap_angle(heading.p)
 
+    def predict_correct(  # noqa: PLR0915 (three methods written out: the hot path of every detection)
+        self, t: float, x: float, y: float, theta: float | None, gate: float
+    ) -> float:
+        """The tracker's common step in one call: :meth:`predict_to` ``t``, the :meth:`position_residual` of
+        (x, y) at the lag that returned, and :meth:`correct` with it when that residual is at most ``gate``.
+        Returns the residual (the filter is corrected iff it is ≤ ``gate``; NaN is not).
+
+        The three methods and the axis methods they call, written out: the same operations in the same order,
+        so the same floats (tests/vision/test_filters.py holds it to them); the innovations are computed
+        once, for the gate and the correction. The caller checks the lag against its limit first (a
+        measurement older than the filter leaves it where it is, ``-(t - self.t)`` s ahead).
+        """
+        ax, ay, noise, heading = self.x, self.y, self.noise, self.heading
+        remainder, tau, pi = math.remainder, math.tau, math.pi
+        dt = t - self.t
+        if dt <= 0.0:
+            lag = -dt
+        else:  # predict_to
+            lag = 0.0
+            q = noise.accel_density * self.adapt
+            dt2 = dt * dt
+            ax.p += ax.v * dt
+            ax.pp += 2.0 * dt * ax.pv + dt2 * ax.vv + q * dt2 * dt / 3.0
+            ax.pv += dt * ax.vv + q * dt2 / 2.0
+            ax.vv += q * dt
+            ay.p += ay.v * dt
+            ay.pp += 2.0 * dt * ay.pv + dt2 * ay.vv + q * dt2 * dt / 3.0
+            ay.pv += dt * ay.vv + q * dt2 / 2.0
+            ay.vv += q * dt
+            if heading is not None:
+                q = noise.angular_accel_density
+                heading.p += heading.v * dt
+                heading.pp += 2.0 * dt * heading.pv + dt2 * heading.vv + q * dt2 * dt / 3.0
+                heading.pv += dt * heading.vv + q * dt2 / 2.0
+                heading.vv += q * dt
+                wrapped = remainder(heading.p, tau)  # wrap_angle
+                heading.p = pi if wrapped == -pi else wrapped
+            self.t = t
+        ix, iy = x - (ax.p - lag * ax.v), y - (ay.p - lag * ay.v)
+        residual = math.hypot(ix, iy)
+        if not residual <= gate:
+            return residual
+        # correct; min(a, b) is `b if a > b else a`, max(a, b) is `b if b > a else a`
+        r = noise.position_sigma**2
+        var_x = ax.pp - 2.0 * lag * ax.pv + lag * lag * ax.vv + r
+        var_y = ay.pp - 2.0 * lag * ay.pv + lag * lag * ay.vv + r
+        nis = (ix * ix / var_x + iy * iy / var_y) / 2.0
+        adapt = self.adapt * (1.0 + noise.adapt_rate * ((100.0 if nis > 100.0 else nis) - 1.0))
+        adapt = adapt if adapt > noise.adapt_min else noise.adapt_min
+        self.adapt = adapt if adapt < noise.adapt_max else noise.adapt_max
+        pv, vv = ax.pv, ax.vv  # KinematicAxis.correct of x, then of y
+        a = ax.pp - lag * pv
+        b = pv - lag * vv
+        s = a - lag * b + r
+        if s > 0.0:
+            nis = ix * ix / s
+            ax.nis += _NIS_RATE * ((_NIS_CAP if nis > _NIS_CAP else nis) - ax.nis)
+            ax.p += a / s * ix
+            ax.v += b / s * ix
+            ax.pp -= a * a / s
+            ax.pv = pv - a * b / s
+            ax.vv = vv - b * b / s
+        pv, vv = ay.pv, ay.vv
+        a = ay.pp - lag * pv
+        b = pv - lag * vv
+        s = a - lag * b + r
+        if s > 0.0:
+            nis = iy * iy / s
+            ay.nis += _NIS_RATE * ((_NIS_CAP if nis > _NIS_CAP else nis) - ay.nis)
+            ay.p += a / s * iy
+            ay.v += b / s * iy
+            ay.pp -= a * a / s
+            ay.pv = pv - a * b / s
+            ay.vv = vv - b * b / s
+        if theta is None:
+            return residual
+        if heading is None:
+            self.heading = KinematicAxis(wrap_angle(theta), noise.heading_sigma**2, 0.0, 10.0)
+            return residual
+        wrapped = remainder(theta - (heading.p - lag * heading.v), tau)
+        innovation = pi if wrapped == -pi else wrapped
+        pv, vv = heading.pv, heading.vv  # KinematicAxis.correct of the heading
+        a = heading.pp - lag * pv
+        b = pv - lag * vv
+        s = a - lag * b + noise.heading_sigma**2
+        if s > 0.0:
+            nis = innovation * innovation / s
+            heading.nis += _NIS_RATE * ((_NIS_CAP if nis > _NIS_CAP else nis) - heading.nis)
+            heading.p += a / s * innovation
+            heading.v += b / s * innovation
+            heading.pp -= a * a / s
+            heading.pv = pv - a * b / s
+            heading.vv = vv - b * b / s
+        wrapped = remainder(heading.p, tau)
+        heading.p = pi if wrapped == -pi else wrapped
+        return residual
+
     def position_sigma_at(self, t: float) -> float:
         """One axis' standard deviation of the position at ``t`` (the larger of x and y), m. It keeps growing
         past the snapshot's prediction horizon: a robot unseen for long is where it was, give or take."""

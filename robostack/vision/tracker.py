@@ -99,9 +99,7 @@ class Tracker:
         if t is None:
             return
         self._forget_lost(now)
-        used = False
-        for key, detection in self._valid_robots(frame, now):
-            used = self._update_robot(key, detection, t, now) or used
+        used = self._update_robots(frame, t, now)
         sightings = [
             BallSighting(t, ball.x, ball.y, ball.z if ball.z is not None else 0.0, ball.confidence)
             for ball in frame.balls
@@ -188,23 +186,76 @@ class Tracker:
             return False
         return True
 
-    def _valid_robots(self, frame: DetectionFrame, now: float) -> Iterator[tuple[RobotKey, RobotDetection]]:
-        keys = Counter((r.color, r.robot_id) for r in frame.robots)
-        for robot in frame.robots:
-            if robot.color not in (TeamColor.YELLOW, TeamColor.BLUE):
-                self.stats.count("unknown_color", now, f"robot colour {robot.color!r}")
-            elif robot.robot_id is None:
-                self.stats.count("unidentified_robot", now)
-            elif not 0 <= robot.robot_id <= MAX_ROBOT_ID:
-                self.stats.count("bad_robot_id", now, f"robot id {robot.robot_id}")
-            elif keys[(robot.color, robot.robot_id)] > 1:
-                self.stats.count(
-                    "duplicate_robot_id",
-                    now,
-                    f"{robot.color.name} {robot.robot_id} in camera {frame.camera_id}",
-                )
-            elif self._valid(robot.x, robot.y, robot.confidence, now, "robot", extra=robot.orientation):
-                yield (robot.color, robot.robot_id), robot
+    def _update_robots(self, frame: DetectionFrame, t: float, now: float) -> bool:
+        """Take the frame's robots, captured at ``t``; True when one changed a track.
+
+        The common case — a robot that passes every check, with a track it is near, not stale — runs here
+        and in :meth:`RobotFilter.predict_correct`; every other case goes through :meth:`_valid_robot` and
+        :meth:`_update_robot`, the general path, which counts what it drops. The fast checks accept only what
+        the general ones would (chained comparisons are False for NaN, and ``< inf`` refuses +inf), so both
+        paths give the same tracks and the same counts in the same order (tests/vision/test_tracker_fused.py).
+        """
+        robots = frame.robots
+        counts = None  # the keys' counts, only when the frame has a key twice (then each is a duplicate)
+        if len({(robot.color, robot.robot_id) for robot in robots}) < len(robots):
+            counts = Counter((robot.color, robot.robot_id) for robot in robots)
+        config, tracks = self.config, self._robots
+        x_limit, y_limit, min_confidence, inf = self._x_limit, self._y_limit, config.min_confidence, math.inf
+        max_lag, robot_gate, max_speed = config.max_measurement_lag, config.robot_gate, config.robot_max_speed
+        yellow, blue = TeamColor.YELLOW, TeamColor.BLUE
+        used = False
+        for robot in robots:
+            color, robot_id, x, y, theta = robot.color, robot.robot_id, robot.x, robot.y, robot.orientation
+            if (
+                counts is None
+                and (color is yellow or color is blue)
+                and robot_id is not None
+                and 0 <= robot_id <= MAX_ROBOT_ID
+                and -x_limit <= x <= x_limit
+                and -y_limit <= y <= y_limit
+                and min_confidence <= robot.confidence < inf
+                and (theta is None or -inf < theta < inf)
+                and (track := tracks.get((color, robot_id))) is not None
+                and not t - track.filter.t < -max_lag  # not stale (predict_to's lag is -(t - filter.t))
+            ):
+                since = t - track.last_seen
+                gate = robot_gate + max_speed * (since if since > 0.0 else 0.0)
+                residual = track.filter.predict_correct(t, x, y, theta, gate)
+                if residual <= gate:
+                    if track.outliers:
+                        track.outliers.clear()
+                    self._taken(track, robot, t)
+                    used = True
+                elif self._outlier((color, robot_id), track, robot, t, now=now, residual=residual):
+                    used = True
+            else:
+                key = self._valid_robot(robot, counts, frame.camera_id, now)
+                if key is not None:
+                    used = self._update_robot(key, robot, t, now) or used
+        return used
+
+    def _valid_robot(
+        self,
+        robot: RobotDetection,
+        counts: Counter[tuple[TeamColor, int | None]] | None,
+        camera_id: int,
+        now: float,
+    ) -> RobotKey | None:
+        """Every check of a robot detection, in order: its key, or ``None`` counting the first that failed
+        (``counts`` are the frame's keys when one is there twice)."""
+        if robot.color not in (TeamColor.YELLOW, TeamColor.BLUE):
+            self.stats.count("unknown_color", now, f"robot colour {robot.color!r}")
+        elif robot.robot_id is None:
+            self.stats.count("unidentified_robot", now)
+        elif not 0 <= robot.robot_id <= MAX_ROBOT_ID:
+            self.stats.count("bad_robot_id", now, f"robot id {robot.robot_id}")
+        elif counts is not None and counts[(robot.color, robot.robot_id)] > 1:
+            self.stats.count(
+                "duplicate_robot_id", now, f"{robot.color.name} {robot.robot_id} in camera {camera_id}"
+            )
+        elif self._valid(robot.x, robot.y, robot.confidence, now, "robot", extra=robot.orientation):
+            return (robot.color, robot.robot_id)
+        return None
 
     def _update_robot(self, key: RobotKey, detection: RobotDetection, t: float, now: float) -> bool:
         """Take one detection into its robot's track; False when it was dropped (stale, an outlier)."""
@@ -220,20 +271,43 @@ class Tracker:
             return False
         residual = track.filter.position_residual(detection.x, detection.y, lag)
         gate = self.config.robot_gate + self.config.robot_max_speed * max(0.0, t - track.last_seen)
-        if residual <= gate:
-            track.filter.correct(detection.x, detection.y, theta, lag)
-            track.outliers.clear()
-        elif self._persistent_outlier(track, detection, t):
-            self.stats.count("robot_reinitialised", now, f"{key[0].name} {key[1]} moved {residual:.2f} m")
-            track.filter = RobotFilter(self.config.robot_noise, t, detection.x, detection.y, theta)
-            track.outliers.clear()
-        else:
+        if not residual <= gate:
+            return self._outlier(key, track, detection, t, now=now, residual=residual)
+        track.filter.correct(detection.x, detection.y, theta, lag)
+        track.outliers.clear()
+        self._taken(track, detection, t)
+        return True
+
+    def _outlier(
+        self,
+        key: RobotKey,
+        track: _RobotTrack,
+        detection: RobotDetection,
+        t: float,
+        *,
+        now: float,
+        residual: float,
+    ) -> bool:
+        """A detection outside its track's gate: the track re-initialised there (True) or the detection
+        dropped as an outlier (False)."""
+        if not self._persistent_outlier(track, detection, t):
             self.stats.count("robot_outlier", now, f"{key[0].name} {key[1]} {residual:.2f} m off")
             return False
-        track.last_seen = max(track.last_seen, t)
+        self.stats.count("robot_reinitialised", now, f"{key[0].name} {key[1]} moved {residual:.2f} m")
+        track.filter = RobotFilter(
+            self.config.robot_noise, t, detection.x, detection.y, detection.orientation
+        )
+        track.outliers.clear()
+        self._taken(track, detection, t)
+        return True
+
+    @staticmethod
+    def _taken(track: _RobotTrack, detection: RobotDetection, t: float) -> None:
+        """The bookkeeping of a detection taken into ``track``."""
+        if t > track.last_seen:  # noqa: PLR1730 (max(track.last_seen, t) without the call)
+            track.last_seen = t
         track.detections += 1
         track.confidence += 0.2 * (detection.confidence - track.confidence)
-        return True
 
     def _persistent_outlier(self, track: _RobotTrack, detection: RobotDetection, t: float) -> bool:
         """Record an outlier; true once ``reinit_detections`` consecutive ones agree with each other."""

@@ -5,6 +5,8 @@ from __future__ import annotations
 import copy
 import math
 import random
+from collections.abc import Callable
+from functools import partial
 
 from robostack.model.world import wrap_angle
 from robostack.vision.filters import KinematicAxis, NoiseModel, RobotFilter
@@ -104,3 +106,49 @@ def test_position_sigma_at_is_the_larger_axis_sigma() -> None:
         q = robot.noise.accel_density * robot.adapt
         expected = max(robot.x.position_sigma(dt, q), robot.y.position_sigma(dt, q))
         assert robot.position_sigma_at(t) == expected
+
+
+def _hostile(rng: random.Random, robot: RobotFilter) -> RobotFilter:
+    """Now and then a state no camera makes: a negative or zero variance, NaN, an infinity, a signed zero."""
+    if rng.random() < 0.15:
+        axes = [robot.x, robot.y] + ([robot.heading] if robot.heading is not None else [])
+        axis = rng.choice(axes)
+        name = rng.choice(["p", "v", "pp", "pv", "vv", "nis"])
+        setattr(axis, name, rng.choice([math.nan, math.inf, -math.inf, -0.0, 0.0, -1.0, -1e-5]))
+    return robot
+
+
+def _predict_correct_by_methods(
+    robot: RobotFilter, t: float, x: float, y: float, theta: float | None, gate: float
+) -> float:
+    lag = robot.predict_to(t)
+    residual = robot.position_residual(x, y, lag)
+    if residual <= gate:
+        robot.correct(x, y, theta, lag)
+    return residual
+
+
+def _outcome(step: Callable[..., float], *args: float | None) -> str:
+    """The float's bits, or the error: an infinite heading makes wrap_angle's math.remainder refuse."""
+    try:
+        return step(*args).hex()
+    except ValueError as error:
+        return str(error)
+
+
+def test_predict_correct_is_predict_to_position_residual_then_correct() -> None:
+    rng = random.Random(4)
+    for start in _filters(rng, 4000):
+        robot = _hostile(rng, start)
+        reference = copy.deepcopy(robot)
+        t = robot.t + rng.choice([0.0, -0.0, -0.003, -0.08, rng.uniform(0.0, 0.02), rng.uniform(0.0, 0.6)])
+        spread = rng.choice([0.001, 0.1, 1.0])
+        x, y = robot.x.p + rng.gauss(0.0, spread), robot.y.p + rng.gauss(0.0, spread)
+        if rng.random() < 0.03:
+            x = rng.choice([math.nan, math.inf])
+        theta = rng.choice([None, rng.uniform(-4.0, 4.0), math.pi, -math.pi, rng.uniform(-40.0, 40.0)])
+        gate = rng.choice([0.0, 0.05, rng.uniform(0.0, 2.0), math.inf])
+        residual = _outcome(robot.predict_correct, t, x, y, theta, gate)
+        assert residual == _outcome(partial(_predict_correct_by_methods, reference), t, x, y, theta, gate)
+        assert _same(_state(robot), _state(reference))
+        assert (robot.heading is None) == (reference.heading is None)
