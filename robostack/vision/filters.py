@@ -301,3 +301,24 @@ class RobotFilter:
         if self.heading is not None:
             theta, omega = wrap_angle(self.heading.p + self.heading.v * dt), self.heading.v
         return (self.x.p + self.x.v * dt, self.y.p + self.y.v * dt, theta, self.x.v, self.y.v, omega)
+
+    def snapshot_at(self, t: float, horizon: float) -> tuple[float, float, float, float, float, float, float]:
+        """(x, y, θ, vx, vy, ω, σ): :meth:`state_at` ``(t, horizon)`` and :meth:`position_sigma_at` ``(t)`` in
+        one call, for the tracker's snapshot. Both written out, ``max`` and ``min`` as comparisons (``max(a, b)``
+        is ``b if b > a else a``): the same operations in the same order (tests/vision/test_filters.py)."""
+        x, y, heading = self.x, self.y, self.heading
+        ahead = t - self.t
+        ahead = ahead if ahead > 0.0 else 0.0
+        dt = horizon if horizon < ahead else ahead
+        theta = omega = 0.0
+        if heading is not None:
+            omega = heading.v
+            wrapped = math.remainder(heading.p + omega * dt, math.tau)
+            theta = math.pi if wrapped == -math.pi else wrapped
+        q, dt2, sqrt = self.noise.accel_density * self.adapt, ahead * ahead, math.sqrt
+        var = x.pp + 2.0 * ahead * x.pv + dt2 * x.vv + q * dt2 * ahead / 3.0
+        sigma = sqrt((var if var > 0.0 else 0.0) * (x.nis if x.nis > 1.0 else 1.0))
+        var = y.pp + 2.0 * ahead * y.pv + dt2 * y.vv + q * dt2 * ahead / 3.0
+        sigma_y = sqrt((var if var > 0.0 else 0.0) * (y.nis if y.nis > 1.0 else 1.0))
+        sigma = sigma_y if sigma_y > sigma else sigma
+        return (x.p + x.v * dt, y.p + y.v * dt, theta, x.v, y.v, omega, sigma)

@@ -40,6 +40,10 @@ logger = logging.getLogger(__name__)
 _NEAR = 1.0  # m: robots_near's box half-size, far more than a robot moves between two frames
 
 
+def _by_key(item: tuple[RobotKey, _RobotTrack]) -> RobotKey:
+    return item[0]
+
+
 @dataclass(slots=True)
 class _RobotTrack:
     filter: RobotFilter
@@ -63,6 +67,9 @@ class Tracker:
         self.stats = InputStats(logger, config.log_interval)
         self._cameras: dict[int, CameraClock] = {}
         self._robots: dict[RobotKey, _RobotTrack] = {}
+        self._sorted: list[tuple[RobotKey, _RobotTrack]] | None = (
+            None  # _robots by key, until one comes or goes
+        )
         self._ball = BallTracker(config, geometry, self.stats)
         self._last_now = -math.inf
         self.last_used = -math.inf  # caller time of the last frame that changed a track
@@ -111,19 +118,36 @@ class Tracker:
 
     def snapshot(self, now: float) -> TrackedState:
         """Every live robot and the ball, predicted to caller time ``now`` (the filters are not changed)."""
-        timeout = self.config.robot_lost_timeout
+        config = self.config
+        timeout, min_detections, horizon = (
+            config.robot_lost_timeout,
+            config.robot_min_detections,
+            config.robot_max_prediction,
+        )
+        max_speed, x_limit, y_limit, hypot = config.robot_max_speed, self._x_limit, self._y_limit, math.hypot
         robots: dict[RobotKey, TrackedRobot] = {}
-        for key in sorted(self._robots):
-            track = self._robots[key]
+        for key, track in self._sorted_tracks():
             age = now - track.last_seen
-            if track.detections < self.config.robot_min_detections or age > timeout:
+            if track.detections < min_detections or age > timeout:
                 continue
-            x, y, theta, vx, vy, omega = track.filter.state_at(now, self.config.robot_max_prediction)
-            x, y, vx, vy = self._bounded(x, y, vx, vy, max_speed=self.config.robot_max_speed, now=now)
-            confidence = track.confidence * max(0.0, 1.0 - max(0.0, age) / timeout)
-            visible, sigma = age < VISIBLE_WITHIN, track.filter.position_sigma_at(now)
+            x, y, theta, vx, vy, omega, sigma = track.filter.snapshot_at(now, horizon)
+            # _bounded's common case, where it hands the prediction on as it is
+            if not (-x_limit <= x <= x_limit and -y_limit <= y <= y_limit and not hypot(vx, vy) > max_speed):
+                x, y, vx, vy = self._bounded(x, y, vx, vy, max_speed=max_speed, now=now)
+            fade = 1.0 - (age if age > 0.0 else 0.0) / timeout  # max(0.0, ...) as comparisons
             robots[key] = TrackedRobot(
-                key[0], key[1], x, y, theta, vx, vy, omega, confidence, track.last_seen, visible, sigma
+                key[0],
+                key[1],
+                x,
+                y,
+                theta,
+                vx,
+                vy,
+                omega,
+                track.confidence * (fade if fade > 0.0 else 0.0),
+                track.last_seen,
+                age < VISIBLE_WITHIN,
+                sigma,
             )
         ball = self._ball.snapshot(now, self)
         if ball is not None:
@@ -264,6 +288,7 @@ class Tracker:
         if track is None:
             robot = RobotFilter(self.config.robot_noise, t, detection.x, detection.y, theta)
             self._robots[key] = _RobotTrack(robot, t, detection.confidence)
+            self._sorted = None
             return True
         lag = track.filter.predict_to(t)
         if lag > self.config.max_measurement_lag:
@@ -325,6 +350,13 @@ class Tracker:
         lost = [key for key, track in self._robots.items() if now - track.last_seen > timeout]
         for key in lost:
             del self._robots[key]
+            self._sorted = None
+
+    def _sorted_tracks(self) -> list[tuple[RobotKey, _RobotTrack]]:
+        """The tracks in key order (colour, then id), sorted again only after a track came or went."""
+        if self._sorted is None:
+            self._sorted = sorted(self._robots.items(), key=_by_key)
+        return self._sorted
 
     def robots_near(self, t: float, x: float, y: float) -> Iterator[RobotPose]:
         """Tracked robots at time ``t`` whose last filtered centre is within 1 m of (x, y) (for the ball logic)."""

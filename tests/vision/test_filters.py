@@ -136,6 +136,15 @@ def _outcome(step: Callable[..., float], *args: float | None) -> str:
         return str(error)
 
 
+def _outcomes(step: Callable[..., float | tuple[float, ...]], *args: float) -> list[str]:
+    """The floats' bits, or the error (as :func:`_outcome`)."""
+    try:
+        value = step(*args)
+    except ValueError as error:
+        return [str(error)]
+    return [v.hex() for v in (value if isinstance(value, tuple) else (value,))]
+
+
 def test_predict_correct_is_predict_to_position_residual_then_correct() -> None:
     rng = random.Random(4)
     for start in _filters(rng, 4000):
@@ -152,3 +161,15 @@ def test_predict_correct_is_predict_to_position_residual_then_correct() -> None:
         assert residual == _outcome(partial(_predict_correct_by_methods, reference), t, x, y, theta, gate)
         assert _same(_state(robot), _state(reference))
         assert (robot.heading is None) == (reference.heading is None)
+
+
+def test_snapshot_at_is_state_at_and_position_sigma_at() -> None:
+    rng = random.Random(5)
+    for start in _filters(rng, 4000):
+        robot = _hostile(rng, start)
+        t = robot.t + rng.choice([-1.0, -0.0, 0.0, rng.uniform(0.0, 0.2), rng.uniform(0.0, 30.0), math.nan])
+        horizon = rng.choice([0.0, 0.15, rng.uniform(0.0, 1.0), math.inf])
+        expected = _outcomes(robot.state_at, t, horizon)
+        if len(expected) > 1:  # not an error (an infinite heading)
+            expected += _outcomes(robot.position_sigma_at, t)
+        assert _outcomes(robot.snapshot_at, t, horizon) == expected

@@ -22,8 +22,10 @@ from typing import Any
 from robostack.input_stats import InputStats
 from robostack.model.rules import MAX_ROBOT_ID
 from robostack.model.world import FieldGeometry, RobotKey, TeamColor
+from robostack.vision.ball_tracker import VISIBLE_WITHIN
 from robostack.vision.detections import BallDetection, DetectionFrame, RobotDetection
 from robostack.vision.filters import RobotFilter
+from robostack.vision.tracked import TrackedRobot, TrackedState
 from robostack.vision.tracker import Tracker
 from robostack.vision.tracker_config import TrackerConfig
 
@@ -84,6 +86,30 @@ class _Reference(Tracker):
         track.detections += 1
         track.confidence += 0.2 * (detection.confidence - track.confidence)
         return True
+
+    def snapshot(self, now: float) -> TrackedState:
+        timeout = self.config.robot_lost_timeout
+        robots: dict[RobotKey, TrackedRobot] = {}
+        for key in sorted(self._robots):
+            track = self._robots[key]
+            age = now - track.last_seen
+            if track.detections < self.config.robot_min_detections or age > timeout:
+                continue
+            x, y, theta, vx, vy, omega = track.filter.state_at(now, self.config.robot_max_prediction)
+            x, y, vx, vy = self._bounded(x, y, vx, vy, max_speed=self.config.robot_max_speed, now=now)
+            confidence = track.confidence * max(0.0, 1.0 - max(0.0, age) / timeout)
+            visible, sigma = age < VISIBLE_WITHIN, track.filter.position_sigma_at(now)
+            robots[key] = TrackedRobot(
+                key[0], key[1], x, y, theta, vx, vy, omega, confidence, track.last_seen, visible, sigma
+            )
+        ball = self._ball.snapshot(now, self)
+        if ball is not None:
+            x, y, vx, vy = self._bounded(
+                ball.x, ball.y, ball.vx, ball.vy, max_speed=self.config.ball_max_speed, now=now
+            )
+            if (x, y, vx, vy) != (ball.x, ball.y, ball.vx, ball.vy):
+                ball = dataclasses.replace(ball, x=x, y=y, vx=vx, vy=vy)
+        return TrackedState(now, robots, ball)
 
 
 class _Recording(InputStats):
