@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import random
 from dataclasses import replace
 
 import pytest
@@ -11,8 +12,10 @@ from hypothesis import strategies as st
 
 from robostack.model.world import (
     FieldGeometry,
+    Robot,
     Side,
     TeamColor,
+    WorldState,
     to_our_angle,
     to_our_point,
     we_attack_positive_x,
@@ -126,3 +129,51 @@ def test_the_trackers_uncertainty_reaches_the_model_unchanged_by_the_turn() -> N
         )
         assert world.ours[0].position_sigma == 0.04
         assert world.ball is not None and world.ball.position_sigma == 0.02
+
+
+def _to_world_by_the_flip(tracked: TrackedState, our_color: TeamColor, positive: bool) -> WorldState:
+    """to_world's robots as written before its loop was written out: each through the model's flip."""
+
+    def robot(r: TrackedRobot, side: Side) -> Robot:
+        x, y = to_our_point(r.x, r.y, positive)
+        vx, vy = to_our_point(r.vx, r.vy, positive)
+        theta = to_our_angle(r.theta, positive)
+        return Robot(side, r.id, x, y, theta, vx, vy, r.omega, r.confidence, r.position_sigma)
+
+    ours, theirs = [], []
+    for (color, _), r in sorted(tracked.robots.items()):
+        if color is our_color:
+            ours.append(robot(r, Side.US))
+        else:
+            theirs.append(robot(r, Side.THEM))
+    return WorldState(0.0, GEOMETRY, tuple(ours), tuple(theirs))
+
+
+def _bits(world: WorldState) -> list[tuple[object, ...]]:
+    return [
+        (
+            r.side,
+            r.id,
+            *(v.hex() for v in (r.x, r.y, r.theta, r.vx, r.vy, r.omega, r.confidence, r.position_sigma)),
+        )
+        for r in (*world.ours, *world.theirs)
+    ]
+
+
+def test_the_written_out_robot_loop_gives_the_flip_bit_for_bit() -> None:
+    rng = random.Random(1)
+    awkward = [0.0, -0.0, math.pi, -math.pi, math.tau, -math.tau, 1e-300, -1e-300, math.nan, 7.0, -7.0]
+    for _ in range(500):
+        robots = {}
+        for key in rng.sample([(c, i) for c in (TeamColor.YELLOW, TeamColor.BLUE) for i in range(16)], 12):
+            v = [rng.choice(awkward) if rng.random() < 0.2 else rng.uniform(-7.0, 7.0) for _ in range(8)]
+            robots[key] = TrackedRobot(
+                key[0], key[1], v[0], v[1], v[2], v[3], v[4], v[5], v[6], 0.0, True, v[7]
+            )
+        state = TrackedState(1.0, robots, None)
+        for color in (TeamColor.YELLOW, TeamColor.BLUE):
+            for positive in (True, False):
+                world = to_world(
+                    state, our_color=color, we_attack_positive_x=positive, geometry=GEOMETRY, t=0.0
+                )
+                assert _bits(world) == _bits(_to_world_by_the_flip(state, color, positive))
