@@ -58,6 +58,9 @@ class VisionSource(IntEnum):
     ERFORCE_SIM = 5
 
 
+_SOURCES = {int(source): source for source in VisionSource}  # a dict look-up, not an Enum call per datagram
+
+
 @dataclass(frozen=True, slots=True)
 class VisionPacket:
     """One decoded ``SSL_WrapperPacket``: a camera frame, a geometry announcement, or (rarely) both.
@@ -79,12 +82,11 @@ def decode_vision(datagram: bytes) -> VisionPacket:
         raise VisionDecodeError("empty", "wrapper without detection or geometry")
     if has_geometry and looks_legacy(packet.geometry):
         raise VisionDecodeError("legacy_geometry", "2014 legacy geometry on the modern port (use port 10005)")
-    source = VisionSource(packet.source) if packet.source in VisionSource._value2member_map_ else None
     dropped: list[tuple[str, str]] = []
     return VisionPacket(
         detection=detection_from_proto(packet.detection, dropped) if has_detection else None,
         geometry=geometry_from_proto(packet.geometry) if has_geometry else None,
-        source=source or VisionSource.UNKNOWN,
+        source=_SOURCES.get(packet.source, VisionSource.UNKNOWN),
         dropped=tuple(dropped),
     )
 
@@ -218,11 +220,14 @@ def _robots(
 
     A robot the checks refuse goes to ``dropped`` instead."""
     limit, max_id, max_turn, make = _LIMIT_MM, MAX_ROBOT_ID, MAX_ORIENTATION_RAD, RobotDetection
+    # The class's HasField, called with the message: an instance's attribute look-up searches the message's
+    # fields by name before its methods (≈ 0.15 µs a call more).
+    has = detection_pb2.SSL_DetectionRobot.HasField
     for message in messages:
         x, y, confidence = message.x, message.y, message.confidence
-        robot_id = message.robot_id if message.HasField("robot_id") else None
-        orientation = message.orientation if message.HasField("orientation") else None
-        height = message.height if message.HasField("height") else None
+        robot_id = message.robot_id if has(message, "robot_id") else None
+        orientation = message.orientation if has(message, "orientation") else None
+        height = message.height if has(message, "height") else None
         # One chained comparison accepts the common case; it is False for NaN and ±inf as well as for range.
         if not (
             abs(x) <= limit
