@@ -165,8 +165,9 @@ class RobotFilter:
         r = noise.position_sigma**2
         # The axes' innovation and innovation_var, written out (the same operations in the same order).
         ix, iy = x - (ax.p - lag * ax.v), y - (ay.p - lag * ay.v)
-        var_x = ax.pp - 2.0 * lag * ax.pv + lag * lag * ax.vv + r
-        var_y = ay.pp - 2.0 * lag * ay.pv + lag * lag * ay.vv + r
+        two_lag, lag2 = 2.0 * lag, lag * lag
+        var_x = ax.pp - two_lag * ax.pv + lag2 * ax.vv + r
+        var_y = ay.pp - two_lag * ay.pv + lag2 * ay.vv + r
         # Normalised innovation squared, per axis: 1 on average when the process noise fits the motion.
         nis = (ix * ix / var_x + iy * iy / var_y) / 2.0
         adapt = self.adapt * (1.0 + noise.adapt_rate * (min(nis, 100.0) - 1.0))
@@ -201,20 +202,22 @@ class RobotFilter:
             lag = -dt
         else:  # predict_to
             lag = 0.0
+            # The terms both axes share (the same operations on the same operands) are computed once.
             q = noise.accel_density * self.adapt
-            dt2 = dt * dt
+            dt2, two_dt = dt * dt, 2.0 * dt
+            q3, q2, qdt = q * dt2 * dt / 3.0, q * dt2 / 2.0, q * dt
             ax.p += ax.v * dt
-            ax.pp += 2.0 * dt * ax.pv + dt2 * ax.vv + q * dt2 * dt / 3.0
-            ax.pv += dt * ax.vv + q * dt2 / 2.0
-            ax.vv += q * dt
+            ax.pp += two_dt * ax.pv + dt2 * ax.vv + q3
+            ax.pv += dt * ax.vv + q2
+            ax.vv += qdt
             ay.p += ay.v * dt
-            ay.pp += 2.0 * dt * ay.pv + dt2 * ay.vv + q * dt2 * dt / 3.0
-            ay.pv += dt * ay.vv + q * dt2 / 2.0
-            ay.vv += q * dt
+            ay.pp += two_dt * ay.pv + dt2 * ay.vv + q3
+            ay.pv += dt * ay.vv + q2
+            ay.vv += qdt
             if heading is not None:
                 q = noise.angular_accel_density
                 heading.p += heading.v * dt
-                heading.pp += 2.0 * dt * heading.pv + dt2 * heading.vv + q * dt2 * dt / 3.0
+                heading.pp += two_dt * heading.pv + dt2 * heading.vv + q * dt2 * dt / 3.0
                 heading.pv += dt * heading.vv + q * dt2 / 2.0
                 heading.vv += q * dt
                 wrapped = remainder(heading.p, tau)  # wrap_angle
@@ -226,8 +229,9 @@ class RobotFilter:
             return residual
         # correct; min(a, b) is `b if a > b else a`, max(a, b) is `b if b > a else a`
         r = noise.position_sigma**2
-        var_x = ax.pp - 2.0 * lag * ax.pv + lag * lag * ax.vv + r
-        var_y = ay.pp - 2.0 * lag * ay.pv + lag * lag * ay.vv + r
+        two_lag, lag2 = 2.0 * lag, lag * lag
+        var_x = ax.pp - two_lag * ax.pv + lag2 * ax.vv + r
+        var_y = ay.pp - two_lag * ay.pv + lag2 * ay.vv + r
         nis = (ix * ix / var_x + iy * iy / var_y) / 2.0
         adapt = self.adapt * (1.0 + noise.adapt_rate * ((100.0 if nis > 100.0 else nis) - 1.0))
         adapt = adapt if adapt > noise.adapt_min else noise.adapt_min
