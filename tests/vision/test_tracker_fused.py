@@ -19,6 +19,9 @@ from collections import Counter
 from collections.abc import Iterator
 from typing import Any
 
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
 from robostack.input_stats import InputStats
 from robostack.model.rules import MAX_ROBOT_ID
 from robostack.model.world import FieldGeometry, RobotKey, TeamColor
@@ -28,6 +31,8 @@ from robostack.vision.filters import RobotFilter
 from robostack.vision.tracked import TrackedRobot, TrackedState
 from robostack.vision.tracker import Tracker
 from robostack.vision.tracker_config import TrackerConfig
+from tests.budgets import budgets
+from tests.vision.test_tracker_input import anything, frames
 
 GEOMETRY = FieldGeometry.division_a()
 
@@ -279,3 +284,22 @@ def test_a_snapshot_keeps_what_the_filters_extrapolate_in_bounds() -> None:
     tracked = snapshot.robots[(TeamColor.BLUE, 3)]
     assert tracked.x == fused._x_limit and math.hypot(tracked.vx, tracked.vy) <= 1.0 + 1e-12
     assert fused.stats["output_bounded"] == 1
+
+
+@budgets(quick=40, long=2000)
+def test_the_fused_paths_track_hostile_streams_as_the_general_path(budget: int) -> None:
+    """test_tracker_input's hostile frames (any colour, id, NaN, ±inf, absurd times) through both paths."""
+
+    @settings(max_examples=budget, suppress_health_check=[HealthCheck.too_slow])
+    @given(st.lists(st.tuples(frames, st.one_of(st.floats(0.0, 5.0), anything)), max_size=30))
+    def hostile(stream: list[tuple[DetectionFrame, float]]) -> None:
+        fused, reference = _trackers(TrackerConfig())
+        for frame, now in stream:
+            outcomes = []
+            for tracker in (fused, reference):
+                tracker.update(frame, now)
+                snapshot = _bits(tracker.snapshot(now if math.isfinite(now) else 0.0))
+                outcomes.append((snapshot, _tracks(tracker), tracker.stats.calls))  # type: ignore[attr-defined]
+            assert outcomes[0] == outcomes[1]
+
+    hostile()
