@@ -275,7 +275,9 @@ class Tracker:
             self.stats.count("bad_robot_id", now, f"robot id {robot.robot_id}")
         elif counts is not None and counts[(robot.color, robot.robot_id)] > 1:
             self.stats.count(
-                "duplicate_robot_id", now, f"{robot.color.name} {robot.robot_id} in camera {camera_id}"
+                "duplicate_robot_id",
+                now,
+                f"{TeamColor(robot.color).name} {robot.robot_id} in camera {camera_id}",
             )
         elif self._valid(robot.x, robot.y, robot.confidence, now, "robot", extra=robot.orientation):
             return (robot.color, robot.robot_id)
@@ -316,9 +318,11 @@ class Tracker:
         """A detection outside its track's gate: the track re-initialised there (True) or the detection
         dropped as an outlier (False)."""
         if not self._persistent_outlier(track, detection, t):
-            self.stats.count("robot_outlier", now, f"{key[0].name} {key[1]} {residual:.2f} m off")
+            self.stats.count("robot_outlier", now, f"{TeamColor(key[0]).name} {key[1]} {residual:.2f} m off")
             return False
-        self.stats.count("robot_reinitialised", now, f"{key[0].name} {key[1]} moved {residual:.2f} m")
+        self.stats.count(
+            "robot_reinitialised", now, f"{TeamColor(key[0]).name} {key[1]} moved {residual:.2f} m"
+        )
         track.filter = RobotFilter(
             self.config.robot_noise, t, detection.x, detection.y, detection.orientation
         )

@@ -94,6 +94,22 @@ def test_the_same_id_in_two_colours_is_two_robots() -> None:
     assert len(tracker.snapshot(0.1).robots) == 2
 
 
+def test_a_colour_given_as_its_wire_number_is_that_colour_in_every_count() -> None:
+    """A caller's ``DetectionFrame`` may carry the wire's numbers for the colours (1 yellow, 2 blue): a
+    duplicate, an outlier and a reinitialisation of such a robot are counted and named, not an AttributeError."""
+    tracker = _tracker()
+    plain = [RobotDetection(1, 3, 0.0, 0.0, 0.0, 0.9), RobotDetection(2, 3, 2.0, 2.0, 0.0, 0.9)]  # type: ignore[arg-type]
+    for step in range(5):
+        tracker.update(_frame(step / 60.0, tuple(plain)), step / 60.0)
+    twins = (RobotDetection(2, 4, 1.0, 1.0, 0.0, 0.9),) * 2  # type: ignore[arg-type]
+    tracker.update(_frame(5 / 60.0, twins), 5 / 60.0)
+    for step in range(6, 12):  # yellow 3 jumps 3 m and stays there: outliers, then a new track
+        tracker.update(_frame(step / 60.0, (RobotDetection(1, 3, 3.0, 0.0, 0.0, 0.9),)), step / 60.0)  # type: ignore[arg-type]
+    assert tracker.stats["duplicate_robot_id"] == 2
+    assert tracker.stats["robot_outlier"] >= 1 and tracker.stats["robot_reinitialised"] == 1
+    assert set(tracker.snapshot(12 / 60.0).robots) == {(TeamColor.YELLOW, 3), (TeamColor.BLUE, 3)}
+
+
 def test_bad_times_are_dropped() -> None:
     tracker = _tracker()
     _warm(tracker)
