@@ -1,8 +1,9 @@
-"""A fingerprint of what the order-based team decides, tick by tick, in two seeded matches (issue 9).
+"""A fingerprint of what the order-based team decides, tick by tick, in three seeded matches (issue 9).
 
 Speed work on the decision must leave every decision and command unchanged to the last bit of every float: the
-matches are chaotic, so one changed bit shows up as a changed game a few ticks later. This plays a 20 s 5v5 and a
-10 s 11v11 match (``OrderedTeam`` yellow against ``BaselineTeam`` blue) and hashes, every control tick, the
+matches are chaotic, so one changed bit shows up as a changed game a few ticks later. This plays a 20 s 5v5, a
+10 s 11v11 and a 20 s 2v2 match (``OrderedTeam`` yellow against ``BaselineTeam`` blue; the 2v2, whose teams have
+one field robot each, is ``make sim``'s and takes paths the others do not) and hashes, every control tick, the
 order-based team's commands and decisions and the simulated field's truth (``repr`` of each record: floats in
 full precision). Run it before and after a change; the hashes must agree::
 
@@ -19,7 +20,7 @@ from robostack.soccer.ordered import OrderedTeam
 from robostack.soccer.team import Team
 from sim.runner import MATCHES, InProcessMatch, MatchOptions
 
-MATCHES_TRACED = (("5v5", 20.0, 1), ("11v11", 10.0, 2))
+MATCHES_TRACED = (("5v5", 20.0, 1), ("11v11", 10.0, 2), ("2v2", 20.0, 1))
 """(match, sim seconds, seed) of each traced match."""
 
 
