@@ -149,9 +149,7 @@ class Replayer:
         self.clock = _Clock()
         self._stop_robots = config.robot_ids or ALL_ROBOTS
         self.link_url = team.link_url
-        self.link: ReplayLink | None = ReplayLink(
-            self.link_url, clock=self.clock, stop_robots=self._stop_robots
-        )
+        self.link: ReplayLink | None = self._new_link()
         self.sent: list[bytes] = []
         self.pipeline = TeamPipeline(config, policy, self.link)
         self._recorded_tap = None
@@ -234,6 +232,10 @@ class Replayer:
         if topic == schemas.DECISIONS and self.counted:
             self.decided(event)
 
+    def _new_link(self) -> ReplayLink:
+        """A link as the recorded team's: its URL, the replay's clock, stop frames to the team's robots."""
+        return ReplayLink(self.link_url, clock=self.clock, stop_robots=self._stop_robots)
+
     def _relink(self, event: Event, now: float) -> None:
         """The recorded pipeline's link changed (``/radio/link``): the replayed one's does the same."""
         old, self.link = self.link, None
@@ -241,7 +243,7 @@ class Replayer:
             old.tap = None
             old.close()
         if event.data == schemas.LINK_OPEN.encode():
-            self.link = ReplayLink(self.link_url, clock=self.clock, stop_robots=self._stop_robots)
+            self.link = self._new_link()
             self.link.tap = self._tapped
         self.pipeline.replace_link(self.link, now, event.detail)
 

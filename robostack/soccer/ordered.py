@@ -2,8 +2,8 @@
 
 Per tick: one shared :class:`~robostack.soccer.context.Context` is built; the game phase names the ordering
 (the file's ``order`` for running play, its ``[phases]`` tables for the rest, and ``phases.keeper`` for our
-goalkeeper in running play); the robots × EAs admissibility matrix is filled and
-:func:`~robostack.core.policy.highest_true` picks the highest admissible EA of each row; each robot then
+goalkeeper in running play); each robot's row of the robots × EAs admissibility is filled and
+:func:`~robostack.core.policy.highest_true` picks the highest admissible EA of the row; each robot then
 applies its EA's control law. Every robot's decision (admissible EAs, the active one, for how long, its ψ, the
 mission flag) goes into the :class:`~robostack.soccer.team.TeamDecision`, and from there into the pipeline's
 ``Tick``. The only state kept between ticks is when each robot's active EA took over (for "how long"), read
@@ -158,7 +158,7 @@ class OrderedTeam:
         """Algorithm 1 for the robots that play one ordering: every robot's φ's, then its highest admissible EA.
 
         Row by row on Python lists: at 11 robots numpy's overhead per operation costs more than the rows'
-        work (docs/decisions.md, "The order-based tick, cheaper")."""
+        work (docs/decisions.md, "The order-based tick and the baseline's supports, cheaper")."""
         names = policy.names
         out = []
         for me, admissible_row in zip(states, policy.admissibility_rows(states), strict=True):

@@ -280,7 +280,10 @@ class Tracker:
                 f"{TeamColor(robot.color).name} {robot.robot_id} in camera {camera_id}",
             )
         elif self._valid(robot.x, robot.y, robot.confidence, now, "robot", extra=robot.orientation):
-            return (robot.color, robot.robot_id)
+            return (
+                TeamColor(robot.color),
+                robot.robot_id,
+            )  # a colour given as its wire number, as a TeamColor
         return None
 
     def _update_robot(self, key: RobotKey, detection: RobotDetection, t: float, now: float) -> bool:
@@ -318,11 +321,9 @@ class Tracker:
         """A detection outside its track's gate: the track re-initialised there (True) or the detection
         dropped as an outlier (False)."""
         if not self._persistent_outlier(track, detection, t):
-            self.stats.count("robot_outlier", now, f"{TeamColor(key[0]).name} {key[1]} {residual:.2f} m off")
+            self.stats.count("robot_outlier", now, f"{key[0].name} {key[1]} {residual:.2f} m off")
             return False
-        self.stats.count(
-            "robot_reinitialised", now, f"{TeamColor(key[0]).name} {key[1]} moved {residual:.2f} m"
-        )
+        self.stats.count("robot_reinitialised", now, f"{key[0].name} {key[1]} moved {residual:.2f} m")
         track.filter = RobotFilter(
             self.config.robot_noise, t, detection.x, detection.y, detection.orientation
         )
