@@ -16,6 +16,10 @@ minus ``--short`` sim seconds), so start-up and imports cancel out.
 - ``match``: ``robostack sim --match M --seed 1 --yellow order --blue baseline`` for two durations.
 
 Needs valgrind (``callgrind``) on the PATH; ``PYTHONHASHSEED=0`` for both runs. Slow: about a minute a figure.
+
+An instruction is not a unit of time across kinds of code: a Cython build of the hot modules ran 8–12 % fewer
+instructions and took 8–14 % longer (docs/decisions.md, "Compiled hot modules with Cython"). Compare Python
+with Python here; a change of kind (compiled code, another interpreter) is measured on the wall clock.
 """
 
 from __future__ import annotations
