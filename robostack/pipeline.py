@@ -45,6 +45,7 @@ from robostack.model.command import Command
 from robostack.model.game import GameState
 from robostack.model.health import Alert, AlertKind, LinkState
 from robostack.model.world import FieldGeometry, WorldState
+from robostack.radio.errors import LinkError
 from robostack.radio.link import RadioLink
 from robostack.radio.stats import LinkHealth
 from robostack.radio.wire import WireConverter
@@ -249,7 +250,12 @@ class TeamPipeline:
         self.game.update(message, now)
 
     def tick(self, now: float) -> Tick:
-        """Decide for every robot at ``now`` and, with a link, send the frame."""
+        """Decide for every robot at ``now`` and, with a link, send the frame.
+
+        A link that refuses the frame (``LinkError``: closed under this tick) is dropped as :meth:`replace_link`
+        drops one, the tick is told to the tap all the same, and then the error is raised for the link's owner
+        (the daemon fails the port and reopens it). A recording thus has the link down and then this tick, and
+        its replay sends nothing at this tick either."""
         tracked = self.tracker.snapshot(now) if self.shared is None else self.shared.snapshot(now)
         if tracked.ball is not None:
             self.game.observe_ball(tracked.ball.x, tracked.ball.y, now)
@@ -283,11 +289,18 @@ class TeamPipeline:
             config=self.config.safety,
         )
         wire, words = self.wire.frame(commands)
+        refusal: LinkError | None = None
         if self.link is not None and wire:
-            self.link.send(wire, words)
+            try:
+                self.link.send(wire, words)
+            except LinkError as error:  # closed under this tick: no link from here, and the caller is told
+                refusal = error
+                self.replace_link(None, now, str(error))
         result = Tick(now, world, game, tuple(commands), wire, decision.decisions)
         if self.tap is not None:
             self.tap.ticked(self, result)
+        if refusal is not None:  # after the tap: a recording has the link down, then this tick, as it was
+            raise refusal
         return result
 
     def _watch(self, now: float, vision_age: float) -> None:

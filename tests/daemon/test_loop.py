@@ -426,3 +426,40 @@ def test_replay_check_says_identical_across_a_failure_and_names_a_damaged_link_c
     code, out, err = replay(capsys, str(bad), "--check")
     assert code == 2 and out == "" and len(err.strip().splitlines()) == 1, err
     assert "/radio/link at " in err and "expected a link change {link, state: open or down, detail}" in err
+
+
+def test_a_link_that_refuses_a_frame_mid_tick_fails_and_the_recording_still_replays_identically(
+    tmp_path: Path,
+) -> None:
+    """The link raises LinkError from ``send`` (closed under the tick): the daemon fails the port, and the
+    pipeline, which has decided that tick, recorded it before the error went on, so the replay is the run."""
+    from robostack.replay import read_log, replay_team
+
+    path = tmp_path / "daemon.mcap"
+    field = Field(frames_at(60, 1.5, cameras=2), referee_at(RefereeCommand.FORCE_START, 1.5))
+    run, _ = daemon(field, recorder=Recorder(str(path), clock=field.clock))
+    refused: list[float] = []
+
+    def refuse() -> None:
+        link = run.radio.link
+        assert link is not None
+
+        def send(*args: object, **kwargs: object) -> int:
+            refused.append(field.clock.now)
+            raise LinkError(f"{link.url}: the link is closed (test)")
+
+        link.send = send  # type: ignore[method-assign]
+
+    field.at(0.5, refuse)
+    try:
+        run.run(duration=1.5)
+    finally:
+        run.close()
+    assert len(refused) == 1 and run.radio.failures == 1 and run.radio.opened == 2
+    changes = link_changes(path)
+    assert [change["state"] for _, change in changes] == ["open", "down", "open"]
+    assert changes[1][0] == pytest.approx(refused[0] - 100.0, abs=1e-6)  # down at the refused tick
+    assert changes[1][1]["detail"].endswith("the link is closed (test)")
+    log = read_log(str(path))
+    result = replay_team(log.teams[0], log.source, finished=log.finished)
+    assert result.ticks == run.ticks and result.identical == result.ticks and result.close == "identical"
