@@ -2,7 +2,9 @@
 
 Each benchmark module in this folder (``bench_*.py``) defines ``comparisons() -> list[Comparison]``. The runner
 times subject and reference alternately, in the same process and the same minute, so that the machine's mood
-affects both; it reports medians per call and the ratio reference / subject (> 1: the subject is faster).
+affects both; it reports medians per call and the ratio reference / subject (> 1: the subject is faster). Each
+row also keeps the best sample of each (``best_s``, ``reference_best_s``): another process only ever adds time,
+so the best of the samples moves least with a shared machine's load when two days are compared.
 Benchmarks live here, not in unit tests: speed is measured, not asserted.
 """
 
@@ -48,6 +50,9 @@ class Result:
     target_ratio: float | None = None
     target_met: bool | None = None
     key: str | None = None
+    best_s: float | None = None
+    """The fastest sample's time per call (the median is the row's figure; this one drifts least with load)."""
+    reference_best_s: float | None = None
 
 
 def _per_call(run: Callable[[], object], calls: int) -> float:
@@ -68,7 +73,7 @@ def _calls_for(run: Callable[[], object], budget_s: float) -> int:
 
 
 def measure(comparison: Comparison, samples: int = 15, sample_s: float = 0.02) -> Result:
-    """Alternate subject and reference ``samples`` times; medians of the per-call times."""
+    """Alternate subject and reference ``samples`` times; medians (and bests) of the per-call times."""
     subject_calls = _calls_for(comparison.run, sample_s)
     reference_run = comparison.reference_run
     reference_calls = _calls_for(reference_run, sample_s) if reference_run else 0
@@ -94,4 +99,6 @@ def measure(comparison: Comparison, samples: int = 15, sample_s: float = 0.02) -
         target_ratio=target,
         target_met=None if target is None or ratio is None else ratio >= target,
         key=comparison.key,
+        best_s=min(subject_times),
+        reference_best_s=min(reference_times) if reference_times else None,
     )
