@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import json
+import re
+from pathlib import Path
 
 import pytest
 
@@ -154,3 +156,13 @@ def test_ping_against_a_robot_measures_the_telemetry_echo(capsys: pytest.Capture
     assert report["received"] == 3
     assert [p["echo"] for p in report["pings"]] == ["telemetry from robot 6"] * 3
     assert report["link"]["telemetry_received"] >= 3 and report["link"]["rtt"]["samples"] == 3
+
+
+def test_the_readme_decodes_the_frame_it_encodes(capsys: pytest.CaptureFixture[str]) -> None:
+    """README.md's "Radio" block: `radio decode HEX` gives back the first `radio encode` line's frame."""
+    text = (Path(__file__).resolve().parents[2] / "README.md").read_text(encoding="utf-8")
+    encoded = re.search(r"^robostack radio encode '(\{.*\})'$", text, re.MULTILINE)
+    decoded = re.search(r"^robostack radio decode ([0-9a-f]+)\b", text, re.MULTILINE)
+    assert encoded and decoded
+    assert main(["radio", "encode", encoded.group(1)]) == 0
+    assert capsys.readouterr().out.strip() == decoded.group(1)
