@@ -285,7 +285,7 @@ class Transceiver(Resource):
             if firmware is None:
                 counts["unknown_robot"] += 1
                 self._log.warning(
-                    "unknown", "%s: command for robot %d, not on the field", self, command.robot_id
+                    "unknown_robot", "%s: command for robot %d, not on the field", self, command.robot_id
                 )
                 continue
             firmware.on_command(command, t)

@@ -296,7 +296,7 @@ def test_the_same_seed_gives_the_same_run_and_another_seed_another() -> None:
     assert run(1) != run(2)
 
 
-def test_bad_input_is_counted_and_never_stops_the_tick() -> None:
+def test_bad_input_is_counted_and_never_stops_the_tick(caplog: pytest.LogCaptureFixture) -> None:
     world = field(3)
     with Transceiver(world, BLUE, endpoint="memory") as transceiver:
         stack_end = open_end(transceiver.stack_url)
@@ -310,6 +310,8 @@ def test_bad_input_is_counted_and_never_stops_the_tick() -> None:
         stats = transceiver.stats
     assert stats.errors.get("oversized") and stats.errors.get("cobs")
     assert stats.unknown_robot == 1 and stats.not_commands == 1 and stats.frames_received == 1
+    # each line opens with its kind, the name of its count
+    assert any(m.startswith("unknown_robot: ") and "robot 7" in m for m in caplog.messages), caplog.messages
 
 
 def test_firmware_follows_the_robots_on_the_field_of_its_colour() -> None:
