@@ -26,13 +26,15 @@ def add_listen_options(parser: argparse.ArgumentParser, address: str, port: int)
         "--interface", help="multicast only: the interface (address or name) facing the field"
     )
     parser.add_argument("--frames", type=int, help="stop after N lines")
-    parser.add_argument("--timeout", type=float, help="stop after S seconds")
+    parser.add_argument(
+        "--timeout", type=float, help="stop after S seconds (exit 1 if no line came, or fewer than --frames)"
+    )
     parser.add_argument("--json", action="store_true", help="JSON lines instead of text")
 
 
 def check_listen_options(args: argparse.Namespace, parser: argparse.ArgumentParser) -> None:
-    if not 0 <= args.port <= 65_535:
-        parser.error(f"--port: expected 0..65535, got {args.port}")
+    if not 1 <= args.port <= 65_535:  # 0 would listen on a port the system picks, where nothing is sent
+        parser.error(f"--port: expected 1..65535, got {args.port}")
     if args.frames is not None and args.frames < 1:
         parser.error(f"--frames: expected a count >= 1, got {args.frames}")
     if args.timeout is not None and not args.timeout > 0:
@@ -61,7 +63,8 @@ def listen(
 ) -> int:
     """Receive until ``--frames`` lines were printed (``handle`` returns True per line) or ``--timeout``.
 
-    Exit codes: 0 done, 1 the timeout came before ``--frames``, 2 the socket could not be opened.
+    Exit codes: 0 done, 1 the timeout came before ``--frames`` (or, without ``--frames``, before any line),
+    2 the socket could not be opened.
     """
     # Dropped datagrams are reported by the receivers' loggers (rate-limited); show them as one-line notes.
     logging.basicConfig(level=logging.WARNING, format=f"{prog}: %(message)s")
@@ -89,5 +92,8 @@ def listen(
                         break
     if args.frames is not None and printed < args.frames:
         stderr(f"{prog}: timeout after {args.timeout} s with {printed} of {args.frames} lines")
+        return 1
+    if printed == 0:
+        stderr(f"{prog}: timeout after {args.timeout} s with no line from {args.address}:{args.port}")
         return 1
     return 0

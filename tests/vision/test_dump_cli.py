@@ -108,10 +108,17 @@ def test_a_timeout_before_the_frames_is_exit_1(capsys: pytest.CaptureFixture[str
     assert "0 of 1" in capsys.readouterr().err
 
 
+def test_a_timeout_with_nothing_received_is_exit_1_and_says_so(capsys: pytest.CaptureFixture[str]) -> None:
+    port = free_udp_port()
+    assert main(["vision", "dump", "--address", "127.0.0.1", "--port", str(port), "--timeout", "0.2"]) == 1
+    assert f"no line from 127.0.0.1:{port}" in capsys.readouterr().err
+
+
 @pytest.mark.parametrize(
     ("args", "message"),
     [
         (["--port", "70000"], "--port"),
+        (["--port", "0"], "--port: expected 1..65535"),
         (["--frames", "0"], "--frames"),
         (["--timeout", "-1"], "--timeout"),
         (["--address", "nowhere", "--timeout", "1"], "nowhere"),
@@ -145,7 +152,20 @@ def test_a_port_in_use_is_one_line_and_exit_2(capsys: pytest.CaptureFixture[str]
 def test_an_unknown_interface_is_one_line_and_exit_2(capsys: pytest.CaptureFixture[str]) -> None:
     """The multicast path up to the join, with nothing sent: the interface name is checked before joining."""
     assert (
-        main(["vision", "dump", "--interface", "nonexistent0", "--port", "0", "--raw", "--timeout", "1"]) == 2
+        main(
+            [
+                "vision",
+                "dump",
+                "--interface",
+                "nonexistent0",
+                "--port",
+                str(free_udp_port()),
+                "--raw",
+                "--timeout",
+                "1",
+            ]
+        )
+        == 2
     )
     err = capsys.readouterr().err
     assert "nonexistent0" in err and err.count("\n") == 1
