@@ -71,6 +71,8 @@ def _dump(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     from robostack.referee.receiver import open_referee
     from robostack.referee.state_machine import GameStateMachine
 
+    if args.raw and (args.our_color or args.our_name):  # the packet is the same for both teams
+        parser.error("--our-color/--our-name: only without --raw (the game state in our terms)")
     machine = None if args.raw else GameStateMachine(_game_state_config(args, parser))
 
     def handle(datagram: Datagram[RefereeMessage], receiver: DecodingReceiver[RefereeMessage]) -> bool:

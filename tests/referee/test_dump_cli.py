@@ -119,3 +119,13 @@ def test_game_state_dump_needs_to_know_our_team(capsys: pytest.CaptureFixture[st
         dump(free_udp_port(), "--frames", "1")
     err = capsys.readouterr().err
     assert stop.value.code == 2 and "--our-color or --our-name: expected exactly one" in err
+
+
+def test_raw_takes_no_team_of_ours(capsys: pytest.CaptureFixture[str]) -> None:
+    """--raw prints the packet as the game controller sent it; a colour or name given with it would be ignored."""
+    with pytest.raises(SystemExit) as stop:
+        main(["referee", "dump", "--raw", "--our-color", "blue", "--timeout", "1"])
+    err = capsys.readouterr().err
+    assert (
+        stop.value.code == 2 and "--our-color/--our-name: only without --raw" in err and err.count("\n") == 1
+    )
