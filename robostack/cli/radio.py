@@ -29,6 +29,8 @@ def _input_error(source: str, what: str, error: FrameError) -> ConfigError:
     """A codec rejection of something the user typed, as the one-line ``ConfigError`` the CLI prints."""
     if error.detail.startswith("expected "):
         return ConfigError(source, error.field or error.kind.value, error.detail.removeprefix("expected "))
+    if error.detail == "missing":  # a required key of the JSON frame
+        return ConfigError(source, error.field or "", f"the key, which is required ({what})")
     return ConfigError(source, error.field or "", f"{what} ({error.kind.value}: {error.detail})")
 
 

@@ -54,7 +54,11 @@ def require_directory(directory: Path) -> Path:
         raise ConfigError(str(directory), "--dir", "a directory of golden vectors, not a file")
     missing = [name for name in VECTOR_FILES if not (directory / name).is_file()]
     if missing:
-        raise ConfigError(str(directory), "--dir", f"the vector files {', '.join(VECTOR_FILES)}", missing)
+        raise ConfigError(
+            str(directory),
+            "--dir",
+            f"the vector files {', '.join(VECTOR_FILES)} (missing: {', '.join(missing)})",
+        )
     return directory
 
 

@@ -94,6 +94,13 @@ def test_radio_vectors_refuses_a_missing_or_wrong_directory(
     _one_line(capsys, ["radio", "vectors", "--check", "--no-c", "--dir", missing], missing)
     a_file = str(vector_copy / "can.json")
     _one_line(capsys, ["radio", "vectors", "--check", "--no-c", "--dir", a_file], a_file, "not a file")
+    (vector_copy / "telemetry.json").unlink()
+    _one_line(
+        capsys,
+        ["radio", "vectors", "--check", "--no-c", "--dir", str(vector_copy)],
+        "(missing: telemetry.json)",
+    )
+    shutil.copy(vectors.VECTORS_DIR / "telemetry.json", vector_copy)
     (vector_copy / "can.json").write_text("[1")
     _one_line(
         capsys, ["radio", "vectors", "--check", "--no-c", "--dir", str(vector_copy)], "can.json", "JSON"

@@ -46,6 +46,8 @@ def test_encode_and_decode_round_trip(capsys: pytest.CaptureFixture[str]) -> Non
             ["commands[0].omgea", "unknown key"],
         ),
         (["encode", "{not json"], ["frame", "JSON"]),
+        (["encode", '{"seq": 1}'], ["frame: commands: expected the key, which is required"]),
+        (["encode", '{"seq": 1, "commands": [{}]}'], ["commands[0].robot_id: expected the key"]),
         (["decode", "zz"], ["hex", "hex digits"]),
         (["decode", EXAMPLE_HEX[:-4] + "ff00"], ["hex", "crc"]),
         (["decode", "--can", "113#03E204834F1F0064"], ["can frames", "can_id"]),
