@@ -34,6 +34,13 @@ def test_version(capsys: pytest.CaptureFixture[str]) -> None:
     assert __version__ in capsys.readouterr().out
 
 
+def test_no_group_is_a_usage_error(capsys: pytest.CaptureFixture[str]) -> None:
+    """As a group without its command: the usage on stderr and exit 2 (``--help`` is the one that exits 0)."""
+    assert main([]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == "" and "usage: robostack GROUP" in captured.err and "tournament" in captured.err
+
+
 def test_unknown_group_is_a_usage_error(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["bogus"]) == 2
     err = capsys.readouterr().err

@@ -109,7 +109,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"robostack {__version__}")
         return 0
     found = groups()
-    if not args or args[0] in ("-h", "--help"):
+    if not args:  # like a group without its command: the usage, as an error
+        print(_usage(found), file=sys.stderr)
+        return EXIT_USAGE
+    if args[0] in ("-h", "--help"):
         try:
             print(_usage(found), flush=True)
         except BrokenPipeError:
