@@ -45,7 +45,10 @@ OPEN_LOOP = (
 
 def _check(args: argparse.Namespace, log: Any, teams: list[Any]) -> int:
     from robostack.replay import replay_team
+    from robostack.replay.replayer import check_team
 
+    for team in teams:  # here, before a forked worker could fail with a traceback
+        check_team(team, log.source)
     results, walls, span, wall, _ = _each(
         args,
         teams,
@@ -95,7 +98,7 @@ def _check(args: argparse.Namespace, log: Any, teams: list[Any]) -> int:
 
 def _whatif(args: argparse.Namespace, log: Any, teams: list[Any]) -> int:
     from robostack.replay.config import ORDERED
-    from robostack.replay.whatif import is_ordered, whatif_team
+    from robostack.replay.whatif import check_whatif, is_ordered, whatif_team
 
     ordered = [team for team in teams if is_ordered(team, log.source)]
     skipped = [team for team in teams if team not in ordered]
@@ -103,6 +106,8 @@ def _whatif(args: argparse.Namespace, log: Any, teams: list[Any]) -> int:
         where = f"{log.source} {teams[0].prefix or '(no prefix)'}/config" if len(teams) == 1 else log.source
         which = ", ".join(f"{team.name}: {_type(team, log.source)}" for team in teams)
         raise ConfigError(where, "team.type", f"an order-based team for --order ({ORDERED})", which)
+    for team in ordered:  # here, before a forked worker could fail with a traceback
+        check_whatif(team, log.source)
     results, walls, span, wall, recorder = _each(
         args,
         ordered,

@@ -132,13 +132,10 @@ class Replayer:
         recorder: MessageSink | None = None,
     ) -> None:
         document = team.config or {}
-        where = f"{source} {team.prefix or '(no prefix)'}/config"
+        where = _where(team, source)
         config = recorded.pipeline_config(document, where) if config is None else config
         policy = recorded.team(document, where) if policy is None else policy
-        mark = team.mark
-        if mark is None:
-            expected = "the ticks' marks (no /world or /decisions recorded)"
-            raise ConfigError(source, f"{team.prefix}/world", expected)
+        mark = _mark(team, source)
         self.prefix = team.prefix
         self.source = source
         self.mark = mark
@@ -289,6 +286,31 @@ class Replayer:
         return TeamReplay(
             self.prefix, self.ticks, self.identical, self.close_state, self.first, start, self.end
         )
+
+
+def check_team(team: TeamLog, source: str, *, rebuild: bool = True) -> None:
+    """The ``ConfigError`` a :class:`Replayer` of ``team`` would raise at its start, without running it: its
+    recorded ``/config``, the team it rebuilds from it (with ``rebuild``; a what-if brings its own) and its tick
+    marks. A replay in a forked process (:mod:`.parallel`) reports its failure as a traceback, so the caller
+    checks every team here first, in its own process."""
+    document = team.config or {}
+    recorded.pipeline_config(document, _where(team, source))
+    if rebuild:
+        recorded.team(document, _where(team, source))
+    _mark(team, source)
+
+
+def _where(team: TeamLog, source: str) -> str:
+    return f"{source} {team.prefix or '(no prefix)'}/config"
+
+
+def _mark(team: TeamLog, source: str) -> str:
+    """The topic of ``team``'s tick marks; ``ConfigError`` when it has none."""
+    mark = team.mark
+    if mark is None:
+        expected = "the ticks' marks (no /world or /decisions recorded)"
+        raise ConfigError(source, f"{team.prefix}/world", expected)
+    return mark
 
 
 def replay_log(log: RecordingLog) -> list[TeamReplay]:

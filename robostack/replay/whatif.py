@@ -29,7 +29,7 @@ from robostack.recording import schemas
 from robostack.recording.recorder import MessageSink
 from robostack.replay import config as recorded
 from robostack.replay.log import Event, TeamLog, team_name
-from robostack.replay.replayer import Progress, Replayer
+from robostack.replay.replayer import Progress, Replayer, check_team
 from robostack.soccer.ordered import OrderedTeam
 
 NONE = "(none)"
@@ -139,6 +139,22 @@ def is_ordered(team: TeamLog, source: str) -> bool:
     )
 
 
+def check_whatif(team: TeamLog, source: str) -> None:
+    """The ``ConfigError`` :func:`whatif_team` would raise for ``team`` before it runs (but the ordering file's):
+    checked by a caller that replays in other processes (:func:`~robostack.replay.replayer.check_team`)."""
+    _refused(team, source)
+    check_team(team, source, rebuild=False)
+
+
+def _refused(team: TeamLog, source: str) -> None:
+    where = f"{source} {team.prefix or '(no prefix)'}/config"
+    kind = recorded.team_type(team.config or {}, where)
+    if kind != recorded.ORDERED:
+        raise ConfigError(where, "team.type", f"an order-based team for --order ({recorded.ORDERED})", kind)
+    if not team.marks.get(schemas.DECISIONS):
+        raise ConfigError(source, f"{team.prefix}/decisions", "the recorded decisions to compare with (none)")
+
+
 def whatif_team(
     team: TeamLog,
     source: str,
@@ -156,12 +172,7 @@ def whatif_team(
     wrong, or when the recording has no ``/decisions`` to compare with. With ``recorder`` the what-if is
     recorded into it under the team's prefix, its ``/config`` naming the what-if's ordering.
     """
-    where = f"{source} {team.prefix or '(no prefix)'}/config"
-    kind = recorded.team_type(team.config or {}, where)
-    if kind != recorded.ORDERED:
-        raise ConfigError(where, "team.type", f"an order-based team for --order ({recorded.ORDERED})", kind)
-    if not team.marks.get(schemas.DECISIONS):
-        raise ConfigError(source, f"{team.prefix}/decisions", "the recorded decisions to compare with (none)")
+    _refused(team, source)
     policy = OrderedTeam(ordering)
     recorded_ordering = str((team.config or {}).get("team", {}).get("ordering_file", "?"))
     replayer = _WhatIf(

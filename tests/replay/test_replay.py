@@ -185,3 +185,26 @@ def test_a_killed_recording_replays_up_to_its_cut(
     assert "close not recorded (file not finished)" in out
     ticks = int(out.split("yellow: identical ")[1].split("/")[0])
     assert 0 < ticks < TICKS
+
+
+def _random_yellow(topic: str, index: int, data: bytes) -> bytes | None:
+    if topic != "/yellow/config":
+        return data
+    document = json.loads(data)
+    document["team"]["type"] = "robostack.soccer.simple_teams.RandomTeam"  # its seed is not recorded
+    return json.dumps(document).encode()
+
+
+@pytest.mark.parametrize("jobs", ["1", "2"])
+def test_a_team_no_replay_can_rebuild_is_one_line_and_exit_2_whatever_the_jobs(
+    recording: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str], jobs: str
+) -> None:
+    """Checked before any team replays, in this process: a forked worker's error would be a traceback."""
+    random = rewrite(recording, tmp_path / "random.mcap", _random_yellow)
+    code, out, err = run(capsys, str(random), "--check", "--jobs", jobs)
+    assert code == 2 and out == "", out + err
+    assert len(err.strip().splitlines()) == 1, err
+    assert "/yellow/config: team.type: expected a team a replay can rebuild" in err
+    assert "RandomTeam" in err and "Traceback" not in err
+    code, out, _ = run(capsys, str(random), "--check", "--team", "blue", "--jobs", jobs, "--to", "0.5")
+    assert code == 0 and "blue: identical 51/51 ticks" in out, out
