@@ -151,6 +151,9 @@ class Replayer:
         self.pipeline = TeamPipeline(config, policy, self.link)
         self._recorded_tap = None
         if recorder is not None:
+            # /config at the recording's first time, not at 0 (a converted log's times are Unix times); the
+            # pipeline and its link are made already, and the first message sets the clock again
+            self.clock.now = self._time(team.events[0]) if team.events else 0.0
             TeamRecorder(recorder, self.pipeline, clock=self.clock, prefix=team.prefix).attach()
             self._recorded_tap = self.link.tap
         self.link.tap = self._tapped

@@ -50,6 +50,9 @@ def test_our_stack_plays_a_converted_log_and_its_recording_replays_identically(
     assert team["decided_ticks"] == team["ticks"] and team["our_color"] == "yellow"
     assert "goalkeeper" in team["ea_share"] and abs(sum(team["ea_share"].values()) - 1) < 1e-9
     assert report["output"]["messages"] > 0 and report["output"]["dropped"] == 0
+    with open(played, "rb") as file:
+        times = {channel.topic: message.log_time for _, channel, message in make_reader(file).iter_messages()}
+    assert times["/config"] >= T0  # within the log's span (Unix times), not at 0: a 54-year file
 
     code, out, err = run(capsys, str(played), "--check")
     assert code == 0, out + err
