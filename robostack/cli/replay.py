@@ -49,6 +49,7 @@ def _check(args: argparse.Namespace, log: Any, teams: list[Any]) -> int:
 
     for team in teams:  # here, before a forked worker could fail with a traceback
         check_team(team, log.source)
+    _in_window(args, log.source, teams)
     results, walls, span, wall, _ = _each(
         args,
         teams,
@@ -108,6 +109,7 @@ def _whatif(args: argparse.Namespace, log: Any, teams: list[Any]) -> int:
         raise ConfigError(where, "team.type", f"an order-based team for --order ({ORDERED})", which)
     for team in ordered:  # here, before a forked worker could fail with a traceback
         check_whatif(team, log.source)
+    _in_window(args, log.source, ordered)
     results, walls, span, wall, recorder = _each(
         args,
         ordered,
@@ -211,7 +213,7 @@ def _print_whatif(result: Any, wall: float) -> None:
 
 def _inputs(args: argparse.Namespace, log: Any) -> int:
     from robostack.model.world import TeamColor
-    from robostack.replay.inputs import play_inputs, shares
+    from robostack.replay.inputs import play_inputs, shares, with_ticks
     from robostack.soccer.ordered import OrderedTeam
 
     if args.check:
@@ -230,6 +232,7 @@ def _inputs(args: argparse.Namespace, log: Any) -> int:
     color = None if args.team is None else TeamColor[args.team.upper()]
     if args.order is not None:
         OrderedTeam(args.order)  # a missing or wrong ordering file: exit 2 before anything is written
+    _in_window(args, log.source, [with_ticks(team) for team in log.teams])
     results, walls, span, wall, recorder = _each(
         args,
         log.teams,
@@ -284,7 +287,7 @@ def _inputs(args: argparse.Namespace, log: Any) -> int:
                 f"over {result.end_s - result.start_s:.3f} s of the log"
             )
             print(f"{result.team}: EA share: {shown}")
-            if result.decided == 0:
+            if result.decided == 0 and args.team_name is not None:
                 names = " and ".join(repr(name) for name in result.names) or "none"
                 print(f"{result.team}: no tick decided: the referee never named us (its teams: {names})")
         _print_output(args, recorder)
@@ -406,6 +409,27 @@ def _same_file(one: str, other: str) -> bool:
         return False
 
 
+def _in_window(args: argparse.Namespace, source: str, teams: Sequence[Any]) -> None:
+    """``ConfigError`` naming ``--from`` (or both flags) when a team has no tick in their window: nothing would
+    be replayed, or compared (``identical 0/0 ticks`` is no success)."""
+    from robostack.replay.replayer import tick_times
+
+    for team in teams:
+        times = tick_times(team)
+        since = [t - times[0] for t in times]
+        if not since or any(args.from_s <= s <= args.to_s for s in since):
+            continue
+        if args.from_s > max(since):
+            flag, got = "--from", f"--from {args.from_s:g}"
+        else:  # between two ticks
+            flag, got = "--from/--to", f"--from {args.from_s:g} --to {args.to_s:g}"
+        expected = (
+            f"a window with a recorded tick ({team.name}'s ticks: 0 to {max(since):.3f} s after its first, "
+            f"at t = {times[0]:.3f} to {max(times):.3f} s)"
+        )
+        raise ConfigError(source, flag, expected, got)
+
+
 def _window(args: argparse.Namespace) -> dict[str, float]:
     """``--from``/``--to``, as the replays take them."""
     return {"from_s": args.from_s, "to_s": args.to_s}
@@ -521,6 +545,10 @@ def main(argv: Sequence[str], prog: str) -> int:
         parser.error(
             "expected --check (compare), --order OTHER.toml (a what-if), or, on a converted SSL log, "
             "--team/--team-name"
+        )
+    if args.from_s > args.to_s:
+        parser.error(
+            f"--from/--to: expected --from S at or before --to S, got --from {args.from_s:g} after --to {args.to_s:g}"
         )
     if args.output is not None and args.check:
         parser.error("-o/--output: only with --order (a what-if) or on a converted SSL log")

@@ -303,6 +303,15 @@ def check_team(team: TeamLog, source: str, *, rebuild: bool = True) -> None:
     _mark(team, source)
 
 
+def tick_times(team: TeamLog) -> list[float]:
+    """The times of ``team``'s ticks on the recorded clock (s), in file order."""
+    return [
+        event.log_time / 1e9 if event.t is None else event.t
+        for event in team.events
+        if event.topic == team.mark
+    ]
+
+
 def _where(team: TeamLog, source: str) -> str:
     return f"{source} {team.prefix or '(no prefix)'}/config"
 

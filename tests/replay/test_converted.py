@@ -78,6 +78,10 @@ def test_the_text_report_and_a_team_named_by_the_referee(
         (["--check"], "--check: expected a recording of our stack"),
         (["--order", "paper.toml"], "--team: expected exactly one of --team yellow|blue or --team-name NAME"),
         (["--team", "blue", "--team-name", "Blue"], "--team: expected exactly one of"),
+        (
+            ["--team", "yellow", "--from", "10"],
+            "--from: expected a window with a recorded tick (team's ticks: 0 to",
+        ),
     ],
 )
 def test_what_a_converted_log_cannot_do_is_one_line_and_exit_2(

@@ -208,3 +208,30 @@ def test_a_team_no_replay_can_rebuild_is_one_line_and_exit_2_whatever_the_jobs(
     assert "RandomTeam" in err and "Traceback" not in err
     code, out, _ = run(capsys, str(random), "--check", "--team", "blue", "--jobs", jobs, "--to", "0.5")
     assert code == 0 and "blue: identical 51/51 ticks" in out, out
+
+
+@pytest.mark.parametrize(
+    ("window", "expected"),
+    [
+        (["--from", "100"], "--from: expected a window with a recorded tick (yellow's ticks: 0 to 4.990 s"),
+        (["--from", "1.001", "--to", "1.005"], "--from/--to: expected a window with a recorded tick"),
+    ],
+)
+def test_a_window_without_a_tick_is_one_line_and_exit_2(
+    recording: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str], window: list[str], expected: str
+) -> None:
+    """Not ``identical 0/0 ticks`` and exit 0: nothing compared is no success."""
+    copy = rewrite(recording, tmp_path / "yellow.mcap", yellow_only())
+    code, out, err = run(capsys, str(copy), "--check", *window)
+    assert code == 2 and out == "", out + err
+    assert len(err.strip().splitlines()) == 1, err
+    assert expected in err, err
+
+
+def test_from_after_to_is_a_usage_error(recording: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit) as exit_:
+        run(capsys, str(recording), "--check", "--from", "3", "--to", "1")
+    assert exit_.value.code == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1, err
+    assert "--from/--to: expected --from S at or before --to S, got --from 3 after --to 1" in err, err
