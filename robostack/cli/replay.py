@@ -213,7 +213,7 @@ def _print_whatif(result: Any, wall: float) -> None:
 
 def _inputs(args: argparse.Namespace, log: Any) -> int:
     from robostack.model.world import TeamColor
-    from robostack.replay.inputs import play_inputs, shares, with_ticks
+    from robostack.replay.inputs import check_name, play_inputs, shares, with_ticks
     from robostack.soccer.ordered import OrderedTeam
 
     if args.check:
@@ -232,6 +232,9 @@ def _inputs(args: argparse.Namespace, log: Any) -> int:
     color = None if args.team is None else TeamColor[args.team.upper()]
     if args.order is not None:
         OrderedTeam(args.order)  # a missing or wrong ordering file: exit 2 before anything is written
+    if args.team_name is not None:
+        for team in log.teams:
+            check_name(team, log.source, args.team_name)
     _in_window(args, log.source, [with_ticks(team) for team in log.teams])
     results, walls, span, wall, recorder = _each(
         args,

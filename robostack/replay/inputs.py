@@ -27,7 +27,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from robostack.errors import DecodeError
+from robostack.errors import ConfigError, DecodeError
 from robostack.model import rules
 from robostack.model.world import FieldGeometry, TeamColor
 from robostack.pipeline import PipelineConfig
@@ -164,6 +164,23 @@ def _names(team: TeamLog) -> tuple[str, ...]:
                 continue
             return message.yellow.name, message.blue.name
     return ()
+
+
+def check_name(team: TeamLog, source: str, name: str) -> None:
+    """``ConfigError`` naming ``--team-name`` when no Referee packet of ``team`` gives a team the name ``name``
+    (compared as the game state compares it: case and surrounding spaces aside), with the names it gives."""
+    names: dict[str, None] = {}  # every name given, in order
+    for event in team.events:
+        if event.topic == schemas.REFEREE:
+            try:
+                message = decode_referee(event.data)
+            except DecodeError:
+                continue
+            names.update(dict.fromkeys(given for given in (message.yellow.name, message.blue.name) if given))
+    wanted = name.strip().casefold()
+    if not any(given.strip().casefold() == wanted for given in names):
+        known = ", ".join(repr(given) for given in names) or "none: no Referee packet names a team"
+        raise ConfigError(source, "--team-name", f"a team the log's referee names ({known})", name)
 
 
 def shares(counts: Mapping[str, int]) -> list[tuple[str, float]]:

@@ -66,10 +66,13 @@ def test_the_text_report_and_a_team_named_by_the_referee(
     assert code == 0, out
     assert "datagrams only (a converted SSL log): our stack played the team named 'robostack yellow'" in out
     assert "decided, as yellow) under " in out and "team: EA share: " in out
-    code, out, _ = run(capsys, str(converted), "--team-name", "Nobody", "--to", "2")
-    assert code == 0, out
-    assert "(0 decided)" in out
-    assert "the referee never named us (its teams: 'robostack yellow' and 'robostack blue')" in out
+    code, out, err = run(capsys, str(converted), "--team-name", "Nobody", "--to", "2")
+    assert code == 2 and out == "", out + err
+    assert len(err.strip().splitlines()) == 1, err
+    expected = "--team-name: expected a team the log's referee names ('robostack yellow', 'robostack blue')"
+    assert f"{expected}, got 'Nobody'" in err, err
+    code, out, _ = run(capsys, str(converted), "--team-name", "  ROBOSTACK Blue ", "--to", "0.5")
+    assert code == 0 and "decided, as blue) under " in out, out  # matched as the game state matches it
 
 
 @pytest.mark.parametrize(
