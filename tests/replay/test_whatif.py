@@ -173,3 +173,14 @@ def test_a_one_team_file_is_chosen_by_its_recorded_colour(
     code, out, err = run(capsys, str(bare), "--check", "--team", "blue")
     assert code == 2 and out == ""
     assert "--team: expected a recorded team (recorded: team), got 'blue'" in err
+
+
+@pytest.mark.parametrize("where", ["a folder", "in no folder"])
+def test_an_output_that_cannot_be_written_is_refused_before_the_replay(
+    yellow: Path, other: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str], where: str
+) -> None:
+    output = tmp_path if where == "a folder" else tmp_path / "missing" / "whatif.mcap"
+    code, out, err = run(capsys, str(yellow), "--order", str(other), "-o", str(output))
+    assert code == 2 and out == "", out + err  # nothing replayed
+    assert len(err.strip().splitlines()) == 1, err
+    assert f"{output}: -o: expected a writable file" in err, err
