@@ -466,16 +466,20 @@ def _chosen(args: argparse.Namespace, log: Any) -> list[Any]:
     """The recorded teams ``--team`` names (its prefix, or a bare team's recorded colour); all without it."""
     if args.team is None:
         return list(log.teams)
-    chosen = []
-    for team in log.teams:
-        game = (team.config or {}).get("pipeline", {}).get("game", {})
-        colour = game.get("our_color") if isinstance(game, dict) else None
-        if team.prefix == f"/{args.team}" or (team.prefix == "" and str(colour).lower() == args.team):
-            chosen.append(team)
+    chosen = [team for team in log.teams if _colour(team) == args.team]
     if not chosen:
-        recorded = ", ".join(team.name for team in log.teams)
-        raise ConfigError(log.source, "--team", f"a recorded team (recorded: {recorded})", args.team)
+        recorded = ", ".join(_colour(team) for team in log.teams)
+        raise ConfigError(log.source, "--team", f"a colour the recording has ({recorded})", args.team)
     return chosen
+
+
+def _colour(team: Any) -> str:
+    """What ``--team`` calls a recorded team: its prefix, or for bare topics the ``our_color`` it recorded."""
+    if team.prefix:
+        return str(team.prefix.lstrip("/"))
+    game = (team.config or {}).get("pipeline", {}).get("game", {})
+    colour = game.get("our_color") if isinstance(game, dict) else None
+    return str(colour).lower() if colour else "none: its one team records no our_color"
 
 
 def _seconds(text: str) -> float:

@@ -172,7 +172,7 @@ def test_a_one_team_file_is_chosen_by_its_recorded_colour(
     assert out.startswith("team: what-if ")
     code, out, err = run(capsys, str(bare), "--check", "--team", "blue")
     assert code == 2 and out == ""
-    assert "--team: expected a recorded team (recorded: team), got 'blue'" in err
+    assert "--team: expected a colour the recording has (yellow), got 'blue'" in err
 
 
 @pytest.mark.parametrize("where", ["a folder", "in no folder"])
