@@ -13,10 +13,12 @@
   ordering by default); printed: the ticks run and each EA's share. ``-o`` records it. ``--check`` has nothing
   to compare with (exit 2).
 
-A file that is missing, is no MCAP file, holds no team's ``/config``, an ordering file that is missing or
-wrong, a team that is not order-based for ``--order``: one line and exit 2. The replay does not sleep: its
-speed (recorded seconds per wall second) is printed; a progress bar on stderr when it is a terminal (not
-with ``--json``). The wall clock is read here, around the replay, never inside it.
+A file that is missing, is no MCAP file, holds no team's ``/config``, a team a replay cannot rebuild, an ordering
+file that is missing or wrong, a team that is not order-based for ``--order``, a ``--from``/``--to`` window
+without a tick, a ``--team-name`` the log's referee never gives, an ``-o`` that cannot be written: one line and
+exit 2, before anything replays (checked here, not in a forked worker, whose failure is a traceback). The
+replay does not sleep: its speed (recorded seconds per wall second) is printed; a progress bar on stderr when it
+is a terminal (not with ``--json``). The wall clock is read here, around the replay, never inside it.
 """
 
 from __future__ import annotations
