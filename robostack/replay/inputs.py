@@ -169,6 +169,7 @@ def _names(team: TeamLog) -> tuple[str, ...]:
 def check_name(team: TeamLog, source: str, name: str) -> None:
     """``ConfigError`` naming ``--team-name`` when no Referee packet of ``team`` gives a team the name ``name``
     (compared as the game state compares it: case and surrounding spaces aside), with the names it gives."""
+    wanted = name.strip().casefold()
     names: dict[str, None] = {}  # every name given, in order
     for event in team.events:
         if event.topic == schemas.REFEREE:
@@ -176,11 +177,12 @@ def check_name(team: TeamLog, source: str, name: str) -> None:
                 message = decode_referee(event.data)
             except DecodeError:
                 continue
-            names.update(dict.fromkeys(given for given in (message.yellow.name, message.blue.name) if given))
-    wanted = name.strip().casefold()
-    if not any(given.strip().casefold() == wanted for given in names):
-        known = ", ".join(repr(given) for given in names) or "none: no Referee packet names a team"
-        raise ConfigError(source, "--team-name", f"a team the log's referee names ({known})", name)
+            given = (message.yellow.name, message.blue.name)
+            if any(one.strip().casefold() == wanted for one in given):
+                return  # (the rest of a long log's packets need no decoding here)
+            names.update(dict.fromkeys(one for one in given if one))
+    known = ", ".join(repr(one) for one in names) or "none: no Referee packet names a team"
+    raise ConfigError(source, "--team-name", f"a team the log's referee names ({known})", name)
 
 
 def shares(counts: Mapping[str, int]) -> list[tuple[str, float]]:
