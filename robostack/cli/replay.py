@@ -13,10 +13,12 @@
   ordering by default); printed: the ticks run and each EA's share. ``-o`` records it. ``--check`` has nothing
   to compare with (exit 2).
 
-A file that is missing, is no MCAP file, holds no team's ``/config``, an ordering file that is missing or
-wrong, a team that is not order-based for ``--order``: one line and exit 2. The replay does not sleep: its
-speed (recorded seconds per wall second) is printed; a progress bar on stderr when it is a terminal (not
-with ``--json``). The wall clock is read here, around the replay, never inside it.
+A file that is missing, is no MCAP file, holds no team's ``/config``, a team a replay cannot rebuild, an ordering
+file that is missing or wrong, a team that is not order-based for ``--order``, a ``--from``/``--to`` window
+without a tick, a ``--team-name`` the log's referee never gives, an ``-o`` that cannot be written: one line and
+exit 2, before anything replays (checked here, not in a forked worker, whose failure is a traceback). The
+replay does not sleep: its speed (recorded seconds per wall second) is printed; a progress bar on stderr when it
+is a terminal (not with ``--json``). The wall clock is read here, around the replay, never inside it.
 """
 
 from __future__ import annotations
@@ -45,7 +47,11 @@ OPEN_LOOP = (
 
 def _check(args: argparse.Namespace, log: Any, teams: list[Any]) -> int:
     from robostack.replay import replay_team
+    from robostack.replay.replayer import check_team
 
+    for team in teams:  # here, before a forked worker could fail with a traceback
+        check_team(team, log.source)
+    _in_window(args, log.source, teams)
     results, walls, span, wall, _ = _each(
         args,
         teams,
@@ -95,7 +101,7 @@ def _check(args: argparse.Namespace, log: Any, teams: list[Any]) -> int:
 
 def _whatif(args: argparse.Namespace, log: Any, teams: list[Any]) -> int:
     from robostack.replay.config import ORDERED
-    from robostack.replay.whatif import is_ordered, whatif_team
+    from robostack.replay.whatif import check_whatif, is_ordered, whatif_team
 
     ordered = [team for team in teams if is_ordered(team, log.source)]
     skipped = [team for team in teams if team not in ordered]
@@ -103,6 +109,9 @@ def _whatif(args: argparse.Namespace, log: Any, teams: list[Any]) -> int:
         where = f"{log.source} {teams[0].prefix or '(no prefix)'}/config" if len(teams) == 1 else log.source
         which = ", ".join(f"{team.name}: {_type(team, log.source)}" for team in teams)
         raise ConfigError(where, "team.type", f"an order-based team for --order ({ORDERED})", which)
+    for team in ordered:  # here, before a forked worker could fail with a traceback
+        check_whatif(team, log.source)
+    _in_window(args, log.source, ordered)
     results, walls, span, wall, recorder = _each(
         args,
         ordered,
@@ -206,7 +215,7 @@ def _print_whatif(result: Any, wall: float) -> None:
 
 def _inputs(args: argparse.Namespace, log: Any) -> int:
     from robostack.model.world import TeamColor
-    from robostack.replay.inputs import play_inputs, shares
+    from robostack.replay.inputs import check_name, play_inputs, shares, with_ticks
     from robostack.soccer.ordered import OrderedTeam
 
     if args.check:
@@ -225,6 +234,10 @@ def _inputs(args: argparse.Namespace, log: Any) -> int:
     color = None if args.team is None else TeamColor[args.team.upper()]
     if args.order is not None:
         OrderedTeam(args.order)  # a missing or wrong ordering file: exit 2 before anything is written
+    if args.team_name is not None:
+        for team in log.teams:
+            check_name(team, log.source, args.team_name)
+    _in_window(args, log.source, [with_ticks(team) for team in log.teams])
     results, walls, span, wall, recorder = _each(
         args,
         log.teams,
@@ -279,7 +292,7 @@ def _inputs(args: argparse.Namespace, log: Any) -> int:
                 f"over {result.end_s - result.start_s:.3f} s of the log"
             )
             print(f"{result.team}: EA share: {shown}")
-            if result.decided == 0:
+            if result.decided == 0 and args.team_name is not None:
                 names = " and ".join(repr(name) for name in result.names) or "none"
                 print(f"{result.team}: no tick decided: the referee never named us (its teams: {names})")
         _print_output(args, recorder)
@@ -341,7 +354,10 @@ def _output(args: argparse.Namespace) -> Any:
     if args.output is None:
         return contextlib.nullcontext()
     from robostack.recording import Recorder
+    from robostack.recording.output import write_output
 
+    # a path that cannot be written: log convert's one line and exit 2, before anything replays
+    write_output(args.file, args.output, lambda out: None, "the recording replayed")
     # A replay waits for its file rather than drop a message (the queue is unbounded); its flushes follow
     # the wall clock, as nothing of the stack runs on it.
     return Recorder(args.output, clock=time.monotonic, queue_size=sys.maxsize)
@@ -401,6 +417,27 @@ def _same_file(one: str, other: str) -> bool:
         return False
 
 
+def _in_window(args: argparse.Namespace, source: str, teams: Sequence[Any]) -> None:
+    """``ConfigError`` naming ``--from`` (or both flags) when a team has no tick in their window: nothing would
+    be replayed, or compared (``identical 0/0 ticks`` is no success)."""
+    from robostack.replay.replayer import tick_times
+
+    for team in teams:
+        times = tick_times(team)
+        since = [t - times[0] for t in times]
+        if not since or any(args.from_s <= s <= args.to_s for s in since):
+            continue
+        if args.from_s > max(since):
+            flag, got = "--from", f"--from {args.from_s:g}"
+        else:  # between two ticks
+            flag, got = "--from/--to", f"--from {args.from_s:g} --to {args.to_s:g}"
+        expected = (
+            f"a window with a recorded tick ({team.name}'s ticks: 0 to {max(since):.3f} s after its first, "
+            f"at t = {times[0]:.3f} to {max(times):.3f} s)"
+        )
+        raise ConfigError(source, flag, expected, got)
+
+
 def _window(args: argparse.Namespace) -> dict[str, float]:
     """``--from``/``--to``, as the replays take them."""
     return {"from_s": args.from_s, "to_s": args.to_s}
@@ -431,16 +468,20 @@ def _chosen(args: argparse.Namespace, log: Any) -> list[Any]:
     """The recorded teams ``--team`` names (its prefix, or a bare team's recorded colour); all without it."""
     if args.team is None:
         return list(log.teams)
-    chosen = []
-    for team in log.teams:
-        game = (team.config or {}).get("pipeline", {}).get("game", {})
-        colour = game.get("our_color") if isinstance(game, dict) else None
-        if team.prefix == f"/{args.team}" or (team.prefix == "" and str(colour).lower() == args.team):
-            chosen.append(team)
+    chosen = [team for team in log.teams if _colour(team) == args.team]
     if not chosen:
-        recorded = ", ".join(team.name for team in log.teams)
-        raise ConfigError(log.source, "--team", f"a recorded team (recorded: {recorded})", args.team)
+        recorded = ", ".join(_colour(team) for team in log.teams)
+        raise ConfigError(log.source, "--team", f"a colour the recording has ({recorded})", args.team)
     return chosen
+
+
+def _colour(team: Any) -> str:
+    """What ``--team`` calls a recorded team: its prefix, or for bare topics the ``our_color`` it recorded."""
+    if team.prefix:
+        return str(team.prefix.lstrip("/"))
+    game = (team.config or {}).get("pipeline", {}).get("game", {})
+    colour = game.get("our_color") if isinstance(game, dict) else None
+    return str(colour).lower() if colour else "none: its one team records no our_color"
 
 
 def _seconds(text: str) -> float:
@@ -516,6 +557,10 @@ def main(argv: Sequence[str], prog: str) -> int:
         parser.error(
             "expected --check (compare), --order OTHER.toml (a what-if), or, on a converted SSL log, "
             "--team/--team-name"
+        )
+    if args.from_s > args.to_s:
+        parser.error(
+            f"--from/--to: expected --from S at or before --to S, got --from {args.from_s:g} after --to {args.to_s:g}"
         )
     if args.output is not None and args.check:
         parser.error("-o/--output: only with --order (a what-if) or on a converted SSL log")

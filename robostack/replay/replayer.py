@@ -132,13 +132,10 @@ class Replayer:
         recorder: MessageSink | None = None,
     ) -> None:
         document = team.config or {}
-        where = f"{source} {team.prefix or '(no prefix)'}/config"
+        where = _where(team, source)
         config = recorded.pipeline_config(document, where) if config is None else config
         policy = recorded.team(document, where) if policy is None else policy
-        mark = team.mark
-        if mark is None:
-            expected = "the ticks' marks (no /world or /decisions recorded)"
-            raise ConfigError(source, f"{team.prefix}/world", expected)
+        mark = _mark(team, source)
         self.prefix = team.prefix
         self.source = source
         self.mark = mark
@@ -154,6 +151,9 @@ class Replayer:
         self.pipeline = TeamPipeline(config, policy, self.link)
         self._recorded_tap = None
         if recorder is not None:
+            # /config at the recording's first time, not at 0 (a converted log's times are Unix times); the
+            # pipeline and its link are made already, and the first message sets the clock again
+            self.clock.now = self._time(team.events[0]) if team.events else 0.0
             TeamRecorder(recorder, self.pipeline, clock=self.clock, prefix=team.prefix).attach()
             self._recorded_tap = self.link.tap
         self.link.tap = self._tapped
@@ -289,6 +289,40 @@ class Replayer:
         return TeamReplay(
             self.prefix, self.ticks, self.identical, self.close_state, self.first, start, self.end
         )
+
+
+def check_team(team: TeamLog, source: str, *, rebuild: bool = True) -> None:
+    """The ``ConfigError`` a :class:`Replayer` of ``team`` would raise at its start, without running it: its
+    recorded ``/config``, the team it rebuilds from it (with ``rebuild``; a what-if brings its own) and its tick
+    marks. A replay in a forked process (:mod:`.parallel`) reports its failure as a traceback, so the caller
+    checks every team here first, in its own process."""
+    document = team.config or {}
+    recorded.pipeline_config(document, _where(team, source))
+    if rebuild:
+        recorded.team(document, _where(team, source))
+    _mark(team, source)
+
+
+def tick_times(team: TeamLog) -> list[float]:
+    """The times of ``team``'s ticks on the recorded clock (s), in file order."""
+    return [
+        event.log_time / 1e9 if event.t is None else event.t
+        for event in team.events
+        if event.topic == team.mark
+    ]
+
+
+def _where(team: TeamLog, source: str) -> str:
+    return f"{source} {team.prefix or '(no prefix)'}/config"
+
+
+def _mark(team: TeamLog, source: str) -> str:
+    """The topic of ``team``'s tick marks; ``ConfigError`` when it has none."""
+    mark = team.mark
+    if mark is None:
+        expected = "the ticks' marks (no /world or /decisions recorded)"
+        raise ConfigError(source, f"{team.prefix}/world", expected)
+    return mark
 
 
 def replay_log(log: RecordingLog) -> list[TeamReplay]:

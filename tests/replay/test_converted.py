@@ -50,6 +50,9 @@ def test_our_stack_plays_a_converted_log_and_its_recording_replays_identically(
     assert team["decided_ticks"] == team["ticks"] and team["our_color"] == "yellow"
     assert "goalkeeper" in team["ea_share"] and abs(sum(team["ea_share"].values()) - 1) < 1e-9
     assert report["output"]["messages"] > 0 and report["output"]["dropped"] == 0
+    with open(played, "rb") as file:
+        times = {channel.topic: message.log_time for _, channel, message in make_reader(file).iter_messages()}
+    assert times["/config"] >= T0  # within the log's span (Unix times), not at 0: a 54-year file
 
     code, out, err = run(capsys, str(played), "--check")
     assert code == 0, out + err
@@ -63,10 +66,13 @@ def test_the_text_report_and_a_team_named_by_the_referee(
     assert code == 0, out
     assert "datagrams only (a converted SSL log): our stack played the team named 'robostack yellow'" in out
     assert "decided, as yellow) under " in out and "team: EA share: " in out
-    code, out, _ = run(capsys, str(converted), "--team-name", "Nobody", "--to", "2")
-    assert code == 0, out
-    assert "(0 decided)" in out
-    assert "the referee never named us (its teams: 'robostack yellow' and 'robostack blue')" in out
+    code, out, err = run(capsys, str(converted), "--team-name", "Nobody", "--to", "2")
+    assert code == 2 and out == "", out + err
+    assert len(err.strip().splitlines()) == 1, err
+    expected = "--team-name: expected a team the log's referee names ('robostack yellow', 'robostack blue')"
+    assert f"{expected}, got 'Nobody'" in err, err
+    code, out, _ = run(capsys, str(converted), "--team-name", "  ROBOSTACK Blue ", "--to", "0.5")
+    assert code == 0 and "decided, as blue) under " in out, out  # matched as the game state matches it
 
 
 @pytest.mark.parametrize(
@@ -75,6 +81,10 @@ def test_the_text_report_and_a_team_named_by_the_referee(
         (["--check"], "--check: expected a recording of our stack"),
         (["--order", "paper.toml"], "--team: expected exactly one of --team yellow|blue or --team-name NAME"),
         (["--team", "blue", "--team-name", "Blue"], "--team: expected exactly one of"),
+        (
+            ["--team", "yellow", "--from", "10"],
+            "--from: expected a window with a recorded tick (team's ticks: 0 to",
+        ),
     ],
 )
 def test_what_a_converted_log_cannot_do_is_one_line_and_exit_2(
