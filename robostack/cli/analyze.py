@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
@@ -12,6 +13,7 @@ from typing import Any
 import numpy as np
 
 from robostack.cli._common import Parser, float_list, print_json, print_result, print_table, seed
+from robostack.cli.replay import _same_file
 from robostack.core import analysis
 from robostack.errors import ConfigError
 
@@ -19,6 +21,8 @@ from robostack.errors import ConfigError
 SUMMARY = "Theorem 1 bounds, coding complexity, Monte-Carlo of the chain, p̂ and Θ measured from recordings"
 MAX_TRIALS = 10_000_000
 """The most runs ``analyze simulate`` holds in memory at once (about 60 bytes each: 0.6 GB)."""
+LOG_PLOTS = ("durations.png", "survival.png", "timeline.png")
+"""The files ``analyze log --plot DIR`` writes into DIR."""
 
 
 def _chain_arguments(parser: argparse.ArgumentParser) -> None:
@@ -85,6 +89,7 @@ def _simulate(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         parser.error(f"--trials: expected a number of runs in [1, {MAX_TRIALS}] (memory), got {args.trials}")
     if args.max_symbols < 1:
         parser.error(f"--max-symbols: expected a number of symbols >= 1, got {args.max_symbols}")
+    plot = _plot_file(args.plot) if args.plot else None
     sample = analysis.simulate_chain(p, theta, args.trials, args.seed, max_symbols=args.max_symbols)
     theta_max = max(theta)
     finished = sample.times[np.isfinite(sample.times)]
@@ -107,9 +112,10 @@ def _simulate(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
                 "finite_bound": analysis.finite_bound(p, theta, t),
             }
         )
-    exceeded = sum(
-        1 for point in points if point["survival"] > point["finite_bound"] + 3.0 * point["survival_stderr"]
-    )
+    above = [point for point in points if point["survival"] > point["finite_bound"]]
+    beyond = [
+        point for point in above if point["survival"] > point["finite_bound"] + 3.0 * point["survival_stderr"]
+    ]
     result = {
         "trials": args.trials,
         "seed": args.seed,
@@ -120,11 +126,12 @@ def _simulate(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         "mean_symbols": float(sample.symbols.mean()),
         "mean_time_s": float(finished.mean()) if finished.size else math.inf,
         "censored": sample.censored,
-        "bound_exceeded": exceeded,
+        "bound_exceeded": len(beyond),
+        "above_bound": len(above),
         "points": points,
     }
-    if args.plot:
-        _plot(args.plot, sample, p, theta, max(times))
+    if plot is not None:
+        plot = _plot(plot, sample, p, theta, max(times))
     if args.json:
         print_json(result)
         return 0
@@ -140,9 +147,41 @@ def _simulate(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         [(pt["t"], pt["survival"], pt["asymptotic_bound"], pt["finite_bound"]) for pt in points],
         header=("t [s]", "measured P(not done)", "r^(t/Θ_M)", "min(1, C r^⌊t/Θ_M⌋)"),
     )
-    verdict = "holds at every point" if exceeded == 0 else f"is exceeded at {exceeded} points (beyond 3 σ)"
-    print(f"the finite bound {verdict}" + (f"; plot written to {args.plot}" if args.plot else ""))
+    print(_verdict(above, beyond) + (f"; plot written to {plot}" if plot is not None else ""))
     return 0
+
+
+def _verdict(above: list[dict[str, float]], beyond: list[dict[str, float]]) -> str:
+    """The points where the measured survival is above the finite bound, and which of them by more than 3 σ
+    of the Monte-Carlo's sampling error (``bound_exceeded``): a bound that holds can be above that few times."""
+    if not above:
+        return "the finite bound holds at every point"
+    where = ", ".join(f"{point['t']:g}" for point in above)
+    if not beyond:
+        return (
+            f"the measured value is above the finite bound at t = {where} s, "
+            "within 3 σ of the Monte-Carlo's sampling error"
+        )
+    far = ", ".join(f"{point['t']:g}" for point in beyond)
+    return (
+        f"the measured value is above the finite bound at t = {where} s, "
+        f"beyond 3 σ of the Monte-Carlo's sampling error at t = {far} s"
+    )
+
+
+def _plot_file(path: str) -> str:
+    """The file ``--plot PATH`` writes: never a directory; a name without a suffix gets ``.png`` here (matplotlib
+    would add it itself), so that the report names the file written."""
+    if os.path.isdir(path):
+        raise ConfigError(path, "--plot", "a file for the plot (e.g. survival.png), not a directory")
+    return path if Path(path).suffix else f"{path}.png"
+
+
+def _not_an_input(parser: argparse.ArgumentParser, files: Sequence[str], key: str, path: str) -> None:
+    """Refuse to write ``path`` (``key``) over one of the recordings read, as ``replay -o`` does."""
+    for file in files:
+        if _same_file(path, file):
+            parser.error(f"{key}: the recording {file} itself (it would be overwritten)")
 
 
 def _round_grid(horizon: float, steps: int) -> list[float]:
@@ -153,9 +192,7 @@ def _round_grid(horizon: float, steps: int) -> list[float]:
     return [round(k * step, 12) for k in range(steps + 1)]
 
 
-def _plot(
-    path: str, sample: analysis.ChainSample, p: list[float], theta: list[float], horizon: float
-) -> None:
+def _plot(path: str, sample: analysis.ChainSample, p: list[float], theta: list[float], horizon: float) -> str:
     plt = _pyplot()
     grid = np.linspace(0.0, max(horizon, 1e-9), 400)
     measured = [sample.survival(float(t)) for t in grid]
@@ -169,7 +206,7 @@ def _plot(
     axes.set_title("Theorem 1 on the worst-case chain")
     axes.legend()
     figure.tight_layout()
-    _save(plt, figure, path, dpi=120, key="")
+    return _save(plt, figure, path, dpi=120, key="")
 
 
 def _pyplot() -> Any:
@@ -189,6 +226,8 @@ def _save(plt: Any, figure: Any, path: str | Path, *, dpi: int = 110, key: str =
         figure.savefig(path, dpi=dpi)
     except OSError as error:
         raise ConfigError(str(path), key, f"a writable path for the plot ({error.strerror})") from None
+    except ValueError as error:  # matplotlib: "Format 'x' is not supported (supported formats: ...)"
+        raise ConfigError(str(path), key, f"a file name matplotlib can write ({error})") from None
     finally:
         plt.close(figure)
     return str(path)
@@ -365,12 +404,18 @@ def _time_to_mission(
 ) -> dict[str, Any]:
     """The measured survival P(no goal of ours by t) from possession starts (Kaplan–Meier over the censored
     samples) next to Theorem 1's two bounds from the measured p̂ and Θ, at ``times`` (default: 11 round steps
-    to the longest sample)."""
+    to the longest sample). Without a sample there is no survival to report, at any time: no times at all."""
     from robostack.core.estimate import kaplan_meier, survival_at
 
     to_goal = measured.to_goal
     curve = kaplan_meier(to_goal.times, to_goal.observed)
-    grid = list(times) if times is not None else _round_grid(max(to_goal.times, default=0.0), steps=10)
+    longest = max(to_goal.times, default=0.0)
+    if not to_goal.times:
+        grid: list[float] = []
+    elif times is not None:
+        grid = list(times)
+    else:
+        grid = _round_grid(longest, steps=10) if longest > 0.0 else [0.0]
 
     def at(bound: Callable[[Sequence[float], Sequence[float], float], float]) -> dict[str, float] | None:
         return None if p is None or theta is None else {f"{t:g}": bound(p, theta, t) for t in grid}
@@ -411,6 +456,10 @@ def _log(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
 
     if args.t is not None and any(not (math.isfinite(value) and value >= 0.0) for value in args.t):
         parser.error("--t: expected times >= 0 s")
+    if args.p_file_out is not None:
+        _not_an_input(parser, args.files, "--p-file-out", args.p_file_out)
+    for name in LOG_PLOTS if args.plot is not None else ():
+        _not_an_input(parser, args.files, "--plot", os.path.join(args.plot, name))
     measured = measure(args.files, team=args.team)
     confidence, quantile, rule = args.confidence, args.quantile, args.rule
     actions = {}
@@ -527,6 +576,12 @@ def _fixed(value: float | None, digits: int) -> str:
 
 
 def _print_time_to_mission(report: dict[str, Any], rule: str) -> None:
+    if not report["possession_starts"]:
+        print(
+            f"time to our goal in running play: no samples (no possession start in running play; "
+            f"{report['goals']} goals in all), so no survival to set against the bounds"
+        )
+        return
     print(
         f"time to our goal in running play from {report['possession_starts']} possession starts "
         f"({report['goals_after_a_start']} reached a goal; {report['goals']} goals in all):"
@@ -589,7 +644,8 @@ def main(argv: Sequence[str], prog: str) -> int:
         "outcomes (success: its ψ held when it stopped being applied, or the mission did — the paper's eq. 2; "
         "failure: otherwise; censored: the game phase changed the ordering, or the record ended; a recording "
         "without ψ at the hand-over is judged by the ordering, up or down), p̂ as a point estimate and a one-sided "
-        "Clopper-Pearson lower bound, Θ as a high quantile of the successes' durations; r of the running "
+        "Clopper-Pearson lower bound, Θ as a high quantile of the durations (--rule psi: the successes'; "
+        "--rule progress: every decided activation's, failures included); r of the running "
         "ordering from the bounds; and every tick where an EA's ψ held while no higher EA's φ nor the mission "
         "did (Theorem 1's hypothesis broken), with times to open in Foxglove.",
     )
@@ -625,9 +681,9 @@ def main(argv: Sequence[str], prog: str) -> int:
     log.add_argument(
         "--plot",
         metavar="DIR",
-        help="draw PNGs into DIR: each EA's success durations with its Θ (durations.png), the first team's "
-        "decision timeline per robot in running play, Theorem 1's counterexamples marked (timeline.png), and the "
-        "measured time to our goal against both bounds (survival.png)",
+        help="draw PNGs into DIR: each EA's success durations with its Θ by the psi rule (durations.png), the "
+        "first team's decision timeline per robot in running play, Theorem 1's counterexamples marked "
+        "(timeline.png), and the measured time to our goal against both bounds (survival.png)",
     )
     log.add_argument("--json", action="store_true", help="print JSON instead of a table")
     log.set_defaults(run=_log, parser=log)

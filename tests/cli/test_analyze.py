@@ -170,3 +170,36 @@ def test_bound_with_a_tiny_theta_is_the_limit_not_an_overflow(
     assert code == 0 and err == ""
     result = json.loads(out)
     assert result["finite_bound"] == result["asymptotic_bound"] == 0.0
+
+
+def test_simulate_plot_refuses_a_directory_and_names_the_file_it_wrote(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    pytest.importorskip("matplotlib")
+    argv = ["analyze", "simulate", "--p", "0.9", "--theta", "1", "--trials", "10", "--plot"]
+    code, _, err = run(capsys, *argv, str(tmp_path))
+    assert code == 2 and f"{tmp_path}: --plot: expected a file for the plot" in err
+    assert err.count("\n") == 1 and list(tmp_path.iterdir()) == []
+    code, out, _ = run(capsys, *argv, str(tmp_path / "survival"))  # no suffix: matplotlib's .png, said
+    assert code == 0 and f"plot written to {tmp_path / 'survival.png'}\n" in out
+    assert [path.name for path in tmp_path.iterdir()] == ["survival.png"]
+    code, _, err = run(capsys, *argv, str(tmp_path / "survival.v2"))  # a format matplotlib does not write
+    assert code == 2 and "survival.v2: expected a file name matplotlib can write" in err
+
+
+def test_simulate_says_where_the_measured_value_is_above_the_finite_bound(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    argv = ["analyze", "simulate", "--p", "0.9", "--theta", "1", "--trials", "10"]
+    code, out, _ = run(capsys, *argv)  # 2 of 10 runs past t = 1 s, against a bound of 0.1
+    assert code == 0 and "holds at every point" not in out
+    assert "above the finite bound at t = 1, 1.2, 1.4, 1.6, 1.8 s, within 3 σ of the Monte-Carlo's" in out
+    result = json.loads(run(capsys, *argv, "--json")[1])
+    assert result["above_bound"] == 5 and result["bound_exceeded"] == 0
+
+
+def test_log_help_says_which_durations_each_rule_reads_theta_from(capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit):
+        main(["analyze", "log", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert "Θ as a high quantile of the durations (--rule psi: the successes'; --rule progress: every" in text

@@ -89,7 +89,10 @@ def test_analyze_log_json_has_the_issue_keys(recording: Path, capsys: pytest.Cap
     assert report["rule"] == "psi" and set(report["r_by_rule"]) == {"psi", "progress"}
     assert report["r"] == report["r_by_rule"]["psi"]
     survival = report["measured_survival_at"]
-    assert survival["0"] == 1.0 and list(survival.values()) == sorted(survival.values(), reverse=True)
+    if report["possession_starts"]:
+        assert survival["0"] == 1.0 and list(survival.values()) == sorted(survival.values(), reverse=True)
+    else:  # this 5 s has no possession start in running play: no survival, at no time
+        assert survival == {}
     assert report["possession_starts"] >= report["goals_after_a_start"] >= 0
     for key in ("finite_bound_at", "asymptotic_bound_at"):  # a bound only with every p̂ and Θ measured
         assert report[key] is None or set(report[key]) == set(survival)
@@ -224,3 +227,36 @@ def test_a_broken_world_message_is_an_error_naming_the_file_and_the_message() ->
     garbage.events.append(Event("/world", 5, b"\xff not json", None))
     with pytest.raises(ConfigError, match="a JSON message"):
         _to_goal(garbage, "bad.mcap", goals_at=())
+
+
+def test_no_output_overwrites_a_recording_read(
+    recording: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    copy = tmp_path / "copy.mcap"
+    copy.write_bytes(recording.read_bytes())
+    plots = tmp_path / "plots"
+    plots.mkdir()
+    (plots / "survival.png").symlink_to(copy)  # --plot plots/ would write survival.png over the recording
+    for flag, target in (("--p-file-out", copy), ("--plot", plots)):
+        with pytest.raises(SystemExit) as stop:
+            main(["analyze", "log", str(recording), str(copy), flag, str(target)])
+        err = capsys.readouterr().err
+        assert stop.value.code == 2 and err.count("\n") == 1
+        assert f"{flag}: the recording {copy} itself (it would be overwritten)" in err
+        assert copy.read_bytes() == recording.read_bytes()
+
+
+def test_no_possession_start_is_said_and_no_survival_reported(capsys: pytest.CaptureFixture[str]) -> None:
+    from types import SimpleNamespace
+
+    from robostack.cli.analyze import _print_time_to_mission, _time_to_mission
+    from robostack.replay.measure import ToGoal
+
+    measured = SimpleNamespace(to_goal=ToGoal((), (), goals=0))
+    for times in (None, [0.0, 1.0]):
+        report = _time_to_mission(measured, [0.9], [1.0], times)
+        assert report["possession_starts"] == 0 and report["measured_survival_at"] == {}
+        assert report["finite_bound_at"] == report["asymptotic_bound_at"] == {}
+        _print_time_to_mission(report, "psi")
+        out = capsys.readouterr().out
+        assert "no samples" in out and "t [s]" not in out and "1e-10" not in out
