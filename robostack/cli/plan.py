@@ -53,6 +53,14 @@ def _merge(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
 def _check(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     ordering = load_ordering(args.ordering)
     plans = load_plans(args.plans)
+    # A name the plans file never mentions is a typo, not an EA whose ψ implies nothing: the user's mistake.
+    named = plans.actions | set(plans.implies) | {name for names in plans.implies.values() for name in names}
+    known = sorted(named - {plans.mission})
+    for index, name in enumerate(ordering):
+        if name not in known:
+            raise ConfigError(
+                args.ordering, f"order[{index}]", f"an EA {args.plans} names ({', '.join(known)})", name
+            )
     result = check(ordering, plans)
     if args.json:
         print_json(

@@ -60,13 +60,24 @@ def test_check_a_bad_ordering_exits_1_naming_violators(
     capsys: pytest.CaptureFixture[str], tmp_path: Path
 ) -> None:
     order = tmp_path / "order.toml"
-    order.write_text('order = ["shoot", "wander", "acquire_to_shoot", "juggle"]\n')
+    order.write_text('order = ["shoot", "wander", "acquire_to_shoot", "defend"]\n')
     code, out, _ = run(capsys, "plan", "check", str(order), "--plans", PLANS, "--json")
     result = json.loads(out)
     assert code == 1 and result["ok"] is False
-    assert [v["action"] for v in result["violations"]] == ["wander", "acquire_to_shoot", "juggle"]
+    assert [v["action"] for v in result["violations"]] == ["wander", "acquire_to_shoot", "defend"]
     code, out, _ = run(capsys, "plan", "check", str(order), "--plans", PLANS)
-    assert code == 1 and "juggle: at position 4 of 4" in out
+    assert code == 1 and "defend: at position 4 of 4" in out
+
+
+def test_check_an_ea_the_plans_never_name_is_a_mistake_exit_2(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    order = tmp_path / "order.toml"
+    order.write_text('order = ["wandr", "shoot"]\n')
+    code, out, err = run(capsys, "plan", "check", str(order), "--plans", PLANS)
+    assert code == 2 and out == "" and err.count("\n") == 1
+    assert f"{order}: order[0]: expected an EA {PLANS} names (" in err and "shoot, wander)" in err
+    assert err.endswith(", got 'wandr'\n")
 
 
 @pytest.mark.parametrize(
