@@ -14,9 +14,7 @@ SUMMARY = "official SSL log files and MCAP recordings: info, recover, convert"
 
 
 def _info(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
-    from robostack.recording.summary import is_mcap
-
-    if is_mcap(args.file):
+    if _is_mcap(args.file):
         return _mcap_info(args)
     from robostack.ssllog import LogReader
     from robostack.ssllog.summary import summarize
@@ -42,6 +40,22 @@ def _info(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     if summary.undecodable_referee:
         print(f"{summary.undecodable_referee} Referee records could not be parsed")
     return 0
+
+
+def _is_mcap(path: str) -> bool:
+    """MCAP or SSL log by the content (the MCAP magic; gzip's or ``SSL_LOG_FILE``: an SSL log), by the name when
+    the content is neither (empty, garbled, unreadable): the error then says what the name promised."""
+    from robostack.recording.summary import is_mcap
+    from robostack.ssllog.format import GZIP_MAGIC, MAGIC
+
+    if is_mcap(path):
+        return True
+    try:
+        with open(path, "rb") as file:
+            head = file.read(len(MAGIC))
+    except OSError:
+        head = b""
+    return not head.startswith((GZIP_MAGIC, MAGIC)) and path.lower().endswith(".mcap")
 
 
 def _damage(file: str, cut: int | None, gaps: int, skipped: int, kept: str) -> None:

@@ -82,19 +82,22 @@ def summarize(path: str | Path) -> RecordingSummary:
     """The summary of the recording at ``path``; ``ConfigError`` naming the file when it is no MCAP file."""
     try:
         with open(path, "rb") as file:
-            if file.read(len(MAGIC)) != MAGIC:
-                raise ConfigError(str(path), "format", "an MCAP file (magic \\x89MCAP0)", "other bytes")
+            head = file.read(len(MAGIC))
+            if head != MAGIC:
+                raise ConfigError(str(path), "format", "an MCAP file (magic \\x89MCAP0)", head)
             file.seek(0)
             try:
                 summary = make_reader(file).get_summary()
             except (McapError, struct.error):  # a footer that points nowhere: read it as unfinished
+                summary = None
+            except OSError:  # shorter than a footer (the magic alone): the seek to it fails; unfinished too
                 summary = None
             if summary is not None and summary.statistics is not None:
                 return _from_summary(summary)
             file.seek(0)
             return _by_reading(file)
     except OSError as error:
-        raise ConfigError(str(path), "file", "a readable MCAP file", str(error)) from error
+        raise ConfigError(str(path), "file", "a readable MCAP file", error.strerror or str(error)) from error
 
 
 def _info(channel: Channel, schemas: dict[int, Schema], count: int) -> ChannelInfo:

@@ -17,6 +17,8 @@ from pathlib import Path
 from robostack.errors import ConfigError
 
 MAGIC = b"SSL_LOG_FILE"
+GZIP_MAGIC = b"\x1f\x8b"
+"""How a gzip stream starts (RFC 1952): a ``.log.gz`` under another name."""
 VERSION = 1
 FILE_HEADER = struct.Struct(">12si")
 RECORD_HEADER = struct.Struct(">qii")
@@ -80,6 +82,20 @@ def message_type(number: int) -> MessageType | int:
 def is_compressed(path: Path | str) -> bool:
     """ssl-go-tools decides by the name: anything ending in ``gz`` is gzip-compressed."""
     return str(path).endswith("gz")
+
+
+def reads_compressed(path: Path | str) -> bool:
+    """Is the file at ``path`` gzip-compressed? By its content when that says (gzip's magic, or the plain log's
+    ``SSL_LOG_FILE``), so that a renamed file still reads; by the name (:func:`is_compressed`) otherwise, so
+    that an empty, garbled or unreadable file is reported as the format its name says."""
+    try:
+        with open(path, "rb") as file:
+            head = file.read(len(MAGIC))
+    except OSError:  # the reader reports it when it opens the file
+        return is_compressed(path)
+    if head.startswith(GZIP_MAGIC) or head.startswith(MAGIC):
+        return head.startswith(GZIP_MAGIC)
+    return is_compressed(path)
 
 
 def index_payload(offsets: list[int]) -> bytes:

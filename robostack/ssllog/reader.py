@@ -40,8 +40,8 @@ from robostack.ssllog.format import (
     LogFormatError,
     LogRecord,
     MessageType,
-    is_compressed,
     message_type,
+    reads_compressed,
 )
 from robostack.ssllog.window import CHUNK, StreamWindow
 
@@ -79,7 +79,7 @@ class LogReader(Resource):
 
     def __init__(self, path: Path | str) -> None:
         self.path = Path(path)
-        self.compressed = is_compressed(self.path)
+        self.compressed = reads_compressed(self.path)
         self.records_read = 0
         self.truncated = False
         self.truncated_at: int | None = None

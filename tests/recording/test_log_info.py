@@ -57,3 +57,46 @@ def test_log_info_reads_a_recording(tmp_path: Path, capsys: pytest.CaptureFixtur
         and "/vision/wrapper" in text
         and "SSL_WrapperPacket (protobuf)" in text
     )
+
+
+def _ssl_log(path: Path) -> Path:
+    from robostack.ssllog import LogWriter, MessageType
+
+    with LogWriter(path) as writer:
+        writer.write(7, MessageType.SSL_REFBOX_2013, referee_datagram())
+    return path
+
+
+@pytest.mark.parametrize(
+    ("content", "message"),
+    [
+        (b"", "empty.mcap: format: expected an MCAP file (magic \\x89MCAP0), got b''"),
+        (b"\xcb\xfe" * 100, "empty.mcap: format: expected an MCAP file (magic \\x89MCAP0), got b'\\xcb\\xfe"),
+    ],
+    ids=["empty", "garbage"],
+)
+def test_a_broken_mcap_file_is_blamed_as_mcap(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], content: bytes, message: str
+) -> None:
+    path = tmp_path / "empty.mcap"
+    path.write_bytes(content)
+    assert main(["log", "info", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1 and "SSL_LOG_FILE" not in err
+
+
+def test_log_info_picks_the_format_by_the_content(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    import gzip
+
+    log = _ssl_log(tmp_path / "match.log")
+    renamed = tmp_path / "match.mcap"  # a .log.gz renamed: gzip's magic says what it is
+    renamed.write_bytes(gzip.compress(log.read_bytes()))
+    assert main(["log", "info", str(renamed), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["messages"]["refbox2013"] == 1
+    magic = tmp_path / "magic.mcap"  # the MCAP magic and nothing else: an MCAP file cut right after it
+    magic.write_bytes(b"\x89MCAP0\r\n")
+    assert main(["log", "info", str(magic), "--json"]) == 0
+    captured = capsys.readouterr()
+    report = json.loads(captured.out)
+    assert report["format"] == "mcap" and report["finished"] is False and report["messages"] == 0
+    assert "not finished" in captured.err

@@ -156,7 +156,8 @@ def test_a_file_cut_inside_the_record_header_is_salvaged(tmp_path: Path) -> None
         ),
         ("empty.log", b"", "SSL_LOG_FILE"),
         ("old.log", b"SSL_LOG_FILE\x00\x00\x00\x02", "expected format version 1, got 2"),
-        ("plain.log.gz", HEADER, "gzip-compressed"),
+        ("empty.log.gz", b"", "expected a gzip-compressed SSL log file"),  # the name says gzip
+        ("notes.log.gz", b"hello, this is not a log file", "expected a gzip-compressed SSL log file"),
     ],
 )
 def test_a_file_that_is_not_a_log_names_itself_and_the_expectation(
@@ -168,6 +169,18 @@ def test_a_file_that_is_not_a_log_names_itself_and_the_expectation(
         LogReader(path)
     assert str(path) in str(caught.value) and message in str(caught.value)
     assert isinstance(caught.value, ValueError)
+
+
+@pytest.mark.parametrize("name", ["plain.log.gz", "zipped.log", "zipped.mcap"])
+def test_the_content_says_whether_a_log_is_compressed_whatever_its_name(tmp_path: Path, name: str) -> None:
+    import gzip
+
+    data = HEADER + _record(1, 4, b"x")
+    path = tmp_path / name
+    path.write_bytes(gzip.compress(data) if name.startswith("zipped") else data)
+    with LogReader(path) as reader:
+        assert reader.compressed is name.startswith("zipped")
+        assert [record.payload for record in reader] == [b"x"]
 
 
 def test_a_negative_record_size_is_a_corrupt_stretch_not_a_failure(tmp_path: Path) -> None:
