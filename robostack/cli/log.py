@@ -102,10 +102,15 @@ def _recover(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         return 0
     if end.finished:
         print(f"{args.file}: finished (read to its footer): rewrote all {end.size} bytes")
+    elif end.lost_bytes:
+        print(
+            f"{args.file}: not finished, cut at byte {end.size}: salvaged the records before byte "
+            f"{end.whole_until}, lost the {end.lost_bytes} bytes after it ({end.reason or 'the end of the data'})"
+        )
     else:
         print(
-            f"{args.file}: cut at byte {end.size}: salvaged the records before byte {end.whole_until}, "
-            f"lost the {end.lost_bytes} bytes after it ({end.reason or 'the end of the data'})"
+            f"{args.file}: not finished, cut at byte {end.size}: salvaged every record, lost nothing "
+            f"({end.reason or 'the end of the data'})"
         )
     print(
         f"{args.output}: {recovery.total} messages on {recovery.channels} channels, "
@@ -174,7 +179,8 @@ def main(argv: Sequence[str], prog: str) -> int:
         "schema, channel and message before the cut",
         source=("BROKEN.mcap", "the cut recording"),
         output="FIXED.mcap",
-        json_keys="source, output, finished, size, salvaged_bytes, lost_bytes, cut, messages, topics (messages "
+        json_keys="source, output, finished and source_finished (the same: was the source read to its footer; the "
+        "output always is finished and indexed), size, salvaged_bytes, lost_bytes, cut, messages, topics (messages "
         "per topic), duration_s",
     ).set_defaults(run=_recover)
     _rewriting(

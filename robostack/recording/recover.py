@@ -21,8 +21,7 @@ from mcap.writer import CompressionType, Writer
 from robostack.errors import ConfigError
 from robostack.recording.output import write_output
 from robostack.recording.recorder import CHUNK_SIZE, PROFILE
-from robostack.recording.salvage import StreamEnd, records_until_cut
-from robostack.recording.summary import MAGIC
+from robostack.recording.salvage import MAGIC, StreamEnd, records_until_cut
 
 LIBRARY = "robostack log recover"
 
@@ -51,7 +50,8 @@ class Recovery:
         return {
             "source": self.source,
             "output": self.output,
-            "finished": self.end.finished,
+            "finished": self.end.finished,  # the source's, as source_finished says (the output always is)
+            "source_finished": self.end.finished,
             "size": self.end.size,
             "salvaged_bytes": self.end.whole_until,
             "lost_bytes": self.end.lost_bytes,

@@ -21,6 +21,9 @@ from mcap.exceptions import EndOfFile
 from mcap.records import Chunk, Footer, McapRecord
 from mcap.stream_reader import StreamReader, breakup_chunk
 
+MAGIC = b"\x89MCAP0\r\n"
+"""How an MCAP file starts (and ends)."""
+
 
 @dataclass
 class StreamEnd:
@@ -48,6 +51,8 @@ def records_until_cut(file: IO[bytes], end: StreamEnd) -> Iterator[McapRecord]:
     """
     end.size = file.seek(0, os.SEEK_END)
     file.seek(0)
+    end.whole_until = len(MAGIC) if file.read(len(MAGIC)) == MAGIC else 0  # kept, though not a record
+    file.seek(0)
     # A corrupt length must not make the reader allocate more than the file holds.
     reader = StreamReader(file, skip_magic=False, emit_chunks=True, record_size_limit=max(end.size, 1))
     records = reader.records
@@ -59,7 +64,12 @@ def records_until_cut(file: IO[bytes], end: StreamEnd) -> Iterator[McapRecord]:
             end.whole_until = file.tell()
             return
         except Exception as error:  # whatever the reader fails on is unreadable from there: the cut
-            end.reason = _reason(error)
+            whole = end.whole_until == end.size  # nothing after the last whole record
+            end.reason = (
+                "the file ends where a record would begin, with no summary or footer"
+                if whole
+                else _reason(error)
+            )
             return
         end.whole_until = file.tell()
         yield from inner

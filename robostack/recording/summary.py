@@ -20,9 +20,7 @@ from mcap.reader import make_reader
 from mcap.records import Channel, Message, Schema
 
 from robostack.errors import ConfigError
-from robostack.recording.salvage import StreamEnd, records_until_cut
-
-MAGIC = b"\x89MCAP0\r\n"
+from robostack.recording.salvage import MAGIC, StreamEnd, records_until_cut
 
 
 def is_mcap(path: str | Path) -> bool:

@@ -28,8 +28,7 @@ from mcap.records import Channel, Message
 
 from robostack.errors import ConfigError
 from robostack.recording import schemas
-from robostack.recording.salvage import StreamEnd, records_until_cut
-from robostack.recording.summary import MAGIC
+from robostack.recording.salvage import MAGIC, StreamEnd, records_until_cut
 
 FED = (schemas.VISION, schemas.REFEREE, schemas.RADIO_RX)
 """What the replay hands the pipeline and its link, as the stack received it."""

@@ -185,6 +185,27 @@ def test_log_recover_reports_what_it_salvaged(
     assert info["finished"] is True and info["messages"] == len(expected)
 
 
+@pytest.mark.parametrize("where", ["chunk", "magic"])
+def test_a_cut_between_records_is_reported_as_losing_nothing(
+    recording: bytes, tmp_path: Path, capsys: pytest.CaptureFixture[str], where: str
+) -> None:
+    cut = _chunks(recording)[5][1] if where == "chunk" else 8  # after a whole chunk; after the magic alone
+    broken, fixed = tmp_path / "broken.mcap", tmp_path / "fixed.mcap"
+    broken.write_bytes(recording[:cut])
+    assert main(["log", "recover", str(broken), "-o", str(fixed), "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["finished"] is report["source_finished"] is False
+    assert (report["size"], report["salvaged_bytes"], report["lost_bytes"]) == (cut, cut, 0)
+    assert report["cut"] == "the file ends where a record would begin, with no summary or footer"
+    assert main(["log", "recover", str(broken), "-o", str(fixed)]) == 0
+    source, output = capsys.readouterr().out.splitlines()[:2]
+    assert source == (
+        f"{broken}: not finished, cut at byte {cut}: salvaged every record, lost nothing "
+        "(the file ends where a record would begin, with no summary or footer)"
+    )
+    assert output.startswith(f"{fixed}: ") and output.endswith(", finished and indexed")
+
+
 def test_log_recover_refuses_with_one_line_naming_the_file(
     recording: bytes, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
