@@ -14,9 +14,7 @@ SUMMARY = "official SSL log files and MCAP recordings: info, recover, convert"
 
 
 def _info(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
-    from robostack.recording.summary import is_mcap
-
-    if is_mcap(args.file):
+    if _is_mcap(args.file):
         return _mcap_info(args)
     from robostack.ssllog import LogReader
     from robostack.ssllog.summary import summarize
@@ -42,6 +40,22 @@ def _info(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     if summary.undecodable_referee:
         print(f"{summary.undecodable_referee} Referee records could not be parsed")
     return 0
+
+
+def _is_mcap(path: str) -> bool:
+    """MCAP or SSL log by the content (the MCAP magic; gzip's or ``SSL_LOG_FILE``: an SSL log), by the name when
+    the content is neither (empty, garbled, unreadable): the error then says what the name promised."""
+    from robostack.recording.summary import is_mcap
+    from robostack.ssllog.format import GZIP_MAGIC, MAGIC
+
+    if is_mcap(path):
+        return True
+    try:
+        with open(path, "rb") as file:
+            head = file.read(len(MAGIC))
+    except OSError:
+        head = b""
+    return not head.startswith((GZIP_MAGIC, MAGIC)) and path.lower().endswith(".mcap")
 
 
 def _damage(file: str, cut: int | None, gaps: int, skipped: int, kept: str) -> None:
@@ -88,10 +102,15 @@ def _recover(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         return 0
     if end.finished:
         print(f"{args.file}: finished (read to its footer): rewrote all {end.size} bytes")
+    elif end.lost_bytes:
+        print(
+            f"{args.file}: not finished, cut at byte {end.size}: salvaged the records before byte "
+            f"{end.whole_until}, lost the {end.lost_bytes} bytes after it ({end.reason or 'the end of the data'})"
+        )
     else:
         print(
-            f"{args.file}: cut at byte {end.size}: salvaged the records before byte {end.whole_until}, "
-            f"lost the {end.lost_bytes} bytes after it ({end.reason or 'the end of the data'})"
+            f"{args.file}: not finished, cut at byte {end.size}: salvaged every record, lost nothing "
+            f"({end.reason or 'the end of the data'})"
         )
     print(
         f"{args.output}: {recovery.total} messages on {recovery.channels} channels, "
@@ -160,7 +179,8 @@ def main(argv: Sequence[str], prog: str) -> int:
         "schema, channel and message before the cut",
         source=("BROKEN.mcap", "the cut recording"),
         output="FIXED.mcap",
-        json_keys="source, output, finished, size, salvaged_bytes, lost_bytes, cut, messages, topics (messages "
+        json_keys="source, output, finished and source_finished (the same: was the source read to its footer; the "
+        "output always is finished and indexed), size, salvaged_bytes, lost_bytes, cut, messages, topics (messages "
         "per topic), duration_s",
     ).set_defaults(run=_recover)
     _rewriting(
