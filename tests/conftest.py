@@ -7,11 +7,14 @@ leaks an open socket, file or port fails through its ResourceWarning.
 Loopback only (shared/DESIGN.md §4): during every test a socket may bind only a loopback address (or join a
 multicast group to receive), and may send only to a loopback address from a socket bound to one; a send from
 an unbound socket would bind the wildcard address 0.0.0.0 and is refused too.
+
+Logging: the ``robostack`` logger's level is put back after every test.
 """
 
 from __future__ import annotations
 
 import ipaddress
+import logging
 import os
 import socket
 from collections.abc import Iterator
@@ -61,3 +64,14 @@ def _loopback_only(monkeypatch: pytest.MonkeyPatch) -> Iterator[None]:
     monkeypatch.setattr(socket.socket, "bind", _loopback_bind)
     monkeypatch.setattr(socket.socket, "sendto", _loopback_sendto)
     yield
+
+
+@pytest.fixture(autouse=True)
+def _robostack_log_level() -> Iterator[None]:
+    """Put the ``robostack`` logger's level back after each test: a command run in-process (``robostack
+    replay``, which quiets the replayed stack's alerts) sets it for its process, and a test after it that
+    reads a warning from ``caplog`` would hear nothing (tests/radio/test_link.py after tests/replay did)."""
+    logger = logging.getLogger("robostack")
+    level = logger.level
+    yield
+    logger.setLevel(level)

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import logging
 from pathlib import Path
 
 import pytest
@@ -29,13 +28,8 @@ def recording(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 
 def run(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
-    """``robostack replay ARGV``: its exit code, stdout and stderr. The ``robostack`` logger's level is put back
-    after it (the command quiets the replayed stack's alerts, which must not quiet the tests that follow)."""
-    logger = logging.getLogger("robostack")
-    level = logger.level
-    try:
-        code = main(["replay", *argv])
-    finally:
-        logger.setLevel(level)
+    """``robostack replay ARGV``: its exit code, stdout and stderr. (The command quiets the replayed stack's
+    alerts; tests/conftest.py puts the ``robostack`` logger's level back after each test.)"""
+    code = main(["replay", *argv])
     out, err = capsys.readouterr()
     return code, out, err
