@@ -13,7 +13,6 @@ from typing import Any
 import numpy as np
 
 from robostack.cli._common import Parser, float_list, print_json, print_result, print_table, seed
-from robostack.cli.replay import _same_file
 from robostack.core import analysis
 from robostack.errors import ConfigError
 
@@ -179,8 +178,11 @@ def _plot_file(path: str) -> str:
 
 def _not_an_input(parser: argparse.ArgumentParser, files: Sequence[str], key: str, path: str) -> None:
     """Refuse to write ``path`` (``key``) over one of the recordings read, as ``replay -o`` does."""
+    # imported here: the recording package loads mcap, which not every command needs
+    from robostack.recording.output import same_file
+
     for file in files:
-        if _same_file(path, file):
+        if same_file(path, file):
             parser.error(f"{key}: the recording {file} itself (it would be overwritten)")
 
 

@@ -27,7 +27,6 @@ import argparse
 import contextlib
 import logging
 import math
-import os
 import sys
 import time
 from collections.abc import Callable, Sequence
@@ -410,13 +409,6 @@ def _progress(args: argparse.Namespace, teams: Sequence[Any], *, marks: bool = T
     return _Bar(args, total)
 
 
-def _same_file(one: str, other: str) -> bool:
-    try:
-        return os.path.samefile(one, other)
-    except OSError:  # one of them does not exist (yet)
-        return False
-
-
 def _in_window(args: argparse.Namespace, source: str, teams: Sequence[Any]) -> None:
     """``ConfigError`` naming ``--from`` (or both flags) when a team has no tick in their window: nothing would
     be replayed, or compared (``identical 0/0 ticks`` is no success)."""
@@ -564,7 +556,9 @@ def main(argv: Sequence[str], prog: str) -> int:
         )
     if args.output is not None and args.check:
         parser.error("-o/--output: only with --order (a what-if) or on a converted SSL log")
-    if args.output is not None and _same_file(args.output, args.file):
+    from robostack.recording.output import same_file
+
+    if args.output is not None and same_file(args.output, args.file):
         parser.error("-o/--output: the recording itself (it would be overwritten)")
     if not args.verbose:  # the replayed stack's alerts are in the recording already
         logging.getLogger("robostack").setLevel(logging.ERROR)

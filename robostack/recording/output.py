@@ -10,9 +10,18 @@ from typing import IO
 from robostack.errors import ConfigError
 
 
+def same_file(one: str, other: str) -> bool:
+    """Whether the two paths name one file (``False`` when either does not exist yet): an output that would
+    truncate an input is refused by every command that writes one."""
+    try:
+        return os.path.samefile(one, other)
+    except OSError:
+        return False
+
+
 def write_output(source: str, output: str, write: Callable[[IO[bytes]], None], what: str) -> None:
     """Open ``output``, call ``write`` with it, close it; ``what`` names ``source`` in the refusal."""
-    if os.path.exists(output) and os.path.samefile(source, output):
+    if same_file(source, output):
         raise ConfigError(output, "-o", f"a file other than {what}")
     try:
         with open(output, "wb") as out:
