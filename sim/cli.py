@@ -19,7 +19,7 @@ import time
 from collections.abc import Callable, Iterator, Sequence
 from typing import TYPE_CHECKING, Any, Literal
 
-from robostack.cli._common import Parser, add_foxglove_option, print_json, seed
+from robostack.cli._common import Parser, add_foxglove_option, print_json, seconds, seed
 from robostack.errors import ConfigError
 from robostack.model.world import TeamColor
 from sim.camera import PROFILES
@@ -39,8 +39,6 @@ SUMMARY = "the simulated field: play an in-process match, or serve it to another
 
 
 def _match(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
-    if not args.duration > 0:
-        parser.error(f"--duration: expected seconds of sim time > 0, got {args.duration:g}")
     # The stack's adapters log dropped input at a bounded rate; a match summary shows them only on request.
     logging.basicConfig(
         level=logging.WARNING if args.verbose else logging.ERROR, format=f"{parser.prog}: %(message)s"
@@ -243,8 +241,6 @@ def _serve(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
             )
     if not args.speed > 0:
         parser.error(f"--speed: expected a factor > 0, got {args.speed:g}")
-    if args.duration is not None and not args.duration > 0:
-        parser.error(f"--duration: expected seconds of sim time > 0, got {args.duration:g}")
     serving = serve_options(args, parser)
     logging.basicConfig(level=logging.WARNING, format=f"{parser.prog}: %(message)s")
     options = MatchOptions(
@@ -300,8 +296,6 @@ def _serve_sync(args: argparse.Namespace, parser: argparse.ArgumentParser) -> in
             parser.error(
                 f"{flag}: not with --sync-port (one TCP client steps the field; no UDP control ports)"
             )
-    if args.duration is not None and not args.duration > 0:
-        parser.error(f"--duration: expected seconds of sim time > 0, got {args.duration:g}")
     logging.basicConfig(level=logging.WARNING, format=f"{parser.prog}: %(message)s")
     kind = MATCHES[args.match]
     options = MatchOptions(kind, duration_s=args.duration or 600.0, seed=args.seed, camera=args.camera)
@@ -332,7 +326,12 @@ def main(argv: Sequence[str], prog: str) -> int:
         epilog="robostack sim serve --help: the simulated field for a stack in another process",
     )
     parser.add_argument("--match", choices=sorted(MATCHES), default="2v2", help="match format (default 2v2)")
-    parser.add_argument("--duration", type=float, default=60.0, help="seconds of sim time (default 60)")
+    parser.add_argument(
+        "--duration",
+        type=seconds("seconds of sim time"),
+        default=60.0,
+        help="seconds of sim time (default 60)",
+    )
     parser.add_argument(
         "--seed", type=seed, default=0, help="seed of the world, cameras and links (default 0)"
     )
@@ -395,7 +394,9 @@ def _serve_main(argv: Sequence[str], prog: str) -> int:
         "--no-simulation-protocol", action="store_true", help="do not open the simulation ports"
     )
     parser.add_argument("--speed", type=float, default=1.0, help="sim seconds per wall second (default 1)")
-    parser.add_argument("--duration", type=float, help="stop after this many seconds of sim time")
+    parser.add_argument(
+        "--duration", type=seconds("seconds of sim time"), help="stop after this many seconds of sim time"
+    )
     parser.add_argument("--seed", type=seed, default=0, help="seed of the world and the cameras (default 0)")
     parser.add_argument(
         "--camera", choices=sorted(PROFILES), default="realistic", help="camera profile (default realistic)"

@@ -17,7 +17,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from robostack.cli._common import Parser, print_json, print_table
+from robostack.cli._common import Parser, print_json, print_table, seconds
 from robostack.errors import ConfigError
 from sim.camera import PROFILES
 from sim.runner import MATCHES
@@ -55,7 +55,10 @@ def add_game_options(parser: Parser) -> None:
     seed, camera, jobs, executor, address, json, no-progress (:func:`check_game_options` checks them)."""
     parser.add_argument("--match", choices=sorted(MATCHES), default="2v2", help="match format (default 2v2)")
     parser.add_argument(
-        "--duration", type=float, default=60.0, help="seconds of sim time a game (default 60)"
+        "--duration",
+        type=seconds("seconds of sim time"),
+        default=60.0,
+        help="seconds of sim time a game (default 60)",
     )
     parser.add_argument("--seed", type=int, default=0, help="seed of the first game, S0 (default 0)")
     parser.add_argument(
@@ -81,11 +84,10 @@ def add_game_options(parser: Parser) -> None:
 
 
 def check_game_options(args: argparse.Namespace, parser: Parser) -> None:
-    """``parser.error`` (exit 2, one line) for a game count, duration, seed, job count or address that cannot be."""
+    """``parser.error`` (exit 2, one line) for a game count, seed, job count or address that cannot be (the
+    duration is its argparse type's)."""
     if args.games < 1:
         parser.error(f"--games: expected at least 1, got {args.games}")
-    if not args.duration > 0:
-        parser.error(f"--duration: expected seconds of sim time > 0, got {args.duration:g}")
     if args.seed < 0:
         parser.error(f"--seed: expected a seed >= 0, got {args.seed}")
     if args.jobs < 1:

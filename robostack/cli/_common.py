@@ -48,6 +48,24 @@ def float_list(option: str) -> Any:
     return parse
 
 
+def seconds(what: str) -> Any:
+    """An argparse ``type`` for a duration (``--duration``): finite seconds > 0, ``what`` says on which clock.
+
+    ``float`` reads ``inf`` and ``nan`` too; an endless run is what leaving the flag out (or Ctrl-C) is for.
+    """
+
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected {what} > 0 (finite), got {text!r}") from None
+        if not (math.isfinite(value) and value > 0):
+            raise argparse.ArgumentTypeError(f"expected {what} > 0 (finite), got {value:g}")
+        return value
+
+    return parse
+
+
 def seed(text: str) -> int:
     """An argparse ``type`` for ``--seed``: a whole number >= 0 (numpy's generators refuse negative seeds)."""
     return _whole(text, 0, None, "a whole number >= 0", "a seed >= 0")

@@ -29,7 +29,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 from urllib.parse import parse_qsl, urlsplit
 
-from robostack.cli._common import Parser, add_foxglove_option, live_view, print_json, stderr
+from robostack.cli._common import Parser, add_foxglove_option, live_view, print_json, seconds, stderr
 from robostack.errors import ConfigError
 
 if TYPE_CHECKING:  # the imports themselves are lazy: `robostack run --help` loads no stack
@@ -159,7 +159,7 @@ def _parser(prog: str) -> Parser:
     parser.add_argument("--order", metavar="ORDER.toml", help="the ordering the order-based team plays")
     parser.add_argument("--record", metavar="DIR|FILE", help="record everything to MCAP")
     add_foxglove_option(parser, " (watch the field while it plays)")
-    parser.add_argument("--duration", type=float, metavar="S", help="stop after S s (tests)")
+    parser.add_argument("--duration", type=seconds("seconds"), metavar="S", help="stop after S s (tests)")
     parser.add_argument(
         "--status-interval", type=float, default=5.0, metavar="S", help="health line every S s"
     )
@@ -175,8 +175,6 @@ def _parser(prog: str) -> Parser:
 def main(argv: Sequence[str], prog: str) -> int:
     parser = _parser(prog)
     args = parser.parse_args(list(argv))
-    if args.duration is not None and not args.duration > 0:
-        parser.error(f"--duration: expected seconds > 0, got {args.duration:g}")
     if not 0.1 <= args.status_interval <= 3600:
         parser.error(f"--status-interval: expected seconds 0.1..3600, got {args.status_interval:g}")
     logging.basicConfig(

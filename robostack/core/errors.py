@@ -17,7 +17,22 @@ _SHORT.maxlist = _SHORT.maxtuple = _SHORT.maxdict = 8
 
 
 class RobostackError(Exception):
-    """Root of every error robostack raises on purpose."""
+    """Root of every error robostack raises on purpose.
+
+    Each survives pickling as itself, so that a process pool (``robostack tournament``) hands a worker's error
+    back: ``Exception`` pickles as ``type(*args)``, which a leaf whose ``__init__`` takes other arguments than
+    its message (``ConfigError``'s four) cannot be rebuilt from, and the pool broke instead.
+    """
+
+    def __reduce__(self) -> tuple[object, ...]:
+        return _rebuilt, (type(self), self.args), self.__dict__
+
+
+def _rebuilt(cls: type[RobostackError], args: tuple[object, ...]) -> RobostackError:
+    """The error as it was pickled, without running its ``__init__`` (its fields come back as its state)."""
+    error = cls.__new__(cls, *args)
+    error.args = args
+    return error
 
 
 class ConfigError(RobostackError, ValueError):

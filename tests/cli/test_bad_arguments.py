@@ -8,10 +8,12 @@ from __future__ import annotations
 import shutil
 import stat
 from pathlib import Path
+from typing import NoReturn
 
 import pytest
 
 from robostack.cli import main
+from robostack.core.planfile import load_plans
 from robostack.radio import vectors
 
 
@@ -151,3 +153,44 @@ def test_serving_options_name_the_flag(
     capsys: pytest.CaptureFixture[str], flags: list[str], expected: str
 ) -> None:
     _one_line(capsys, ["sim", "serve", *flags], expected)
+
+
+PLANS = Path(__file__).resolve().parents[2] / "robostack" / "soccer" / "orderings" / "plans.toml"
+RUN = ["run", "--vision", "udp://127.0.0.1:9", "--referee", "udp://127.0.0.1:9", "--robots", "0", "--radio"]
+RUN += ["loop://", "--team", "blue"]
+
+
+@pytest.fixture
+def nothing_starts(monkeypatch: pytest.MonkeyPatch) -> None:
+    """What each command would start after its checks fails the test at once (an endless match otherwise)."""
+
+    def started(*args: object, **kwargs: object) -> NoReturn:
+        raise AssertionError("started: the mistake was not refused up front")
+
+    for target in ("sim.cli.InProcessMatch", "sim.serve.FieldServer", "sim.tournament_cli.play"):
+        monkeypatch.setattr(target, started)
+    monkeypatch.setattr("sim.search_cli.play", started)
+    monkeypatch.setattr("robostack.cli.run._run", started)
+
+
+@pytest.mark.usefixtures("nothing_starts")
+@pytest.mark.parametrize("value", ["inf", "-inf", "nan", "1e999", "0", "x"])
+@pytest.mark.parametrize(
+    ("command", "seconds"),
+    [
+        (["sim"], "seconds of sim time"),
+        (["sim", "serve"], "seconds of sim time"),
+        (["tournament", "--home", "idle", "--away", "idle"], "seconds of sim time"),
+        (["search", "--plans", str(PLANS), "--p-file", "P_HAT"], "seconds of sim time"),
+        (RUN, "seconds"),
+    ],
+    ids=["sim", "serve", "tournament", "search", "run"],
+)
+def test_every_duration_is_finite_and_positive(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, command: list[str], seconds: str, value: str
+) -> None:
+    """``tournament --duration inf`` passed the check, and MatchConfig's refusal in a worker broke the pool."""
+    p_hat = tmp_path / "p.toml"
+    p_hat.write_text("".join(f"{name} = 0.5\n" for name in load_plans(str(PLANS)).actions))
+    argv = [str(p_hat) if item == "P_HAT" else item for item in command]
+    _one_line(capsys, [*argv, f"--duration={value}"], f"--duration: expected {seconds} > 0 (finite), got")

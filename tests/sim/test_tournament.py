@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 from pathlib import Path
 from typing import Any
 
@@ -299,6 +300,23 @@ def test_a_game_that_fails_fails_the_tournament_without_playing_the_rest(
     with pytest.raises(RuntimeError, match="a team that fails"):
         play(specs, jobs=2, done=lambda record: finished.append(record.index))
     assert finished == []
+
+
+def test_a_config_error_in_a_worker_comes_back_as_itself(monkeypatch: pytest.MonkeyPatch) -> None:
+    """It could not be unpickled, and broke the pool (``BrokenProcessPool``) instead of saying what was wrong."""
+
+    here = os.getpid()  # parse_team makes the team here once to check it: refused only in a worker
+
+    def refused(arg: str | None, color: TeamColor, seed: int) -> IdleTeam:
+        if os.getpid() == here:
+            return IdleTeam()
+        raise ConfigError("order.toml", "order[4]", "an EA the team knows", "no_such_ea")
+
+    monkeypatch.setitem(TEAMS, "refused", Registered(refused, "test"))
+    specs = schedule(parse_team("refused"), parse_team("idle"), match="2v2", games=2, duration_s=1.0, seed=0)
+    with pytest.raises(ConfigError, match=r"order.toml: order\[4\]: expected an EA the team knows") as raised:
+        play(specs, jobs=2)
+    assert (raised.value.key, raised.value.got) == ("order[4]", "no_such_ea")
 
 
 def test_a_tournament_plays_with_the_camera_it_names(monkeypatch: pytest.MonkeyPatch) -> None:
