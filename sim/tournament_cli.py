@@ -17,7 +17,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from robostack.cli._common import Parser, print_json, print_table, seconds
+from robostack.cli._common import Parser, print_json, print_table, seconds, seed
 from robostack.errors import ConfigError
 from sim.camera import PROFILES
 from sim.runner import MATCHES
@@ -52,7 +52,8 @@ def _parser(prog: str) -> Parser:
 
 def add_game_options(parser: Parser) -> None:
     """The options of how games are played and reported, shared with ``robostack search``: match, duration,
-    seed, camera, jobs, executor, address, json, no-progress (:func:`check_game_options` checks them)."""
+    seed, camera, jobs, executor, address, json, no-progress (their types and :func:`check_game_options` check
+    them)."""
     parser.add_argument("--match", choices=sorted(MATCHES), default="2v2", help="match format (default 2v2)")
     parser.add_argument(
         "--duration",
@@ -60,7 +61,7 @@ def add_game_options(parser: Parser) -> None:
         default=60.0,
         help="seconds of sim time a game (default 60)",
     )
-    parser.add_argument("--seed", type=int, default=0, help="seed of the first game, S0 (default 0)")
+    parser.add_argument("--seed", type=seed, default=0, help="seed of the first game, S0 (default 0)")
     parser.add_argument(
         "--camera", choices=sorted(PROFILES), default="realistic", help="camera profile (default realistic)"
     )
@@ -84,12 +85,10 @@ def add_game_options(parser: Parser) -> None:
 
 
 def check_game_options(args: argparse.Namespace, parser: Parser) -> None:
-    """``parser.error`` (exit 2, one line) for a game count, seed, job count or address that cannot be (the
-    duration is its argparse type's)."""
+    """``parser.error`` (exit 2, one line) for a game count, job count or address that cannot be (the duration
+    and the seed are their argparse types')."""
     if args.games < 1:
         parser.error(f"--games: expected at least 1, got {args.games}")
-    if args.seed < 0:
-        parser.error(f"--seed: expected a seed >= 0, got {args.seed}")
     if args.jobs < 1:
         parser.error(f"--jobs: expected at least 1, got {args.jobs}")
     if args.address is not None and args.executor != "ray":

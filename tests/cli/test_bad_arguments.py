@@ -33,16 +33,27 @@ def _one_line(capsys: pytest.CaptureFixture[str], argv: list[str], *expected: st
         assert text in err, err
 
 
-@pytest.mark.parametrize(
-    "argv",
-    [
-        ["sim", "--seed", "-1"],
-        ["sim", "serve", "--seed", "-1"],
-        ["analyze", "simulate", "--p", "0.9", "--theta", "1", "--seed", "-1"],
-    ],
-)
-def test_a_negative_seed_is_refused(capsys: pytest.CaptureFixture[str], argv: list[str]) -> None:
-    _one_line(capsys, argv, "--seed", "expected a seed >= 0, got -1")
+SEEDED = [
+    ["sim"],
+    ["sim", "serve"],
+    ["analyze", "simulate", "--p", "0.9", "--theta", "1"],
+    ["tournament", "--home", "idle", "--away", "idle"],
+    ["search", "--plans", "plans.toml", "--p-file", "p.toml"],
+]
+SEEDED_IDS = ["sim", "serve", "analyze", "tournament", "search"]
+
+
+@pytest.mark.parametrize("command", SEEDED, ids=SEEDED_IDS)
+def test_a_negative_seed_is_refused(capsys: pytest.CaptureFixture[str], command: list[str]) -> None:
+    _one_line(capsys, [*command, "--seed", "-1"], "--seed", "expected a seed >= 0, got -1")
+
+
+@pytest.mark.parametrize("command", SEEDED, ids=SEEDED_IDS)
+def test_a_seed_that_is_not_a_number_is_refused_alike(
+    capsys: pytest.CaptureFixture[str], command: list[str]
+) -> None:
+    """``tournament`` and ``search`` said argparse's ``invalid int value`` where the others say this."""
+    _one_line(capsys, [*command, "--seed", "x"], "--seed: expected a whole number >= 0, got 'x'")
 
 
 DEPTH = 3_000  # beyond the interpreter's recursion limit (1000)
