@@ -22,6 +22,7 @@ from typing import TYPE_CHECKING, Any, Literal
 from robostack.cli._common import Parser, add_foxglove_option, print_json, seconds, seed
 from robostack.errors import ConfigError
 from robostack.model.world import TeamColor
+from robostack.recording.output import check_writable
 from sim.camera import PROFILES
 from sim.game_stats import GameStats, shares
 from sim.injection import FAULT_FORMAT, FaultKind, InjectedFault, parse_fault
@@ -44,6 +45,8 @@ def _match(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         level=logging.WARNING if args.verbose else logging.ERROR, format=f"{parser.prog}: %(message)s"
     )
     faults = _faults(args, parser)
+    if args.record is not None:
+        check_writable(args.record, "--record")  # the recorder's thread would find out after the match
     options = MatchOptions(
         MATCHES[args.match], duration_s=args.duration, seed=args.seed, camera=args.camera, inject=faults
     )

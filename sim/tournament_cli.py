@@ -19,6 +19,7 @@ from typing import Any
 
 from robostack.cli._common import Parser, print_json, print_table, seconds, seed
 from robostack.errors import ConfigError
+from robostack.recording.output import check_writable
 from sim.camera import PROFILES
 from sim.runner import MATCHES
 from sim.teams import described, parse_team
@@ -124,6 +125,9 @@ def main(argv: Sequence[str], prog: str) -> int:
         camera=args.camera,
         record_dir=_record_dir(args.record),
     )
+    for spec in specs:  # each game's recorder opens its file in a worker, and nothing reports its failure
+        if spec.record is not None:
+            check_writable(spec.record, "--record")
     from tqdm import tqdm
 
     start = time.perf_counter()

@@ -133,7 +133,7 @@ def team_config(args: argparse.Namespace) -> Any:
 
 def recording_path(target: str, now: datetime.datetime) -> str:
     """``--record``: a directory (it exists, or the name ends with /, and is then made) gets a file named from
-    ``now``; a directory that cannot be made is the recorder's one loud error, like any unwritable path."""
+    ``now``; a directory that cannot be made leaves a file that cannot be written, which ``main`` refuses."""
     if target.endswith(os.sep) or Path(target).is_dir():
         with contextlib.suppress(OSError):
             Path(target).mkdir(parents=True, exist_ok=True)
@@ -181,7 +181,13 @@ def main(argv: Sequence[str], prog: str) -> int:
         level=logging.INFO if args.verbose else logging.WARNING, format=f"{prog}: %(message)s"
     )
     team = team_config(args)
-    return _run(args, team, prog)
+    path = None
+    if args.record is not None:
+        from robostack.recording.output import check_writable
+
+        path = recording_path(args.record, datetime.datetime.now(datetime.UTC))
+        check_writable(path, "--record")  # the recorder's thread would find out with the loop running
+    return _run(args, team, path, prog)
 
 
 def _receivers(team: Any, prog: str) -> list[Any] | None:
@@ -201,7 +207,7 @@ def _receivers(team: Any, prog: str) -> list[Any] | None:
     return receivers
 
 
-def _run(args: argparse.Namespace, team: Any, prog: str) -> int:
+def _run(args: argparse.Namespace, team: Any, path: str | None, prog: str) -> int:
     from robostack.daemon import Daemon, DaemonTiming, LinkKeeper, Status
     from robostack.pipeline import TeamPipeline
     from robostack.radio import RadioLink, open_link
@@ -228,9 +234,6 @@ def _run(args: argparse.Namespace, team: Any, prog: str) -> int:
         if args.status_json:
             print_json(status.as_dict())
 
-    path = None
-    if args.record is not None:
-        path = recording_path(args.record, datetime.datetime.now(datetime.UTC))
     who = team.name if team.name is not None else team.color.name.lower()
     stderr(
         f"{prog}: {who}, robots {','.join(map(str, team.robots))}; vision {team.vision.address}, referee "

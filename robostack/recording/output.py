@@ -1,5 +1,9 @@
 """The new file that ``log recover`` and ``log convert`` write: refused when it is the input itself (opening it
-would truncate what is to be read), and a failure to open or write it is one ``ConfigError`` naming it."""
+would truncate what is to be read), and a failure to open or write it is one ``ConfigError`` naming it.
+
+:func:`check_writable` is the same refusal before the work starts, for a file written later or on another
+thread (``--record``: the recorder opens its file on its own thread, and a path it cannot open was found out
+only when the match was over)."""
 
 from __future__ import annotations
 
@@ -18,4 +22,21 @@ def write_output(source: str, output: str, write: Callable[[IO[bytes]], None], w
         with open(output, "wb") as out:
             write(out)
     except OSError as error:  # cannot be created, or a full disk while writing
-        raise ConfigError(output, "-o", "a writable file", error.strerror or str(error)) from error
+        raise _unwritable(output, "-o", error) from error
+
+
+def check_writable(output: str, key: str) -> None:
+    """Refuse ``output`` now, as its writer would when it opens it: a ``ConfigError`` naming it and ``key``
+    (the flag). Opened for appending, so an existing file is left as it was, and a new one is removed again."""
+    existed = os.path.lexists(output)
+    try:
+        with open(output, "ab"):
+            pass
+    except OSError as error:
+        raise _unwritable(output, key, error) from error
+    if not existed:
+        os.remove(output)
+
+
+def _unwritable(output: str, key: str, error: OSError) -> ConfigError:
+    return ConfigError(output, key, "a writable file", error.strerror or str(error))

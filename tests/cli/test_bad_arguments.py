@@ -205,3 +205,41 @@ def test_every_duration_is_finite_and_positive(
     p_hat.write_text("".join(f"{name} = 0.5\n" for name in load_plans(str(PLANS)).actions))
     argv = [str(p_hat) if item == "P_HAT" else item for item in command]
     _one_line(capsys, [*argv, f"--duration={value}"], f"--duration: expected {seconds} > 0 (finite), got")
+
+
+@pytest.mark.usefixtures("nothing_starts")
+def test_a_recording_that_cannot_be_written_is_refused_before_anything_starts(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    """``sim --record /tmp`` played the whole match, then said ``recorded 0 messages (STOPPED: Is a directory)``."""
+    a_file = tmp_path / "file"
+    a_file.write_text("")
+    missing = tmp_path / "no" / "such" / "x.mcap"
+    for target, why in ((tmp_path, "Is a directory"), (missing, "No such file or directory")):
+        _one_line(
+            capsys,
+            ["sim", "--record", str(target)],
+            f"{target}: --record: expected a writable file, got {why!r}",
+        )
+    for target, why in ((missing, "No such file or directory"), (a_file / "x.mcap", "Not a directory")):
+        _one_line(
+            capsys,
+            [*RUN, "--record", str(target)],
+            f"{target}: --record: expected a writable file, got {why!r}",
+        )
+    assert sorted(path.name for path in tmp_path.iterdir()) == ["file"]  # nothing made by the checks
+    taken = tmp_path / "games" / "game-001-seed-1.mcap"
+    taken.mkdir(parents=True)  # where the second game's file goes
+    tournament = [
+        "tournament",
+        "--home",
+        "idle",
+        "--away",
+        "idle",
+        "--games",
+        "2",
+        "--record",
+        str(taken.parent),
+    ]
+    _one_line(capsys, tournament, f"{taken}: --record: expected a writable file, got 'Is a directory'")
+    assert [path.name for path in taken.parent.iterdir()] == [taken.name]

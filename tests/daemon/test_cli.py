@@ -1,5 +1,5 @@
 """``robostack run``'s command line: every mistake is one line naming the flag or file and exit 2; the flags
-override the team file; ``--record DIR`` names the file from the start time; an unwritable recording is one
+override the team file; ``--record DIR`` names the file from the start time; a recording that fails is one
 loud error while the loop goes on."""
 
 from __future__ import annotations
@@ -106,19 +106,22 @@ def test_a_directory_gets_a_file_named_from_the_start(tmp_path: Path) -> None:
     )
 
 
-def test_flags_override_the_team_file_and_an_unwritable_recording_does_not_stop_the_loop(
-    capsys: pytest.CaptureFixture[str], caplog: pytest.LogCaptureFixture, tmp_path: Path
+@pytest.mark.skipif(not Path("/dev/full").exists(), reason="needs /dev/full (a disk that is always full)")
+def test_flags_override_the_team_file_and_a_recording_that_fails_does_not_stop_the_loop(
+    capsys: pytest.CaptureFixture[str], caplog: pytest.LogCaptureFixture
 ) -> None:
+    """A path that cannot be opened is refused before the loop (tests/cli/test_bad_arguments.py); one that
+    opens and then fails (/dev/full: every write is ENOSPC, as on a full disk) stops the recording alone."""
     vision, referee = free_udp_port(), free_udp_port()
     argv = ["run", "--config", str(EXAMPLES / "team.toml"), "--vision", f"udp://127.0.0.1:{vision}",
             "--referee", f"udp://127.0.0.1:{referee}", "--radio", "loop://", "--team", "blue", "--robots", "3",
-            "--record", str(tmp_path / "no" / "such" / "dir" / "x.mcap"), "--duration", "0.3",
+            "--record", "/dev/full", "--duration", "1",
             "--status-interval", "0.1", "--status-json"]  # fmt: skip
     code = _exit_code(argv)
     captured = capsys.readouterr()
     assert code == 1, captured.err  # the recording stopped: said, and the exit status says so
     loud = [
-        r for r in caplog.records if r.levelname == "ERROR" and "recording stopped: cannot open" in r.message
+        r for r in caplog.records if r.levelname == "ERROR" and "recording stopped: cannot write" in r.message
     ]
     assert len(loud) == 1, caplog.text
     assert "blue, robots 3; vision udp://127.0.0.1" in captured.err and "STOPPED" in captured.err
