@@ -391,7 +391,7 @@ def _serve_main(argv: Sequence[str], prog: str) -> int:
         "--simulation-port",
         type=int,
         default=10300,
-        help="simulation protocol control port; +1 blue, +2 yellow; 0: any",
+        help="simulation protocol control port (at most 65533); +1 blue, +2 yellow; 0: any free ones",
     )
     parser.add_argument(
         "--no-simulation-protocol", action="store_true", help="do not open the simulation ports"

@@ -82,6 +82,13 @@ def serve_options(args: argparse.Namespace, parser: argparse.ArgumentParser) -> 
             parser.error(f"{flag}: expected a UDP port 1..65535, got {port}")
     if args.grsim_port is not None and not 0 <= args.grsim_port <= 65_535:
         parser.error(f"--grsim-port: expected a UDP port 0..65535 (0: any free one), got {args.grsim_port}")
+    simulation = None if args.no_simulation_protocol else args.simulation_port
+    if simulation is not None and not 0 <= simulation <= 65_533:
+        parser.error(
+            f"--simulation-port: expected a UDP port 1..65533 (+1 blue, +2 yellow) or 0 (any free ones), "
+            f"got {simulation}"
+        )
+    _check_distinct(_ports(args, simulation), parser)
     admission = None
     if args.tournament:
         admission = _admission(args, parser)
@@ -93,6 +100,30 @@ def serve_options(args: argparse.Namespace, parser: argparse.ArgumentParser) -> 
         admission,
         FieldLines(args.field_lines),
     )
+
+
+def _ports(args: argparse.Namespace, simulation: int | None) -> list[tuple[str, int]]:
+    """Every port on 127.0.0.1 the field listens on or sends to, by the flag that gives it (0: any free one,
+    never the same as another)."""
+    ports = [("--vision-port", args.vision_port), ("--referee-port", args.referee_port)]
+    if simulation:
+        ports += [("--simulation-port", simulation), ("--simulation-port + 1 (blue)", simulation + 1)]
+        ports.append(("--simulation-port + 2 (yellow)", simulation + 2))
+    if args.grsim_port is not None:  # the status ports are sent to only with grSim's commands on
+        ports += [("--grsim-port", args.grsim_port)] if args.grsim_port else []
+        ports.append(("--grsim-blue-status-port", args.grsim_blue_status_port))
+        ports.append(("--grsim-yellow-status-port", args.grsim_yellow_status_port))
+    return ports
+
+
+def _check_distinct(ports: list[tuple[str, int]], parser: argparse.ArgumentParser) -> None:
+    """Two uses of one port cross two streams: the field would read its own vision as blue's robot control, or
+    a stack get Referee packets on its vision socket."""
+    first: dict[int, str] = {}
+    for flag, port in ports:
+        if port in first:
+            parser.error(f"{first[port]} and {flag}: expected different ports, got {port} for both")
+        first[port] = flag
 
 
 def _admission(args: argparse.Namespace, parser: argparse.ArgumentParser) -> Admission:

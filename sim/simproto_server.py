@@ -163,7 +163,7 @@ def bind_udp(host: str, port: int) -> socket.socket:
     try:
         sock.setblocking(False)
         sock.bind((host, port))
-    except OSError:
+    except OSError as error:  # EADDRINUSE says neither which address nor which port
         sock.close()
-        raise
+        raise OSError(error.errno, f"{host}:{port}: {error.strerror}") from error
     return sock

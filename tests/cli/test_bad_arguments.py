@@ -6,6 +6,7 @@ Each case was a traceback (or a silent exit 0) before issue 10.
 from __future__ import annotations
 
 import shutil
+import socket
 import stat
 from pathlib import Path
 from typing import NoReturn
@@ -15,6 +16,7 @@ import pytest
 from robostack.cli import main
 from robostack.core.planfile import load_plans
 from robostack.radio import vectors
+from tests.loopback import free_udp_port
 
 
 def _exit_code(argv: list[str]) -> int:
@@ -158,8 +160,29 @@ def test_an_endless_or_huge_toml_file_is_refused_unread(
         (["--tournament", "--control-address", "10.0.0.300"], "--control-address: expected an IP address"),
         (["--team-address", "blue=127.0.0.2"], "only with --tournament"),
         (["--field-lines", "rules"], "--field-lines"),
+        (
+            ["--simulation-port", "65535"],
+            "--simulation-port: expected a UDP port 1..65533 (+1 blue, +2 yellow)",
+        ),
+        (
+            ["--simulation-port", "10005"],
+            "--vision-port and --simulation-port + 1 (blue): expected different ports, got 10006 for both",
+        ),
+        (
+            ["--vision-port", "10020", "--referee-port", "10020"],
+            "--vision-port and --referee-port: expected different ports, got 10020 for both",
+        ),
+        (
+            ["--grsim-port", "10301"],
+            "--simulation-port + 1 (blue) and --grsim-port: expected different ports",
+        ),
+        (
+            ["--grsim-port", "0", "--grsim-yellow-status-port", "10003"],
+            "--referee-port and --grsim-yellow-status-port: expected different ports, got 10003 for both",
+        ),
     ],
 )
+@pytest.mark.usefixtures("nothing_starts")
 def test_serving_options_name_the_flag(
     capsys: pytest.CaptureFixture[str], flags: list[str], expected: str
 ) -> None:
@@ -243,3 +266,15 @@ def test_a_recording_that_cannot_be_written_is_refused_before_anything_starts(
     ]
     _one_line(capsys, tournament, f"{taken}: --record: expected a writable file, got 'Is a directory'")
     assert [path.name for path in taken.parent.iterdir()] == [taken.name]
+
+
+def test_a_serving_port_in_use_is_named(capsys: pytest.CaptureFixture[str]) -> None:
+    """It said ``cannot open the simulated field: [Errno 98] Address already in use``, without the port."""
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as taken:
+        taken.bind(("127.0.0.1", 0))
+        port = taken.getsockname()[1]
+        argv = ["sim", "serve", "--no-simulation-protocol", "--duration", "0.1", "--grsim-port", str(port)]
+        argv += ["--vision-port", str(free_udp_port()), "--referee-port", str(free_udp_port())]
+        _one_line(
+            capsys, argv, "cannot open the simulated field", f"127.0.0.1:{port}", "Address already in use"
+        )
