@@ -24,6 +24,7 @@ from robostack.errors import ConfigError
 from robostack.model.world import TeamColor
 from robostack.recording.output import check_writable
 from sim.camera import PROFILES
+from sim.endpoints import virtual_can_channel
 from sim.game_stats import GameStats, shares
 from sim.injection import FAULT_FORMAT, FaultKind, InjectedFault, parse_fault
 from sim.pacing import Pacer
@@ -383,9 +384,10 @@ def _serve_main(argv: Sequence[str], prog: str) -> int:
     parser.add_argument("--referee-port", type=int, default=10003, help="UDP port on 127.0.0.1 for Referee")
     parser.add_argument(
         "--radio",
+        type=_serve_radio,
         default="pty",
         help="base stations: pty (default), can (a fresh virtual channel per team) or can://virtual/<channel> "
-        "(both in-process only)",
+        "(<channel>-yellow and <channel>-blue); the two CAN ones in-process only",
     )
     parser.add_argument(
         "--simulation-port",
@@ -409,6 +411,14 @@ def _serve_main(argv: Sequence[str], prog: str) -> int:
     _add_sync_options(parser)
     args = parser.parse_args(list(argv))
     return _serve(args, parser)
+
+
+def _serve_radio(text: str) -> str:
+    """``sim serve --radio``: what its help names. Not ``memory`` or ``pair://``: cables within this process,
+    which ``sim serve`` has for no stack (the in-process match's transports, ``robostack sim --radio``)."""
+    if text in ("pty", "can") or virtual_can_channel(text) is not None:
+        return text
+    raise argparse.ArgumentTypeError(f"expected pty, can or can://virtual/<channel>, got {text!r}")
 
 
 def _add_sync_options(parser: argparse.ArgumentParser) -> None:

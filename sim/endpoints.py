@@ -225,13 +225,21 @@ def open_endpoint(spec: str) -> Endpoint:
         channel = f"sim-{next(_names)}"
         return VirtualCanEndpoint(f"can://virtual/{channel}", channel)
     if spec.startswith("can://"):
-        interface, _, channel = spec.removeprefix("can://").partition("/")
-        if interface != "virtual" or not channel or "?" in channel:
+        named = virtual_can_channel(spec)
+        if named is None:
             raise ConfigError(
                 "endpoint", "can", "can://virtual/<channel> (the sim has no real CAN bus)", spec
             )
-        return VirtualCanEndpoint(spec, channel)
+        return VirtualCanEndpoint(spec, named)
     expected = "memory, pair://<name>, pty, can or can://virtual/<channel>"
     if spec.startswith("loop://"):
         expected += " (loop:// echoes on one port, so it cannot reach a base station)"
     raise ConfigError("endpoint", "spec", expected, spec)
+
+
+def virtual_can_channel(spec: str) -> str | None:
+    """The channel ``can://virtual/<channel>`` names; ``None`` for any other spec."""
+    interface, _, channel = spec.removeprefix("can://").partition("/")
+    if not spec.startswith("can://") or interface != "virtual" or not channel or "?" in channel:
+        return None
+    return channel

@@ -33,8 +33,9 @@ LOOPBACK = "127.0.0.1"
 
 
 def _radio_spec(radio: str, color_name: str) -> str:
-    """One endpoint per team: a pty each, or the virtual CAN channel with the team's name appended."""
-    return f"{radio}-{color_name}" if radio.startswith("can://") else radio
+    """One endpoint per team: a pty each, or the named cable or virtual CAN channel with the team's name
+    appended (one ``pair://`` name for both was one cable, each end a team's base station)."""
+    return f"{radio}-{color_name}" if radio.startswith(("can://", "pair://")) else radio
 
 
 class FieldServer(Resource):

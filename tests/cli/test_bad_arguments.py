@@ -161,6 +161,15 @@ def test_an_endless_or_huge_toml_file_is_refused_unread(
         (["--team-address", "blue=127.0.0.2"], "only with --tournament"),
         (["--field-lines", "rules"], "--field-lines"),
         (
+            ["--radio", "foo"],
+            "robostack sim serve: error: argument --radio: expected pty, can or "
+            "can://virtual/<channel>, got 'foo'",
+        ),
+        (["--radio", "memory"], "--radio: expected pty, can or can://virtual/<channel>, got 'memory'"),
+        (["--radio", "pair://x"], "--radio: expected pty, can or can://virtual/<channel>, got 'pair://x'"),
+        (["--radio", "can://socketcan/can0"], "--radio: expected pty, can or can://virtual/<channel>"),
+        (["--radio", "can://virtual/"], "--radio: expected pty, can or can://virtual/<channel>"),
+        (
             ["--simulation-port", "65535"],
             "--simulation-port: expected a UDP port 1..65533 (+1 blue, +2 yellow)",
         ),

@@ -130,3 +130,15 @@ def test_a_served_field_injects_its_faults() -> None:
     silent = [n for t, n in sent if 0.31 < t < 0.5]
     assert silent and not any(silent)
     assert any(n for t, n in sent if t > 0.55)
+
+
+def test_a_named_radio_gives_each_team_its_own_channel() -> None:
+    """``pair://x`` gave both base stations the one cable (each end a team's); ``can://virtual/x`` did not."""
+    from sim.runner import MATCHES, MatchOptions
+    from sim.serve import FieldServer
+
+    options = MatchOptions(MATCHES["2v2"], duration_s=1.0)
+    for radio in ("pair://x", "can://virtual/x"):
+        with FieldServer(options, vision_port=9, referee_port=9, radio=radio, simulation_port=None) as server:
+            scheme = radio.removesuffix("x")
+            assert server.info()["radio"] == {"yellow": f"{scheme}x-yellow", "blue": f"{scheme}x-blue"}
