@@ -19,10 +19,12 @@ import time
 from collections.abc import Callable, Iterator, Sequence
 from typing import TYPE_CHECKING, Any, Literal
 
-from robostack.cli._common import Parser, add_foxglove_option, print_json, seed
+from robostack.cli._common import Parser, add_foxglove_option, print_json, seconds, seed
 from robostack.errors import ConfigError
 from robostack.model.world import TeamColor
+from robostack.recording.output import check_writable
 from sim.camera import PROFILES
+from sim.endpoints import virtual_can_channel
 from sim.game_stats import GameStats, shares
 from sim.injection import FAULT_FORMAT, FaultKind, InjectedFault, parse_fault
 from sim.pacing import Pacer
@@ -39,13 +41,13 @@ SUMMARY = "the simulated field: play an in-process match, or serve it to another
 
 
 def _match(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
-    if not args.duration > 0:
-        parser.error(f"--duration: expected seconds of sim time > 0, got {args.duration:g}")
     # The stack's adapters log dropped input at a bounded rate; a match summary shows them only on request.
     logging.basicConfig(
         level=logging.WARNING if args.verbose else logging.ERROR, format=f"{parser.prog}: %(message)s"
     )
     faults = _faults(args, parser)
+    if args.record is not None:
+        check_writable(args.record, "--record")  # the recorder's thread would find out after the match
     options = MatchOptions(
         MATCHES[args.match], duration_s=args.duration, seed=args.seed, camera=args.camera, inject=faults
     )
@@ -243,8 +245,6 @@ def _serve(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
             )
     if not args.speed > 0:
         parser.error(f"--speed: expected a factor > 0, got {args.speed:g}")
-    if args.duration is not None and not args.duration > 0:
-        parser.error(f"--duration: expected seconds of sim time > 0, got {args.duration:g}")
     serving = serve_options(args, parser)
     logging.basicConfig(level=logging.WARNING, format=f"{parser.prog}: %(message)s")
     options = MatchOptions(
@@ -300,8 +300,6 @@ def _serve_sync(args: argparse.Namespace, parser: argparse.ArgumentParser) -> in
             parser.error(
                 f"{flag}: not with --sync-port (one TCP client steps the field; no UDP control ports)"
             )
-    if args.duration is not None and not args.duration > 0:
-        parser.error(f"--duration: expected seconds of sim time > 0, got {args.duration:g}")
     logging.basicConfig(level=logging.WARNING, format=f"{parser.prog}: %(message)s")
     kind = MATCHES[args.match]
     options = MatchOptions(kind, duration_s=args.duration or 600.0, seed=args.seed, camera=args.camera)
@@ -332,7 +330,12 @@ def main(argv: Sequence[str], prog: str) -> int:
         epilog="robostack sim serve --help: the simulated field for a stack in another process",
     )
     parser.add_argument("--match", choices=sorted(MATCHES), default="2v2", help="match format (default 2v2)")
-    parser.add_argument("--duration", type=float, default=60.0, help="seconds of sim time (default 60)")
+    parser.add_argument(
+        "--duration",
+        type=seconds("seconds of sim time"),
+        default=60.0,
+        help="seconds of sim time (default 60)",
+    )
     parser.add_argument(
         "--seed", type=seed, default=0, help="seed of the world, cameras and links (default 0)"
     )
@@ -381,21 +384,24 @@ def _serve_main(argv: Sequence[str], prog: str) -> int:
     parser.add_argument("--referee-port", type=int, default=10003, help="UDP port on 127.0.0.1 for Referee")
     parser.add_argument(
         "--radio",
+        type=_serve_radio,
         default="pty",
         help="base stations: pty (default), can (a fresh virtual channel per team) or can://virtual/<channel> "
-        "(both in-process only)",
+        "(<channel>-yellow and <channel>-blue); the two CAN ones in-process only",
     )
     parser.add_argument(
         "--simulation-port",
         type=int,
         default=10300,
-        help="simulation protocol control port; +1 blue, +2 yellow; 0: any",
+        help="simulation protocol control port (at most 65533); +1 blue, +2 yellow; 0: any free ones",
     )
     parser.add_argument(
         "--no-simulation-protocol", action="store_true", help="do not open the simulation ports"
     )
     parser.add_argument("--speed", type=float, default=1.0, help="sim seconds per wall second (default 1)")
-    parser.add_argument("--duration", type=float, help="stop after this many seconds of sim time")
+    parser.add_argument(
+        "--duration", type=seconds("seconds of sim time"), help="stop after this many seconds of sim time"
+    )
     parser.add_argument("--seed", type=seed, default=0, help="seed of the world and the cameras (default 0)")
     parser.add_argument(
         "--camera", choices=sorted(PROFILES), default="realistic", help="camera profile (default realistic)"
@@ -405,6 +411,14 @@ def _serve_main(argv: Sequence[str], prog: str) -> int:
     _add_sync_options(parser)
     args = parser.parse_args(list(argv))
     return _serve(args, parser)
+
+
+def _serve_radio(text: str) -> str:
+    """``sim serve --radio``: what its help names. Not ``memory`` or ``pair://``: cables within this process,
+    which ``sim serve`` has for no stack (the in-process match's transports, ``robostack sim --radio``)."""
+    if text in ("pty", "can") or virtual_can_channel(text) is not None:
+        return text
+    raise argparse.ArgumentTypeError(f"expected pty, can or can://virtual/<channel>, got {text!r}")
 
 
 def _add_sync_options(parser: argparse.ArgumentParser) -> None:

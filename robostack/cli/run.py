@@ -29,7 +29,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 from urllib.parse import parse_qsl, urlsplit
 
-from robostack.cli._common import Parser, add_foxglove_option, live_view, print_json, stderr
+from robostack.cli._common import Parser, add_foxglove_option, live_view, print_json, seconds, stderr
 from robostack.errors import ConfigError
 
 if TYPE_CHECKING:  # the imports themselves are lazy: `robostack run --help` loads no stack
@@ -133,7 +133,7 @@ def team_config(args: argparse.Namespace) -> Any:
 
 def recording_path(target: str, now: datetime.datetime) -> str:
     """``--record``: a directory (it exists, or the name ends with /, and is then made) gets a file named from
-    ``now``; a directory that cannot be made is the recorder's one loud error, like any unwritable path."""
+    ``now``; a directory that cannot be made leaves a file that cannot be written, which ``main`` refuses."""
     if target.endswith(os.sep) or Path(target).is_dir():
         with contextlib.suppress(OSError):
             Path(target).mkdir(parents=True, exist_ok=True)
@@ -159,7 +159,7 @@ def _parser(prog: str) -> Parser:
     parser.add_argument("--order", metavar="ORDER.toml", help="the ordering the order-based team plays")
     parser.add_argument("--record", metavar="DIR|FILE", help="record everything to MCAP")
     add_foxglove_option(parser, " (watch the field while it plays)")
-    parser.add_argument("--duration", type=float, metavar="S", help="stop after S s (tests)")
+    parser.add_argument("--duration", type=seconds("seconds"), metavar="S", help="stop after S s (tests)")
     parser.add_argument(
         "--status-interval", type=float, default=5.0, metavar="S", help="health line every S s"
     )
@@ -175,15 +175,19 @@ def _parser(prog: str) -> Parser:
 def main(argv: Sequence[str], prog: str) -> int:
     parser = _parser(prog)
     args = parser.parse_args(list(argv))
-    if args.duration is not None and not args.duration > 0:
-        parser.error(f"--duration: expected seconds > 0, got {args.duration:g}")
     if not 0.1 <= args.status_interval <= 3600:
         parser.error(f"--status-interval: expected seconds 0.1..3600, got {args.status_interval:g}")
     logging.basicConfig(
         level=logging.INFO if args.verbose else logging.WARNING, format=f"{prog}: %(message)s"
     )
     team = team_config(args)
-    return _run(args, team, prog)
+    path = None
+    if args.record is not None:
+        from robostack.recording.output import check_writable
+
+        path = recording_path(args.record, datetime.datetime.now(datetime.UTC))
+        check_writable(path, "--record")  # the recorder's thread would find out with the loop running
+    return _run(args, team, path, prog)
 
 
 def _receivers(team: Any, prog: str) -> list[Any] | None:
@@ -203,7 +207,7 @@ def _receivers(team: Any, prog: str) -> list[Any] | None:
     return receivers
 
 
-def _run(args: argparse.Namespace, team: Any, prog: str) -> int:
+def _run(args: argparse.Namespace, team: Any, path: str | None, prog: str) -> int:
     from robostack.daemon import Daemon, DaemonTiming, LinkKeeper, Status
     from robostack.pipeline import TeamPipeline
     from robostack.radio import RadioLink, open_link
@@ -230,9 +234,6 @@ def _run(args: argparse.Namespace, team: Any, prog: str) -> int:
         if args.status_json:
             print_json(status.as_dict())
 
-    path = None
-    if args.record is not None:
-        path = recording_path(args.record, datetime.datetime.now(datetime.UTC))
     who = team.name if team.name is not None else team.color.name.lower()
     stderr(
         f"{prog}: {who}, robots {','.join(map(str, team.robots))}; vision {team.vision.address}, referee "
