@@ -353,10 +353,9 @@ def _output(args: argparse.Namespace) -> Any:
     if args.output is None:
         return contextlib.nullcontext()
     from robostack.recording import Recorder
-    from robostack.recording.output import write_output
+    from robostack.recording.output import check_writable
 
-    # a path that cannot be written: log convert's one line and exit 2, before anything replays
-    write_output(args.file, args.output, lambda out: None, "the recording replayed")
+    check_writable(args.output, "-o")  # log convert's one line and exit 2, before anything replays
     # A replay waits for its file rather than drop a message (the queue is unbounded); its flushes follow
     # the wall clock, as nothing of the stack runs on it.
     return Recorder(args.output, clock=time.monotonic, queue_size=sys.maxsize)

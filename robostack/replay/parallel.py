@@ -20,6 +20,8 @@ import traceback
 from collections.abc import Callable, Sequence
 from typing import Any, TypeVar
 
+from robostack.errors import ConfigError
+
 T = TypeVar("T")
 Progress = Callable[[int], object]
 Call = Callable[[Progress | None], T]
@@ -29,7 +31,8 @@ SILENCE_S = 600  # s without a word from any worker while one is still alive: it
 
 
 class ReplayWorkerError(RuntimeError):
-    """A replay failed in its process; the message carries its traceback."""
+    """A replay failed in its process; the message carries its traceback. (A ``ConfigError``, a mistake the
+    command says in one line, is raised as itself.)"""
 
 
 def default_jobs() -> int:
@@ -52,9 +55,13 @@ def run_all(
 
 
 def _child(index: int, call: Call[Any], out: Any) -> None:
-    """One call in a worker: its progress, then its result (or its traceback) on ``out``."""
+    """One call in a worker: its progress, then its result on ``out``; a ``ConfigError`` (a mistake in the
+    recording or the call, which the command prints as one line) as itself, any other failure as its
+    traceback."""
     try:
         out.put(("done", index, call(lambda n: out.put(("progress", index, n)))))
+    except ConfigError as error:
+        out.put(("mistake", index, error))
     except BaseException:
         out.put(("error", index, traceback.format_exc()))
 
@@ -79,6 +86,8 @@ def _in_processes(calls: Sequence[Call[T]], progress: Progress | None, jobs: int
             elif kind == "done":
                 results[index] = value
                 running.pop(index).join()
+            elif kind == "mistake":
+                raise value
             else:
                 raise ReplayWorkerError(f"replay {index + 1} of {len(calls)} failed:\n{value}")
     finally:

@@ -9,6 +9,7 @@ from pathlib import Path
 import pytest
 
 from robostack.cli import main
+from robostack.errors import ConfigError
 from robostack.replay import TeamLog, TeamReplay, read_log, replay_team
 from robostack.replay.parallel import ReplayWorkerError, run_all
 
@@ -39,6 +40,18 @@ def test_a_failing_replay_is_reported_with_its_traceback() -> None:
         run_all([lambda progress: 1, _fails], jobs=2)
     with pytest.raises(ValueError, match="jobs"):
         run_all([lambda progress: 1], jobs=0)
+
+
+def _mistaken(progress: Callable[[int], object] | None) -> int:
+    raise ConfigError("match.mcap", "/yellow/decisions", "JSON", "{not json")
+
+
+def test_a_mistake_in_a_worker_comes_back_as_itself() -> None:
+    """A ``ConfigError`` is what the command prints as one line with exit 2, whichever process found it."""
+    with pytest.raises(ConfigError) as raised:
+        run_all([lambda progress: 1, _mistaken], jobs=2)
+    assert str(raised.value) == "match.mcap: /yellow/decisions: expected JSON, got '{not json'"
+    assert raised.value.key == "/yellow/decisions"
 
 
 def test_the_cli_replays_side_by_side_by_default_and_says_the_same(
