@@ -108,7 +108,7 @@ def test_a_table_maps_onto_the_dataclass_and_converts_its_toml_shapes() -> None:
         ({"rate": math.inf}, "outer.rate: expected a finite number in [0, 1), got inf"),
         ({"rate": 1.0}, "outer.rate: expected a finite number in [0, 1), got 1.0"),
         ({"rate": "fast"}, "outer.rate: expected a finite number in [0, 1), got 'fast'"),
-        ({"rate": True}, "outer.rate: expected a finite number in [0, 1), got True"),
+        ({"rate": True}, "outer.rate: expected a finite number in [0, 1), got true"),
         ({"count": 2.0}, "outer.count: expected an integer >= 1, got 2.0"),
         ({"count": 0}, "outer.count: expected an integer >= 1, got 0"),
         ({"enabled": 1}, "outer.enabled: expected true or false, got 1"),

@@ -28,24 +28,21 @@ class Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
 
 
-def float_list(option: str) -> Any:
-    """An argparse ``type`` for a comma-separated list of finite numbers, e.g. ``--p 0.9,0.8``."""
-
-    def parse(text: str) -> list[float]:
-        values = []
-        for item in text.split(","):
-            try:
-                value = float(item)
-            except ValueError:
-                raise argparse.ArgumentTypeError(
-                    f"{option}: expected comma-separated numbers, got {item.strip()!r}"
-                ) from None
-            if not math.isfinite(value):
-                raise argparse.ArgumentTypeError(f"{option}: expected finite numbers, got {item.strip()!r}")
-            values.append(value)
-        return values
-
-    return parse
+def float_list(text: str) -> list[float]:
+    """An argparse ``type`` for a comma-separated list of finite numbers, e.g. ``--p 0.9,0.8`` (argparse names
+    the flag in the message)."""
+    values = []
+    for item in text.split(","):
+        try:
+            value = float(item)
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f"expected comma-separated numbers, got {item.strip()!r}"
+            ) from None
+        if not math.isfinite(value):
+            raise argparse.ArgumentTypeError(f"expected finite numbers, got {item.strip()!r}")
+        values.append(value)
+    return values
 
 
 def seconds(what: str) -> Any:

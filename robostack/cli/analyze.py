@@ -26,10 +26,10 @@ LOG_PLOTS = ("durations.png", "survival.png", "timeline.png")
 
 def _chain_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
-        "--p", type=float_list("--p"), required=True, help="p̂ of each EA, lowest priority first: 0.9,0.8,..."
+        "--p", type=float_list, required=True, help="p̂ of each EA, lowest priority first: 0.9,0.8,..."
     )
     parser.add_argument(
-        "--theta", type=float_list("--theta"), required=True, help="Θ in seconds: one for all, or one per EA"
+        "--theta", type=float_list, required=True, help="Θ in seconds: one for all, or one per EA"
     )
     parser.add_argument("--json", action="store_true", help="print JSON instead of a table")
 
@@ -630,7 +630,7 @@ def main(argv: Sequence[str], prog: str) -> int:
     simulate.add_argument("--seed", type=seed, default=0, help="random seed (default 0)")
     simulate.add_argument(
         "--t",
-        type=float_list("--t"),
+        type=float_list,
         help="times to report (default: 11 in round steps up to the 99th percentile)",
     )
     simulate.add_argument(
@@ -671,7 +671,7 @@ def main(argv: Sequence[str], prog: str) -> int:
     )
     log.add_argument(
         "--t",
-        type=float_list("--t"),
+        type=float_list,
         help="times to report the survival and the bounds at (default: 11 round steps to the longest sample)",
     )
     log.add_argument(

@@ -62,9 +62,12 @@ class NoAdmissibleActionError(RobostackError, RuntimeError):
 
 
 def shown(value: object) -> str:
-    """``repr(value)``, cut short for a huge or deeply nested value (a hostile TOML file's array of arrays)."""
-    if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > 64:
+    """``repr(value)``, cut short for a huge or deeply nested value (a hostile TOML file's array of arrays); a
+    bool as TOML and JSON write it."""
+    if isinstance(value, bool):  # as the files it comes from spell it (TOML, JSON)
+        return "true" if value else "false"
+    if isinstance(value, int) and value.bit_length() > 64:
         return f"an integer of {value.bit_length()} bits"
-    if isinstance(value, bool | int | float) or (isinstance(value, str) and len(value) <= 200):
+    if isinstance(value, int | float) or (isinstance(value, str) and len(value) <= 200):
         return repr(value)
     return _SHORT.repr(value)
