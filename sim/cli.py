@@ -212,9 +212,14 @@ def _faults(args: argparse.Namespace, parser: argparse.ArgumentParser) -> tuple[
     faults: list[InjectedFault] = []
     for text in args.fault:
         try:
-            faults.append(parse_fault(text, "--fault"))
+            fault = parse_fault(text, "--fault")
         except ConfigError as error:
             parser.error(str(error))
+        if args.duration is not None and fault.t >= args.duration:  # it would never act, and report "never"
+            parser.error(
+                f"--fault: {text}: expected a start before --duration {args.duration:g} s, got {fault.t:g}"
+            )
+        faults.append(fault)
     return tuple(faults)
 
 

@@ -87,6 +87,15 @@ def test_the_cli_refuses_a_bad_fault_with_one_line_and_exit_2(capsys: pytest.Cap
     assert err.count("\n") == 1 and "--fault: expected halt@T" in err and "Traceback" not in err
 
 
+def test_the_cli_refuses_a_fault_after_the_match(capsys: pytest.CaptureFixture[str]) -> None:
+    """A fault that starts at or after --duration would never act, and its figures would all read "never"."""
+    with pytest.raises(SystemExit) as stop:
+        main(["sim", "--duration", "1", "--fault", "halt@100"])
+    err = capsys.readouterr().err
+    assert stop.value.code == 2 and err.count("\n") == 1
+    assert "--fault: halt@100: expected a start before --duration 1 s, got 100" in err
+
+
 def test_a_fault_needs_what_its_kind_takes() -> None:
     with pytest.raises(ConfigError, match="duration_s"):
         InjectedFault(FaultKind.HALT, 1.0, duration_s=1.0)
