@@ -65,6 +65,10 @@ class GameRecord:
     violations: tuple[dict[str, int], dict[str, int]]
     ea_time_s: tuple[dict[str, float], dict[str, float]]
     sim_time_s: float
+    recording_error: str | None = None
+    """Why the game's recording stopped (a full disk), or ``None``; its messages dropped or lost are counted in
+    ``recording_dropped``. The recorder writes on a thread of its own, so only the game can say."""
+    recording_dropped: int = 0
 
 
 def schedule(
@@ -114,6 +118,7 @@ def play_game(spec: GameSpec) -> GameRecord:
         score = match.game_controller.score
         violations = match.game_controller.team_rule_violations
         sim_time = match.world.time
+    recorder = match.recorder  # closed with the match: its error and counts are final
 
     def pair(counts: Counter[TeamColor]) -> tuple[int, int]:
         return int(counts[home_color]), int(counts[away_color])
@@ -132,6 +137,8 @@ def play_game(spec: GameSpec) -> GameRecord:
             dict(stats.ea_time_s.get(away_color, {})),
         ),
         sim_time_s=sim_time,
+        recording_error=None if recorder is None or recorder.error is None else str(recorder.error),
+        recording_dropped=0 if recorder is None else recorder.dropped + recorder.lost,
     )
 
 

@@ -17,7 +17,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from robostack.cli._common import Parser, print_json, print_table, seconds, seed
+from robostack.cli._common import Parser, print_json, print_table, seconds, seed, stderr
 from robostack.errors import ConfigError
 from robostack.recording.output import check_writable
 from sim.camera import PROFILES
@@ -151,17 +151,31 @@ def main(argv: Sequence[str], prog: str) -> int:
         "executor": args.executor,
         "wall_time_s": round(time.perf_counter() - start, 3),
     }
+    failed = [record for record in records if record.recording_error or record.recording_dropped]
     if args.record is not None:
         report["recordings"] = [spec.record for spec in specs]
+        report["recording_failures"] = [
+            {
+                "game": record.index,
+                "file": specs[record.index].record,
+                "error": record.recording_error,
+                "dropped": record.recording_dropped,
+            }
+            for record in failed
+        ]
     if args.json:
         print_json(report)
     else:
         _print_text(report)
         if args.record is not None:
             print(
-                f"recorded {len(specs)} games into {args.record} (robostack analyze log {Path(args.record) / '*.mcap'})"
+                f"recorded {len(specs) - len(failed)} of {len(specs)} games whole into {args.record} "
+                f"(robostack analyze log {Path(args.record) / '*.mcap'})"
             )
-    return 0
+    for failure in report.get("recording_failures", ()):
+        stopped = f", STOPPED: {failure['error']}" if failure["error"] else ""
+        stderr(f"{prog}: {failure['file']}: {failure['dropped']} messages dropped{stopped}")
+    return 1 if failed else 0
 
 
 def _print_text(report: dict[str, Any]) -> None:

@@ -350,6 +350,7 @@ def test_record_writes_one_file_per_game_that_analyze_log_reads(
         == files
         == [str(folder / "game-000-seed-0.mcap"), str(folder / "game-001-seed-1.mcap")]
     )
+    assert report["recording_failures"] == []
     assert main(["analyze", "log", *files, "--json"]) == 0
     measured = json.loads(capsys.readouterr().out)
     # home plays yellow in game 0 and blue in game 1: the order-based team is measured in both
@@ -357,6 +358,27 @@ def test_record_writes_one_file_per_game_that_analyze_log_reads(
     inside_a_file = folder / "game-000-seed-0.mcap" / "x"
     assert main([*argv, "--record", str(inside_a_file)]) == 2
     assert f"{inside_a_file}: --record: expected a directory" in capsys.readouterr().err
+
+
+@pytest.mark.skipif(not os.path.exists("/dev/full"), reason="needs /dev/full (a file every write to fails)")
+def test_a_game_whose_recording_fails_is_reported_and_exit_1(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    """The recorder writes on a thread of its own; a full disk under one game's file is said, not lost."""
+    folder = tmp_path / "games"
+    folder.mkdir()
+    (folder / "game-001-seed-1.mcap").symlink_to("/dev/full")  # opens, then every write fails: a full disk
+    argv = ["tournament", "--home", "baseline", "--away", "idle", "--games", "2", "--duration", "1"]
+    assert main([*argv, "--record", str(folder), "--json"]) == 1
+    captured = capsys.readouterr()
+    [failure] = json.loads(captured.out)["recording_failures"]
+    assert failure["game"] == 1 and failure["file"] == str(folder / "game-001-seed-1.mcap")
+    assert "No space left on device" in failure["error"] and failure["dropped"] > 0
+    assert (
+        f"{folder / 'game-001-seed-1.mcap'}: {failure['dropped']} messages dropped, STOPPED: " in captured.err
+    )
+    assert main([*argv, "--record", str(folder)]) == 1
+    assert "recorded 1 of 2 games whole into" in capsys.readouterr().out
 
 
 def test_ray_plays_the_same_tournament_as_the_local_pool(
