@@ -21,7 +21,7 @@ from mcap.writer import CompressionType, Writer
 from robostack.errors import ConfigError
 from robostack.recording.output import write_output
 from robostack.recording.recorder import CHUNK_SIZE, PROFILE
-from robostack.recording.salvage import MAGIC, StreamEnd, records_until_cut
+from robostack.recording.salvage import StreamEnd, records_until_cut, require_magic
 
 LIBRARY = "robostack log recover"
 
@@ -79,8 +79,7 @@ def recover(source: str | Path, output: str | Path) -> Recovery:
     except OSError as error:
         raise ConfigError(source, "file", "a readable MCAP file", error.strerror or str(error)) from error
     with file:
-        if file.read(len(MAGIC)) != MAGIC:
-            raise ConfigError(source, "format", "an MCAP file (magic \\x89MCAP0)", "other bytes")
+        require_magic(file, source)
         recovery = Recovery(source, output)
         write_output(source, output, lambda out: _rewrite(file, out, recovery), "the one recovered")
     return recovery

@@ -21,8 +21,18 @@ from mcap.exceptions import EndOfFile
 from mcap.records import Chunk, Footer, McapRecord
 from mcap.stream_reader import StreamReader, breakup_chunk
 
+from robostack.errors import ConfigError
+
 MAGIC = b"\x89MCAP0\r\n"
 """How an MCAP file starts (and ends)."""
+
+
+def require_magic(file: IO[bytes], source: str) -> None:
+    """Read the file's first bytes: the MCAP magic (the file is left after it), or a ``ConfigError`` naming
+    ``source`` and the bytes found."""
+    head = file.read(len(MAGIC))
+    if head != MAGIC:
+        raise ConfigError(source, "format", "an MCAP file (magic \\x89MCAP0)", head)
 
 
 @dataclass

@@ -20,7 +20,7 @@ from mcap.reader import make_reader
 from mcap.records import Channel, Message, Schema
 
 from robostack.errors import ConfigError
-from robostack.recording.salvage import MAGIC, StreamEnd, records_until_cut
+from robostack.recording.salvage import MAGIC, StreamEnd, records_until_cut, require_magic
 
 
 def is_mcap(path: str | Path) -> bool:
@@ -80,9 +80,7 @@ def summarize(path: str | Path) -> RecordingSummary:
     """The summary of the recording at ``path``; ``ConfigError`` naming the file when it is no MCAP file."""
     try:
         with open(path, "rb") as file:
-            head = file.read(len(MAGIC))
-            if head != MAGIC:
-                raise ConfigError(str(path), "format", "an MCAP file (magic \\x89MCAP0)", head)
+            require_magic(file, str(path))
             file.seek(0)
             try:
                 summary = make_reader(file).get_summary()

@@ -28,7 +28,7 @@ from mcap.records import Channel, Message
 
 from robostack.errors import ConfigError
 from robostack.recording import schemas
-from robostack.recording.salvage import MAGIC, StreamEnd, records_until_cut
+from robostack.recording.salvage import StreamEnd, records_until_cut, require_magic
 
 FED = (schemas.VISION, schemas.REFEREE, schemas.RADIO_RX)
 """What the replay hands the pipeline and its link, as the stack received it."""
@@ -100,8 +100,7 @@ def read_log(path: str | Path, *, keep: Collection[str] = (schemas.DECISIONS,)) 
     source = str(path)
     try:
         with open(path, "rb") as file:
-            if file.read(len(MAGIC)) != MAGIC:
-                raise ConfigError(source, "format", "an MCAP file (magic \\x89MCAP0)", "other bytes")
+            require_magic(file, source)
             file.seek(0)
             teams, finished = _read(file, source, frozenset(keep))
     except OSError as error:
