@@ -16,7 +16,7 @@
 A file that is missing, is no MCAP file, holds no team's ``/config``, a team a replay cannot rebuild, an ordering
 file that is missing or wrong, a team that is not order-based for ``--order``, a ``--from``/``--to`` window
 without a tick, a ``--team-name`` the log's referee never gives, an ``-o`` that cannot be written: one line and
-exit 2, before anything replays (checked here, not in a forked worker, whose failure is a traceback). The
+exit 2, before anything replays (checked here, in this process, before any team's replay starts). The
 replay does not sleep: its speed (recorded seconds per wall second) is printed; a progress bar on stderr when it
 is a terminal (not with ``--json``). The wall clock is read here, around the replay, never inside it.
 """
@@ -48,7 +48,7 @@ def _check(args: argparse.Namespace, log: Any, teams: list[Any]) -> int:
     from robostack.replay import replay_team
     from robostack.replay.replayer import check_team
 
-    for team in teams:  # here, before a forked worker could fail with a traceback
+    for team in teams:  # here: no team replays before a bad one is found
         check_team(team, log.source)
     _in_window(args, log.source, teams)
     results, walls, span, wall, _ = _each(
@@ -108,7 +108,7 @@ def _whatif(args: argparse.Namespace, log: Any, teams: list[Any]) -> int:
         where = f"{log.source} {teams[0].prefix or '(no prefix)'}/config" if len(teams) == 1 else log.source
         which = ", ".join(f"{team.name}: {_type(team, log.source)}" for team in teams)
         raise ConfigError(where, "team.type", f"an order-based team for --order ({ORDERED})", which)
-    for team in ordered:  # here, before a forked worker could fail with a traceback
+    for team in ordered:  # here: no team replays before a bad one is found
         check_whatif(team, log.source)
     _in_window(args, log.source, ordered)
     results, walls, span, wall, recorder = _each(
