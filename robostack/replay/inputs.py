@@ -156,14 +156,18 @@ def play_inputs(
 
 
 def _names(team: TeamLog) -> tuple[str, ...]:
+    return next(_referee_names(team), ())
+
+
+def _referee_names(team: TeamLog) -> Iterator[tuple[str, str]]:
+    """The two team names (yellow, blue) of each Referee packet of ``team`` that decodes, in order."""
     for event in team.events:
         if event.topic == schemas.REFEREE:
             try:
                 message = decode_referee(event.data)
             except DecodeError:
                 continue
-            return message.yellow.name, message.blue.name
-    return ()
+            yield message.yellow.name, message.blue.name
 
 
 def check_name(team: TeamLog, source: str, name: str) -> None:
@@ -171,16 +175,10 @@ def check_name(team: TeamLog, source: str, name: str) -> None:
     (compared as the game state compares it: case and surrounding spaces aside), with the names it gives."""
     wanted = name.strip().casefold()
     names: dict[str, None] = {}  # every name given, in order
-    for event in team.events:
-        if event.topic == schemas.REFEREE:
-            try:
-                message = decode_referee(event.data)
-            except DecodeError:
-                continue
-            given = (message.yellow.name, message.blue.name)
-            if any(one.strip().casefold() == wanted for one in given):
-                return  # (the rest of a long log's packets need no decoding here)
-            names.update(dict.fromkeys(one for one in given if one))
+    for given in _referee_names(team):
+        if any(one.strip().casefold() == wanted for one in given):
+            return  # (the rest of a long log's packets need no decoding here)
+        names.update(dict.fromkeys(one for one in given if one))
     known = ", ".join(repr(one) for one in names) or "none: no Referee packet names a team"
     raise ConfigError(source, "--team-name", f"a team the log's referee names ({known})", name)
 
