@@ -18,8 +18,9 @@ It sits between the policy and the radio:
 * At a set piece of ours one robot may approach the ball (:func:`exempt_robot`): the team *nominates* it, this
   layer decides — at most one, and only while the set piece is ours.
 
-The safety layer adds motion only away from the ball. Everything here is a pure function of its arguments;
-the caller passes the clock reading.
+The safety layer adds motion only away from the ball, or across a fast ball's path when it steps out of it
+(that step may close on the ball for a moment: the ball is coming anyway). Everything here is a pure function
+of its arguments; the caller passes the clock reading.
 """
 
 from __future__ import annotations

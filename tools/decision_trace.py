@@ -12,6 +12,7 @@ full precision). Run it before and after a change; the hashes must agree::
 
 from __future__ import annotations
 
+import argparse
 import hashlib
 
 from robostack.model.world import TeamColor
@@ -40,7 +41,9 @@ def trace(match_name: str, duration_s: float, seed: int) -> str:
     return digest.hexdigest()
 
 
-def main() -> None:
+def main(argv: list[str] | None = None) -> None:
+    description = (__doc__ or "").split("\n\n")[0]
+    argparse.ArgumentParser(prog="python -m tools.decision_trace", description=description).parse_args(argv)
     for match_name, duration_s, seed in MATCHES_TRACED:
         print(f"{match_name} {duration_s:g} s seed {seed}: {trace(match_name, duration_s, seed)}")
 

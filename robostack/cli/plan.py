@@ -43,7 +43,8 @@ def _merge(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         return 0
     print(f"{len(orderings)} distinct orderings from {len(plans.plans)} plans (each lowest priority first)")
     for index, order in enumerate(shown):
-        rate = f"  r = {rates[index]:.6g}" if rates is not None else ""
+        # r is near 1 for good merges: 1 − r tells them apart where r's leading digits are all nines
+        rate = f"  r = {rates[index]:.10g} (1 − r = {1.0 - rates[index]:.3g})" if rates is not None else ""
         print(f"{index + 1:>4}. {' < '.join(order)}{rate}")
     if len(shown) < len(orderings):
         print(f"      ... {len(orderings) - len(shown)} more (--top)")
