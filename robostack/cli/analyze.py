@@ -322,6 +322,13 @@ def _plot_survival(
     from robostack.core.estimate import kaplan_meier
 
     to_goal = measured.to_goal
+    if not to_goal.times:  # nothing to draw but the fact (a flat line at 1 would look like a measurement)
+        figure, panel = plt.subplots(figsize=(6, 1.5))
+        panel.axis("off")
+        panel.text(
+            0.5, 0.5, "no possession start in running play: no time to our goal", ha="center", va="center"
+        )
+        return _save(plt, figure, path)
     event_times, values = kaplan_meier(to_goal.times, to_goal.observed)
     horizon = max([*to_goal.times, *(float(t) for t in report["measured_survival_at"])], default=1.0) or 1.0
     figure, axes = plt.subplots(figsize=(7, 4.5))
@@ -462,6 +469,10 @@ def _log(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         _not_an_input(parser, args.files, "--p-file-out", args.p_file_out)
     for name in LOG_PLOTS if args.plot is not None else ():
         _not_an_input(parser, args.files, "--plot", os.path.join(args.plot, name))
+        if args.p_file_out is not None and os.path.abspath(args.p_file_out) == os.path.abspath(
+            os.path.join(args.plot, name)
+        ):
+            parser.error(f"--p-file-out: expected a file other than --plot's {name}, got {args.p_file_out}")
     measured = measure(args.files, team=args.team)
     confidence, quantile, rule = args.confidence, args.quantile, args.rule
     actions = {}

@@ -260,3 +260,42 @@ def test_no_possession_start_is_said_and_no_survival_reported(capsys: pytest.Cap
         _print_time_to_mission(report, "psi")
         out = capsys.readouterr().out
         assert "no samples" in out and "t [s]" not in out and "1e-10" not in out
+
+
+def test_no_possession_start_draws_the_fact_not_a_flat_curve(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from types import SimpleNamespace
+
+    from robostack.cli import analyze
+    from robostack.replay.measure import ToGoal
+
+    drawn: list[list[str]] = []
+
+    def save(plt: object, figure: object, path: str | Path, **_: object) -> str:
+        drawn.append([text.get_text() for panel in figure.axes for text in panel.texts])  # type: ignore[attr-defined]
+        return str(path)
+
+    monkeypatch.setattr(analyze, "_save", save)
+    measured = SimpleNamespace(to_goal=ToGoal((), (), goals=0))
+    report = analyze._time_to_mission(measured, [0.9], [1.0], None)
+    analyze._plot_survival(analyze._pyplot(), tmp_path / "survival.png", measured, report, None)
+    assert drawn == [["no possession start in running play: no time to our goal"]]
+
+
+def test_the_p_file_is_not_one_of_the_plots(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    plots = tmp_path / "plots"
+    with pytest.raises(SystemExit) as stop:
+        main(
+            [
+                "analyze",
+                "log",
+                str(tmp_path / "a.mcap"),
+                "--plot",
+                str(plots),
+                "--p-file-out",
+                str(plots / "survival.png"),
+            ]
+        )
+    err = capsys.readouterr().err
+    assert stop.value.code == 2 and "--p-file-out: expected a file other than --plot's survival.png" in err
