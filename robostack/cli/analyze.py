@@ -112,9 +112,7 @@ def _simulate(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
             }
         )
     above = [point for point in points if point["survival"] > point["finite_bound"]]
-    beyond = [
-        point for point in above if point["survival"] > point["finite_bound"] + 3.0 * point["survival_stderr"]
-    ]
+    beyond = [point for point in above if _wilson_low(point["survival"], args.trials) > point["finite_bound"]]
     result = {
         "trials": args.trials,
         "seed": args.seed,
@@ -150,9 +148,20 @@ def _simulate(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     return 0
 
 
+def _wilson_low(share: float, trials: int, z: float = 3.0) -> float:
+    """The lower end of the Wilson score interval at ``z`` σ for a share measured in ``trials`` runs: the least
+    true share the runs make plausible. Unlike ``share − z·√(share(1−share)/n)`` it does not shrink to the share
+    itself when the runs all agree (a share of 0 or 1 from a few runs says little)."""
+    z2n = z * z / trials
+    centre = share + z2n / 2.0
+    spread = z * math.sqrt(share * (1.0 - share) / trials + z2n / (4.0 * trials))
+    return (centre - spread) / (1.0 + z2n)
+
+
 def _verdict(above: list[dict[str, float]], beyond: list[dict[str, float]]) -> str:
     """The points where the measured survival is above the finite bound, and which of them by more than 3 σ
-    of the Monte-Carlo's sampling error (``bound_exceeded``): a bound that holds can be above that few times."""
+    of the Monte-Carlo's sampling error (``bound_exceeded``; the Wilson score interval's lower end above the
+    bound): a bound that holds can be above that few times."""
     if not above:
         return "the finite bound holds at every point"
     where = ", ".join(f"{point['t']:g}" for point in above)

@@ -198,6 +198,29 @@ def test_simulate_says_where_the_measured_value_is_above_the_finite_bound(
     assert result["above_bound"] == 5 and result["bound_exceeded"] == 0
 
 
+def test_a_share_every_run_agrees_on_is_not_beyond_the_bound_by_itself(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """Both of 2 runs still going at t = 1.5 s where the bound is 0.5 (a 1-in-4 draw): above it, not beyond 3 σ.
+    The binomial standard error is 0 there; the Wilson score interval is not."""
+    argv = ["analyze", "simulate", "--p", "0.5", "--theta", "1", "--trials", "2", "--t", "1.5", "--seed", "4"]
+    result = json.loads(run(capsys, *argv, "--json")[1])
+    [point] = result["points"]
+    assert (point["survival"], point["finite_bound"], point["survival_stderr"]) == (1.0, 0.5, 0.0)
+    assert result["above_bound"] == 1 and result["bound_exceeded"] == 0
+
+
+@pytest.mark.parametrize(("successes", "trials"), [(0, 1), (2, 2), (2, 10), (500, 1000), (9999, 10000)])
+def test_the_wilson_lower_end_is_scipys(successes: int, trials: int) -> None:
+    from scipy.stats import binomtest, norm
+
+    from robostack.cli.analyze import _wilson_low
+
+    level = 2.0 * norm.cdf(3.0) - 1.0  # 3 σ, two-sided
+    low = binomtest(successes, trials).proportion_ci(confidence_level=level, method="wilson").low
+    assert _wilson_low(successes / trials, trials) == pytest.approx(low, abs=1e-12)
+
+
 def test_log_help_says_which_durations_each_rule_reads_theta_from(capsys: pytest.CaptureFixture[str]) -> None:
     with pytest.raises(SystemExit):
         main(["analyze", "log", "--help"])
