@@ -13,6 +13,12 @@ the offset crept back. A sample more than :data:`MAX_CLOCK_JUMP` below the learn
 believed — the frame keeps the learned offset, and the jump is counted — unless ``reset_frames`` consecutive
 samples agree on it: then the vision computer's clock really stepped, and the new offset is taken.
 
+A frame whose capture time on the caller's clock comes out after the caller received it (beyond that jitter)
+is dropped and counted: only a sample not believed gives one — a camera clock stepped forward and not yet
+believed, or a hostile or corrupt ``t_capture`` far ahead. Used, it would move a robot's filter into the
+future, where every true measurement after it looks stale and the track freezes while vision stays fresh;
+dropped, it leaves the camera's clock and last capture time as they were, so the next true frame is used.
+
 A camera's capture times must increase. A frame whose time goes backwards (or repeats: the same datagram
 received twice) is dropped and counted; if it keeps happening the camera has restarted or a log has looped, and
 the clock is learned anew.
@@ -72,7 +78,6 @@ class CameraClock:
             self._offset = None
             self._jumps.clear()
         self._backwards_run = 0
-        self._last_capture = t_capture
         t_sent = frame.t_sent
         if not (math.isfinite(t_sent) and t_capture <= t_sent <= t_capture + _MAX_PROCESSING):
             t_sent = t_capture
@@ -91,7 +96,16 @@ class CameraClock:
                 sample = offset
         self._offset = sample if offset is None else min(offset, sample)
         self._last_now = now
-        return t_capture + self._offset
+        captured = t_capture + self._offset
+        if captured > now + MAX_CLOCK_JUMP:  # taken after it arrived: only a clock not (yet) believed says so
+            stats.count(
+                "camera_time_future",
+                now,
+                f"camera {frame.camera_id} t_capture {captured - now:.3f} s after it arrived: dropped",
+            )
+            return None
+        self._last_capture = t_capture
+        return captured
 
     def _stepped(self, sample: float) -> bool:
         """Has the clock stepped? True once ``reset_frames`` consecutive low samples agree with each other."""

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import logging
 import math
+from dataclasses import replace
 
 import pytest
 from hypothesis import given, settings
@@ -116,13 +117,17 @@ def test_bad_times_are_dropped() -> None:
     tracker.update(_frame(math.nan, (GOOD,)), 0.1)
     tracker.update(_frame(1.0, (GOOD,)), math.inf)
     tracker.update(_frame(0.01, (GOOD,)), 0.2)  # this camera's time went backwards
-    tracker.update(_frame(0.3, (GOOD,)), 0.05)  # the caller's clock went backwards: clamped, frame kept
+    # the caller's clock went backwards: clamped to 0.2 s, where a frame of 0.3 s (offset 0) is from the future
+    tracker.update(_frame(0.3, (GOOD,)), 0.05)
     expected = {"camera_time_backwards": 1, "clock_backwards": 1, "non_finite": 2}
     assert tracker.stats.as_dict() == {
         **expected,
-        "camera_clock_jump": 1,
-    }  # its offset sample is not believed
-    assert (TeamColor.YELLOW, 1) in tracker.snapshot(0.3).robots
+        "camera_clock_jump": 1,  # its offset sample is not believed
+        "camera_time_future": 1,  # so it would have been taken 0.1 s after it arrived: dropped
+    }
+    tracker.update(_frame(0.31, (GOOD,)), 0.31)  # the next frame in step is used
+    assert tracker.last_used == 0.31
+    assert (TeamColor.YELLOW, 1) in tracker.snapshot(0.31).robots
 
 
 def test_a_flood_of_camera_ids_is_bounded() -> None:
@@ -222,6 +227,41 @@ def test_one_spoofed_t_sent_does_not_blind_its_camera() -> None:
     assert tracker.stats["stale_measurement"] == 0
     assert tracker.camera_offsets[0] == pytest.approx(0.0, abs=1e-9)
     assert tracker.snapshot(t).robots[(TeamColor.YELLOW, 1)].visible
+
+
+@pytest.mark.parametrize("ahead", [1e8, 1000.0, 2.0, 0.2])
+def test_one_frame_stamped_in_the_future_neither_moves_nor_freezes_a_track(ahead: float) -> None:
+    """A hostile or corrupt t_capture (a field day's bit flip): the frame would be taken after it arrived, so it
+    is dropped. Used, it moved the robot's filter into the future, where every true frame after it was stale:
+    the track froze at the hostile position while vision stayed fresh (found by a rehearsal, session 10)."""
+    tracker = _tracker()
+    _warm(tracker)
+    t = 5 / 60.0
+    hostile = RobotDetection(TeamColor.YELLOW, 1, GOOD.x + 3.0, GOOD.y, 0.0, 0.9)
+    tracker.update(DetectionFrame(0, 5, t + ahead, t + ahead, (), (hostile,)), t)
+    for step in range(6, 60):  # the robot drives at 1 m/s along x
+        t = step / 60.0
+        tracker.update(_frame(t, (replace(GOOD, x=GOOD.x + (step - 5) / 60.0),)), t)
+        assert tracker.last_used == t
+    assert tracker.stats["camera_time_future"] == 1
+    assert tracker.stats["stale_measurement"] == tracker.stats["camera_time_backwards"] == 0
+    tracked = tracker.snapshot(t).robots[(TeamColor.YELLOW, 1)]
+    assert tracked.x == pytest.approx(GOOD.x + 54 / 60.0, abs=0.02) and tracked.vx == pytest.approx(
+        1.0, abs=0.2
+    )
+
+
+def test_a_camera_clock_stepped_ahead_costs_its_frames_until_believed() -> None:
+    """The vision computer's clock steps 2 s ahead for good: its frames are from the future until
+    ``camera_reset_frames`` agree on the step; then they are used, and the track never froze."""
+    tracker = _tracker()
+    _warm(tracker)
+    for step in range(5, 60):
+        t = step / 60.0
+        tracker.update(_frame(t + 2.0, (replace(GOOD, x=GOOD.x + (step - 4) / 60.0),)), t)
+    assert 0 < tracker.stats["camera_time_future"] < TrackerConfig().camera_reset_frames
+    assert tracker.stats["stale_measurement"] == 0
+    assert tracker.snapshot(t).robots[(TeamColor.YELLOW, 1)].x == pytest.approx(GOOD.x + 55 / 60.0, abs=0.02)
 
 
 def test_a_camera_clock_that_really_stepped_is_followed() -> None:
