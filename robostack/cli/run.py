@@ -1,5 +1,5 @@
 """``robostack run``: the field daemon — one team's stack on the field's sockets, its radio link and the
-monotonic clock, until SIGTERM/SIGINT (or ``--duration``).
+monotonic clock, until SIGTERM/SIGINT/SIGHUP (or ``--duration``).
 
 The team comes from a team file (``--config team.toml``, see ``examples/team.toml``) or from flags, which also
 override the file's keys: ``--vision``/``--referee udp://ADDRESS:PORT[?iface=NAME]``, ``--radio URL``,
@@ -7,7 +7,8 @@ override the file's keys: ``--vision``/``--referee udp://ADDRESS:PORT[?iface=NAM
 ``--record DIR|FILE`` records everything to MCAP (a directory gets ``robostack-YYYYmmdd-HHMMSS.mcap``, named
 from the start's UTC wall time). A health line goes to stderr every ``--status-interval`` s, and with
 ``--status-json`` the same report as one JSON line on stdout. ``--foxglove [PORT]`` serves the recording's
-channels live to Foxglove on 127.0.0.1, with or without ``--record``. SIGTERM and SIGINT stop the loop: the
+channels live to Foxglove on 127.0.0.1, with or without ``--record``. SIGTERM, SIGINT and SIGHUP (the
+terminal or SSH session it ran in went away) stop the loop: the
 robots get their stop frames, the recording is finished with its index and summary, exit 0 (1 when the
 recording stopped on an error; the loop went on without it). Every mistake on the command line or in the files
 is one line and exit 2. This is the one place that reads the clocks: the monotonic one for the loop, the wall
@@ -40,6 +41,13 @@ if TYPE_CHECKING:  # the imports themselves are lazy: `robostack run --help` loa
 SUMMARY = "the field daemon: one team's stack on the field's UDP, a radio link and the monotonic clock"
 
 COLORS = ("yellow", "blue")  # --team, as the team file names them
+STOP_SIGNALS = tuple(
+    number
+    for number in (signal.SIGTERM, signal.SIGINT, getattr(signal, "SIGHUP", None))
+    if number is not None
+)
+"""What ends the loop as a shutdown: stop frames out, the recording finished. SIGHUP where there is one (POSIX):
+a daemon started from an SSH session that drops must not leave robots driving and a file unfinished."""
 
 
 def clock() -> float:
@@ -264,9 +272,7 @@ def _run(args: argparse.Namespace, team: Any, path: str | None, prog: str) -> in
         vision.close()
         referee.close()
         raise
-    previous = {
-        number: signal.signal(number, lambda *_: daemon.stop()) for number in (signal.SIGTERM, signal.SIGINT)
-    }
+    previous = {number: signal.signal(number, lambda *_: daemon.stop()) for number in STOP_SIGNALS}
     try:
         daemon.run(args.duration)
         if daemon.health.ticks_since_report:  # the last part-interval, unless a report just ended one

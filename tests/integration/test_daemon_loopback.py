@@ -152,6 +152,7 @@ def test_a_daemon_killed_outright_leaves_a_file_that_recovers(tmp_path: Path) ->
     [
         (signal.SIGTERM, ("--team", "yellow")),
         (signal.SIGINT, ("--team-name", "robostack yellow")),  # the colour from the Referee's TeamInfo.name
+        (signal.SIGHUP, ("--team", "yellow")),  # the SSH session it was started from went away
     ],
 )
 def test_a_signal_stops_the_robots_and_finishes_the_recording(
