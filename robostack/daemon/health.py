@@ -57,7 +57,7 @@ class Status:
             f"{self.fallback_ticks} fallback)",
             f"latency p50 {_ms(self.latency_p50_s)} p99 {_ms(self.latency_p99_s)}",
             f"datagrams vision {self.datagrams['vision']} referee {self.datagrams['referee']}",
-            f"rejected {rejected}",
+            f"rejected {rejected} since start",
             f"radio {self.radio['state']} {rtt_text}",
             f"alerts {', '.join(self.alerts) or 'none'}",
         ]
