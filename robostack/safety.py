@@ -13,6 +13,8 @@ It sits between the policy and the radio:
   than it backs away makes it step out of the ball's path instead (to the side with room on the field),
   except once their kick may be taken (then a fast ball is their kick). A robot never backs into a goal or
   off the field: it turns aside from such a direction.
+* At their ball placement the distance is kept from the whole line between the ball and its target (the rules'
+  stadium), as from a ball at the line's point nearest the robot.
 * The distance grows with the tracker's uncertainty (:func:`distance_margin`): the referee measures the truth,
   we measure with noise.
 * At a set piece of ours one robot may approach the ball (:func:`exempt_robot`): the team *nominates* it, this
@@ -148,15 +150,19 @@ def enforce(
     robots = {robot.id: robot for robot in world.ours}
     ball = world.ball
     safe = []
+    target = game.ball_placement_target
+    corridor = game.phase is GamePhase.BALL_PLACEMENT and game.side is not Side.US and target is not None
     for robot_id in ids:
         command = by_id.get(robot_id, Command.halt(robot_id))
         robot = robots.get(robot_id)
         if not command.stop and robot is not None:
             if game.ball_distance > 0.0 and robot_id != exempt and ball is not None:
+                # their placement: off the whole line from the ball to its target, its nearest point held as the ball
+                keep_off = _nearest_on_path(robot, ball, target) if corridor and target is not None else ball
                 command = _keep_off_ball(
                     command,
                     robot,
-                    ball,
+                    keep_off,
                     distance=game.ball_distance + distance_margin(robot, ball, config),
                     limit=speed_limit,
                     config=config,
@@ -166,6 +172,23 @@ def enforce(
             command = _cap_speed(command, speed_limit)
         safe.append(command)
     return safe
+
+
+def _nearest_on_path(robot: Robot, ball: Ball, target: tuple[float, float]) -> Ball:
+    """The ball as it would be at the point of its placement path (the segment from it to ``target``) nearest
+    the robot: the rules keep the other team 0.5 m off that whole segment (a stadium), so the distance, the
+    retreat and the approach limit are taken from there. Its velocity is the ball's (carried along the path,
+    it closes on nobody beside it)."""
+    tx, ty = target
+    dx, dy = tx - ball.x, ty - ball.y
+    length2 = dx * dx + dy * dy
+    if not (math.isfinite(length2) and length2 > 0.0):
+        return ball
+    along = ((robot.x - ball.x) * dx + (robot.y - ball.y) * dy) / length2
+    if along <= 0.0:
+        return ball
+    along = min(along, 1.0)
+    return replace(ball, x=ball.x + along * dx, y=ball.y + along * dy)
 
 
 def _cap_speed(command: Command, limit: float) -> Command:

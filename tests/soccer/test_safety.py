@@ -270,3 +270,35 @@ def test_against_the_touch_line_wall_a_robot_goes_round_the_ball_the_long_way_no
     (out,) = enforce([Command(1)], [1], world(robot, ball=ball), game(GamePhase.STOP), vision_age=0)
     vx, _ = robot_velocity_to_field(out.vx, out.vy, robot.theta)
     assert vx < -0.4  # along the wall towards the field's length, not the 0.46 m to the corner
+
+
+def placement(side: Side, target: tuple[float, float] = (2.0, 0.0)) -> GameState:
+    return replace(game(GamePhase.BALL_PLACEMENT, side), ball_placement_target=target)
+
+
+def test_at_their_placement_a_robot_keeps_off_the_whole_line_to_the_target() -> None:
+    """The rules' stadium: 0.5 m from every point between the ball (0, 0) and the target (2, 0), not only
+    from the ball. A robot 0.3 m beside the line's middle, told to drive across it, backs straight off it."""
+    robot = Robot(Side.US, 1, 1.0, 0.3, 0.0)
+    across = Command(1, vx=0.0, vy=-1.0)  # facing +x: -vy is towards the line
+    (out,) = enforce([across], [1], world(robot), placement(Side.THEM), vision_age=0)
+    vx, vy = robot_velocity_to_field(out.vx, out.vy, robot.theta)
+    assert (vx, vy) == pytest.approx((0.0, SafetyConfig().retreat_speed))
+    past = Robot(Side.US, 1, 2.3, 0.0, 0.0)  # past the target: kept off the target's end of the stadium
+    (out,) = enforce([Command(1, vx=-1.0)], [1], world(past), placement(Side.THEM), vision_age=0)
+    assert out.vx == pytest.approx(SafetyConfig().retreat_speed)
+    (ours,) = enforce([across], [1], world(robot), placement(Side.US), vision_age=0)
+    assert ours == across  # our own placement: no corridor for us
+
+
+@given(x=st.floats(-1.0, 3.0), y=st.floats(-1.0, 1.0), vx=st.floats(-5.0, 5.0), vy=st.floats(-5.0, 5.0))
+def test_at_their_placement_no_robot_near_the_line_is_commanded_towards_it(
+    x: float, y: float, vx: float, vy: float
+) -> None:
+    robot = Robot(Side.US, 1, x, y, 0.0)
+    (out,) = enforce([Command(1, vx=vx, vy=vy)], [1], world(robot), placement(Side.THEM), vision_age=0)
+    px, py = min(max(x, 0.0), 2.0), 0.0  # the line's point nearest the robot
+    gap = math.hypot(x - px, y - py)
+    if 0.0 < gap < 0.6:
+        towards = out.vx * (px - x) / gap + out.vy * (py - y) / gap  # theta 0: robot frame = field frame
+        assert towards <= -SafetyConfig().retreat_speed + 1e-9 and out.speed <= 1.5 + 1e-9
