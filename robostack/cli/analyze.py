@@ -107,11 +107,12 @@ def _simulate(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
                 "t": t,
                 "survival": survival,
                 "survival_stderr": math.sqrt(survival * (1.0 - survival) / args.trials),
+                "measured": t <= sample.measured_until,  # past a censored run's cut the share is biased up
                 "asymptotic_bound": analysis.asymptotic_bound(p, theta, t),
                 "finite_bound": analysis.finite_bound(p, theta, t),
             }
         )
-    above = [point for point in points if point["survival"] > point["finite_bound"]]
+    above = [point for point in points if point["measured"] and point["survival"] > point["finite_bound"]]
     beyond = [point for point in above if _wilson_low(point["survival"], args.trials) > point["finite_bound"]]
     result = {
         "trials": args.trials,
@@ -120,9 +121,12 @@ def _simulate(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         "C": analysis.bound_constant(p),
         "theta_max": theta_max,
         "expected_symbols": analysis.expected_symbols(p),
-        "mean_symbols": float(sample.symbols.mean()),
+        "mean_symbols": float(sample.symbols[np.isfinite(sample.times)].mean())
+        if finished.size
+        else math.inf,
         "mean_time_s": float(finished.mean()) if finished.size else math.inf,
         "censored": sample.censored,
+        "measured_until_s": sample.measured_until,
         "bound_exceeded": len(beyond),
         "above_bound": len(above),
         "points": points,
@@ -136,15 +140,25 @@ def _simulate(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         f"worst-case chain of {len(p)} EAs, {args.trials} runs (seed {args.seed}): "
         f"r = {result['r']:.6g}, C = {result['C']:.6g}, Θ_M = {theta_max:g} s"
     )
+    finished_runs = " (of the finished runs)" if sample.censored else ""
     print(
-        f"mean time to mission {result['mean_time_s']:.4g} s; symbols {result['mean_symbols']:.4g} measured, "
-        f"{result['expected_symbols']:.4g} expected; censored runs: {sample.censored}"
+        f"mean time to mission{finished_runs} {result['mean_time_s']:.4g} s; symbols {result['mean_symbols']:.4g} "
+        f"measured, {result['expected_symbols']:.4g} expected; censored runs: {sample.censored}"
     )
     print_table(
-        [(pt["t"], pt["survival"], pt["asymptotic_bound"], pt["finite_bound"]) for pt in points],
+        [
+            (pt["t"], pt["survival"] if pt["measured"] else "—", pt["asymptotic_bound"], pt["finite_bound"])
+            for pt in points
+        ],
         header=("t [s]", "measured P(not done)", "r^(t/Θ_M)", "min(1, C r^⌊t/Θ_M⌋)"),
     )
-    print(_verdict(above, beyond) + (f"; plot written to {plot}" if plot is not None else ""))
+    verdict = _verdict(above, beyond)
+    if any(not point["measured"] for point in points):
+        verdict += (
+            f" (— : not measured past {sample.measured_until:g} s, where the first run was cut at --max-symbols "
+            f"{args.max_symbols})"
+        )
+    print(verdict + (f"; plot written to {plot}" if plot is not None else ""))
     return 0
 
 
@@ -421,8 +435,9 @@ def _time_to_mission(
     measured: Any, p: Sequence[float] | None, theta: Sequence[float] | None, times: Sequence[float] | None
 ) -> dict[str, Any]:
     """The measured survival P(no goal of ours by t) from possession starts (Kaplan–Meier over the censored
-    samples) next to Theorem 1's two bounds from the measured p̂ and Θ, at ``times`` (default: 11 round steps
-    to the longest sample). Without a sample there is no survival to report, at any time: no times at all."""
+    samples) next to Theorem 1's two bounds from the measured p̂ and Θ, at ``times`` (default: round steps from
+    0 up to the longest sample, never past it: there the curve is only its last value carried on). Without a
+    sample there is no survival to report, at any time: no times at all."""
     from robostack.core.estimate import kaplan_meier, survival_at
 
     to_goal = measured.to_goal
@@ -433,7 +448,7 @@ def _time_to_mission(
     elif times is not None:
         grid = list(times)
     else:
-        grid = _round_grid(longest, steps=10) if longest > 0.0 else [0.0]
+        grid = [t for t in _round_grid(longest, steps=10) if t <= longest] if longest > 0.0 else [0.0]
 
     def at(bound: Callable[[Sequence[float], Sequence[float], float], float]) -> dict[str, float] | None:
         return None if p is None or theta is None else {f"{t:g}": bound(p, theta, t) for t in grid}
@@ -692,7 +707,8 @@ def main(argv: Sequence[str], prog: str) -> int:
     log.add_argument(
         "--t",
         type=float_list,
-        help="times to report the survival and the bounds at (default: 11 round steps to the longest sample)",
+        help="times to report the survival and the bounds at (default: round steps from 0 up to the longest "
+        "sample, not past it)",
     )
     log.add_argument(
         "--p-file-out",

@@ -251,15 +251,18 @@ def worst_case_survival_curve(p: Sequence[float], k_max: int) -> FloatArray:
 class ChainSample:
     """Monte-Carlo runs of the worst-case chain: time (s) and symbols until the mission, per trial.
 
-    Trials still running after ``max_symbols`` are censored: their time is ∞ and they count as not done.
+    Trials still running after ``max_symbols`` are censored: their time is ∞ and they count as not done. That
+    is known only up to the time each was cut at, so :meth:`survival` measures P(not done by t) only for
+    ``t <= measured_until``, the earliest cut (∞ when nothing was censored); past it the share is biased up.
     """
 
     times: FloatArray
     symbols: npt.NDArray[np.int64]
     censored: int
+    measured_until: float = math.inf
 
     def survival(self, t: float) -> float:
-        """Measured P(not done by t)."""
+        """Measured P(not done by t) (biased up for ``t > measured_until``: see the class)."""
         return float(np.mean(self.times > t))
 
 
@@ -291,8 +294,11 @@ def simulate_chain(
         progressed = rng.random(running.size) < probabilities[here]
         state[running] = np.where(progressed, here + 1, 0)
         running = running[~(progressed & (here == length - 1))]
+    measured_until = float(times[running].min()) if running.size else math.inf
     times[running] = math.inf
-    return ChainSample(times=times, symbols=symbols, censored=int(running.size))
+    return ChainSample(
+        times=times, symbols=symbols, censored=int(running.size), measured_until=measured_until
+    )
 
 
 def _time(t: float) -> float:

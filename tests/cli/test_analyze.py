@@ -226,3 +226,16 @@ def test_log_help_says_which_durations_each_rule_reads_theta_from(capsys: pytest
         main(["analyze", "log", "--help"])
     text = " ".join(capsys.readouterr().out.split())
     assert "Θ as a high quantile of the durations (--rule psi: the successes'; --rule progress: every" in text
+
+
+def test_simulate_judges_the_bound_only_where_censored_runs_leave_the_survival_measured(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """Runs cut after 2 symbols stand at "not done" for ever: from t = 3 s their share (≈ 0.25) is far above the
+    exact survival and the bound (0.125 and less), which was reported as the theorem failing."""
+    argv = ["analyze", "simulate", "--p", "0.5", "--theta", "1", "--max-symbols", "2", "--t", "0,1,2,3,5,8"]
+    result = json.loads(run(capsys, *argv, "--json")[1])
+    assert result["measured_until_s"] == 2.0 and result["bound_exceeded"] == 0
+    assert [point["measured"] for point in result["points"]] == [True, True, True, False, False, False]
+    code, out, _ = run(capsys, *argv)
+    assert code == 0 and "not measured past 2 s, where the first run was cut at --max-symbols 2" in out

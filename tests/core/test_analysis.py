@@ -228,3 +228,11 @@ def test_splitting_adds_log2_l_plus_one(actions: int) -> None:
     gained = analysis.order_based_bits(actions + 1) - analysis.order_based_bits(actions)
     assert gained == pytest.approx(analysis.split_increment_bits(actions), rel=1e-9)
     assert analysis.order_based_bits(actions) <= analysis.order_based_upper_bits(actions) + 1e-9
+
+
+def test_a_censored_simulation_says_up_to_when_its_survival_is_measured() -> None:
+    """A run cut at ``max_symbols`` is known not done up to its cut, not after: past the earliest cut the
+    share of runs not done is biased up (they count as never done), so it is not a measurement there."""
+    sample = analysis.simulate_chain([0.5], 1.0, trials=2000, seed=1, max_symbols=2)
+    assert sample.censored > 0 and sample.measured_until == 2.0
+    assert analysis.simulate_chain([0.9], 1.0, trials=100, seed=1).measured_until == math.inf

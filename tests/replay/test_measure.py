@@ -211,8 +211,8 @@ def test_the_time_to_goal_is_reported_beside_both_bounds_at_the_same_times() -> 
     unmeasured = _time_to_mission(measured, None, None, None)  # no r: the survival alone, on a default grid
     assert unmeasured["finite_bound_at"] is None and unmeasured["asymptotic_bound_at"] is None
     grid = list(unmeasured["measured_survival_at"])
-    # 11 round steps, past the longest sample
-    assert grid[0] == "0" and float(grid[-1]) >= 4.0 and len(grid) == 11
+    # round steps up to the longest sample (4 s), not past it: there the curve would only carry its last value
+    assert grid == ["0", "0.5", "1", "1.5", "2", "2.5", "3", "3.5", "4"]
 
 
 def test_a_broken_world_message_is_an_error_naming_the_file_and_the_message() -> None:
