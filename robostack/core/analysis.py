@@ -182,7 +182,7 @@ def is_sorted(p: Sequence[float]) -> bool:
 
 
 def bound_constant(p: Sequence[float]) -> float:
-    """C = max ρ / min ρ of the finite bound; ∞ when p̂_L = 1 (then ρ_L = 0)."""
+    """C = max ρ / min ρ of the finite bound; ∞ when p̂_L = 1 with L > 1 (then ρ_L = 0; for one EA ρ = (1) and C = 1)."""
     rho = perron_vector(p)
     smallest = float(rho.min())
     return math.inf if smallest <= 0.0 else float(rho.max()) / smallest
