@@ -9,9 +9,11 @@ the rest cost nothing.
   the kicker's ``max_speed`` (the rules' 6.5 m/s). The kicker then recharges for ``recharge_time`` and stays
   spent until a new command arrives.
 - **Dribble.** With the dribbler on, a ball that touches the bar slower than ``capture_speed`` relative to it is
-  captured: from then on it is re-placed against the bar every step and moves with the robot. It is lost when the
-  bar would have to accelerate it backwards or sideways (braking, turning: centripetal and tangential terms
-  included) harder than ``release_acceleration`` × dribbler setting, when the dribbler goes off, or on a kick.
+  captured (read after the step, when pymunk has bounced it off the bar: a still bar catches balls coming at up
+  to ≈ 2 × ``capture_speed``; docs/decisions.md, "Dribbler rule"): from then on it is re-placed against the bar
+  every step and moves with the robot. It is lost when the bar would have to accelerate it backwards or sideways
+  (braking, turning: centripetal and tangential terms included) harder than ``release_acceleration`` × dribbler
+  setting, when the dribbler goes off, or on a kick.
 """
 
 from __future__ import annotations
