@@ -16,8 +16,9 @@ tracker judge by.
 
 What the stack notices about its inputs and link goes to :attr:`TeamPipeline.alerts`
 (:mod:`robostack.model.health`): stale vision (no frame the tracker *used* for the safety layer's
-``stale_vision_s``: the robots stop), a lost link or downlink, a silent robot — raised when they begin and
-cleared when they end — and the one-off refusals (a geometry packet, a camera clock jump), raised at most once
+``stale_vision_s``: the robots stop), a lost link or downlink, a silent robot, a silent referee (no Referee
+packet for :data:`REFEREE_SILENT_S` once one was heard) — raised when they begin and cleared when they end — and
+the one-off refusals (a geometry packet, a camera clock jump), raised at most once
 per :data:`ONE_OFF_INTERVAL` s of each kind.
 
 A :class:`PipelineTap` (a recorder, :mod:`robostack.recording`) set as :attr:`TeamPipeline.tap` sees every
@@ -63,6 +64,11 @@ log = logging.getLogger(__name__)
 
 GEOMETRY_TOLERANCE = 0.15  # relative difference in field length or width beyond which a geometry is refused
 ONE_OFF_INTERVAL = 5.0  # s of the caller's clock between two alerts of the same one-off kind
+REFEREE_SILENT_S = 1.0
+"""s without a Referee packet, once one was heard, after which ``REFEREE_SILENT`` is raised: the game controller
+sends one at least every 0.1 s (and on every change), so the game state the team plays by is the last it heard.
+An alert for the operator only: the team goes on with that state (vision, not the referee, decides whether the
+field is still there), as a team does whose game controller restarts."""
 
 
 @dataclass(frozen=True)
@@ -185,6 +191,7 @@ class TeamPipeline:
         self._active: set[tuple[AlertKind, int | None]] = set()
         self._one_off_at: dict[AlertKind, float] = {}
         self._clock_jumps = 0
+        self._referee_at: float | None = None  # when the last Referee packet was taken
         self.link_state = LinkState.UNKNOWN
         self._watched_health: LinkHealth | None = None  # the link's health the alerts were last raised from
         self.tap: PipelineTap | None = None
@@ -248,6 +255,7 @@ class TeamPipeline:
         if message.invalid_text:  # repaired, not dropped: the command still counts
             self.stats.count("referee_invalid_utf8", now, f"not UTF-8: {', '.join(message.invalid_text)}")
         self.game.update(message, now)
+        self._referee_at = now
 
     def tick(self, now: float) -> Tick:
         """Decide for every robot at ``now`` and, with a link, send the frame.
@@ -309,6 +317,12 @@ class TeamPipeline:
         if stale != ((AlertKind.VISION_STALE, None) in self._active):  # a change: only then the detail
             since = "yet" if math.isinf(vision_age) else f"for {vision_age:.3f} s"
             self._alert(AlertKind.VISION_STALE, stale, now, detail=f"no camera frame used {since}")
+        heard = self._referee_at
+        silent = heard is not None and now - heard > REFEREE_SILENT_S
+        if silent != ((AlertKind.REFEREE_SILENT, None) in self._active):
+            self._alert(
+                AlertKind.REFEREE_SILENT, silent, now, detail=f"no Referee packet since t = {heard:.3f} s"
+            )
         jumps = self.tracker.stats["camera_clock_jump"]
         if jumps > self._clock_jumps:
             self._clock_jumps = jumps

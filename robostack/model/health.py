@@ -22,6 +22,7 @@ class AlertKind(StrEnum):
     )
     GEOMETRY_REFUSED = "geometry_refused"  # a geometry packet far from the configured division, not adopted
     CAMERA_CLOCK = "camera_clock"  # a camera's clock sample jumped and was not believed
+    REFEREE_SILENT = "referee_silent"  # no Referee packet for a while: the game state is the last one heard
 
 
 class LinkState(StrEnum):

@@ -171,3 +171,26 @@ def test_the_safety_layer_not_the_team_picks_who_may_approach_the_ball_and_count
         assert stack.stats["nomination_refused"] == 1  # this tick's: robot 0 at our kickoff, both at theirs
         vx = {c.robot_id: c.vx for c in tick.commands}[1]
         assert vx == 1.0 if granted == 1 else vx < 0.0  # let through, or backing off the ball
+
+
+def test_a_referee_gone_silent_is_an_alert_and_its_next_packet_clears_it() -> None:
+    """The game controller sends at least every 0.1 s. After 1 s without a packet the team still plays by the
+    last game state it heard, and the operator is told; nothing is said before the first packet (no game
+    state yet: the robots stand)."""
+    stack = pipeline()
+    stack.vision(camera(0), 0.0)
+    stack.tick(0.0)
+    stack.tick(2.0)
+    assert not [a for a in stack.alerts if a.kind is AlertKind.REFEREE_SILENT]
+    now = feed(stack, RefereeCommand.FORCE_START)  # the last packet at 18/60 s
+    heard = 18 / 60.0
+    for k in range(21, 150):
+        now = k / 60.0
+        stack.vision(camera(k), now)
+        stack.tick(now)
+    silent = [a for a in stack.alerts if a.kind is AlertKind.REFEREE_SILENT]
+    assert [(a.raised, a.t > heard + 1.0, a.t < heard + 1.0 + 0.02) for a in silent] == [(True, True, True)]
+    assert silent[0].detail == f"no Referee packet since t = {heard:.3f} s"
+    stack.referee(referee(RefereeCommand.FORCE_START, 1, now), now)
+    stack.tick(now)
+    assert stack.alerts[-1] == Alert(now, AlertKind.REFEREE_SILENT, False)
