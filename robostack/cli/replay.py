@@ -100,12 +100,13 @@ def _check(args: argparse.Namespace, log: Any, teams: list[Any]) -> int:
 
 def _whatif(args: argparse.Namespace, log: Any, teams: list[Any]) -> int:
     from robostack.replay.config import ORDERED
+    from robostack.replay.replayer import config_where
     from robostack.replay.whatif import check_whatif, is_ordered, whatif_team
 
     ordered = [team for team in teams if is_ordered(team, log.source)]
     skipped = [team for team in teams if team not in ordered]
     if not ordered:
-        where = f"{log.source} {teams[0].prefix or '(no prefix)'}/config" if len(teams) == 1 else log.source
+        where = config_where(teams[0], log.source) if len(teams) == 1 else log.source
         which = ", ".join(f"{team.name}: {_type(team, log.source)}" for team in teams)
         raise ConfigError(where, "team.type", f"an order-based team for --order ({ORDERED})", which)
     for team in ordered:  # here: no team replays before a bad one is found
@@ -436,8 +437,9 @@ def _window(args: argparse.Namespace) -> dict[str, float]:
 
 def _type(team: Any, source: str) -> str:
     from robostack.replay import config
+    from robostack.replay.replayer import config_where
 
-    return config.team_type(team.config or {}, f"{source} {team.prefix or '(no prefix)'}/config")
+    return config.team_type(team.config or {}, config_where(team, source))
 
 
 def _rate(span: float, wall: float) -> str:

@@ -132,7 +132,7 @@ class Replayer:
         recorder: MessageSink | None = None,
     ) -> None:
         document = team.config or {}
-        where = _where(team, source)
+        where = config_where(team, source)
         config = recorded.pipeline_config(document, where) if config is None else config
         policy = recorded.team(document, where) if policy is None else policy
         mark = _mark(team, source)
@@ -294,12 +294,11 @@ class Replayer:
 def check_team(team: TeamLog, source: str, *, rebuild: bool = True) -> None:
     """The ``ConfigError`` a :class:`Replayer` of ``team`` would raise at its start, without running it: its
     recorded ``/config``, the team it rebuilds from it (with ``rebuild``; a what-if brings its own) and its tick
-    marks. A replay in a forked process (:mod:`.parallel`) reports its failure as a traceback, so the caller
-    checks every team here first, in its own process."""
+    marks. The caller checks every team here first, so that no team replays before a bad one is found."""
     document = team.config or {}
-    recorded.pipeline_config(document, _where(team, source))
+    recorded.pipeline_config(document, config_where(team, source))
     if rebuild:
-        recorded.team(document, _where(team, source))
+        recorded.team(document, config_where(team, source))
     _mark(team, source)
 
 
@@ -312,7 +311,8 @@ def tick_times(team: TeamLog) -> list[float]:
     ]
 
 
-def _where(team: TeamLog, source: str) -> str:
+def config_where(team: TeamLog, source: str) -> str:
+    """Where ``team``'s recorded ``/config`` is, as the errors about it name it."""
     return f"{source} {team.prefix or '(no prefix)'}/config"
 
 

@@ -29,7 +29,7 @@ from robostack.recording import schemas
 from robostack.recording.recorder import MessageSink
 from robostack.replay import config as recorded
 from robostack.replay.log import Event, TeamLog, team_name
-from robostack.replay.replayer import Progress, Replayer, check_team
+from robostack.replay.replayer import Progress, Replayer, check_team, config_where
 from robostack.soccer.ordered import OrderedTeam
 
 NONE = "(none)"
@@ -134,20 +134,18 @@ class _WhatIf(Replayer):
 
 def is_ordered(team: TeamLog, source: str) -> bool:
     """Whether ``team``'s recording is of the order-based team (the one a what-if re-orders)."""
-    return recorded.team_type(team.config or {}, f"{source} {team.prefix or '(no prefix)'}/config") == (
-        recorded.ORDERED
-    )
+    return recorded.team_type(team.config or {}, config_where(team, source)) == recorded.ORDERED
 
 
 def check_whatif(team: TeamLog, source: str) -> None:
-    """The ``ConfigError`` :func:`whatif_team` would raise for ``team`` before it runs (but the ordering file's):
-    checked by a caller that replays in other processes (:func:`~robostack.replay.replayer.check_team`)."""
+    """The ``ConfigError`` :func:`whatif_team` would raise for ``team`` before it runs (but the ordering file's),
+    for a caller that checks every team before any replays (:func:`~robostack.replay.replayer.check_team`)."""
     _refused(team, source)
     check_team(team, source, rebuild=False)
 
 
 def _refused(team: TeamLog, source: str) -> None:
-    where = f"{source} {team.prefix or '(no prefix)'}/config"
+    where = config_where(team, source)
     kind = recorded.team_type(team.config or {}, where)
     if kind != recorded.ORDERED:
         raise ConfigError(where, "team.type", f"an order-based team for --order ({recorded.ORDERED})", kind)
