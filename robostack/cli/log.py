@@ -46,16 +46,9 @@ def _is_mcap(path: str) -> bool:
     """MCAP or SSL log by the content (the MCAP magic; gzip's or ``SSL_LOG_FILE``: an SSL log), by the name when
     the content is neither (empty, garbled, unreadable): the error then says what the name promised."""
     from robostack.recording.summary import is_mcap
-    from robostack.ssllog.format import GZIP_MAGIC, MAGIC
+    from robostack.ssllog.format import compressed_by_content
 
-    if is_mcap(path):
-        return True
-    try:
-        with open(path, "rb") as file:
-            head = file.read(len(MAGIC))
-    except OSError:
-        head = b""
-    return not head.startswith((GZIP_MAGIC, MAGIC)) and path.lower().endswith(".mcap")
+    return is_mcap(path) or (compressed_by_content(path) is None and path.lower().endswith(".mcap"))
 
 
 def _damage(file: str, cut: int | None, gaps: int, skipped: int, kept: str) -> None:

@@ -84,18 +84,25 @@ def is_compressed(path: Path | str) -> bool:
     return str(path).endswith("gz")
 
 
-def reads_compressed(path: Path | str) -> bool:
-    """Is the file at ``path`` gzip-compressed? By its content when that says (gzip's magic, or the plain log's
-    ``SSL_LOG_FILE``), so that a renamed file still reads; by the name (:func:`is_compressed`) otherwise, so
-    that an empty, garbled or unreadable file is reported as the format its name says."""
+def compressed_by_content(path: Path | str) -> bool | None:
+    """What the file's first bytes say: ``True`` gzip's magic, ``False`` the plain log's ``SSL_LOG_FILE``,
+    ``None`` neither (empty, garbled, another format, or unreadable: its reader reports that when it opens it)."""
     try:
         with open(path, "rb") as file:
             head = file.read(len(MAGIC))
-    except OSError:  # the reader reports it when it opens the file
-        return is_compressed(path)
-    if head.startswith(GZIP_MAGIC) or head.startswith(MAGIC):
-        return head.startswith(GZIP_MAGIC)
-    return is_compressed(path)
+    except OSError:
+        return None
+    if head.startswith(GZIP_MAGIC):
+        return True
+    return False if head.startswith(MAGIC) else None
+
+
+def reads_compressed(path: Path | str) -> bool:
+    """Is the file at ``path`` gzip-compressed? By its content when that says (:func:`compressed_by_content`),
+    so that a renamed file still reads; by the name (:func:`is_compressed`) otherwise, so that an empty,
+    garbled or unreadable file is reported as the format its name says."""
+    by_content = compressed_by_content(path)
+    return is_compressed(path) if by_content is None else by_content
 
 
 def index_payload(offsets: list[int]) -> bytes:
