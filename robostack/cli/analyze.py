@@ -91,7 +91,8 @@ def _simulate(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     plot = _plot_file(args.plot) if args.plot else None
     sample = analysis.simulate_chain(p, theta, args.trials, args.seed, max_symbols=args.max_symbols)
     theta_max = max(theta)
-    finished = sample.times[np.isfinite(sample.times)]
+    done = np.isfinite(sample.times)  # the runs not censored
+    finished = sample.times[done]
     if args.t is not None:
         times = args.t
         if any(not value >= 0.0 for value in times):
@@ -121,9 +122,7 @@ def _simulate(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         "C": analysis.bound_constant(p),
         "theta_max": theta_max,
         "expected_symbols": analysis.expected_symbols(p),
-        "mean_symbols": float(sample.symbols[np.isfinite(sample.times)].mean())
-        if finished.size
-        else math.inf,
+        "mean_symbols": float(sample.symbols[done].mean()) if finished.size else math.inf,
         "mean_time_s": float(finished.mean()) if finished.size else math.inf,
         "censored": sample.censored,
         "measured_until_s": sample.measured_until,
@@ -302,11 +301,8 @@ def _plot_log(
         for agent, steps in measured.steps.items()
         if agent.startswith(f"{team} robot ") and any(step.ordering == "running" for step in steps)
     ]
-    if not robots:  # nothing to draw but the fact
-        figure, panel = plt.subplots(figsize=(6, 1.5))
-        panel.axis("off")
-        panel.text(0.5, 0.5, f"{team}: no robot played the running ordering", ha="center", va="center")
-        paths.append(_save(plt, figure, out / "timeline.png"))
+    if not robots:
+        paths.append(_fact(plt, out / "timeline.png", f"{team}: no robot played the running ordering"))
         return paths
     figure, axes = plt.subplots(
         len(robots), 1, figsize=(11, 1.8 + 1.6 * len(robots)), squeeze=False, sharex=True
@@ -333,6 +329,14 @@ def _plot_log(
     return paths
 
 
+def _fact(plt: Any, path: Path, text: str) -> str:
+    """A plot with nothing to draw but the fact ``text``, saved at ``path``."""
+    figure, panel = plt.subplots(figsize=(6, 1.5))
+    panel.axis("off")
+    panel.text(0.5, 0.5, text, ha="center", va="center")
+    return _save(plt, figure, path)
+
+
 def _plot_survival(
     plt: Any,
     path: Path,
@@ -345,13 +349,8 @@ def _plot_survival(
     from robostack.core.estimate import kaplan_meier
 
     to_goal = measured.to_goal
-    if not to_goal.times:  # nothing to draw but the fact (a flat line at 1 would look like a measurement)
-        figure, panel = plt.subplots(figsize=(6, 1.5))
-        panel.axis("off")
-        panel.text(
-            0.5, 0.5, "no possession start in running play: no time to our goal", ha="center", va="center"
-        )
-        return _save(plt, figure, path)
+    if not to_goal.times:  # a flat line at 1 would look like a measurement
+        return _fact(plt, path, "no possession start in running play: no time to our goal")
     event_times, values = kaplan_meier(to_goal.times, to_goal.observed)
     horizon = max([*to_goal.times, *(float(t) for t in report["measured_survival_at"])], default=1.0) or 1.0
     figure, axes = plt.subplots(figsize=(7, 4.5))
