@@ -150,15 +150,15 @@ def enforce(
     robots = {robot.id: robot for robot in world.ours}
     ball = world.ball
     safe = []
-    target = game.ball_placement_target
-    corridor = game.phase is GamePhase.BALL_PLACEMENT and game.side is not Side.US and target is not None
+    # their placement: the distance is kept off the whole line from the ball to this target
+    placing = game.phase is GamePhase.BALL_PLACEMENT and game.side is not Side.US
+    target = game.ball_placement_target if placing else None
     for robot_id in ids:
         command = by_id.get(robot_id, Command.halt(robot_id))
         robot = robots.get(robot_id)
         if not command.stop and robot is not None:
             if game.ball_distance > 0.0 and robot_id != exempt and ball is not None:
-                # their placement: off the whole line from the ball to its target, its nearest point held as the ball
-                keep_off = _nearest_on_path(robot, ball, target) if corridor and target is not None else ball
+                keep_off = ball if target is None else _nearest_on_path(robot, ball, target)
                 command = _keep_off_ball(
                     command,
                     robot,
