@@ -203,7 +203,7 @@ def _recording(match: InProcessMatch, path: str | None) -> dict[str, object] | N
     return {
         "file": path,
         "messages": recorder.written,
-        "dropped": recorder.dropped + recorder.lost,
+        "dropped": recorder.missing,
         "error": error,
     }
 

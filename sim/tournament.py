@@ -138,7 +138,7 @@ def play_game(spec: GameSpec) -> GameRecord:
         ),
         sim_time_s=sim_time,
         recording_error=None if recorder is None or recorder.error is None else str(recorder.error),
-        recording_dropped=0 if recorder is None else recorder.dropped + recorder.lost,
+        recording_dropped=0 if recorder is None else recorder.missing,
     )
 
 

@@ -292,6 +292,6 @@ def _summary(daemon: Daemon, recorder: Recorder | None, path: str | None, prog: 
     if recorder is None:
         return 0
     failed = "" if recorder.error is None else f", STOPPED: {recorder.error}"
-    dropped = recorder.dropped + recorder.lost
+    dropped = recorder.missing
     stderr(f"{prog}: recorded {recorder.written} messages to {path} ({dropped} dropped{failed})")
     return 0 if recorder.error is None else 1

@@ -161,7 +161,7 @@ class HealthMeter:
             "file": recorder.name,
             "messages": written,
             "messages_per_s": rate,
-            "dropped": recorder.dropped + recorder.lost,
+            "dropped": recorder.missing,
             "error": None if recorder.error is None else str(recorder.error),
         }
 

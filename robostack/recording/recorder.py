@@ -98,6 +98,12 @@ class Recorder(Resource):
         return self._queue.dropped
 
     @property
+    def missing(self) -> int:
+        """Messages handed to the recorder that are not in the file: :attr:`dropped` and :attr:`lost` (what
+        every report of a recording counts as dropped)."""
+        return self.dropped + self.lost
+
+    @property
     def name(self) -> str:
         return self.output if isinstance(self.output, str) else getattr(self.output, "name", "<stream>")
 

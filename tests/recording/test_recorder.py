@@ -234,6 +234,7 @@ def test_an_unwritable_path_stops_the_recording_with_one_error(
     recorder.close()
     assert isinstance(recorder.error, OSError)
     assert recorder.lost == 100
+    assert recorder.missing == recorder.dropped + 100  # what the reports count as dropped
     assert len([r for r in caplog.records if r.levelno >= logging.ERROR]) == 1
 
 
